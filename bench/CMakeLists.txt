@@ -1,0 +1,15 @@
+# One benchmark program per bench/<module>_bench.cpp, linked to fesctl_<module>.
+# Results and the machine they ran on are recorded in README.md.
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+foreach(source IN LISTS bench_sources)
+  get_filename_component(name ${source} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" module ${name})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark benchmark::benchmark_main)
+  foreach(m IN LISTS FESCTL_MODULES)
+    if(TARGET fesctl_${m})
+      target_link_libraries(${name} PRIVATE fesctl_${m})
+    endif()
+  endforeach()
+  fesctl_warnings(${name})
+endforeach()

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages fesctl needs to build, test and run. Does nothing when
+# they are all present. Needs root (or sudo) only when something is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config  # toolchain
+  clang libclang-rt-14-dev                            # libFuzzer harnesses (CI fuzz step)
+  libeigen3-dev                                       # linear algebra
+  libgtest-dev libgmock-dev                           # unit tests
+  libbenchmark-dev                                    # bench/
+  libcli11-dev                                        # command line
+  libtomlplusplus-dev                                 # session / design spec files
+  nlohmann-json3-dev                                  # --json answers, summary.json
+  libfmt-dev                                          # formatting
+  libmatio-dev                                        # MATLAB .mat datasets and logs
+  libboost-dev                                        # Boost.Asio serial transport
+  gnuplot-nox                                         # report plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
