@@ -1,0 +1,49 @@
+#pragma once
+// Crank/ergometer interfaces: a crank angle sensor, a trainer whose resistance can be set
+// (isotonic trainer, seed 000 §2), and a motorised ergometer (MOTOmed, thesis §5.3).
+// Real-time contract as for Stimulator: read()/set_*() allocate and throw nothing.
+#include <cstdint>
+
+namespace fesctl::devices {
+
+struct CrankSample {
+  double t_s = 0.0;             ///< time stamp of the measurement
+  double angle_rad = 0.0;       ///< crank angle in [0, 2 pi), 0 = right crank at top
+  double cadence_rpm = 0.0;     ///< crank speed
+  double torque_Nm = 0.0;       ///< measured crank torque (0 if the device has none)
+  double power_W = 0.0;         ///< measured mechanical power (0 if none)
+  bool valid = false;           ///< false when no fresh sample is available
+  std::uint32_t sequence = 0;   ///< increments with every new sample (staleness check)
+};
+
+class CrankSensor {
+ public:
+  virtual ~CrankSensor() = default;
+  virtual CrankSample read() noexcept = 0;
+};
+
+enum class ErgometerMode : std::uint8_t {
+  isotonic = 0,    ///< resistance set, cadence free
+  isokinetic = 1,  ///< motor holds the cadence (speed-controlled)
+  passive = 2,     ///< motor drives the legs, no stimulation work needed
+};
+
+class Ergometer : public CrankSensor {
+ public:
+  /// Trainer resistance level (device units; the simulated trainer uses N m of braking
+  /// torque per rad/s, see plants/).
+  virtual void set_resistance(double level) noexcept = 0;
+  virtual void set_mode(ErgometerMode mode) noexcept = 0;
+  /// Motor speed set-point for isokinetic/passive modes.
+  virtual void set_motor_cadence_rpm(double cadence_rpm) noexcept = 0;
+  virtual bool faulted() const noexcept = 0;
+};
+
+/// The clinician's manual intensity dial (thesis §5.5), 0..1.
+class IntensityDial {
+ public:
+  virtual ~IntensityDial() = default;
+  virtual double intensity() const noexcept = 0;
+};
+
+}  // namespace fesctl::devices

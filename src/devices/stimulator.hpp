@@ -1,0 +1,66 @@
+#pragma once
+// The stimulator interface that the runtime loop drives. Implemented by the simulated
+// stimulator (virtual patient) and by the ScienceMode 1/2 drivers; the loop code is the
+// same for both (architecture.md).
+//
+// Real-time contract: update() and stop() allocate nothing and throw nothing; a device
+// problem is latched in status() and stops stimulation.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace fesctl::devices {
+
+inline constexpr int kMaxStimChannels = 8;
+
+/// Pulse shape per channel in channel-list mode (thesis §5.5: single, doublet, triplet).
+enum class PulseMode : std::uint8_t { single = 0, doublet = 1, triplet = 2 };
+
+/// One channel's pulse for the next stimulation period.
+struct ChannelPulse {
+  double current_mA = 0.0;
+  double pulse_width_us = 0.0;
+  PulseMode mode = PulseMode::single;
+};
+
+/// Channel-list configuration (thesis (5.30)-(5.31)): the channels in use, the main period
+/// between pulse groups, and the inter-pulse period for doublets/triplets.
+struct ChannelListConfig {
+  std::array<bool, kMaxStimChannels> active{};
+  double main_period_ms = 50.0;  ///< stimulation period, 1/f_stim
+  double group_period_ms = 5.0;  ///< spacing of pulses inside a doublet/triplet
+  int low_frequency_factor = 0;  ///< channels stimulated only every (n+1)-th period
+};
+
+/// Latched state; any fault means "stimulation is off until restarted".
+enum class StimulatorFault : std::uint8_t {
+  none = 0,
+  link_lost,        ///< no answer / port vanished / watchdog expired
+  device_error,     ///< the device reported an error (electrode, range, mode)
+  limit_violation,  ///< a request exceeded the configured channel limits
+  protocol_error,   ///< malformed / unexpected answers beyond the tolerated count
+};
+std::string_view to_string(StimulatorFault fault) noexcept;
+
+struct StimulatorStatus {
+  bool running = false;
+  StimulatorFault fault = StimulatorFault::none;
+  std::uint32_t updates_sent = 0;
+  std::uint32_t errors = 0;
+};
+
+class Stimulator {
+ public:
+  virtual ~Stimulator() = default;
+  /// Initialises the channel list; may block for the device handshake; throws
+  /// std::runtime_error when the device refuses (before any stimulation).
+  virtual void start(const ChannelListConfig& config) = 0;
+  /// New pulses for every channel (index = channel); inactive channels are ignored.
+  virtual void update(std::span<const ChannelPulse> pulses) noexcept = 0;
+  /// Stops all stimulation now. Safe to call at any time, repeatedly.
+  virtual void stop() noexcept = 0;
+  virtual StimulatorStatus status() const noexcept = 0;
+};
+
+}  // namespace fesctl::devices
