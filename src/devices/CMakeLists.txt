@@ -1,0 +1,1 @@
+fesctl_module(NAME devices DEPS Threads::Threads Boost::headers)
