@@ -1,0 +1,226 @@
+#include "runtime/cadence_loop.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "allocation_counter.hpp"
+#include "runtime/fake_devices_test_support.hpp"
+
+namespace fesctl::runtime {
+namespace {
+
+using testing::FakeErgometer;
+using testing::FakeStimulator;
+
+/// Stimulates channel 0 with the uniform pulse width when the crank angle is in the first
+/// half turn, channel 1 in the second (a minimal pattern, enough to see the plumbing).
+class HalfTurnPattern final : public PulsePattern {
+ public:
+  void decide(double angle_rad, double, double w_us,
+              std::span<devices::ChannelPulse> pulses) noexcept override {
+    ++calls;
+    for (auto& p : pulses) p = {80.0, 0.0, devices::PulseMode::single};
+    pulses[angle_rad < M_PI ? 0 : 1].pulse_width_us = w_us;
+  }
+  int calls = 0;
+};
+
+/// Counts its calls and returns a fixed value.
+class CountingCommand final : public IntensityCommand {
+ public:
+  explicit CountingCommand(double w) : w_(w) {}
+  double pulse_width_us(const CommandInputs& in) noexcept override {
+    ++calls;
+    last = in;
+    return w_;
+  }
+  void applied(double w) noexcept override { last_applied = w; }
+  double w_;
+  int calls = 0;
+  CommandInputs last;
+  double last_applied = -1.0;
+};
+
+devices::ChannelListConfig config_2ch() {
+  devices::ChannelListConfig c;
+  c.active = {true, true};
+  c.main_period_ms = 50.0;
+  return c;
+}
+
+struct Rig {
+  FakeStimulator stim;
+  FakeErgometer erg;
+  ManualClock clock;
+  HalfTurnPattern pattern;
+  LoopOptions options;
+  Rig() {
+    options.channel_count = 2;
+    options.controller_every = 2;  // e.g. stimulation 40 Hz, controller 20 Hz
+    options.stim_period_s = 0.05;
+  }
+};
+
+TEST(CadenceLoop, RunsTheTestForItsDurationAtTwoRates) {
+  Rig rig;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(250.0);
+  const StepSchedule ref(40.0, {{0.5, 60.0}});
+  const StepSchedule res(1.0, {{0.3, 2.0}});
+  TestProgram test{cmd, ref, res, 1.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  const std::vector<double> currents = {80.0, 80.0};
+  const LoopResult r = loop.run(test, sup, config_2ch(), currents, nullptr);
+  EXPECT_EQ(r.ticks, 21);  // t = 0, 0.05, ..., 1.0 (the last tick stops)
+  EXPECT_TRUE(r.completed());
+  EXPECT_NEAR(rig.clock.now_s(), 1.0, 1e-12);
+  EXPECT_EQ(rig.pattern.calls, 21);
+  EXPECT_EQ(cmd.calls, 11);  // every second tick
+  EXPECT_DOUBLE_EQ(cmd.last.reference_rpm, 60.0);
+  EXPECT_DOUBLE_EQ(cmd.last_applied, 0.0);  // the last tick is the end-of-test stop
+  EXPECT_EQ(rig.stim.starts, 1);
+  EXPECT_GE(rig.stim.stops, 1);
+  EXPECT_EQ(rig.stim.status().updates_sent, 20u);
+  EXPECT_DOUBLE_EQ(rig.erg.resistance, 2.0);
+  EXPECT_EQ(rig.erg.resistance_sets, 2);  // only when it changes
+  EXPECT_EQ(r.timing.compute_s().count, 21);
+  EXPECT_DOUBLE_EQ(r.timing.lateness_s().max, 0.0);  // simulated clock
+}
+
+TEST(CadenceLoop, SupervisorStopReachesTheStimulatorAndIsRecorded) {
+  Rig rig;
+  rig.options.controller_every = 1;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(250.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TestProgram test{cmd, ref, res, 5.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  const std::vector<double> currents = {80.0, 80.0};
+  rig.erg.advance_sequence = false;  // the sensor freezes from the first sample on
+  RecorderOptions ro;
+  ro.csv_path = (std::filesystem::temp_directory_path() /
+                 ("fesctl_loop_stale_" + std::to_string(::getpid()) + ".csv"))
+                    .string();
+  ro.capacity_rows = 200;
+  SignalRecorder rec(CadenceLoop::channel_names(2), ro);
+  const LoopResult r = loop.run(test, sup, config_2ch(), currents, &rec);
+  EXPECT_EQ(r.stop_reason, StopReason::stale_sensor);
+  EXPECT_NEAR(r.stop_time_s, 0.30, 1e-9);  // first tick older than 0.25 s
+  EXPECT_EQ(r.ticks, 7);
+  EXPECT_FALSE(rig.stim.status().running);
+  ASSERT_EQ(rec.rows(), 7u);
+  const auto stopped = rec.column("stopped");
+  EXPECT_EQ(stopped[5], 0.0);
+  EXPECT_EQ(stopped[6], static_cast<double>(StopReason::stale_sensor));
+  EXPECT_EQ(rec.column("pulse_width_us")[6], 0.0);
+  EXPECT_EQ(rec.column("pulse_width_us")[5], 250.0);
+}
+
+TEST(CadenceLoop, OperatorStopLatchesAtTheNextTick) {
+  Rig rig;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(100.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TestProgram test{cmd, ref, res, 10.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  TimingStatistics timing;
+  loop.begin(0.0, timing);
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(loop.tick(test, sup, nullptr));
+  loop.request_operator_stop();
+  EXPECT_FALSE(loop.tick(test, sup, nullptr));
+  EXPECT_EQ(sup.stop_reason(), StopReason::operator_stop);
+  EXPECT_DOUBLE_EQ(sup.stop_time_s(), 0.25);
+  EXPECT_EQ(rig.stim.stops, 1);
+}
+
+TEST(CadenceLoop, DeviceFaultStopsStimulation) {
+  Rig rig;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(100.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TestProgram test{cmd, ref, res, 10.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  TimingStatistics timing;
+  loop.begin(0.0, timing);
+  ASSERT_TRUE(loop.tick(test, sup, nullptr));
+  rig.stim.status_.fault = devices::StimulatorFault::device_error;
+  EXPECT_FALSE(loop.tick(test, sup, nullptr));
+  EXPECT_EQ(sup.stop_reason(), StopReason::stimulator_fault);
+  // the pulses sent before the fault carried the command, after it nothing is sent
+  EXPECT_EQ(rig.stim.status().updates_sent, 1u);
+  EXPECT_DOUBLE_EQ(rig.stim.last[0].pulse_width_us + rig.stim.last[1].pulse_width_us, 100.0);
+}
+
+TEST(CadenceLoop, BadConfigurationIsRejectedBeforeAnyStimulation) {
+  Rig rig;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(100.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TestProgram test{cmd, ref, res, 1.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  const std::vector<double> too_high = {80.0, 200.0};
+  EXPECT_THROW(loop.run(test, sup, config_2ch(), too_high, nullptr), std::invalid_argument);
+  devices::ChannelListConfig wrong_rate = config_2ch();
+  wrong_rate.main_period_ms = 40.0;
+  const std::vector<double> ok = {80.0, 80.0};
+  EXPECT_THROW(loop.run(test, sup, wrong_rate, ok, nullptr), std::invalid_argument);
+  EXPECT_EQ(rig.stim.starts, 0);
+  EXPECT_THROW(CadenceLoop({rig.stim, rig.erg}, rig.clock, rig.pattern, LoopOptions{0.05, 0, 2}),
+               std::invalid_argument);
+}
+
+TEST(CadenceLoop, ATickAllocatesNothing) {
+  Rig rig;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(100.0);
+  const StepSchedule ref(50.0, {{1.0, 60.0}}), res(1.0, {{0.5, 2.0}});
+  TestProgram test{cmd, ref, res, 100.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  RecorderOptions ro;
+  ro.csv_path = (std::filesystem::temp_directory_path() /
+                 ("fesctl_loop_alloc_" + std::to_string(::getpid()) + ".csv"))
+                    .string();
+  ro.capacity_rows = 1000;
+  SignalRecorder rec(CadenceLoop::channel_names(2), ro);
+  TimingStatistics timing;
+  loop.begin(0.0, timing);
+  ASSERT_TRUE(loop.tick(test, sup, &rec));
+  fesctl::testing::AllocationCounter counter;
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(loop.tick(test, sup, &rec));
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+TEST(SequenceCommand, HoldsOneValuePerControllerPeriod) {
+  SequenceCommand seq({10.0, 20.0, 30.0}, 0.05);
+  CommandInputs in;
+  in.t_s = 0.0;
+  EXPECT_EQ(seq.pulse_width_us(in), 10.0);
+  in.t_s = 0.05;
+  EXPECT_EQ(seq.pulse_width_us(in), 20.0);
+  in.t_s = 0.1;
+  EXPECT_EQ(seq.pulse_width_us(in), 30.0);
+  in.t_s = 7.0;
+  EXPECT_EQ(seq.pulse_width_us(in), 30.0);
+  EXPECT_THROW(SequenceCommand({}, 0.05), std::invalid_argument);
+  ManualDialCommand dial(500.0);
+  in.dial = 0.4;
+  EXPECT_DOUBLE_EQ(dial.pulse_width_us(in), 200.0);
+}
+
+TEST(SteadyClock, SleepsUntilTheDeadline) {
+  SteadyClock clock;
+  const double target = clock.now_s() + 0.01;
+  clock.sleep_until(target);
+  EXPECT_GE(clock.now_s(), target);
+  EXPECT_FALSE(clock.simulated());
+  ManualClock manual;
+  manual.sleep_until(2.0);
+  manual.sleep_until(1.0);  // never goes back
+  EXPECT_DOUBLE_EQ(manual.now_s(), 2.0);
+}
+
+}  // namespace
+}  // namespace fesctl::runtime

@@ -1,0 +1,201 @@
+#include "runtime/signal_recorder.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <matio.h>
+
+#include "allocation_counter.hpp"
+
+namespace fesctl::runtime {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "fesctl_recorder_test";
+  std::filesystem::create_directories(dir);
+  return (dir / (name + "_" + std::to_string(::getpid()))).string();
+}
+
+std::vector<double> read_mat_column(const std::string& path, const char* name) {
+  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  EXPECT_NE(mat, nullptr);
+  if (mat == nullptr) return {};
+  matvar_t* var = Mat_VarRead(mat, name);
+  std::vector<double> out;
+  if (var != nullptr) {
+    const double* data = static_cast<const double*>(var->data);
+    out.assign(data, data + var->dims[0]);
+    EXPECT_EQ(var->dims[1], 1u);
+    Mat_VarFree(var);
+  }
+  Mat_Close(mat);
+  return out;
+}
+
+TEST(SignalRecorder, WritesCsvAndMatThatReadBack) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("roundtrip.csv");
+  opt.mat_path = temp_path("roundtrip.mat");
+  opt.capacity_rows = 100;
+  {
+    SignalRecorder rec({"t_s", "cadence_rpm", "pulse_width_us"}, opt);
+    for (int k = 0; k < 40; ++k) {
+      const double row[3] = {0.05 * k, 50.0 + std::sin(0.3 * k), 1.0 / 3.0 * k};
+      rec.append(row);
+    }
+    EXPECT_EQ(rec.rows(), 40u);
+    EXPECT_EQ(rec.column("cadence_rpm").size(), 40u);
+    EXPECT_THROW((void)rec.column("nope"), std::out_of_range);
+    rec.close();
+  }
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(opt.csv_path, names, cols);
+  ASSERT_EQ(names, (std::vector<std::string>{"t_s", "cadence_rpm", "pulse_width_us"}));
+  ASSERT_EQ(cols[0].size(), 40u);
+  // to_chars writes the shortest representation that round-trips exactly
+  for (int k = 0; k < 40; ++k) {
+    EXPECT_EQ(cols[1][k], 50.0 + std::sin(0.3 * k));
+    EXPECT_EQ(cols[2][k], 1.0 / 3.0 * k);
+  }
+  const std::vector<double> mat_cadence = read_mat_column(opt.mat_path, "cadence_rpm");
+  EXPECT_EQ(mat_cadence, cols[1]);
+  EXPECT_EQ(read_mat_column(opt.mat_path, "t_s"), cols[0]);
+}
+
+TEST(SignalRecorder, FileIsReadableWhileOpenUpToTheLastSecond) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("open.csv");
+  opt.flush_interval_s = 1.0;
+  SignalRecorder rec({"t_s", "x"}, opt);
+  // 3.5 s at 20 Hz; the last flush happens at the row with t = 3.0 s
+  for (int k = 0; k <= 70; ++k) {
+    const double row[2] = {0.05 * k, static_cast<double>(k)};
+    rec.append(row);
+  }
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(opt.csv_path, names, cols);
+  ASSERT_EQ(names.size(), 2u);
+  ASSERT_FALSE(cols[0].empty());
+  EXPECT_GE(cols[0].back(), 3.5 - 1.0);  // at most the last second is missing
+  EXPECT_LE(cols[0].back(), 3.5);
+  EXPECT_GE(rec.flush_count(), 3u);
+}
+
+TEST(SignalRecorder, AProcessCrashLosesAtMostTheLastSecond) {
+  const std::string csv = temp_path("crash.csv");
+  const double crash_t_s = 4.37;
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    RecorderOptions opt;
+    opt.csv_path = csv;
+    SignalRecorder rec({"t_s", "x"}, opt);
+    for (int k = 0; 0.01 * k <= crash_t_s; ++k) {
+      const double row[2] = {0.01 * k, 2.0 * k};
+      rec.append(row);
+    }
+    std::abort();  // no destructor, no stdio flush: what a segfault would leave behind
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(csv, names, cols);
+  ASSERT_FALSE(cols.empty());
+  ASSERT_FALSE(cols[0].empty());
+  EXPECT_GE(cols[0].back(), crash_t_s - 1.0);
+  for (std::size_t i = 0; i < cols[0].size(); ++i) EXPECT_EQ(cols[1][i], 2.0 * static_cast<double>(i));
+  // and the journal can be turned into a MAT file afterwards
+  const std::string mat = temp_path("crash.mat");
+  EXPECT_EQ(recover_mat_from_csv(csv, mat), cols[0].size());
+  EXPECT_EQ(read_mat_column(mat, "x"), cols[1]);
+}
+
+TEST(SignalRecorder, TruncatedLastLineIsIgnored) {
+  const std::string csv = temp_path("truncated.csv");
+  {
+    std::ofstream out(csv);
+    out << "t_s,x\n0,1\n0.05,2\n0.1,3";  // the last row lost its newline
+  }
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(csv, names, cols);
+  ASSERT_EQ(cols[0].size(), 2u);
+  EXPECT_EQ(cols[1][1], 2.0);
+}
+
+TEST(SignalRecorder, NonFiniteValuesRoundTrip) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("nan.csv");
+  {
+    SignalRecorder rec({"t_s", "x"}, opt);
+    const double row[2] = {0.0, std::nan("")};
+    rec.append(row);
+    const double row2[2] = {0.05, -HUGE_VAL};
+    rec.append(row2);
+  }
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(opt.csv_path, names, cols);
+  ASSERT_EQ(cols[1].size(), 2u);
+  EXPECT_TRUE(std::isnan(cols[1][0]));
+  EXPECT_EQ(cols[1][1], -HUGE_VAL);
+}
+
+TEST(SignalRecorder, RejectsBadChannelNamesAndPaths) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("bad.csv");
+  EXPECT_THROW(SignalRecorder({"t_s", "cadence rpm"}, opt), std::invalid_argument);
+  EXPECT_THROW(SignalRecorder({"t_s", "t_s"}, opt), std::invalid_argument);
+  EXPECT_THROW(SignalRecorder({"1x"}, opt), std::invalid_argument);
+  opt.csv_path = "/nonexistent-dir/x.csv";
+  EXPECT_THROW(SignalRecorder({"t_s"}, opt), std::runtime_error);
+  opt.csv_path.clear();
+  EXPECT_THROW(SignalRecorder({"t_s"}, opt), std::invalid_argument);
+}
+
+TEST(SignalRecorder, CapacityOverflowStillJournalsTheRow) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("overflow.csv");
+  opt.capacity_rows = 3;
+  SignalRecorder rec({"t_s"}, opt);
+  for (int k = 0; k < 5; ++k) {
+    const double row[1] = {0.05 * k};
+    rec.append(row);
+  }
+  EXPECT_EQ(rec.column("t_s").size(), 3u);
+  EXPECT_EQ(rec.dropped_rows(), 2u);
+  rec.close();
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(opt.csv_path, names, cols);
+  EXPECT_EQ(cols[0].size(), 5u);
+}
+
+TEST(SignalRecorder, AppendAllocatesNothing) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("alloc.csv");
+  opt.capacity_rows = 1000;
+  SignalRecorder rec({"t_s", "a", "b", "c"}, opt);
+  const double first[4] = {0.0, 1.0, 2.0, 3.0};
+  rec.append(first);  // stdio may set up its state lazily on the first write
+  fesctl::testing::AllocationCounter counter;
+  for (int k = 1; k < 500; ++k) {  // includes 24 flushes
+    const double row[4] = {0.05 * k, std::sqrt(k), -1.0 / k, 1e300 * k};
+    rec.append(row);
+  }
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_FALSE(rec.io_error());
+}
+
+}  // namespace
+}  // namespace fesctl::runtime
