@@ -1,1 +1,1 @@
-fesctl_module(NAME runtime DEPS $<TARGET_NAME_IF_EXISTS:fesctl_devices> PkgConfig::MATIO fmt::fmt)
+fesctl_module(NAME runtime DEPS fesctl::devices PkgConfig::MATIO fmt::fmt)
