@@ -1,0 +1,1 @@
+fesctl_module(NAME model DEPS fesctl::poly)

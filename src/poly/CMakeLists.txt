@@ -1,0 +1,1 @@
+fesctl_module(NAME poly DEPS Eigen3::Eigen)

@@ -1,0 +1,336 @@
+#include "poly/algebra.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace fesctl::poly {
+
+namespace {
+
+std::string format_complex(Complex z) {
+  std::ostringstream os;
+  os.precision(12);
+  if (std::isinf(z.real())) return "z = infinity (a common delay factor q^-1)";
+  os << "z = " << z.real();
+  if (z.imag() != 0.0) os << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
+  os << " (|z| = " << std::abs(z) << ")";
+  return os.str();
+}
+
+void require_nonzero(const Polynomial& p, const char* what, const char* name) {
+  if (p.is_zero()) throw std::invalid_argument(std::string(what) + ": " + name + " is the zero polynomial");
+}
+
+// (A R + B S - A_cl) coefficient-wise in long double, max abs value.
+double diophantine_residual(const Polynomial& A, const Polynomial& B, const Polynomial& A_cl,
+                            const Polynomial& R, const Polynomial& S) {
+  const int n = std::max({A.size() + R.size() - 1, B.size() + S.size() - 1, A_cl.size()});
+  std::vector<long double> e(static_cast<std::size_t>(n), 0.0L);
+  for (int i = 0; i < A.size(); ++i)
+    for (int j = 0; j < R.size(); ++j) e[static_cast<std::size_t>(i + j)] += static_cast<long double>(A[i]) * R[j];
+  for (int i = 0; i < B.size(); ++i)
+    for (int j = 0; j < S.size(); ++j) e[static_cast<std::size_t>(i + j)] += static_cast<long double>(B[i]) * S[j];
+  for (int i = 0; i < A_cl.size(); ++i) e[static_cast<std::size_t>(i)] -= A_cl[i];
+  long double m = 0.0L;
+  for (long double v : e) m = std::max(m, std::fabs(v));
+  return static_cast<double>(m);
+}
+
+// Closest pair (a root of a, a root of b); distance measured relative to max(1, |z|).
+std::optional<std::pair<Complex, double>> closest_roots(const Polynomial& a, const Polynomial& b) {
+  if (a.delay_order() > 0 && b.delay_order() > 0) {
+    return std::make_pair(Complex(std::numeric_limits<double>::infinity(), 0.0), 0.0);
+  }
+  const std::vector<Complex> ra = a.roots();
+  const std::vector<Complex> rb = b.roots();
+  std::optional<std::pair<Complex, double>> best;
+  for (const Complex& x : ra) {
+    for (const Complex& y : rb) {
+      const double d = std::abs(x - y) / std::max(1.0, std::abs(x));
+      if (!best || d < best->second) best = std::make_pair(0.5 * (x + y), d);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double damping_ratio(Complex z) {
+  const double r = std::abs(z);
+  if (r == 0.0) return 1.0;
+  const double lr = std::log(r);
+  const double th = std::arg(z);
+  const double den = std::hypot(lr, th);
+  if (den == 0.0) return 0.0;  // z = 1: a pure integrator, no damping
+  return -lr / den;
+}
+
+namespace {
+Factorization split(const Polynomial& p, const char* what, bool (*keep)(Complex, double, double), double x,
+                    double y) {
+  require_nonzero(p, what, "p");
+  const int k = p.delay_order();
+  const double gain = p[k];
+  std::vector<Complex> in, out;
+  for (const Complex& z : p.roots()) (keep(z, x, y) ? in : out).push_back(z);
+  return {Polynomial::from_roots(in), Polynomial::from_roots(out, gain).shifted(k)};
+}
+}  // namespace
+
+Factorization factor_well_damped(const Polynomial& p, double max_radius, double min_damping) {
+  if (!(max_radius > 0.0) || !std::isfinite(max_radius)) {
+    throw std::invalid_argument("factor_well_damped: max_radius = " + std::to_string(max_radius) +
+                                " must be positive and finite");
+  }
+  if (!(min_damping >= -1.0 && min_damping <= 1.0)) {
+    throw std::invalid_argument("factor_well_damped: min_damping = " + std::to_string(min_damping) +
+                                " must lie in [-1, 1]");
+  }
+  return split(
+      p, "factor_well_damped",
+      [](Complex z, double r, double zeta) { return std::abs(z) < r && damping_ratio(z) >= zeta; },
+      max_radius, min_damping);
+}
+
+Factorization factor_stable(const Polynomial& p, double margin) {
+  if (!(margin >= 0.0 && margin < 1.0)) {
+    throw std::invalid_argument("factor_stable: margin = " + std::to_string(margin) + " must lie in [0, 1)");
+  }
+  return split(
+      p, "factor_stable", [](Complex z, double m, double) { return std::abs(z) < 1.0 - m; }, margin, 0.0);
+}
+
+std::optional<Complex> common_root(const Polynomial& a, const Polynomial& b, double tol) {
+  require_nonzero(a, "common_root", "a");
+  require_nonzero(b, "common_root", "b");
+  if (!(tol >= 0.0)) throw std::invalid_argument("common_root: tol = " + std::to_string(tol) + " < 0");
+  const auto best = closest_roots(a, b);
+  if (best && best->second <= tol) return best->first;
+  return std::nullopt;
+}
+
+bool coprime(const Polynomial& a, const Polynomial& b, double tol) { return !common_root(a, b, tol); }
+
+NotCoprimeError::NotCoprimeError(Complex shared_root, const std::string& message)
+    : std::invalid_argument(message), root_(shared_root) {}
+
+UnitCircleRootError::UnitCircleRootError(Complex root, const std::string& message)
+    : std::invalid_argument(message), root_(root) {}
+
+DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& B_in, const Polynomial& A_cl_in) {
+  require_nonzero(A_in, "solve_diophantine", "A");
+  require_nonzero(B_in, "solve_diophantine", "B");
+  const Polynomial A = A_in.trimmed();
+  const Polynomial B = B_in.trimmed();
+  const Polynomial C = A_cl_in.trimmed();
+  const int na = A.degree();
+  const int nb = B.degree();
+  const int nc = std::max(C.degree(), 0);
+
+  if (auto shared = common_root(A, B, 1e-6)) {
+    throw NotCoprimeError(*shared, "solve_diophantine: A = " + A.to_string() + " and B = " + B.to_string() +
+                                       " share the root " + format_complex(*shared) +
+                                       "; they are not coprime (thesis Theorem 2.3.2 (C4))");
+  }
+
+  // Degrees of the minimal solution, thesis (2.34)-(2.41).
+  int deg_R, deg_S;
+  if (nc <= na + nb - 1) {  // (2.39)
+    deg_R = nb - 1;         // (2.40)
+    deg_S = na - 1;         // (2.41)
+  } else {
+    deg_S = na - 1;       // (2.34)
+    deg_R = nc - na;      // (2.36) with deg A_cl > deg A + deg B - 1
+  }
+  const int nr = deg_R + 1, ns = deg_S + 1, n = nr + ns;  // (2.33)
+
+  // Sylvester system (2.32), columns scaled to unit 2-norm (A columns by 1/|A|, B columns
+  // by 1/|B|) so that the pivoted QR sees comparable columns.
+  double normA = 0.0, normB = 0.0;
+  for (double v : A.coeffs()) normA += v * v;
+  for (double v : B.coeffs()) normB += v * v;
+  normA = std::sqrt(normA);
+  normB = std::sqrt(normB);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i <= na && i + j < n; ++i) M(i + j, j) = A[i] / normA;
+  for (int j = 0; j < ns; ++j)
+    for (int i = 0; i <= nb && i + j < n; ++i) M(i + j, nr + j) = B[i] / normB;
+  Eigen::VectorXd rhs(n);
+  for (int i = 0; i < n; ++i) rhs(i) = C[i];
+
+  DiophantineSolution sol;
+  if (n == 0) {
+    sol.R = Polynomial();
+    sol.S = Polynomial();
+    sol.residual = diophantine_residual(A, B, C, sol.R, sol.S);
+    return sol;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  const Eigen::VectorXd diag = qr.matrixQR().diagonal().cwiseAbs();
+  const double dmax = diag.maxCoeff();
+  const double dmin = diag.minCoeff();
+  sol.condition_estimate = dmin > 0.0 ? dmax / dmin : std::numeric_limits<double>::infinity();
+  if (qr.rank() < n || sol.condition_estimate > 1e15) {
+    const auto near = closest_roots(A, B);
+    const Complex z = near ? near->first : Complex(std::numeric_limits<double>::quiet_NaN(), 0.0);
+    throw NotCoprimeError(z, "solve_diophantine: the Sylvester matrix of A = " + A.to_string() + " and B = " +
+                                 B.to_string() + " is singular (condition estimate " +
+                                 std::to_string(sol.condition_estimate) + "); nearest shared root " +
+                                 format_complex(z) + "; A and B are not coprime (thesis Theorem 2.3.2 (C4))");
+  }
+  Eigen::VectorXd x = qr.solve(rhs);
+
+  auto unpack = [&](const Eigen::VectorXd& v, Polynomial& R, Polynomial& S) {
+    std::vector<double> r(static_cast<std::size_t>(std::max(nr, 1)), 0.0), s(static_cast<std::size_t>(std::max(ns, 1)), 0.0);
+    for (int j = 0; j < nr; ++j) r[static_cast<std::size_t>(j)] = v(j) / normA;
+    for (int j = 0; j < ns; ++j) s[static_cast<std::size_t>(j)] = v(nr + j) / normB;
+    R = Polynomial(std::move(r));
+    S = Polynomial(std::move(s));
+  };
+  unpack(x, sol.R, sol.S);
+  sol.residual = diophantine_residual(A, B, C, sol.R, sol.S);
+
+  // Iterative refinement with the residual computed in extended precision.
+  for (int it = 0; it < 3 && sol.residual > 0.0; ++it) {
+    Eigen::VectorXd res(n);
+    for (int i = 0; i < n; ++i) {
+      long double acc = C[i];
+      for (int j = 0; j < n; ++j) acc -= static_cast<long double>(M(i, j)) * x(j);
+      res(i) = static_cast<double>(acc);
+    }
+    const Eigen::VectorXd x2 = x + qr.solve(res);
+    Polynomial R2, S2;
+    unpack(x2, R2, S2);
+    const double r2 = diophantine_residual(A, B, C, R2, S2);
+    if (!(r2 < sol.residual)) break;
+    x = x2;
+    sol.R = std::move(R2);
+    sol.S = std::move(S2);
+    sol.residual = r2;
+  }
+  return sol;
+}
+
+namespace {
+
+double spectral_residual(const Polynomial& D, const LaurentPolynomial& phi, int n) {
+  const LaurentPolynomial dd = LaurentPolynomial::para_product(D);
+  double m = 0.0, e = 0.0;
+  for (int k = -n; k <= n; ++k) {
+    m = std::max(m, std::abs(phi[k]));
+    e = std::max(e, std::abs(dd[k] - phi[k]));
+  }
+  return m > 0.0 ? e / m : e;
+}
+
+}  // namespace
+
+SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
+  if (!phi_in.is_symmetric(1e-10)) {
+    const int extent = std::max(std::abs(phi_in.lowest_power()), std::abs(phi_in.highest_power()));
+    std::ostringstream os;
+    os.precision(12);
+    os << "spectral_factorize: phi is not symmetric";
+    for (int k = 1; k <= extent; ++k) {
+      if (phi_in[k] != phi_in[-k]) {
+        os << " (coefficient of q^-" << k << " = " << phi_in[k] << ", of q^" << k << " = " << phi_in[-k] << ")";
+        break;
+      }
+    }
+    throw std::invalid_argument(os.str());
+  }
+  // Symmetrise and find the extent n: phi = sum_{k=-n}^{n} l_k q^-k, l_n != 0.
+  int n = std::max(std::abs(phi_in.lowest_power()), std::abs(phi_in.highest_power()));
+  std::vector<double> l(static_cast<std::size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k) l[static_cast<std::size_t>(k)] = 0.5 * (phi_in[k] + phi_in[-k]);
+  while (n > 0 && l[static_cast<std::size_t>(n)] == 0.0) --n;
+  l.resize(static_cast<std::size_t>(n) + 1);
+  std::vector<double> full(static_cast<std::size_t>(2 * n + 1));
+  for (int k = -n; k <= n; ++k) full[static_cast<std::size_t>(k + n)] = l[static_cast<std::size_t>(std::abs(k))];
+  const LaurentPolynomial phi(-n, full);
+
+  SpectralFactor out;
+  if (n == 0) {
+    if (!(l[0] > 0.0)) {
+      throw std::invalid_argument("spectral_factorize: phi = " + std::to_string(l[0]) + " is not positive");
+    }
+    out.D = Polynomial::constant(std::sqrt(l[0]));
+    out.residual = spectral_residual(out.D, phi, 0);
+    return out;
+  }
+
+  // Roots of q^-n phi come in pairs z, 1/z (thesis (2.46)); D takes those inside |z| < 1.
+  const std::vector<Complex> r = Polynomial(full).roots();
+  std::vector<Complex> inside;
+  inside.reserve(static_cast<std::size_t>(n));
+  constexpr double kCircleTol = 1e-7;
+  for (const Complex& z : r) {
+    const double m = std::abs(z);
+    if (std::abs(m - 1.0) <= kCircleTol) {
+      throw UnitCircleRootError(z, "spectral_factorize: phi has a root on the unit circle at " + format_complex(z) +
+                                       "; no stable spectral factor exists (thesis condition (C2))");
+    }
+    if (m < 1.0) inside.push_back(z);
+  }
+  if (static_cast<int>(inside.size()) != n) {
+    throw UnitCircleRootError(r.front(), "spectral_factorize: roots of phi are not in pairs z, 1/z (" +
+                                             std::to_string(inside.size()) + " inside the unit circle, expected " +
+                                             std::to_string(n) + "); roots lie too close to |z| = 1");
+  }
+  const Polynomial D0 = Polynomial::from_roots(inside);
+  // Gain by least squares over the coefficients: phi ~ g^2 D0 D0*.
+  const LaurentPolynomial p0 = LaurentPolynomial::para_product(D0);
+  double num = 0.0, den = 0.0;
+  for (int k = -n; k <= n; ++k) {
+    num += p0[k] * phi[k];
+    den += p0[k] * p0[k];
+  }
+  const double g2 = num / den;
+  if (!(g2 > 0.0)) {
+    throw std::invalid_argument("spectral_factorize: phi is negative on the unit circle (phi(1) = " +
+                                std::to_string(phi.at_frequency(0.0, 1.0).real()) + ")");
+  }
+  Polynomial D = D0 * std::sqrt(g2);
+  double res = spectral_residual(D, phi, n);
+
+  // Newton (Wilson) refinement: D + Delta with D Delta* + Delta D* = phi - D D*, coefficients
+  // k = 0..n; quadratically convergent while D is stable.
+  for (int it = 0; it < 6 && res > 1e-15; ++it) {
+    const LaurentPolynomial dd = LaurentPolynomial::para_product(D);
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
+    Eigen::VectorXd e(n + 1);
+    for (int k = 0; k <= n; ++k) {
+      e(k) = phi[k] - dd[k];
+      for (int j = 0; j <= n; ++j) {
+        double v = 0.0;
+        if (j >= k) v += D[j - k];
+        if (j + k <= n) v += D[j + k];
+        M(k, j) = v;
+      }
+    }
+    const Eigen::VectorXd delta = M.partialPivLu().solve(e);
+    std::vector<double> c(D.coeffs());
+    c.resize(static_cast<std::size_t>(n) + 1, 0.0);
+    bool finite = true;
+    for (int j = 0; j <= n; ++j) {
+      c[static_cast<std::size_t>(j)] += delta(j);
+      finite = finite && std::isfinite(c[static_cast<std::size_t>(j)]);
+    }
+    if (!finite) break;
+    Polynomial D2(std::move(c));
+    const double res2 = spectral_residual(D2, phi, n);
+    if (!(res2 < res)) break;
+    D = std::move(D2);
+    res = res2;
+  }
+  if (D[0] < 0.0) D *= -1.0;
+  out.D = std::move(D);
+  out.residual = res;
+  return out;
+}
+
+}  // namespace fesctl::poly

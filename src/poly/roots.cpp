@@ -1,0 +1,154 @@
+#include "poly/roots.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace fesctl::poly {
+
+namespace {
+
+// Horner: value and derivative of the polynomial at z.
+template <typename T>
+void horner(const std::vector<double>& c, T z, T& value, T& derivative) {
+  value = T(c[0]);
+  derivative = T(0);
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    derivative = derivative * z + value;
+    value = value * z + c[i];
+  }
+}
+
+// sum |c_i| |z|^(m-i): the scale against which |p(z)| is a rounding-level quantity.
+double horner_abs(const std::vector<double>& c, double r) {
+  double acc = 0.0;
+  for (double v : c) acc = acc * r + std::abs(v);
+  return acc;
+}
+
+template <typename T>
+T newton_polish(const std::vector<double>& c, T z) {
+  T value, derivative;
+  horner(c, z, value, derivative);
+  double best = std::abs(value);
+  for (int it = 0; it < 8 && best > 0.0; ++it) {
+    if (derivative == T(0)) break;
+    const T candidate = z - value / derivative;
+    T v2, d2;
+    horner(c, candidate, v2, d2);
+    if (!(std::abs(v2) < best)) break;  // no progress: at rounding level or a multiple root
+    z = candidate;
+    value = v2;
+    derivative = d2;
+    best = std::abs(v2);
+  }
+  return z;
+}
+
+// Parlett-Reinsch balancing (powers of 2, exact): D^-1 M D with comparable row and column
+// norms, which makes the eigenvalues of companion matrices of badly scaled polynomials
+// much more accurate.
+void balance(Eigen::MatrixXd& m) {
+  const Eigen::Index n = m.rows();
+  const double radix = 2.0;
+  bool converged = false;
+  for (int sweep = 0; sweep < 100 && !converged; ++sweep) {
+    converged = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0.0, r = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        c += std::abs(m(j, i));
+        r += std::abs(m(i, j));
+      }
+      if (c == 0.0 || r == 0.0) continue;
+      double g = r / radix, f = 1.0;
+      const double s = c + r;
+      while (c < g) {
+        f *= radix;
+        c *= radix * radix;
+      }
+      g = r * radix;
+      while (c > g) {
+        f /= radix;
+        c /= radix * radix;
+      }
+      if ((c + r) / f < 0.95 * s) {
+        converged = false;
+        m.row(i) /= f;
+        m.col(i) *= f;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in) {
+  if (c_in.empty() || c_in[0] == 0.0) {
+    throw std::invalid_argument("polynomial_roots_descending: leading coefficient is zero");
+  }
+  for (double v : c_in) {
+    if (!std::isfinite(v)) throw std::invalid_argument("polynomial roots: coefficient is not finite");
+  }
+  const std::size_t m = c_in.size() - 1;
+  if (m == 0) return {};
+  std::vector<double> c(c_in);
+  const double lead = c[0];
+  for (double& v : c) v /= lead;
+  std::vector<Complex> out;
+  out.reserve(m);
+  // Roots at z = 0 (trailing zeros) are exact.
+  std::size_t zeros = 0;
+  while (zeros < m && c[m - zeros] == 0.0) ++zeros;
+  const std::size_t mm = m - zeros;
+  std::vector<double> cr(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(mm + 1));
+  if (mm == 1) {
+    out.emplace_back(-cr[1], 0.0);
+  } else if (mm > 1) {
+    // Companion matrix in upper Hessenberg form: first row -c_1..-c_m, ones below.
+    Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(mm), static_cast<Eigen::Index>(mm));
+    for (std::size_t j = 0; j < mm; ++j) comp(0, static_cast<Eigen::Index>(j)) = -cr[j + 1];
+    for (std::size_t i = 1; i < mm; ++i) comp(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i - 1)) = 1.0;
+    balance(comp);
+    Eigen::EigenSolver<Eigen::MatrixXd> es(comp, /*computeEigenvectors=*/false);
+    if (es.info() != Eigen::Success) {
+      throw std::runtime_error("polynomial roots: companion eigenvalue iteration did not converge");
+    }
+    const Eigen::VectorXcd ev = es.eigenvalues();
+    for (Eigen::Index i = 0; i < ev.size(); ++i) {
+      const Complex z = ev(i);
+      if (z.imag() == 0.0) {
+        out.emplace_back(newton_polish<double>(cr, z.real()), 0.0);
+      } else if (z.imag() > 0.0) {
+        Complex p = newton_polish<Complex>(cr, z);
+        if (p.imag() <= 0.0) p = z;  // keep the pair structure
+        out.push_back(p);
+        out.push_back(std::conj(p));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < zeros; ++i) out.emplace_back(0.0, 0.0);
+  std::sort(out.begin(), out.end(), [](const Complex& a, const Complex& b) {
+    const double ma = std::abs(a), mb = std::abs(b);
+    if (ma != mb) return ma > mb;
+    if (a.real() != b.real()) return a.real() > b.real();
+    return a.imag() > b.imag();
+  });
+  return out;
+}
+
+double roots_backward_error(const std::vector<double>& c, const std::vector<Complex>& roots) {
+  double worst = 0.0;
+  for (const Complex& z : roots) {
+    Complex v, d;
+    horner(c, z, v, d);
+    const double scale = horner_abs(c, std::abs(z));
+    worst = std::max(worst, scale > 0.0 ? std::abs(v) / scale : std::abs(v));
+  }
+  return worst;
+}
+
+}  // namespace fesctl::poly
