@@ -1,1 +1,1 @@
-fesctl_module(NAME devices DEPS Threads::Threads Boost::headers)
+fesctl_module(NAME devices DEPS Threads::Threads Boost::headers fmt::fmt)

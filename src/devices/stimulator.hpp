@@ -31,6 +31,15 @@ struct ChannelListConfig {
   double main_period_ms = 50.0;  ///< stimulation period, 1/f_stim
   double group_period_ms = 5.0;  ///< spacing of pulses inside a doublet/triplet
   int low_frequency_factor = 0;  ///< channels stimulated only every (n+1)-th period
+  /// Largest pulse group update() may ask for (n_pg of thesis (5.31)); the timing
+  /// constraints are checked for it at start(), and a larger mode in update() is a
+  /// limit violation.
+  PulseMode max_pulse_mode = PulseMode::single;
+  /// One-shot channel list: the list is processed once per update() (the caller times
+  /// the main period); main_period_ms is then only the expected update interval.
+  bool one_shot = false;
+  /// Channels (index) stimulated at the low frequency only.
+  std::array<bool, kMaxStimChannels> low_frequency{};
 };
 
 /// Latched state; any fault means "stimulation is off until restarted".
@@ -48,6 +57,9 @@ struct StimulatorStatus {
   StimulatorFault fault = StimulatorFault::none;
   std::uint32_t updates_sent = 0;
   std::uint32_t errors = 0;
+  /// Why the fault was latched, as text (NUL-terminated; empty when fault == none).
+  std::array<char, 128> fault_detail{};
+  std::string_view detail() const noexcept { return std::string_view(fault_detail.data()); }
 };
 
 class Stimulator {
