@@ -1,0 +1,1 @@
+fesctl_module(NAME report DEPS fmt::fmt)

@@ -1,0 +1,24 @@
+#pragma once
+// Draws a Figure with gnuplot (Debian gnuplot-nox: svg and pngcairo terminals) by piping
+// a script with the data inline ($data << EOD blocks, gnuplot >= 5) to `gnuplot`; no
+// temporary data files, no shell (popen runs the fixed command "gnuplot").
+#include <string>
+
+#include "report/plot.hpp"
+
+namespace fesctl::report {
+
+/// True when a gnuplot program can be run.
+bool gnuplot_available();
+
+/// The gnuplot script that draws `figure` into `output_path` ("svg" or "png").
+/// Exposed for tests and for users who want to restyle a plot by hand.
+std::string gnuplot_script(const Figure& figure, const std::string& output_path,
+                           const std::string& format);
+
+/// Writes the figure as an SVG (or PNG) file. Throws std::runtime_error naming the figure
+/// when gnuplot fails or is missing, std::invalid_argument when the figure is invalid.
+void render_figure(const Figure& figure, const std::string& output_path,
+                   const std::string& format = "svg");
+
+}  // namespace fesctl::report
