@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Bounded libFuzzer run of every protocol decoder: scripts/fuzz.sh SECONDS
+# Configures a separate clang build (build-fuzz), builds only the fuzz targets, seeds each
+# corpus with the codec test vectors (fuzz/seeds/*.hex) and runs every harness for
+# SECONDS / number-of-harnesses. Fails on any crash, sanitizer report or timeout.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+total_s=${1:-30}
+harnesses=(sm2_stream sm2_message sm1_stream)
+seed_dirs=(sm2 sm2_message sm1)
+per_s=$(( total_s / ${#harnesses[@]} ))
+if [ "$per_s" -lt 1 ]; then per_s=1; fi
+
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DFESCTL_BUILD_FUZZ=ON -DFESCTL_BUILD_BENCH=OFF >/dev/null
+targets=()
+for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
+cmake --build build-fuzz -j2 --target "${targets[@]}"
+
+mkdir -p build-fuzz/artifacts
+for i in "${!harnesses[@]}"; do
+  h=${harnesses[$i]}
+  corpus=build-fuzz/corpus/$h
+  mkdir -p "$corpus"
+  for seed in fuzz/seeds/"${seed_dirs[$i]}"/*.hex; do
+    xxd -r -p "$seed" > "$corpus/seed_$(basename "$seed" .hex)"
+  done
+  echo "== fuzz: $h for ${per_s} s"
+  set +e
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1 \
+    build-fuzz/fuzz/fuzz_"$h" -max_total_time="$per_s" -max_len=512 -timeout=5 \
+    -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/"$h"- "$corpus" 2>&1 |
+    grep -E "^(stat::number_of_executed_units|stat::peak_rss|==|SUMMARY|INFO: Running)|Done|crash|ERROR"
+  status=${PIPESTATUS[0]}  # the fuzzer's exit status, not grep's
+  set -e
+  if [ "$status" -ne 0 ]; then
+    echo "fuzz: $h failed (exit $status); artifacts in build-fuzz/artifacts" >&2
+    exit 1
+  fi
+done
+echo "fuzz: all ${#harnesses[@]} harnesses clean"
