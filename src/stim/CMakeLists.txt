@@ -1,0 +1,1 @@
+fesctl_module(NAME stim DEPS PkgConfig::TOMLPP)
