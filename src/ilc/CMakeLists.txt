@@ -1,0 +1,1 @@
+fesctl_module(NAME ilc DEPS Eigen3::Eigen)
