@@ -224,3 +224,34 @@ TEST(SteadyClock, SleepsUntilTheDeadline) {
 
 }  // namespace
 }  // namespace fesctl::runtime
+
+#include "runtime/stim_pattern_adapter.hpp"
+
+namespace fesctl::runtime {
+namespace {
+
+TEST(StimPatternAdapter, PassesTheCrankStateToThePatternWithoutAllocating) {
+  stim::PatternSettings ps;
+  stim::ChannelSettings q;
+  q.name = "right_quadriceps";
+  q.channel = 1;
+  q.start_rad = 55.0 * M_PI / 180.0;  // thesis Table 6.1
+  q.stop_rad = 155.0 * M_PI / 180.0;
+  q.current_mA = 90.0;
+  q.latency_s = 0.0;
+  ps.channels = {q};
+  stim::StimulationPattern pattern(ps);
+  StimPatternAdapter adapter(pattern);
+  std::vector<devices::ChannelPulse> pulses(2);
+  fesctl::testing::AllocationCounter counter;
+  adapter.decide(100.0 * M_PI / 180.0, 0.0, 300.0, pulses);  // inside the interval
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_DOUBLE_EQ(pulses[0].pulse_width_us, 0.0);
+  EXPECT_DOUBLE_EQ(pulses[1].pulse_width_us, 300.0);
+  EXPECT_DOUBLE_EQ(pulses[1].current_mA, 90.0);
+  adapter.decide(200.0 * M_PI / 180.0, 0.0, 300.0, pulses);  // outside
+  EXPECT_DOUBLE_EQ(pulses[1].pulse_width_us, 0.0);
+}
+
+}  // namespace
+}  // namespace fesctl::runtime
