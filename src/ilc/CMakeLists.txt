@@ -1,1 +1,1 @@
-fesctl_module(NAME ilc DEPS Eigen3::Eigen)
+fesctl_module(NAME ilc DEPS fesctl::model Eigen3::Eigen)
