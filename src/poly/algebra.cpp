@@ -56,6 +56,36 @@ std::optional<std::pair<Complex, double>> closest_roots(const Polynomial& a, con
   return best;
 }
 
+// Hager/Higham estimate of ||M^-1||_1 from a pivoted QR of M (M P = Q R): a few solves with
+// M and M^T, O(n^2) each.
+double inverse_norm1_estimate(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr) {
+  const Eigen::Index n = qr.matrixQR().rows();
+  const Eigen::MatrixXd R = qr.matrixQR().triangularView<Eigen::Upper>();
+  auto solve_transposed = [&](const Eigen::VectorXd& v) {
+    // M^-T = Q R^-T P^T
+    Eigen::VectorXd w = qr.colsPermutation().transpose() * v;
+    R.triangularView<Eigen::Upper>().transpose().solveInPlace(w);
+    return Eigen::VectorXd(qr.householderQ() * w);
+  };
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(n, 1.0 / static_cast<double>(n));
+  double estimate = 0.0;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    const Eigen::VectorXd y = qr.solve(x);
+    const double norm_y = y.lpNorm<1>();
+    if (iteration > 0 && norm_y <= estimate) break;
+    estimate = norm_y;
+    Eigen::VectorXd xi(n);
+    for (Eigen::Index i = 0; i < n; ++i) xi(i) = y(i) >= 0.0 ? 1.0 : -1.0;
+    const Eigen::VectorXd z = solve_transposed(xi);
+    Eigen::Index j = 0;
+    const double zmax = z.cwiseAbs().maxCoeff(&j);
+    if (zmax <= z.dot(x)) break;
+    x.setZero();
+    x(j) = 1.0;
+  }
+  return estimate;
+}
+
 }  // namespace
 
 double damping_ratio(Complex z) {
@@ -170,11 +200,12 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
     return sol;
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
-  const Eigen::VectorXd diag = qr.matrixQR().diagonal().cwiseAbs();
-  const double dmax = diag.maxCoeff();
-  const double dmin = diag.minCoeff();
-  sol.condition_estimate = dmin > 0.0 ? dmax / dmin : std::numeric_limits<double>::infinity();
-  if (qr.rank() < n || sol.condition_estimate > 1e15) {
+  const bool singular = qr.rank() < n;
+  // 1-norm condition estimate of the column-scaled Sylvester matrix.
+  double norm1 = 0.0;
+  for (int j = 0; j < n; ++j) norm1 = std::max(norm1, M.col(j).lpNorm<1>());
+  sol.condition_estimate = singular ? std::numeric_limits<double>::infinity() : norm1 * inverse_norm1_estimate(qr);
+  if (singular || !(sol.condition_estimate < 1e15)) {
     const auto near = closest_roots(A, B);
     const Complex z = near ? near->first : Complex(std::numeric_limits<double>::quiet_NaN(), 0.0);
     throw NotCoprimeError(z, "solve_diophantine: the Sylvester matrix of A = " + A.to_string() + " and B = " +
@@ -267,10 +298,19 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
   const std::vector<Complex> r = Polynomial(full).roots();
   std::vector<Complex> inside;
   inside.reserve(static_cast<std::size_t>(n));
+  // A root on |z| = 1 is (at least) double, so its computed copies split off the circle by
+  // about sqrt(eps); besides a radius test we evaluate phi on the circle at the root's
+  // angle: for a true circle root it vanishes to rounding level.
   constexpr double kCircleTol = 1e-7;
+  double phi_scale = 0.0;
+  for (double v : full) phi_scale += std::abs(v);
   for (const Complex& z : r) {
     const double m = std::abs(z);
-    if (std::abs(m - 1.0) <= kCircleTol) {
+    bool on_circle = std::abs(m - 1.0) <= kCircleTol;
+    if (!on_circle && std::abs(m - 1.0) <= 1e-4) {
+      on_circle = std::abs(phi.at_frequency(std::arg(z), 1.0)) <= 1e-13 * phi_scale;
+    }
+    if (on_circle) {
       throw UnitCircleRootError(z, "spectral_factorize: phi has a root on the unit circle at " + format_complex(z) +
                                        "; no stable spectral factor exists (thesis condition (C2))");
     }
@@ -298,22 +338,27 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
   double res = spectral_residual(D, phi, n);
 
   // Newton (Wilson) refinement: D + Delta with D Delta* + Delta D* = phi - D D*, coefficients
-  // k = 0..n; quadratically convergent while D is stable.
-  for (int it = 0; it < 6 && res > 1e-15; ++it) {
-    const LaurentPolynomial dd = LaurentPolynomial::para_product(D);
+  // k = 0..n. Quadratically convergent while D is stable; the Jacobian is nonsingular for a
+  // stable D (no root pair z_i z_j = 1) but its condition grows as roots approach |z| = 1,
+  // so we keep the best iterate and stop after two steps without progress.
+  Polynomial current = D;
+  double current_res = res;
+  int stalls = 0;
+  for (int it = 0; it < 8 && res > 1e-15 && stalls < 2; ++it) {
+    const LaurentPolynomial dd = LaurentPolynomial::para_product(current);
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
     Eigen::VectorXd e(n + 1);
     for (int k = 0; k <= n; ++k) {
       e(k) = phi[k] - dd[k];
       for (int j = 0; j <= n; ++j) {
         double v = 0.0;
-        if (j >= k) v += D[j - k];
-        if (j + k <= n) v += D[j + k];
+        if (j >= k) v += current[j - k];
+        if (j + k <= n) v += current[j + k];
         M(k, j) = v;
       }
     }
-    const Eigen::VectorXd delta = M.partialPivLu().solve(e);
-    std::vector<double> c(D.coeffs());
+    const Eigen::VectorXd delta = M.colPivHouseholderQr().solve(e);
+    std::vector<double> c(current.coeffs());
     c.resize(static_cast<std::size_t>(n) + 1, 0.0);
     bool finite = true;
     for (int j = 0; j <= n; ++j) {
@@ -321,11 +366,15 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
       finite = finite && std::isfinite(c[static_cast<std::size_t>(j)]);
     }
     if (!finite) break;
-    Polynomial D2(std::move(c));
-    const double res2 = spectral_residual(D2, phi, n);
-    if (!(res2 < res)) break;
-    D = std::move(D2);
-    res = res2;
+    current = Polynomial(std::move(c));
+    current_res = spectral_residual(current, phi, n);
+    if (current_res < res) {
+      D = current;
+      res = current_res;
+      stalls = 0;
+    } else {
+      ++stalls;
+    }
   }
   if (D[0] < 0.0) D *= -1.0;
   out.D = std::move(D);

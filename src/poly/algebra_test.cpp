@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -228,6 +229,47 @@ TEST(Diophantine, DegreeEightyRepetitive) {
   }
 }
 
+// Case (2.39) at degree 80 with the noise-rejection factor S_d = 1 + q^-1 in B (thesis
+// 6.2); N = 75 is odd, so 1 - q^-75 and 1 + q^-1 are coprime.
+TEST(Diophantine, DegreeEightyCase239) {
+  const Polynomial A = repetitive(75) * Polynomial{1.0, -0.968} * Polynomial{1.0, -1.0};
+  const Polynomial B = Polynomial{0.0, 0.0, 0.0, 0.0039} * Polynomial{1.0, 1.0};
+  std::mt19937 gen(8);
+  const Polynomial Acl = random_stable(gen, A.degree() + B.degree() - 1, 0.8);
+  const DiophantineSolution s = solve_diophantine(A, B, Acl);
+  EXPECT_EQ(s.R.size(), B.degree());  // deg R = deg B - 1
+  EXPECT_EQ(s.S.size(), A.degree());  // deg S = deg A - 1
+  const double scale = std::max({1.0, max_abs(s.R) * max_abs(A), max_abs(s.S) * max_abs(B)});
+  EXPECT_LT(s.residual / scale, 1e-14);
+  EXPECT_LT(s.condition_estimate, 1e4);
+}
+
+// Not coprime at degree 80: 1 - q^-75 and B = q^-3 (1 - q^-1) share z = 1.
+TEST(Diophantine, DegreeEightyNotCoprime) {
+  const Polynomial A = repetitive(75) * Polynomial{1.0, -0.968};
+  const Polynomial B = Polynomial{0.0, 0.0, 0.0, 0.0039} * Polynomial{1.0, -1.0};
+  try {
+    solve_diophantine(A, B, Polynomial{1.0, -0.5});
+    FAIL();
+  } catch (const NotCoprimeError& e) {
+    EXPECT_NEAR(e.shared_root().real(), 1.0, 1e-9);
+    EXPECT_NEAR(e.shared_root().imag(), 0.0, 1e-9);
+    EXPECT_THAT(e.what(), HasSubstr("z = 1"));
+  }
+}
+
+// Roots 1e-7 apart count as shared (tolerance 1e-6); 1e-5 apart are solved, with the
+// condition estimate growing like 1/separation.
+TEST(Diophantine, NearlyCommonRootsThreshold) {
+  const Polynomial A = Polynomial{1.0, -0.9} * Polynomial{1.0, 0.4};
+  const Polynomial Acl = Polynomial{1.0, -0.5};
+  EXPECT_THROW(solve_diophantine(A, Polynomial{0.0, 1.0, -0.9000001}, Acl), NotCoprimeError);
+  const DiophantineSolution s = solve_diophantine(A, Polynomial{0.0, 1.0, -0.90001}, Acl);
+  EXPECT_GT(s.condition_estimate, 1e4);
+  const double scale = std::max({1.0, max_abs(s.R) * max_abs(A), max_abs(s.S)});
+  EXPECT_LT(s.residual / scale, 1e-14);
+}
+
 // Golden: D = 2 - 1.2 q^-1 + 0.32 q^-2 (roots 0.3 +- 0.26458j, stable); phi = D D* from
 // numpy.convolve; spectral_factorize must return D.
 TEST(Spectral, GoldenDegreeTwo) {
@@ -287,6 +329,26 @@ TEST(Spectral, RootsNearUnitCircle) {
   const SpectralFactor f = spectral_factorize(LaurentPolynomial::para_product(D));
   EXPECT_TRUE(approx_equal(f.D, D, 1e-9)) << f.D.to_string();
   EXPECT_LT(f.residual, 1e-14);
+}
+
+// 1 - q^-75 has all its roots on the circle: B B* = 0 leaves rho A A* without a factor.
+TEST(Spectral, RepetitiveDensityWithoutInputWeightRejected) {
+  EXPECT_THROW(spectral_factorize(LaurentPolynomial::para_product(repetitive(75)) * 0.1), UnitCircleRootError);
+}
+
+// Degree 80 with roots near the circle (radius 0.9995): still factorised, residual tiny.
+TEST(Spectral, DegreeEightyNearCircle) {
+  std::vector<Complex> r;
+  for (int k = 0; k < 40; ++k) {
+    const Complex z = std::polar(k % 4 == 0 ? 0.9995 : 0.6, 0.07 + 0.078 * k);
+    r.push_back(z);
+    r.push_back(std::conj(z));
+  }
+  const Polynomial D = Polynomial::from_roots(r);
+  const SpectralFactor f = spectral_factorize(LaurentPolynomial::para_product(D));
+  EXPECT_LT(f.residual, 1e-13);
+  EXPECT_EQ(f.D.degree(), 80);
+  for (const Complex& z : f.D.roots()) EXPECT_LT(std::abs(z), 1.0);
 }
 
 // Property: random stable D of degree 1..12 -> spectral_factorize(D D*) == D, stable.
