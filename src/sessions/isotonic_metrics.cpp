@@ -1,0 +1,82 @@
+#include "sessions/isotonic_metrics.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace fesctl::sessions {
+
+std::vector<double> centred_moving_average(std::span<const double> y, int n) {
+  if (n < 1 || n % 2 == 0) throw std::invalid_argument(fmt::format("moving average length {} must be odd and >= 1", n));
+  const std::ptrdiff_t half = n / 2;
+  const std::ptrdiff_t size = static_cast<std::ptrdiff_t>(y.size());
+  std::vector<double> out(y.size());
+  for (std::ptrdiff_t k = 0; k < size; ++k) {
+    const std::ptrdiff_t h = std::min({half, k, size - 1 - k});
+    double s = 0.0;
+    for (std::ptrdiff_t j = k - h; j <= k + h; ++j) s += y[j];
+    out[k] = s / static_cast<double>(2 * h + 1);
+  }
+  return out;
+}
+
+std::size_t index_at(std::span<const double> t_s, double t) {
+  return static_cast<std::size_t>(std::lower_bound(t_s.begin(), t_s.end(), t - 1e-9) - t_s.begin());
+}
+
+double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, double t_step_s,
+                       double y0, double y1, double t_end_s) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (y1 == y0) return nan;
+  const double dir = y1 > y0 ? 1.0 : -1.0;
+  const double lo = y0 + 0.1 * (y1 - y0), hi = y0 + 0.9 * (y1 - y0);
+  double t10 = nan;
+  for (std::size_t k = index_at(t_s, t_step_s); k < y.size() && t_s[k] <= t_end_s; ++k) {
+    if (std::isnan(t10) && dir * (y[k] - lo) >= 0.0) {
+      // linear interpolation between the samples around the crossing
+      t10 = k == 0 ? t_s[k] : t_s[k - 1] + (t_s[k] - t_s[k - 1]) * (lo - y[k - 1]) / (y[k] - y[k - 1]);
+    }
+    if (!std::isnan(t10) && dir * (y[k] - hi) >= 0.0) {
+      const double t90 = k == 0 ? t_s[k] : t_s[k - 1] + (t_s[k] - t_s[k - 1]) * (hi - y[k - 1]) / (y[k] - y[k - 1]);
+      return t90 - t10;
+    }
+  }
+  return nan;
+}
+
+double crank_harmonic_amplitude(std::span<const double> t_s, std::span<const double> angle_rad,
+                                std::span<const double> y, std::size_t first, std::size_t last) {
+  last = std::min({last, y.size(), angle_rad.size(), t_s.size()});
+  if (last < first + 8) {
+    throw std::invalid_argument(fmt::format("ripple window [{}, {}) holds fewer than 8 samples", first, last));
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(last - first);
+  Eigen::MatrixXd Phi(n, 4);
+  Eigen::VectorXd Y(n);
+  const double t0 = t_s[first];
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::size_t k = first + static_cast<std::size_t>(i);
+    Phi(i, 0) = 1.0;
+    Phi(i, 1) = t_s[k] - t0;
+    Phi(i, 2) = std::cos(angle_rad[k]);
+    Phi(i, 3) = std::sin(angle_rad[k]);
+    Y(i) = y[k];
+  }
+  const Eigen::VectorXd c = Phi.colPivHouseholderQr().solve(Y);
+  return std::hypot(c(2), c(3));
+}
+
+double rms_difference(std::span<const double> a, std::span<const double> b, std::size_t first,
+                      std::size_t last) {
+  last = std::min({last, a.size(), b.size()});
+  if (last <= first) return std::numeric_limits<double>::quiet_NaN();
+  double s = 0.0;
+  for (std::size_t k = first; k < last; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(s / static_cast<double>(last - first));
+}
+
+}  // namespace fesctl::sessions

@@ -1,0 +1,42 @@
+#pragma once
+// Offline metrics of the isotonic cadence tests, computed from the recorded signals.
+//
+//  * rise time: 10 %-90 % of a reference step (MATLAB stepinfo's definition; the thesis'
+//    rise-time specification (2.55)-(2.56), omega_0 = 3.2/t_r, gives a critically damped
+//    reference model whose 10-90 % rise time is 3.36/omega_0 = 1.05 t_r), measured on the
+//    cadence with the intra-cycle ripple removed by a centred moving average over one
+//    crank revolution, so the ripple cannot cross a threshold early;
+//  * ripple at the cadence frequency: the intra-cycle variation is periodic in the crank
+//    angle theta (seed 000 §2.3, thesis §4.6.2), so its first harmonic is fitted by least
+//    squares as  y = c0 + c1 t + a cos(theta) + b sin(theta)  (the trend absorbs fatigue)
+//    and the amplitude is sqrt(a^2 + b^2). Fitting against the measured angle rather than
+//    a fixed frequency keeps the estimate right when the cadence wanders around 50 rpm;
+//  * tracking error: RMS of r - v, and the steady-state error as the mean of r - v over the
+//    last seconds before each reference change;
+//  * disturbance rejection: the largest deviation |r - v_smoothed| after a resistance step.
+#include <span>
+#include <vector>
+
+namespace fesctl::sessions {
+
+/// Centred moving average of odd length n (shrinks at the ends). n = 1 copies.
+std::vector<double> centred_moving_average(std::span<const double> y, int n);
+
+/// 10-90 % rise time of y after a step at t_step_s from level y0 to y1, searched until
+/// t_end_s; NaN when the 90 % level is not reached.
+double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, double t_step_s,
+                       double y0, double y1, double t_end_s);
+
+/// First crank-angle harmonic amplitude of y over samples [first, last) (see above).
+/// Throws std::invalid_argument when the window has fewer than 8 samples.
+double crank_harmonic_amplitude(std::span<const double> t_s, std::span<const double> angle_rad,
+                                std::span<const double> y, std::size_t first, std::size_t last);
+
+/// RMS of a - b over [first, last).
+double rms_difference(std::span<const double> a, std::span<const double> b, std::size_t first,
+                      std::size_t last);
+
+/// Index of the first sample with t >= t_s (size() if none).
+std::size_t index_at(std::span<const double> t_s, double t);
+
+}  // namespace fesctl::sessions
