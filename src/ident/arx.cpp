@@ -1,0 +1,121 @@
+#include "ident/arx.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "ident/filtering.hpp"
+#include "ident/parameterization.hpp"
+#include "ident/validation.hpp"
+
+namespace fesctl::ident {
+
+double Estimate::aic() const {
+  return static_cast<double>(samples_used) * std::log(std::max(loss, 1e-300)) +
+         2.0 * static_cast<double>(theta.size());
+}
+
+namespace {
+
+// Rows t = t0..N-1 of phi(t) = [-s(t-1)..-s(t-na), u(t-nk)..u(t-nk-nb)] for a signal s
+// (y for the regression, the simulated output for the instruments).
+Eigen::MatrixXd regressors(const std::vector<double>& s, const std::vector<double>& u,
+                           const ModelOrders& o, std::size_t t0) {
+  const std::size_t n = s.size();
+  const auto rows = static_cast<Eigen::Index>(n - t0);
+  Eigen::MatrixXd phi(rows, o.na + o.nb + 1);
+  for (std::size_t t = t0; t < n; ++t) {
+    const auto r = static_cast<Eigen::Index>(t - t0);
+    Eigen::Index c = 0;
+    for (int i = 1; i <= o.na; ++i) phi(r, c++) = -s[t - static_cast<std::size_t>(i)];
+    for (int i = 0; i <= o.nb; ++i) phi(r, c++) = u[t - static_cast<std::size_t>(o.nk + i)];
+  }
+  return phi;
+}
+
+std::size_t first_row(const ModelOrders& o) {
+  return static_cast<std::size_t>(std::max(o.na, o.nk + o.nb));
+}
+
+void check_length(const char* who, std::size_t n, std::size_t t0, int p) {
+  const std::size_t need = t0 + 2 * static_cast<std::size_t>(p) + 10;
+  if (n < need) {
+    throw std::invalid_argument(fmt::format(
+        "{}: {} samples are too few for {} parameters (need at least {})", who, n, p, need));
+  }
+}
+
+Eigen::VectorXd tail(const std::vector<double>& y, std::size_t t0) {
+  return Eigen::Map<const Eigen::VectorXd>(y.data() + t0, static_cast<Eigen::Index>(y.size() - t0));
+}
+
+Estimate make_estimate(const detail::Parameterization& par, const Dataset& data,
+                       const Eigen::VectorXd& theta, const Eigen::MatrixXd& cov_unscaled,
+                       double rss, std::size_t rows, const char* start) {
+  Estimate est;
+  est.theta = theta;
+  const double s2 = rss / static_cast<double>(rows - static_cast<std::size_t>(theta.size()));
+  est.covariance = s2 * cov_unscaled;
+  est.model = par.to_model(theta, data.Ts_s());
+  est.model.noise_variance = s2;
+  est.std_dev = par.std_dev(est.covariance);
+  est.parameter_names = par.names();
+  est.loss = rss / static_cast<double>(rows);
+  est.samples_used = rows;
+  est.fit_percent = fit_percent(data.y(), est.model.simulate(data.u()));
+  est.start = start;
+  return est;
+}
+
+}  // namespace
+
+Estimate arx(const Dataset& data, const ModelOrders& orders) {
+  orders.validate(ModelStructure::arx);
+  const detail::Parameterization par{ModelStructure::arx, orders, {}};
+  const std::size_t t0 = first_row(orders);
+  check_length("arx", data.size(), t0, par.size());
+  const Eigen::MatrixXd phi = regressors(data.y(), data.u(), orders, t0);
+  const Eigen::VectorXd Y = tail(data.y(), t0);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
+  if (qr.rank() < phi.cols()) {
+    throw std::invalid_argument(fmt::format(
+        "arx: the regression has rank {} < {} parameters: input '{}' is not persistently "
+        "exciting of order {} (or the output is constant)",
+        qr.rank(), phi.cols(), data.input().name, orders.nb + 1 + orders.na));
+  }
+  const Eigen::VectorXd theta = qr.solve(Y);
+  const double rss = (Y - phi * theta).squaredNorm();
+  const Eigen::MatrixXd gram = phi.transpose() * phi;
+  const Eigen::MatrixXd inv =
+      gram.ldlt().solve(Eigen::MatrixXd::Identity(gram.rows(), gram.cols()));
+  return make_estimate(par, data, theta, inv, rss, static_cast<std::size_t>(Y.size()), "arx");
+}
+
+Estimate iv(const Dataset& data, const ModelOrders& orders) {
+  const Estimate first = arx(data, orders);
+  const detail::Parameterization par{ModelStructure::arx, orders, {}};
+  // Instruments: the noise-free output of the (stabilised) ARX model.
+  const std::vector<double> a = detail::reflect_into_disc(first.model.A.coeffs(), 0.99);
+  const std::vector<double> x =
+      detail::filter(first.model.B.coeffs(), a, detail::delayed(data.u(), orders.nk));
+  const std::size_t t0 = first_row(orders);
+  const Eigen::MatrixXd phi = regressors(data.y(), data.u(), orders, t0);
+  const Eigen::MatrixXd zeta = regressors(x, data.u(), orders, t0);
+  const Eigen::VectorXd Y = tail(data.y(), t0);
+  const Eigen::MatrixXd zphi = zeta.transpose() * phi;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(zphi);
+  if (!lu.isInvertible()) {
+    throw std::invalid_argument(fmt::format(
+        "iv: instrument matrix is singular: input '{}' does not excite the model", data.input().name));
+  }
+  const Eigen::VectorXd theta = lu.solve(zeta.transpose() * Y);
+  const double rss = (Y - phi * theta).squaredNorm();
+  const Eigen::MatrixXd zphi_inv = lu.inverse();
+  const Eigen::MatrixXd cov = zphi_inv * (zeta.transpose() * zeta) * zphi_inv.transpose();
+  return make_estimate(par, data, theta, cov, rss, static_cast<std::size_t>(Y.size()), "iv");
+}
+
+}  // namespace fesctl::ident

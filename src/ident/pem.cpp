@@ -1,0 +1,434 @@
+#include "ident/pem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "ident/arx.hpp"
+#include "ident/filtering.hpp"
+#include "ident/parameterization.hpp"
+#include "ident/validation.hpp"
+
+namespace fesctl::ident {
+
+void PemOptions::validate() const {
+  if (max_iterations < 1 || max_iterations > 10000) {
+    throw std::invalid_argument(fmt::format("pem: max_iterations must be in 1..10000, got {}", max_iterations));
+  }
+  if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) {
+    throw std::invalid_argument(fmt::format("pem: relative_tolerance must be in (0, 1), got {}", relative_tolerance));
+  }
+  if (!(stability_radius > 0.5 && stability_radius < 1.0)) {
+    throw std::invalid_argument(fmt::format("pem: stability_radius must be in (0.5, 1), got {}", stability_radius));
+  }
+  if (fixed_D) {
+    if (std::abs((*fixed_D)[0] - 1.0) > 1e-12) {
+      throw std::invalid_argument(fmt::format("pem: fixed D must be monic (d0 = 1), got d0 = {}", (*fixed_D)[0]));
+    }
+  }
+}
+
+std::size_t startup_samples(const ModelOrders& o) {
+  return static_cast<std::size_t>(o.na + o.nb + o.nc + o.nd + o.nf + o.nk);
+}
+
+namespace {
+
+using detail::filter;
+using detail::multiply;
+
+struct Problem {
+  const Dataset* data = nullptr;
+  detail::Parameterization par;
+  std::vector<double> ud;  // u(k - nk)
+  std::size_t n0 = 0;
+  double radius = 0.999;
+};
+
+struct Evaluation {
+  std::vector<double> w, v, eps;
+  double V = 0.0;
+};
+
+Evaluation evaluate(const Problem& pr, const PolynomialModel& m) {
+  Evaluation ev;
+  ev.w = filter(m.B.coeffs(), m.F.coeffs(), pr.ud);
+  ev.v = filter(m.A.coeffs(), {1.0}, pr.data->y());
+  for (std::size_t t = 0; t < ev.v.size(); ++t) ev.v[t] -= ev.w[t];
+  ev.eps = filter(m.D.coeffs(), m.C.coeffs(), ev.v);
+  double s = 0.0;
+  for (std::size_t t = pr.n0; t < ev.eps.size(); ++t) s += ev.eps[t] * ev.eps[t];
+  ev.V = s / static_cast<double>(ev.eps.size() - pr.n0);
+  if (!std::isfinite(ev.V)) ev.V = std::numeric_limits<double>::infinity();
+  return ev;
+}
+
+Eigen::MatrixXd jacobian(const Problem& pr, const PolynomialModel& m, const Evaluation& ev) {
+  const ModelOrders& o = pr.par.orders;
+  const std::size_t N = ev.eps.size();
+  const auto rows = static_cast<Eigen::Index>(N - pr.n0);
+  Eigen::MatrixXd J(rows, pr.par.size());
+  Eigen::Index col = 0;
+  const std::vector<double> CF = multiply(m.C.coeffs(), m.F.coeffs());
+  auto fill = [&](const std::vector<double>& base, int first_lag, int count, double sign) {
+    for (int i = 0; i < count; ++i, ++col) {
+      const auto lag = static_cast<std::size_t>(first_lag + i);
+      for (std::size_t t = pr.n0; t < N; ++t) {
+        J(static_cast<Eigen::Index>(t - pr.n0), col) = t >= lag ? sign * base[t - lag] : 0.0;
+      }
+    }
+  };
+  if (o.na > 0) fill(filter(m.D.coeffs(), m.C.coeffs(), pr.data->y()), 1, o.na, 1.0);
+  fill(filter(m.D.coeffs(), CF, pr.ud), 0, o.nb + 1, -1.0);
+  if (o.nc > 0) fill(filter({1.0}, m.C.coeffs(), ev.eps), 1, o.nc, -1.0);
+  if (pr.par.nd_free() > 0) fill(filter({1.0}, m.C.coeffs(), ev.v), 1, pr.par.nd_free(), 1.0);
+  if (o.nf > 0) fill(filter(m.D.coeffs(), CF, ev.w), 1, o.nf, 1.0);
+  return J;
+}
+
+// Stability projection: reflect C and an estimated D into the disc; false when F is
+// unstable (the step is then rejected).
+bool project(const Problem& pr, PolynomialModel& m) {
+  m.C = Polynomial(detail::reflect_into_disc(m.C.coeffs(), pr.radius));
+  if (pr.par.nd_free() > 0) m.D = Polynomial(detail::reflect_into_disc(m.D.coeffs(), pr.radius));
+  return detail::max_root_radius(m.F.coeffs()) <= pr.radius;
+}
+
+Estimate finish(const Problem& pr, const PolynomialModel& m, const Evaluation& ev, int iterations,
+                bool converged, const std::string& start) {
+  const Eigen::MatrixXd J = jacobian(pr, m, ev);
+  const Eigen::MatrixXd H = J.transpose() * J;
+  const auto p = static_cast<double>(pr.par.size());
+  const double n_used = static_cast<double>(ev.eps.size() - pr.n0);
+  Estimate est;
+  est.model = m;
+  est.theta = pr.par.from_model(m);
+  const double lambda = ev.V * n_used / (n_used - p);
+  est.model.noise_variance = lambda;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
+  est.covariance = lu.isInvertible()
+                       ? Eigen::MatrixXd(lambda * lu.inverse())
+                       : Eigen::MatrixXd(Eigen::MatrixXd::Constant(H.rows(), H.cols(),
+                                                                   std::numeric_limits<double>::infinity()));
+  est.std_dev = pr.par.std_dev(est.covariance);
+  est.parameter_names = pr.par.names();
+  est.loss = ev.V;
+  est.samples_used = static_cast<std::size_t>(n_used);
+  est.fit_percent = fit_percent(pr.data->y(), m.simulate(pr.data->u()));
+  est.iterations = iterations;
+  est.converged = converged;
+  est.start = start;
+  return est;
+}
+
+Estimate levenberg_marquardt(const Problem& pr, PolynomialModel m, const std::string& start,
+                             const PemOptions& opt) {
+  // A starting point may be unstable: reflect F as well, then project as usual.
+  m.F = Polynomial(detail::reflect_into_disc(m.F.coeffs(), pr.radius * pr.radius));
+  project(pr, m);
+  Eigen::VectorXd theta = pr.par.from_model(m);
+  Evaluation ev = evaluate(pr, m);
+  double mu = 1e-3;
+  bool converged = false;
+  int it = 0;
+  for (; it < opt.max_iterations && !converged; ++it) {
+    const Eigen::MatrixXd J = jacobian(pr, m, ev);
+    const Eigen::VectorXd g = J.transpose() * Eigen::Map<const Eigen::VectorXd>(
+                                                  ev.eps.data() + pr.n0, J.rows());
+    const Eigen::MatrixXd H = J.transpose() * J;
+    const Eigen::VectorXd scale = H.diagonal().cwiseMax(1e-12 * std::max(H.diagonal().maxCoeff(), 1e-300));
+    bool accepted = false;
+    while (!accepted) {
+      Eigen::MatrixXd Hm = H;
+      Hm.diagonal() += mu * scale;
+      const Eigen::VectorXd delta = -Hm.ldlt().solve(g);
+      PolynomialModel cand = pr.par.to_model(theta + delta, m.Ts_s);
+      if (delta.allFinite() && project(pr, cand)) {
+        Evaluation ev_c = evaluate(pr, cand);
+        if (ev_c.V < ev.V) {
+          const double decrease = (ev.V - ev_c.V) / ev.V;
+          m = cand;
+          theta = pr.par.from_model(m);
+          ev = std::move(ev_c);
+          mu = std::max(mu * 0.1, 1e-12);
+          accepted = true;
+          if (decrease < opt.relative_tolerance) converged = true;
+          break;
+        }
+      }
+      mu *= 10.0;
+      if (mu > 1e12) {
+        converged = true;  // no descent direction left: a (local) minimum
+        break;
+      }
+    }
+  }
+  return finish(pr, m, ev, it, converged, start);
+}
+
+// Linear least squares with a rank check (starting points only).
+Eigen::VectorXd least_squares(const Eigen::MatrixXd& phi, const Eigen::VectorXd& Y) {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
+  return qr.solve(Y);
+}
+
+// Long-AR residuals of s: the innovations estimate of the Hannan-Rissanen method.
+std::vector<double> long_ar_innovations(const std::vector<double>& s, int order) {
+  const std::size_t n = s.size();
+  const auto t0 = static_cast<std::size_t>(order);
+  Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), order);
+  Eigen::VectorXd Y(static_cast<Eigen::Index>(n - t0));
+  for (std::size_t t = t0; t < n; ++t) {
+    const auto r = static_cast<Eigen::Index>(t - t0);
+    Y(r) = s[t];
+    for (int i = 1; i <= order; ++i) phi(r, i - 1) = -s[t - static_cast<std::size_t>(i)];
+  }
+  const Eigen::VectorXd alpha = least_squares(phi, Y);
+  std::vector<double> a(static_cast<std::size_t>(order) + 1, 1.0);
+  for (int i = 1; i <= order; ++i) a[static_cast<std::size_t>(i)] = alpha(i - 1);
+  return filter(a, {1.0}, s);
+}
+
+int long_order(std::size_t n) {
+  return static_cast<int>(std::clamp<std::size_t>(n / 50, 2, 25));
+}
+
+// Hannan-Rissanen ARMAX start for (y, u): regress y on its past, the input and the
+// innovations of a long ARX fit.
+PolynomialModel hannan_rissanen_armax(const Dataset& d, const ModelOrders& o) {
+  const int nh = long_order(d.size());
+  ModelOrders long_o{nh, std::max(nh, o.nb), 0, 0, 0, o.nk};
+  const std::vector<double> e = arx(d, long_o).model.residuals(d);
+  const std::size_t t0 = static_cast<std::size_t>(std::max({o.na, o.nk + o.nb, o.nc, nh + o.nk + long_o.nb}));
+  const std::size_t n = d.size();
+  const int p = o.na + o.nb + 1 + o.nc;
+  Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), p);
+  Eigen::VectorXd Y(static_cast<Eigen::Index>(n - t0));
+  for (std::size_t t = t0; t < n; ++t) {
+    const auto r = static_cast<Eigen::Index>(t - t0);
+    Eigen::Index c = 0;
+    Y(r) = d.y()[t];
+    for (int i = 1; i <= o.na; ++i) phi(r, c++) = -d.y()[t - static_cast<std::size_t>(i)];
+    for (int i = 0; i <= o.nb; ++i) phi(r, c++) = d.u()[t - static_cast<std::size_t>(o.nk + i)];
+    for (int i = 1; i <= o.nc; ++i) phi(r, c++) = e[t - static_cast<std::size_t>(i)];
+  }
+  const Eigen::VectorXd th = least_squares(phi, Y);
+  PolynomialModel m;
+  m.structure = ModelStructure::armax;
+  std::vector<double> a(static_cast<std::size_t>(o.na) + 1, 1.0), b(static_cast<std::size_t>(o.nb) + 1),
+      c(static_cast<std::size_t>(o.nc) + 1, 1.0);
+  Eigen::Index k = 0;
+  for (int i = 1; i <= o.na; ++i) a[static_cast<std::size_t>(i)] = th(k++);
+  for (int i = 0; i <= o.nb; ++i) b[static_cast<std::size_t>(i)] = th(k++);
+  for (int i = 1; i <= o.nc; ++i) c[static_cast<std::size_t>(i)] = th(k++);
+  m.A = Polynomial(a);
+  m.B = Polynomial(b);
+  m.C = Polynomial(c);
+  m.nk = o.nk;
+  m.Ts_s = d.Ts_s();
+  return m;
+}
+
+// Noise polynomials C (nc) and D (nd, or the fixed one) for the output disturbance r by
+// Hannan-Rissanen: D r = C e.
+void noise_start(const std::vector<double>& r, int nc, int nd, const std::vector<double>& fixed_D,
+                 PolynomialModel& m) {
+  const bool fixed = !fixed_D.empty();
+  const std::vector<double> s = fixed ? filter(fixed_D, {1.0}, r) : r;
+  const int nd_free = fixed ? 0 : nd;
+  std::vector<double> one(static_cast<std::size_t>(nd) + 1, 0.0);
+  one[0] = 1.0;
+  m.D = fixed ? Polynomial(fixed_D) : Polynomial(one);
+  if (nc == 0 && nd_free == 0) return;
+  const int nh = long_order(s.size());
+  const std::vector<double> e = long_ar_innovations(s, nh);
+  const auto t0 = static_cast<std::size_t>(nh + std::max(nc, nd_free) + (fixed ? static_cast<int>(fixed_D.size()) : 0));
+  const std::size_t n = s.size();
+  Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), nc + nd_free);
+  Eigen::VectorXd Y(static_cast<Eigen::Index>(n - t0));
+  for (std::size_t t = t0; t < n; ++t) {
+    const auto row = static_cast<Eigen::Index>(t - t0);
+    Eigen::Index c = 0;
+    Y(row) = s[t] - e[t];
+    for (int i = 1; i <= nd_free; ++i) phi(row, c++) = -s[t - static_cast<std::size_t>(i)];
+    for (int i = 1; i <= nc; ++i) phi(row, c++) = e[t - static_cast<std::size_t>(i)];
+  }
+  const Eigen::VectorXd th = least_squares(phi, Y);
+  std::vector<double> dd(static_cast<std::size_t>(nd_free) + 1, 1.0), cc(static_cast<std::size_t>(nc) + 1, 1.0);
+  Eigen::Index k = 0;
+  for (int i = 1; i <= nd_free; ++i) dd[static_cast<std::size_t>(i)] = th(k++);
+  for (int i = 1; i <= nc; ++i) cc[static_cast<std::size_t>(i)] = th(k++);
+  if (!fixed) m.D = Polynomial(detail::reflect_into_disc(dd, 0.98));
+  m.C = Polynomial(detail::reflect_into_disc(cc, 0.98));
+}
+
+// Data filtered by a fixed D: D(A y - B/F u) = A (D y) - B/F (D u).
+Dataset filtered_by(const Dataset& d, const std::vector<double>& D) {
+  return Dataset(filter(D, {1.0}, d.u()), filter(D, {1.0}, d.y()), d.Ts_s(), d.input(), d.output());
+}
+
+void check_length(const char* who, std::size_t n, std::size_t n0, int p) {
+  const std::size_t need = n0 + 2 * static_cast<std::size_t>(p) + 20;
+  if (n < need) {
+    throw std::invalid_argument(fmt::format(
+        "{}: {} samples are too few for {} parameters (need at least {})", who, n, p, need));
+  }
+}
+
+Problem make_problem(const Dataset& data, ModelStructure s, const ModelOrders& orders,
+                     const PemOptions& opt, const char* who) {
+  opt.validate();
+  ModelOrders o = orders;
+  std::vector<double> fixed;
+  if (opt.fixed_D) {
+    if (s != ModelStructure::armax && s != ModelStructure::bj) {
+      throw std::invalid_argument(fmt::format("{}: a fixed D needs structure armax or bj, not {}", who,
+                                              ident::to_string(s)));
+    }
+    fixed = opt.fixed_D->trimmed().coeffs();
+    const int deg = static_cast<int>(fixed.size()) - 1;
+    if (o.nd != 0 && o.nd != deg) {
+      throw std::invalid_argument(fmt::format("{}: nd = {} but the fixed D has degree {}", who, o.nd, deg));
+    }
+    o.nd = deg;
+    if (s == ModelStructure::armax) {
+      // validate() forbids nd for ARMAX; the fixed D makes it ARARMAX (thesis Table 2.1).
+      ModelOrders check = o;
+      check.nd = 0;
+      check.validate(s);
+    } else {
+      o.validate(s);
+    }
+  } else {
+    o.validate(s);
+  }
+  Problem pr;
+  pr.data = &data;
+  pr.par = detail::Parameterization{s, o, fixed};
+  pr.ud = detail::delayed(data.u(), o.nk);
+  pr.n0 = startup_samples(o);
+  pr.radius = opt.stability_radius;
+  check_length(who, data.size(), pr.n0, pr.par.size());
+  return pr;
+}
+
+Estimate best_of(const std::vector<Estimate>& runs) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    if (runs[i].loss < runs[best].loss) best = i;
+  }
+  return runs[best];
+}
+
+PolynomialModel with_structure(PolynomialModel m, const Problem& pr) {
+  m.structure = pr.par.structure;
+  m.nk = pr.par.orders.nk;
+  m.Ts_s = pr.data->Ts_s();
+  if (!pr.par.fixed_D.empty()) m.D = Polynomial(pr.par.fixed_D);
+  return m;
+}
+
+}  // namespace
+
+Estimate armax(const Dataset& data, const ModelOrders& orders, const PemOptions& opt) {
+  const Problem pr = make_problem(data, ModelStructure::armax, orders, opt, "armax");
+  const ModelOrders& o = pr.par.orders;
+  const Dataset work = pr.par.fixed_D.empty() ? data : filtered_by(data, pr.par.fixed_D);
+  std::vector<Estimate> runs;
+  runs.push_back(levenberg_marquardt(pr, with_structure(hannan_rissanen_armax(work, o), pr),
+                                     "hannan-rissanen", opt));
+  if (opt.multiple_starts) {
+    PolynomialModel m = with_structure(arx(work, ModelOrders{o.na, o.nb, 0, 0, 0, o.nk}).model, pr);
+    std::vector<double> c(static_cast<std::size_t>(o.nc) + 1, 0.0);
+    c[0] = 1.0;
+    m.C = Polynomial(c);
+    runs.push_back(levenberg_marquardt(pr, m, "arx", opt));
+  }
+  return best_of(runs);
+}
+
+namespace {
+std::vector<double> monic_one(int n) {
+  std::vector<double> c(static_cast<std::size_t>(n) + 1, 0.0);
+  c[0] = 1.0;
+  return c;
+}
+
+// B/F start for OE and BJ from ARX or IV on (possibly D-filtered) data.
+PolynomialModel plant_start(const Dataset& work, const ModelOrders& o, bool use_iv, const Problem& pr) {
+  const ModelOrders eq{o.nf, o.nb, 0, 0, 0, o.nk};
+  const Estimate e = use_iv ? iv(work, eq) : arx(work, eq);
+  PolynomialModel m;
+  m.B = e.model.B;
+  m.F = Polynomial(detail::reflect_into_disc(e.model.A.coeffs(), 0.99));
+  m.A = Polynomial{1.0};
+  m.C = Polynomial(monic_one(o.nc));
+  m.D = Polynomial(monic_one(pr.par.nd_free()));
+  return with_structure(m, pr);
+}
+}  // namespace
+
+Estimate oe(const Dataset& data, const ModelOrders& orders, const PemOptions& opt) {
+  const Problem pr = make_problem(data, ModelStructure::oe, orders, opt, "oe");
+  const ModelOrders& o = pr.par.orders;
+  std::vector<Estimate> runs;
+  runs.push_back(levenberg_marquardt(pr, plant_start(data, o, true, pr), "iv", opt));
+  if (opt.multiple_starts) runs.push_back(levenberg_marquardt(pr, plant_start(data, o, false, pr), "arx", opt));
+  return best_of(runs);
+}
+
+Estimate bj(const Dataset& data, const ModelOrders& orders, const PemOptions& opt) {
+  const Problem pr = make_problem(data, ModelStructure::bj, orders, opt, "bj");
+  const ModelOrders& o = pr.par.orders;
+  const Dataset work = pr.par.fixed_D.empty() ? data : filtered_by(data, pr.par.fixed_D);
+  auto with_noise = [&](PolynomialModel m) {
+    std::vector<double> r = data.y();
+    const std::vector<double> x = m.simulate(data.u());
+    for (std::size_t t = 0; t < r.size(); ++t) r[t] -= x[t];
+    noise_start(r, o.nc, o.nd, pr.par.fixed_D, m);
+    return with_structure(m, pr);
+  };
+  std::vector<Estimate> runs;
+  runs.push_back(levenberg_marquardt(pr, with_noise(plant_start(work, o, true, pr)), "iv", opt));
+  if (opt.multiple_starts) {
+    runs.push_back(levenberg_marquardt(pr, with_noise(plant_start(work, o, false, pr)), "arx", opt));
+    // Output-error fit of the plant first, then the noise model from its residuals.
+    PemOptions oe_opt = opt;
+    oe_opt.fixed_D.reset();
+    oe_opt.multiple_starts = false;
+    const Estimate plant_only = oe(work, ModelOrders{0, o.nb, 0, 0, o.nf, o.nk}, oe_opt);
+    PolynomialModel m = plant_only.model;
+    runs.push_back(levenberg_marquardt(pr, with_noise(m), "oe", opt));
+  }
+  return best_of(runs);
+}
+
+Estimate refine(const Dataset& data, const PolynomialModel& start, const PemOptions& opt) {
+  ModelOrders o = start.orders();
+  PemOptions local = opt;
+  if (opt.fixed_D) {
+    o.nd = 0;
+  }
+  const Problem pr = make_problem(data, start.structure, o, local, "refine");
+  return levenberg_marquardt(pr, with_structure(start, pr), "given", opt);
+}
+
+Estimate estimate(const Dataset& data, ModelStructure structure, const ModelOrders& orders,
+                  const PemOptions& opt) {
+  switch (structure) {
+    case ModelStructure::arx:
+      if (opt.fixed_D) {
+        throw std::invalid_argument("estimate: a fixed D needs structure armax or bj, not arx");
+      }
+      return arx(data, orders);
+    case ModelStructure::armax: return armax(data, orders, opt);
+    case ModelStructure::oe: return oe(data, orders, opt);
+    case ModelStructure::bj: return bj(data, orders, opt);
+  }
+  throw std::invalid_argument("estimate: unknown structure");
+}
+
+}  // namespace fesctl::ident
