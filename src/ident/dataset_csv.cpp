@@ -1,5 +1,6 @@
 #include "ident/dataset_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -161,12 +162,16 @@ Dataset dataset_from_csv_text(const std::string& text, const CsvColumns& columns
   double Ts = 0.0;
   if (it >= 0) {
     const auto& t = table.data[static_cast<std::size_t>(it)];
-    const double Ts_file = (t.back() - t.front()) / static_cast<double>(n - 1);
+    // The median step is the file's sample time; a gap or jitter then shows as the outlier.
+    std::vector<double> steps(n - 1);
+    for (std::size_t k = 1; k < n; ++k) steps[k - 1] = t[k] - t[k - 1];
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+    const double Ts_file = steps[steps.size() / 2];
     Ts = columns.Ts_s.value_or(Ts_file);
     if (!(Ts > 0.0)) {
       throw std::invalid_argument(fmt::format(
-          "{}: time column '{}' does not increase ({} to {})", source_name, columns.time,
-          t.front(), t.back()));
+          "{}: time column '{}' does not increase (median step {} s)", source_name,
+          columns.time, Ts));
     }
     for (std::size_t k = 1; k < n; ++k) {
       const double dt = t[k] - t[k - 1];

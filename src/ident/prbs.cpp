@@ -116,17 +116,23 @@ SpectrumCheck check_spectrum(const std::vector<double>& u, double Ts_s, int hold
   const std::size_t bins = L / 2;
   out.omega_rad_s.resize(bins);
   out.power.assign(bins, 0.0);
+  std::vector<double> cos_table(L), sin_table(L);
+  for (std::size_t m = 0; m < L; ++m) {
+    cos_table[m] = std::cos(2.0 * std::numbers::pi * static_cast<double>(m) / static_cast<double>(L));
+    sin_table[m] = std::sin(2.0 * std::numbers::pi * static_cast<double>(m) / static_cast<double>(L));
+  }
+  std::vector<double> x(L);
   int segments = 0;
   for (std::size_t start = 0; start + L <= u.size(); start += L / 2) {
     ++segments;
+    for (std::size_t i = 0; i < L; ++i) x[i] = (u[start + i] - mean) * window[i];
     for (std::size_t f = 1; f <= bins; ++f) {
       double re = 0.0;
       double im = 0.0;
-      const double w = 2.0 * std::numbers::pi * static_cast<double>(f) / static_cast<double>(L);
       for (std::size_t i = 0; i < L; ++i) {
-        const double x = (u[start + i] - mean) * window[i];
-        re += x * std::cos(w * static_cast<double>(i));
-        im -= x * std::sin(w * static_cast<double>(i));
+        const std::size_t m = (f * i) % L;
+        re += x[i] * cos_table[m];
+        im -= x[i] * sin_table[m];
       }
       out.power[f - 1] += (re * re + im * im) * Ts_s / wsum;
     }

@@ -1,0 +1,43 @@
+#include "ident/dataset_mat.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace fesctl::ident {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(DatasetMat, RoundTripKeepsValuesSampleTimeAndUnits) {
+  const std::vector<double> u{200, 250, 250, 1.0 / 3.0};
+  const std::vector<double> y{41.5, 41.25, 42, -1e-9};
+  const Dataset d(u, y, 0.05, {"pulse_width", "us"}, {"cadence", "rpm"});
+  const std::string path = (std::filesystem::temp_directory_path() / "fesctl_ident_rt.mat").string();
+  write_mat(d, path);
+  MatVariables vars;
+  vars.input = "pulse_width";
+  vars.output = "cadence";
+  const Dataset back = read_mat(path, vars);
+  EXPECT_EQ(back.u(), u);
+  EXPECT_EQ(back.y(), y);
+  EXPECT_DOUBLE_EQ(back.Ts_s(), 0.05);
+  EXPECT_EQ(back.input().unit, "us");
+  EXPECT_EQ(back.output().unit, "rpm");
+
+  MatVariables missing = vars;
+  missing.output = "torque";
+  try {
+    read_mat(path, missing);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'torque'"));
+  }
+  std::remove(path.c_str());
+  EXPECT_THROW(read_mat(path, vars), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fesctl::ident
