@@ -1,0 +1,1 @@
+fesctl_module(NAME control DEPS fesctl::design)

@@ -1,0 +1,202 @@
+#include "design/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "design/polynomial_tools.hpp"
+
+namespace fesctl::design {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
+}  // namespace
+
+ClosedLoop::ClosedLoop(const model::TransferFunction& plant, const RstPolynomials& rst)
+    : Ts_s_(plant.Ts_s()),
+      A_(plant.A()),
+      Bd_(plant.delayed_numerator()),
+      R_(rst.R),
+      S_(rst.S),
+      T_(rst.T),
+      P_(plant.A() * rst.R + plant.delayed_numerator() * rst.S) {}
+
+std::vector<poly::Complex> ClosedLoop::poles() const { return P_.trimmed(1e-14).roots(); }
+
+bool ClosedLoop::stable() const { return all_inside_unit_circle(poles()); }
+
+poly::Complex ClosedLoop::loop(double w) const {
+  return Bd_.at_frequency(w, Ts_s_) * S_.at_frequency(w, Ts_s_) /
+         (A_.at_frequency(w, Ts_s_) * R_.at_frequency(w, Ts_s_));
+}
+
+FrequencyPoint ClosedLoop::at(double w) const {
+  const poly::Complex a = A_.at_frequency(w, Ts_s_), b = Bd_.at_frequency(w, Ts_s_);
+  const poly::Complex r = R_.at_frequency(w, Ts_s_), s = S_.at_frequency(w, Ts_s_);
+  const poly::Complex t = T_.at_frequency(w, Ts_s_), p = P_.at_frequency(w, Ts_s_);
+  FrequencyPoint f;
+  f.w_rad_s = w;
+  f.S = a * r / p;
+  f.T = b * s / p;
+  f.W = a * s / p;
+  f.Sv = b * r / p;
+  f.Wv = a * r / p;
+  f.Tr = b * t / p;
+  f.L = b * s / (a * r);
+  return f;
+}
+
+Margins ClosedLoop::margins(int grid_points) const {
+  const double w_nyq = kPi / Ts_s_;
+  const int n = std::max(grid_points, 16);
+  const double w_lo = w_nyq * 1e-5;
+  std::vector<double> w(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) w[i] = w_lo * std::pow(w_nyq / w_lo, static_cast<double>(i) / (n - 1));
+  w.back() = w_nyq;
+  std::vector<poly::Complex> L(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) L[i] = loop(w[i]);
+
+  Margins m;
+  m.gain = kInf;
+  m.phase_deg = kInf;
+  m.delay_s = kInf;
+  auto bisect = [&](double a, double b, auto&& f) {
+    double fa = f(a);
+    for (int it = 0; it < 60; ++it) {
+      const double c = 0.5 * (a + b);
+      const double fc = f(c);
+      if ((fc < 0) == (fa < 0)) {
+        a = c;
+        fa = fc;
+      } else {
+        b = c;
+      }
+    }
+    return 0.5 * (a + b);
+  };
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    // Phase crossover: Im L changes sign while Re L < 0 (2.16).
+    const double i0 = L[i].imag(), i1 = L[i + 1].imag();
+    if ((i0 < 0) != (i1 < 0) && (L[i].real() < 0 || L[i + 1].real() < 0)) {
+      const double wc = bisect(w[i], w[i + 1], [&](double x) { return loop(x).imag(); });
+      const poly::Complex lc = loop(wc);
+      // Reject brackets where Im L changed sign through a pole of L on the unit circle
+      // (e.g. the harmonics of a repetitive controller with Q = 1).
+      const double bracket = std::max(std::abs(L[i]), std::abs(L[i + 1]));
+      if (lc.real() < 0 && std::abs(lc.imag()) <= 1e-6 * std::abs(lc) + 1e-300 && std::abs(lc) <= 10.0 * bracket) {
+        const double g = 1.0 / std::abs(lc);
+        if (g < m.gain) {
+          m.gain = g;
+          m.w_phase_crossover_rad_s = wc;
+        }
+      }
+    }
+    // Gain crossover: |L| - 1 changes sign (2.17)-(2.18).
+    const double m0 = std::abs(L[i]) - 1.0, m1 = std::abs(L[i + 1]) - 1.0;
+    if ((m0 < 0) != (m1 < 0)) {
+      const double wc = bisect(w[i], w[i + 1], [&](double x) { return std::abs(loop(x)) - 1.0; });
+      double pm = kPi + std::arg(loop(wc));
+      if (pm > kPi) pm -= 2.0 * kPi;
+      const double pm_deg = pm * 180.0 / kPi;
+      if (pm_deg < m.phase_deg) {
+        m.phase_deg = pm_deg;
+        m.w_gain_crossover_rad_s = wc;
+      }
+      m.delay_s = std::min(m.delay_s, pm > 0 ? pm / wc : 0.0);
+    }
+  }
+  // A loop that is real and negative exactly at the Nyquist frequency crosses there.
+  const poly::Complex ln = L.back();
+  if (ln.real() < 0 && std::abs(ln.imag()) <= 1e-9 * std::abs(ln) && 1.0 / std::abs(ln) < m.gain) {
+    m.gain = 1.0 / std::abs(ln);
+    m.w_phase_crossover_rad_s = w_nyq;
+  }
+  // s_m = max |S| (2.20): grid maximum refined by golden-section search.
+  std::size_t imax = 0;
+  double smax = 0.0;
+  auto sens = [&](double x) { return std::abs(1.0 / (1.0 + loop(x))); };
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double s = std::abs(1.0 / (1.0 + L[i]));
+    if (s > smax) {
+      smax = s;
+      imax = i;
+    }
+  }
+  double a = w[imax > 0 ? imax - 1 : 0], b = w[std::min(imax + 1, w.size() - 1)];
+  const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int it = 0; it < 60 && b - a > 1e-12 * b; ++it) {
+    const double c = b - gr * (b - a), d = a + gr * (b - a);
+    if (sens(c) > sens(d)) b = d; else a = c;
+  }
+  const double wr = 0.5 * (a + b);
+  if (sens(wr) > smax) {
+    smax = sens(wr);
+    m.w_max_sensitivity_rad_s = wr;
+  } else {
+    m.w_max_sensitivity_rad_s = w[imax];
+  }
+  m.max_sensitivity = smax;
+  return m;
+}
+
+std::vector<double> ClosedLoop::reference_step_response(int n) const {
+  const model::TransferFunction tr(Bd_ * T_, P_, 0, Ts_s_);
+  return tr.step_response(n);
+}
+
+std::vector<double> ClosedLoop::output_response_to_disturbance(const std::vector<double>& d) const {
+  const model::TransferFunction s(A_ * R_, P_, 0, Ts_s_);
+  return s.simulate(d);
+}
+
+StepMetrics ClosedLoop::reference_step(int max_samples) const {
+  const std::vector<poly::Complex> p = poles();
+  const double rmax = spectral_radius(p);
+  StepMetrics nan_metrics;
+  nan_metrics.final_value = nan_metrics.rise_time_s = nan_metrics.overshoot_pct = nan_metrics.settling_time_s =
+      std::numeric_limits<double>::quiet_NaN();
+  if (!(rmax < 1.0)) return nan_metrics;
+  // Ten time constants of the slowest pole plus the loop's delay and degree.
+  const double tau = rmax > 0.0 ? -1.0 / std::log(rmax) : 1.0;
+  const int n = std::clamp(static_cast<int>(std::ceil(12.0 * tau)) + P_.size() + Bd_.size() + 20, 50, max_samples);
+  return step_metrics(reference_step_response(n), Ts_s_);
+}
+
+StepMetrics step_metrics(const std::vector<double>& y, double Ts_s) {
+  StepMetrics m;
+  if (y.empty()) return m;
+  const double yf = y.back();
+  m.final_value = yf;
+  if (yf == 0.0) {
+    m.rise_time_s = m.overshoot_pct = m.settling_time_s = std::numeric_limits<double>::quiet_NaN();
+    return m;
+  }
+  auto crossing = [&](double level) {
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      if (y[k] / yf >= level) {
+        if (k == 0) return 0.0;
+        const double y0 = y[k - 1] / yf, y1 = y[k] / yf;
+        return (static_cast<double>(k - 1) + (level - y0) / (y1 - y0)) * Ts_s;
+      }
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  m.rise_time_s = crossing(0.9) - crossing(0.1);
+  double peak = 0.0;
+  for (double v : y) peak = std::max(peak, v / yf);
+  m.overshoot_pct = std::max(0.0, (peak - 1.0) * 100.0);
+  std::size_t last_out = 0;
+  bool any_out = false;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    if (std::abs(y[k] - yf) > 0.02 * std::abs(yf)) {
+      last_out = k;
+      any_out = true;
+    }
+  }
+  m.settling_time_s = any_out ? static_cast<double>(last_out + 1) * Ts_s : 0.0;
+  return m;
+}
+
+}  // namespace fesctl::design

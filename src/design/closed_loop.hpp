@@ -1,0 +1,74 @@
+#pragma once
+// Analysis of an RST loop around a plant (Hunt thesis §2.3.2, (2.9)-(2.22)).
+//
+// With P = A R + q^-nk B S (the characteristic polynomial of the loop as implemented; for a
+// design without plug-in it equals A_cl A_t up to scaling, with plug-in (2.64)):
+//   S  = A R / P           output sensitivity, d -> y                       (2.9), (2.64)
+//   T  = q^-nk B S / P     complementary sensitivity, d -> x                (2.11), (2.65)
+//   W  = A S / P           d -> u (magnitude; u = -W d)                      (2.10)
+//   Sv = q^-nk B R / P     input disturbance v -> y                          (2.9)
+//   Wv = A R / P           v -> plant input u + v                            (2.10)
+//   Tr = q^-nk B T / P     reference -> y
+//   L  = q^-nk B S / (A R) loop transfer function                           (2.15)
+// Margins (2.16)-(2.20): gain margin 1/|L(w180)| (the smallest over all phase crossovers),
+// phase margin pi + arg L(w_gc) (smallest over all gain crossovers), delay margin
+// phi_m / w_gc, and s_m = max |S| (design goal s_m < 2, giving g_m >= 2, phi_m >= 29 deg).
+#include <optional>
+#include <vector>
+
+#include "design/rst_polynomials.hpp"
+#include "model/transfer_function.hpp"
+
+namespace fesctl::design {
+
+struct FrequencyPoint {
+  double w_rad_s = 0.0;
+  poly::Complex S, T, W, Sv, Wv, Tr, L;
+};
+
+struct Margins {
+  double gain = 0.0;  ///< +inf when the phase never crosses -180 deg
+  double w_phase_crossover_rad_s = 0.0;
+  double phase_deg = 0.0;  ///< +inf when |L| never crosses 1
+  double w_gain_crossover_rad_s = 0.0;
+  double delay_s = 0.0;
+  double max_sensitivity = 0.0;  ///< s_m = max |S|
+  double w_max_sensitivity_rad_s = 0.0;
+};
+
+/// Step metrics as MATLAB's stepinfo: rise time 10-90 % of the final value (linearly
+/// interpolated), overshoot relative to the final value, settling time into a 2 % band.
+struct StepMetrics {
+  double final_value = 0.0;
+  double rise_time_s = 0.0;
+  double overshoot_pct = 0.0;
+  double settling_time_s = 0.0;
+};
+StepMetrics step_metrics(const std::vector<double>& response, double Ts_s);
+
+class ClosedLoop {
+ public:
+  ClosedLoop(const model::TransferFunction& plant, const RstPolynomials& rst);
+
+  const poly::Polynomial& characteristic() const { return P_; }
+  std::vector<poly::Complex> poles() const;
+  bool stable() const;
+
+  FrequencyPoint at(double w_rad_s) const;
+  /// Margins on a logarithmic grid of grid_points frequencies in (0, pi/Ts], crossings refined by
+  /// bisection and the peak of |S| by golden-section search.
+  Margins margins(int grid_points = 2000) const;
+  /// Reference step response y (n samples) and its metrics; n is chosen from the slowest pole
+  /// when 0 (at most max_samples).
+  std::vector<double> reference_step_response(int n) const;
+  StepMetrics reference_step(int max_samples = 20000) const;
+  /// y for an output disturbance sequence d (S filter).
+  std::vector<double> output_response_to_disturbance(const std::vector<double>& d) const;
+
+ private:
+  poly::Complex loop(double w_rad_s) const;
+  double Ts_s_;
+  poly::Polynomial A_, Bd_, R_, S_, T_, P_;
+};
+
+}  // namespace fesctl::design

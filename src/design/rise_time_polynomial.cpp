@@ -1,0 +1,28 @@
+#include "design/rise_time_polynomial.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace fesctl::design {
+
+poly::Polynomial rise_time_polynomial(double rise_time_s, double Ts_s, int order) {
+  if (!std::isfinite(rise_time_s) || rise_time_s < 0.0) {
+    throw std::invalid_argument("rise time t_r = " + std::to_string(rise_time_s) +
+                                " s must be finite and >= 0");
+  }
+  if (!std::isfinite(Ts_s) || !(Ts_s > 0.0)) {
+    throw std::invalid_argument("sample time Ts_s = " + std::to_string(Ts_s) + " must be > 0");
+  }
+  if (order != 1 && order != 2) {
+    throw std::invalid_argument("rise-time polynomial order = " + std::to_string(order) +
+                                " must be 1 or 2");
+  }
+  if (rise_time_s == 0.0) return poly::Polynomial{1.0};
+  if (order == 1) return poly::Polynomial{1.0, -std::exp(-Ts_s / rise_time_s)};  // (2.55)
+  const double w0 = 3.2 / rise_time_s;                                          // (2.56)
+  const double p = std::exp(-w0 * Ts_s);
+  return poly::Polynomial{1.0, -2.0 * p, p * p};
+}
+
+}  // namespace fesctl::design
