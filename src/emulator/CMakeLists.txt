@@ -1,0 +1,1 @@
+fesctl_module(NAME emulator DEPS fesctl::devices Threads::Threads fmt::fmt)

@@ -1,0 +1,220 @@
+// The emulated RehaStim2/MOTOmed model, driven with explicit time (no threads, no pty).
+// Expected behaviour is the protocol document's (ScienceMode2 v1.24): Init every 500 ms,
+// 1200 ms watchdog, result codes of §5.1, ActualValues every 20 ms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "devices/sm2_frame.hpp"
+#include "devices/sm2_messages.hpp"
+#include "emulator/rehastim2_device.hpp"
+
+namespace fesctl::emulator {
+namespace {
+
+namespace sm2 = devices::sm2;
+using sm2::Command;
+using sm2::Result;
+
+struct Pc {
+  sm2::FrameDecoder dec;
+  std::uint8_t pn = 0;
+  std::vector<sm2::Decoded> read(Rehastim2Device& dev) {
+    std::vector<sm2::Decoded> out;
+    for (std::uint8_t b : dev.take_output()) {
+      if (dec.push(b)) out.push_back(sm2::decode(dec.frame()));
+    }
+    return out;
+  }
+  void send(Rehastim2Device& dev, const sm2::Message& m, double t, std::uint8_t packet) {
+    std::array<std::uint8_t, sm2::kMaxFrameBytes> buf{};
+    const std::size_t n = sm2::encode(packet, m, buf);
+    dev.receive(std::span<const std::uint8_t>(buf.data(), n), t);
+  }
+  void send(Rehastim2Device& dev, const sm2::Message& m, double t) { send(dev, m, t, ++pn); }
+  // Handshake at time t; returns the device's answer list (empty on success).
+  void connect(Rehastim2Device& dev, double t) {
+    dev.tick(t);
+    const std::vector<sm2::Decoded> got = read(dev);
+    ASSERT_FALSE(got.empty());
+    send(dev, sm2::ResultPacket{Command::init_ack, Result::ok}, t, got.back().packet_number);
+    ASSERT_TRUE(dev.connected());
+  }
+};
+
+Result result_of(const sm2::Decoded& d) { return std::get<sm2::ResultPacket>(d.message).result; }
+
+TEST(Rehastim2Device, SendsInitEvery500msUntilAcknowledged) {
+  Rehastim2Device dev;
+  Pc pc;
+  int inits = 0;
+  for (double t = 0.0; t < 2.2; t += 0.01) {
+    dev.tick(t);
+    for (const sm2::Decoded& d : pc.read(dev)) {
+      const auto* b = std::get_if<sm2::ByteCommand>(&d.message);
+      ASSERT_NE(b, nullptr);
+      EXPECT_EQ(b->command, Command::init);
+      EXPECT_EQ(b->value, sm2::kProtocolVersion);
+      ++inits;
+    }
+  }
+  EXPECT_EQ(inits, 5);  // t = 0, 0.5, 1.0, 1.5, 2.0
+  // An InitAck with a stale packet number does not count; the right one does.
+  pc.send(dev, sm2::ResultPacket{Command::init_ack, Result::ok}, 2.2, 0);
+  EXPECT_FALSE(dev.connected());
+  pc.send(dev, sm2::ResultPacket{Command::init_ack, Result::ok}, 2.2, 4);
+  EXPECT_TRUE(dev.connected());
+  EXPECT_EQ(dev.stats().handshakes, 1u);
+}
+
+TEST(Rehastim2Device, WatchdogExpiryStopsStimulationAndRestartsHandshake) {
+  Rehastim2Device dev;
+  Pc pc;
+  pc.connect(dev, 0.0);
+  pc.send(dev, sm2::InitChannelList{0, 0x01, 0, 13, 98, 0}, 0.1);  // t1 = 50 ms
+  sm2::StartChannelList s;
+  s.count = 1;
+  s.channels[0] = {0, 300, 40};
+  pc.send(dev, s, 0.2);
+  EXPECT_EQ(dev.mode(), sm2::StimulationMode::started);
+  // Watchdogs every 1.0 s keep it alive (< 1.2 s) ...
+  for (double t = 1.2; t < 3.3; t += 1.0) {
+    dev.tick(t);
+    pc.send(dev, sm2::EmptyCommand{Command::watchdog}, t);
+  }
+  EXPECT_EQ(dev.mode(), sm2::StimulationMode::started);
+  EXPECT_EQ(dev.stats().watchdog_expiries, 0u);
+  (void)pc.read(dev);
+  // ... 1.21 s of silence does not.
+  dev.tick(3.2 + 1.21);
+  EXPECT_EQ(dev.mode(), sm2::StimulationMode::start);
+  EXPECT_FALSE(dev.connected());
+  EXPECT_EQ(dev.stats().watchdog_expiries, 1u);
+  EXPECT_NE(dev.stats().last_stop_reason.find("watchdog"), std::string::npos);
+  const std::vector<sm2::Decoded> got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(std::get<sm2::ByteCommand>(got[0].message).command, Command::init);
+}
+
+TEST(Rehastim2Device, ModeAndRangeChecksAnswerTheDocumentedCodes) {
+  Rehastim2Device dev;
+  Pc pc;
+  pc.connect(dev, 0.0);
+  (void)pc.read(dev);
+  sm2::StartChannelList s;
+  s.count = 2;
+  s.channels[0] = {0, 300, 40};
+  s.channels[1] = {0, 300, 40};
+  pc.send(dev, s, 0.01);  // not initialised
+  std::vector<sm2::Decoded> got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(result_of(got[0]), Result::wrong_mode);
+  EXPECT_EQ(got[0].packet_number, pc.pn);  // ack echoes our packet number
+  pc.send(dev, sm2::InitChannelList{0, 0x03, 0, 12, 98, 0}, 0.02);  // t2 = 7.5 ms < 8
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::parameter_error);
+  pc.send(dev, sm2::InitChannelList{0, 0x03, 0x04, 13, 98, 0}, 0.03);  // LF channel inactive
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::parameter_error);
+  pc.send(dev, sm2::InitChannelList{0, 0x03, 0, 13, 98, 0}, 0.04);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::ok);
+  pc.send(dev, sm2::InitChannelList{0, 0x03, 0, 13, 98, 0}, 0.05);  // again: wrong mode
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::wrong_mode);
+  s.channels[1].current_mA = 131;
+  pc.send(dev, s, 0.06);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::parameter_error);
+  s.channels[1].current_mA = 40;
+  s.count = 1;  // channel count differs from the init
+  pc.send(dev, s, 0.07);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::parameter_error);
+  s.count = 2;
+  pc.send(dev, s, 0.08);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::ok);
+  pc.send(dev, sm2::SinglePulse{0, 200, 20}, 0.09);  // single pulse only from start mode
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::wrong_mode);
+  pc.send(dev, sm2::EmptyCommand{Command::stop_channel_list_mode}, 0.1);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::ok);
+  pc.send(dev, sm2::SinglePulse{8, 200, 20}, 0.11);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::parameter_error);
+  // Unknown id -> UnknownCommand echoing it; a MOTOmed command without MOTOmed -> -4.
+  std::array<std::uint8_t, sm2::kMaxFrameBytes> buf{};
+  const std::size_t n = sm2::encode_frame(77, 99, {}, buf);
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 0.12);
+  got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(std::get<sm2::ByteCommand>(got[0].message).command, Command::unknown_command);
+  EXPECT_EQ(std::get<sm2::ByteCommand>(got[0].message).value, 99);
+  pc.send(dev, sm2::ByteCommand{Command::set_gear, 3}, 0.13);
+  EXPECT_EQ(result_of(pc.read(dev).at(0)), Result::motomed_connection_error);
+  pc.send(dev, sm2::EmptyCommand{Command::get_stimulation_mode}, 0.14);
+  got = pc.read(dev);
+  EXPECT_EQ(std::get<sm2::StimulationModeAck>(got.at(0).message).mode, sm2::StimulationMode::start);
+}
+
+TEST(Rehastim2Device, ContinuousListRunsAtT1AndOneShotOncePerCommand) {
+  Rehastim2Device dev;
+  Pc pc;
+  pc.connect(dev, 0.0);
+  pc.send(dev, sm2::InitChannelList{0, 0x01, 0, 13, 98, 0}, 0.0);  // t1 = 50 ms
+  sm2::StartChannelList s;
+  s.count = 1;
+  s.channels[0] = {1, 300, 40};  // doublets: 2 * 8 ms <= 50 ms
+  pc.send(dev, s, 0.0);
+  for (double t = 0.0; t <= 1.0 + 1e-9; t += 0.001) {
+    dev.tick(t);
+    if (static_cast<int>(t * 1000) % 500 == 0) pc.send(dev, sm2::EmptyCommand{Command::watchdog}, t);
+  }
+  EXPECT_EQ(dev.stats().list_passes, 21u);  // passes at 0, 50, ..., 1000 ms
+  // Charge: 21 passes x 2 pulses x 40 mA x 300 us = 504 uC.
+  EXPECT_NEAR(dev.crank().total_charge_uC(), 21 * 2 * 40 * 300e-3, 1e-9);
+  pc.send(dev, sm2::EmptyCommand{Command::stop_channel_list_mode}, 1.0);
+  pc.send(dev, sm2::InitChannelList{0, 0x01, 0, 13, 0, 0}, 1.0);  // one-shot
+  for (int k = 0; k < 3; ++k) pc.send(dev, s, 1.0 + 0.1 * k);
+  dev.tick(1.5);
+  EXPECT_EQ(dev.stats().list_passes, 24u);
+}
+
+TEST(Rehastim2Device, MotomedActualValuesAt50HzAndBusyUntilCommandDone) {
+  Rehastim2DeviceOptions o;
+  o.motomed = true;
+  Rehastim2Device dev(o);
+  Pc pc;
+  pc.connect(dev, 0.0);
+  (void)pc.read(dev);
+  pc.send(dev, sm2::ByteCommand{Command::init_phase_training, 0}, 0.0);
+  pc.send(dev, sm2::ByteCommand{Command::set_gear, 5}, 0.005);  // before MotomedCommandDone
+  std::vector<sm2::Decoded> got = pc.read(dev);
+  ASSERT_GE(got.size(), 2u);
+  int av = 0, done = 0;
+  std::vector<Result> acks;
+  for (const auto& d : got) {
+    if (const auto* r = std::get_if<sm2::ResultPacket>(&d.message)) acks.push_back(r->result);
+  }
+  ASSERT_EQ(acks.size(), 2u);
+  EXPECT_EQ(acks[0], Result::ok);
+  EXPECT_EQ(acks[1], Result::motomed_busy);
+  sm2::StartPhase passive;
+  passive.variant = 1;
+  passive.passive_speed_rpm = 30;
+  for (double t = 0.0; t <= 2.0 + 1e-9; t += 0.001) {
+    dev.tick(t);
+    if (std::abs(t - 0.1) < 1e-9) pc.send(dev, passive, t);
+    if (static_cast<int>(std::lround(t * 1000)) % 500 == 0) {
+      pc.send(dev, sm2::EmptyCommand{Command::watchdog}, t);
+    }
+    for (const auto& d : pc.read(dev)) {
+      if (std::holds_alternative<sm2::ActualValues>(d.message)) ++av;
+      if (const auto* r = std::get_if<sm2::ResultPacket>(&d.message)) {
+        if (r->command == Command::motomed_command_done) ++done;
+      }
+    }
+  }
+  EXPECT_NEAR(av, 100, 2);  // 2 s at 50 Hz
+  EXPECT_EQ(done, 2);       // after InitPhaseTraining and after StartPhase
+  EXPECT_EQ(dev.motomed_mode(), 2);
+  // Passive motor, P control: hand, steady state w = (k w* - M_f) / (k + b) with k = 40,
+  // b = 0.8, M_f = 0.3, w* = pi rad/s -> 3.0726 rad/s = 29.34 rpm.
+  EXPECT_NEAR(dev.crank().speed_rpm(), 29.34, 0.2);
+}
+
+}  // namespace
+}  // namespace fesctl::emulator
