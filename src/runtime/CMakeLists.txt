@@ -1,1 +1,1 @@
-fesctl_module(NAME runtime DEPS fesctl::devices fesctl::stim PkgConfig::MATIO fmt::fmt)
+fesctl_module(NAME runtime DEPS fesctl::devices fesctl::stim fesctl::control PkgConfig::MATIO fmt::fmt)

@@ -255,3 +255,33 @@ TEST(StimPatternAdapter, PassesTheCrankStateToThePatternWithoutAllocating) {
 
 }  // namespace
 }  // namespace fesctl::runtime
+
+#include "runtime/rst_command.hpp"
+
+namespace fesctl::runtime {
+namespace {
+
+TEST(RstCommand, StepsTheControllerWithReferenceAndCadence) {
+  // hand: R = 1, S = T = 2 -> u = 2 (r - y), saturated to [0, 100]
+  design::RstPolynomials p;
+  p.R = poly::Polynomial{1.0};
+  p.S = poly::Polynomial{2.0};
+  p.T = poly::Polynomial{2.0};
+  p.A_aw = poly::Polynomial{1.0};
+  p.u_min = 0.0;
+  p.u_max = 100.0;
+  p.Ts_s = 0.05;
+  control::Rst rst(p);
+  RstCommand cmd(rst);
+  CommandInputs in;
+  in.reference_rpm = 50.0;
+  in.cadence_rpm = 45.0;
+  fesctl::testing::AllocationCounter counter;
+  EXPECT_DOUBLE_EQ(cmd.pulse_width_us(in), 10.0);
+  in.cadence_rpm = 0.0;
+  EXPECT_DOUBLE_EQ(cmd.pulse_width_us(in), 100.0);
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+}  // namespace
+}  // namespace fesctl::runtime

@@ -49,7 +49,10 @@ double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, d
 }
 
 double crank_harmonic_amplitude(std::span<const double> t_s, std::span<const double> angle_rad,
-                                std::span<const double> y, std::size_t first, std::size_t last) {
+                                std::span<const double> y, std::size_t first, std::size_t last,
+                                int harmonic) {
+  if (harmonic < 1) throw std::invalid_argument(fmt::format("harmonic {} must be >= 1", harmonic));
+  const double h = static_cast<double>(harmonic);
   last = std::min({last, y.size(), angle_rad.size(), t_s.size()});
   if (last < first + 8) {
     throw std::invalid_argument(fmt::format("ripple window [{}, {}) holds fewer than 8 samples", first, last));
@@ -62,8 +65,8 @@ double crank_harmonic_amplitude(std::span<const double> t_s, std::span<const dou
     const std::size_t k = first + static_cast<std::size_t>(i);
     Phi(i, 0) = 1.0;
     Phi(i, 1) = t_s[k] - t0;
-    Phi(i, 2) = std::cos(angle_rad[k]);
-    Phi(i, 3) = std::sin(angle_rad[k]);
+    Phi(i, 2) = std::cos(h * angle_rad[k]);
+    Phi(i, 3) = std::sin(h * angle_rad[k]);
     Y(i) = y[k];
   }
   const Eigen::VectorXd c = Phi.colPivHouseholderQr().solve(Y);

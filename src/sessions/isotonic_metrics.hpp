@@ -27,10 +27,13 @@ std::vector<double> centred_moving_average(std::span<const double> y, int n);
 double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, double t_step_s,
                        double y0, double y1, double t_end_s);
 
-/// First crank-angle harmonic amplitude of y over samples [first, last) (see above).
-/// Throws std::invalid_argument when the window has fewer than 8 samples.
+/// Crank-angle harmonic amplitude of y over samples [first, last) (see above); harmonic h
+/// fits cos(h theta), sin(h theta) (h = 1: the cadence frequency; h = 2: twice it, the
+/// gravity of the two legs). Throws std::invalid_argument when the window has fewer than 8
+/// samples or h < 1.
 double crank_harmonic_amplitude(std::span<const double> t_s, std::span<const double> angle_rad,
-                                std::span<const double> y, std::size_t first, std::size_t last);
+                                std::span<const double> y, std::size_t first, std::size_t last,
+                                int harmonic = 1);
 
 /// RMS of a - b over [first, last).
 double rms_difference(std::span<const double> a, std::span<const double> b, std::size_t first,

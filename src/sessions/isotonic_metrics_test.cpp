@@ -52,6 +52,11 @@ TEST(CrankHarmonic, RecoversTheRippleAmplitudeUnderTrendAndNoise) {
   for (std::size_t k = 0; k < y.size(); ++k) flat[k] = 3.0 + 0.2 * t[k];
   EXPECT_NEAR(crank_harmonic_amplitude(t, theta, flat, 0, y.size()), 0.0, 1e-9);
   EXPECT_THROW(crank_harmonic_amplitude(t, theta, y, 0, 5), std::invalid_argument);
+  // the second harmonic of a signal that has none is small; of 1.2 cos(2 theta) it is 1.2
+  EXPECT_LT(crank_harmonic_amplitude(t, theta, y, 0, y.size(), 2), 0.1);
+  std::vector<double> second(y.size());
+  for (std::size_t k = 0; k < y.size(); ++k) second[k] = 1.2 * std::cos(2.0 * theta[k] + 0.3);
+  EXPECT_NEAR(crank_harmonic_amplitude(t, theta, second, 0, y.size(), 2), 1.2, 1e-9);
 }
 
 TEST(Metrics, MovingAverageRmsAndIndex) {
