@@ -1,6 +1,7 @@
 #include "design/design.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -150,10 +151,14 @@ Analysis analyze(const Design& d) {
   const ClosedLoop loop(d.plant, d.rst);
   a.closed_loop_poles = loop.poles();
   a.stable = all_inside_unit_circle(a.closed_loop_poles);
-  a.margins = loop.margins();
+  a.margins = ClosedLoop(d.plant, d.feedback_rst).margins();
+  if (d.repetitive) a.max_sensitivity_with_repetitive = loop.margins(8000).max_sensitivity;
   a.reference_gain = loop.at(0.0).Tr.real();
   if (a.stable) a.reference_step = loop.reference_step();
-  else a.reference_step = step_metrics({}, d.plant.Ts_s());
+  else {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    a.reference_step = StepMetrics{nan, nan, nan, nan};
+  }
   if (d.repetitive) {
     a.repetitive_stability = repetitive_stability(*d.repetitive, d.plant, d.R0(), d.S0());
     if (a.stable) a.periods_to_10pct = periods_to_10pct(d.plant, d.feedback_rst, d.rst, d.repetitive->spec.period_samples);

@@ -28,7 +28,10 @@ namespace fesctl::design {
 struct Analysis {
   std::vector<poly::Complex> closed_loop_poles;  ///< roots of A R + q^-nk B S of the final RST
   bool stable = false;
-  Margins margins;  ///< of the feedback loop (with the plug-in when present)
+  Margins margins;  ///< of the feedback loop (2.70)-(2.72), without the plug-in
+  /// max |S| (2.64) of the loop with the plug-in (the classical margins are not meaningful for
+  /// a loop with N poles next to the unit circle).
+  std::optional<double> max_sensitivity_with_repetitive;
   StepMetrics reference_step;
   double reference_gain = 0.0;  ///< T_r(1), 1 by design
   std::optional<RepetitiveStability> repetitive_stability;  ///< (2.68), nominal plant

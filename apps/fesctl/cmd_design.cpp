@@ -1,0 +1,201 @@
+// fesctl design spec.toml [--json] [--at W ...] [--bode out.csv] [--plant-gain F ...]
+// Polynomial 2-DOF controller design and analysis (Hunt thesis chapter 2) from a TOML spec
+// (docs/design.md, examples/design/*.toml).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "design/design.hpp"
+#include "design/design_spec_toml.hpp"
+#include "design/polynomial_tools.hpp"
+
+namespace {
+
+using namespace fesctl;
+
+struct DesignArgs {
+  std::string spec_path;
+  bool json = false;
+  std::vector<double> at_w;
+  std::string bode_path;
+  std::vector<double> plant_gains;
+};
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json coeffs(const poly::Polynomial& p) { return p.coeffs(); }
+
+nlohmann::json complex_list(const std::vector<poly::Complex>& z) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& v : z) out.push_back({v.real(), v.imag()});
+  return out;
+}
+
+void write_bode(const design::Design& d, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::invalid_argument("--bode: cannot write '" + path + "'");
+  const design::ClosedLoop loop(d.plant, d.rst);
+  const double w_nyq = std::numbers::pi / d.plant.Ts_s();
+  const int n = 600;
+  out << "w_rad_s,S_abs,T_abs,W_abs,Sv_abs,Wv_abs,Tr_abs,Hr_abs,L_abs,L_phase_deg\n";
+  for (int i = 0; i < n; ++i) {
+    const double w = w_nyq * 1e-4 * std::pow(1e4, static_cast<double>(i) / (n - 1));
+    const design::FrequencyPoint f = loop.at(w);
+    const poly::Complex hr = d.H_r_num.at_frequency(w, d.plant.Ts_s()) / d.H_r_den.at_frequency(w, d.plant.Ts_s());
+    out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", w, std::abs(f.S),
+                       std::abs(f.T), std::abs(f.W), std::abs(f.Sv), std::abs(f.Wv), std::abs(f.Tr), std::abs(hr),
+                       std::abs(f.L), std::arg(f.L) * 180.0 / std::numbers::pi);
+  }
+}
+
+nlohmann::json to_json(const design::DesignProblem& prob, const design::Design& d, const DesignArgs& a) {
+  const design::Analysis& an = *d.analysis;
+  nlohmann::json j;
+  if (!prob.description.empty()) j["description"] = prob.description;
+  j["method"] = design::to_string(d.spec.method);
+  j["Ts_s"] = d.plant.Ts_s();
+  j["R"] = coeffs(d.rst.R);
+  j["S"] = coeffs(d.rst.S);
+  j["T"] = coeffs(d.rst.T);
+  j["A_aw"] = coeffs(d.rst.A_aw);
+  j["u_min"] = finite_or_null(d.rst.u_min);
+  j["u_max"] = finite_or_null(d.rst.u_max);
+  j["gain_scale"] = d.spec.gain_scale;
+  j["factors"] = {{"A_plus", coeffs(d.A_plus)}, {"B_plus", coeffs(d.B_plus)}, {"Rd", coeffs(d.Rd)},
+                  {"Sd", coeffs(d.Sd)},         {"R_bar", coeffs(d.R_bar)},  {"S_bar", coeffs(d.S_bar)}};
+  j["A_cl"] = coeffs(d.A_cl);
+  j["closed_loop_poles"] = complex_list(an.closed_loop_poles);
+  j["stable"] = an.stable;
+  if (d.spec.method == design::Method::lqg) {
+    j["lqg"] = {{"rho", d.spec.rho},
+                {"Dc", coeffs(*d.Dc)},
+                {"C", coeffs(*d.C)},
+                {"max_degree_C", d.max_degree},
+                {"equations", d.coupled_equations ? "coupled (2.44)-(2.45), Theorem 2.3.1"
+                                                  : "implied (2.47), Theorem 2.3.2"}};
+  } else {
+    j["pole_placement"] = {{"A_cl_bar", coeffs(d.A_cl_bar)},
+                           {"max_degree_A_cl_bar", d.max_degree}};
+  }
+  j["reference_model"] = {{"num", coeffs(d.H_r_num)}, {"den", coeffs(d.H_r_den)}};
+  j["prefilter"] = {{"B_t", coeffs(d.B_t)}, {"A_t", coeffs(d.A_t)}};
+  const design::Margins& m = an.margins;
+  j["margins"] = {{"gain", finite_or_null(m.gain)},
+                  {"w_phase_crossover_rad_s", m.w_phase_crossover_rad_s},
+                  {"phase_deg", finite_or_null(m.phase_deg)},
+                  {"w_gain_crossover_rad_s", m.w_gain_crossover_rad_s},
+                  {"delay_s", finite_or_null(m.delay_s)},
+                  {"max_sensitivity", m.max_sensitivity},
+                  {"w_max_sensitivity_rad_s", m.w_max_sensitivity_rad_s}};
+  j["reference_step"] = {{"rise_time_s", finite_or_null(an.reference_step.rise_time_s)},
+                         {"overshoot_pct", finite_or_null(an.reference_step.overshoot_pct)},
+                         {"settling_time_s", finite_or_null(an.reference_step.settling_time_s)}};
+  j["reference_gain"] = an.reference_gain;
+  const design::ClosedLoop loop(d.plant, d.rst);
+  nlohmann::json at = nlohmann::json::array();
+  for (double w : a.at_w) {
+    const design::FrequencyPoint f = loop.at(w);
+    at.push_back({{"w_rad_s", w},
+                  {"S", std::abs(f.S)},
+                  {"T", std::abs(f.T)},
+                  {"W", std::abs(f.W)},
+                  {"Sv", std::abs(f.Sv)},
+                  {"Wv", std::abs(f.Wv)}});
+  }
+  j["at"] = at;
+  if (d.repetitive) {
+    const auto& rs = *an.repetitive_stability;
+    j["repetitive"] = {{"period_samples", d.repetitive->spec.period_samples},
+                       {"gain", d.repetitive->spec.gain},
+                       {"q_filter", design::to_string(d.repetitive->spec.q_filter)},
+                       {"stable", rs.stable},
+                       {"worst_ratio", rs.worst_ratio},
+                       {"w_worst_rad_s", rs.w_worst_rad_s},
+                       {"b", d.repetitive->b},
+                       {"max_sensitivity", finite_or_null(an.max_sensitivity_with_repetitive.value_or(NAN))},
+                       {"periods_to_10pct", an.periods_to_10pct ? nlohmann::json(*an.periods_to_10pct)
+                                                                : nlohmann::json(nullptr)}};
+  }
+  if (!a.plant_gains.empty()) {
+    nlohmann::json rob = nlohmann::json::array();
+    for (double g : a.plant_gains) {
+      const model::TransferFunction scaled(d.plant.B() * g, d.plant.A(), d.plant.nk(), d.plant.Ts_s());
+      const design::ClosedLoop l(scaled, d.rst);
+      rob.push_back({{"plant_gain", g}, {"stable", l.stable()}, {"max_pole_radius", design::spectral_radius(l.poles())}});
+    }
+    j["robustness"] = rob;
+  }
+  return j;
+}
+
+void print_text(const design::DesignProblem& prob, const design::Design& d, const nlohmann::json& j) {
+  const design::Analysis& an = *d.analysis;
+  if (!prob.description.empty()) std::cout << prob.description << "\n";
+  std::cout << fmt::format("method: {}   Ts = {} s   stable: {}\n", design::to_string(d.spec.method), d.plant.Ts_s(),
+                           an.stable ? "yes" : "NO");
+  std::cout << "R = " << d.rst.R.to_string() << "\nS = " << d.rst.S.to_string() << "\nT = " << d.rst.T.to_string()
+            << "\nA_aw = " << d.rst.A_aw.to_string() << "\n";
+  std::cout << fmt::format(
+      "margins: gain {:.4g} (at {:.4g} rad/s), phase {:.4g} deg (at {:.4g} rad/s), delay {:.4g} s, max|S| {:.4g}\n",
+      an.margins.gain, an.margins.w_phase_crossover_rad_s, an.margins.phase_deg, an.margins.w_gain_crossover_rad_s,
+      an.margins.delay_s, an.margins.max_sensitivity);
+  std::cout << fmt::format("reference step: rise {:.4g} s, overshoot {:.3g} %\n", an.reference_step.rise_time_s,
+                           an.reference_step.overshoot_pct);
+  for (const auto& e : j["at"])
+    std::cout << fmt::format("at {:.4g} rad/s: |S| {:.4g}  |T| {:.4g}  |W| {:.4g}\n", e["w_rad_s"].get<double>(),
+                             e["S"].get<double>(), e["T"].get<double>(), e["W"].get<double>());
+  if (j.contains("repetitive")) {
+    const auto& r = j["repetitive"];
+    std::cout << fmt::format("repetitive: (2.68) {}  (worst ratio {:.4g}), periods to 10 %: {}\n",
+                             r["stable"].get<bool>() ? "holds" : "FAILS", r["worst_ratio"].get<double>(),
+                             r["periods_to_10pct"].is_null() ? std::string("never")
+                                                             : std::to_string(r["periods_to_10pct"].get<int>()));
+  }
+  if (j.contains("robustness"))
+    for (const auto& e : j["robustness"])
+      std::cout << fmt::format("plant gain x{}: {}\n", e["plant_gain"].get<double>(),
+                               e["stable"].get<bool>() ? "stable" : "UNSTABLE");
+}
+
+void run(const DesignArgs& a) {
+  const design::DesignProblem prob = design::load_design_problem(a.spec_path);
+  for (double w : a.at_w) {
+    if (!(w >= 0.0) || !std::isfinite(w) || w > std::numbers::pi / prob.plant.Ts_s()) {
+      throw std::invalid_argument(fmt::format("--at {}: frequency must lie in [0, pi/Ts = {:.6g}] rad/s", w,
+                                              std::numbers::pi / prob.plant.Ts_s()));
+    }
+  }
+  for (double g : a.plant_gains)
+    if (!(g > 0.0) || !std::isfinite(g)) throw std::invalid_argument(fmt::format("--plant-gain {}: must be > 0", g));
+  const design::Design d = design::design_controller(prob.plant, prob.spec);
+  const nlohmann::json j = to_json(prob, d, a);
+  if (!a.bode_path.empty()) write_bode(d, a.bode_path);
+  if (a.json) std::cout << j.dump(2) << "\n";
+  else print_text(prob, d, j);
+}
+
+const fesctl::app::CommandRegistrar registrar{"design", [](CLI::App& root) {
+  auto args = std::make_shared<DesignArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "design", "Polynomial 2-DOF controller design (pole placement / LQG, reference model, plug-in repetitive "
+                "control) with closed-loop analysis, from a TOML spec (see examples/design/)");
+  cmd->add_option("spec", args->spec_path, "design spec (TOML): [plant], [controller], optional [repetitive]")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", args->json, "print the design and its analysis as JSON");
+  cmd->add_option("--at", args->at_w, "report |S|, |T|, |W|, |Sv|, |Wv| at these frequencies (rad/s)");
+  cmd->add_option("--bode", args->bode_path, "write frequency responses (CSV) to this file");
+  cmd->add_option("--plant-gain", args->plant_gains,
+                  "also check closed-loop stability with the plant gain multiplied by these factors");
+  cmd->callback([args] { run(*args); });
+}};
+
+}  // namespace
