@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "poly/roots.hpp"
+
 namespace fesctl::poly {
 
 namespace {
@@ -150,6 +152,8 @@ NotCoprimeError::NotCoprimeError(Complex shared_root, const std::string& message
 UnitCircleRootError::UnitCircleRootError(Complex root, const std::string& message)
     : std::invalid_argument(message), root_(root) {}
 
+constexpr double kRootCheckCondition = 1e5;
+
 DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& B_in, const Polynomial& A_cl_in) {
   require_nonzero(A_in, "solve_diophantine", "A");
   require_nonzero(B_in, "solve_diophantine", "B");
@@ -159,12 +163,6 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
   const int na = A.degree();
   const int nb = B.degree();
   const int nc = std::max(C.degree(), 0);
-
-  if (auto shared = common_root(A, B, 1e-6)) {
-    throw NotCoprimeError(*shared, "solve_diophantine: A = " + A.to_string() + " and B = " + B.to_string() +
-                                       " share the root " + format_complex(*shared) +
-                                       "; they are not coprime (thesis Theorem 2.3.2 (C4))");
-  }
 
   // Degrees of the minimal solution, thesis (2.34)-(2.41).
   int deg_R, deg_S;
@@ -213,6 +211,15 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
                                  std::to_string(sol.condition_estimate) + "); nearest shared root " +
                                  format_complex(z) + "; A and B are not coprime (thesis Theorem 2.3.2 (C4))");
   }
+  // Roots closer than 1e-6 make the Sylvester matrix nearly singular; only then is it worth
+  // computing the roots (the costly part at low degree) to apply the coprimeness tolerance.
+  if (sol.condition_estimate > kRootCheckCondition) {
+    if (auto shared = common_root(A, B, 1e-6)) {
+      throw NotCoprimeError(*shared, "solve_diophantine: A = " + A.to_string() + " and B = " + B.to_string() +
+                                         " share the root " + format_complex(*shared) +
+                                         "; they are not coprime (thesis Theorem 2.3.2 (C4))");
+    }
+  }
   Eigen::VectorXd x = qr.solve(rhs);
 
   auto unpack = [&](const Eigen::VectorXd& v, Polynomial& R, Polynomial& S) {
@@ -225,8 +232,16 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
   unpack(x, sol.R, sol.S);
   sol.residual = diophantine_residual(A, B, C, sol.R, sol.S);
 
-  // Iterative refinement with the residual computed in extended precision.
-  for (int it = 0; it < 3 && sol.residual > 0.0; ++it) {
+  // Iterative refinement with the residual computed in extended precision, while the
+  // residual is above the rounding level of the products A R and B S.
+  auto max_abs = [](const Polynomial& p) {
+    double m = 0.0;
+    for (double v : p.coeffs()) m = std::max(m, std::abs(v));
+    return m;
+  };
+  const double rounding_level = 4.0 * std::numeric_limits<double>::epsilon() *
+                                (max_abs(C) + max_abs(A) * max_abs(sol.R) + max_abs(B) * max_abs(sol.S));
+  for (int it = 0; it < 3 && sol.residual > rounding_level; ++it) {
     Eigen::VectorXd res(n);
     for (int i = 0; i < n; ++i) {
       long double acc = C[i];
@@ -256,6 +271,45 @@ double spectral_residual(const Polynomial& D, const LaurentPolynomial& phi, int 
     e = std::max(e, std::abs(dd[k] - phi[k]));
   }
   return m > 0.0 ? e / m : e;
+}
+
+// Up to this half-degree the roots of q^-n phi are found through x = z + 1/z (a degree-n
+// instead of a degree-2n eigenproblem); the Chebyshev-like basis change loses about
+// n log10(2) digits, which the Newton refinement below recovers. Beyond it the
+// degree-2n companion matrix is used directly.
+constexpr int kPalindromicMaxDegree = 12;
+
+// phi(z) = l_0 + sum_k l_k (z^k + z^-k) = P(x) with c_k(x) = z^k + z^-k, c_1 = x,
+// c_{k+1} = x c_k - c_{k-1} (c_0 = 2). Each root x gives the pair z, 1/z of
+// z^2 - x z + 1 = 0.
+std::vector<Complex> symmetric_roots_via_x(const std::vector<double>& l) {
+  const int n = static_cast<int>(l.size()) - 1;
+  std::vector<double> P(static_cast<std::size_t>(n) + 1, 0.0);  // ascending powers of x
+  std::vector<double> prev(static_cast<std::size_t>(n) + 1, 0.0), cur(static_cast<std::size_t>(n) + 1, 0.0),
+      next(static_cast<std::size_t>(n) + 1, 0.0);
+  prev[0] = 2.0;  // c_0
+  cur[1] = 1.0;   // c_1
+  P[0] = l[0];
+  for (int k = 1; k <= n; ++k) {
+    for (int i = 0; i <= k; ++i) P[static_cast<std::size_t>(i)] += l[static_cast<std::size_t>(k)] * cur[static_cast<std::size_t>(i)];
+    if (k == n) break;
+    for (int i = 0; i <= k + 1; ++i) {
+      next[static_cast<std::size_t>(i)] = (i > 0 ? cur[static_cast<std::size_t>(i - 1)] : 0.0) - prev[static_cast<std::size_t>(i)];
+    }
+    std::swap(prev, cur);
+    std::swap(cur, next);
+  }
+  std::vector<double> desc(P.rbegin(), P.rend());
+  const std::vector<Complex> xs = polynomial_roots_descending(desc);
+  std::vector<Complex> z;
+  z.reserve(2 * xs.size());
+  for (const Complex& x : xs) {
+    const Complex s = std::sqrt(x * x - 4.0);
+    const Complex big = std::real(std::conj(x) * s) >= 0.0 ? 0.5 * (x + s) : 0.5 * (x - s);
+    z.push_back(big);
+    z.push_back(1.0 / big);
+  }
+  return z;
 }
 
 }  // namespace
@@ -295,7 +349,7 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
   }
 
   // Roots of q^-n phi come in pairs z, 1/z (thesis (2.46)); D takes those inside |z| < 1.
-  const std::vector<Complex> r = Polynomial(full).roots();
+  const std::vector<Complex> r = n <= kPalindromicMaxDegree ? symmetric_roots_via_x(l) : Polynomial(full).roots();
   std::vector<Complex> inside;
   inside.reserve(static_cast<std::size_t>(n));
   // A root on |z| = 1 is (at least) double, so its computed copies split off the circle by

@@ -107,7 +107,20 @@ std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in
   std::vector<double> cr(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(mm + 1));
   if (mm == 1) {
     out.emplace_back(-cr[1], 0.0);
-  } else if (mm > 1) {
+  } else if (mm == 2) {
+    // z^2 + b z + c: the cancellation-free quadratic formula.
+    const double b = cr[1], c2 = cr[2];
+    const double disc = b * b - 4.0 * c2;
+    if (disc >= 0.0) {
+      const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+      out.emplace_back(newton_polish<double>(cr, q), 0.0);
+      out.emplace_back(newton_polish<double>(cr, c2 / q), 0.0);
+    } else {
+      const Complex z(-0.5 * b, 0.5 * std::sqrt(-disc));
+      out.push_back(z);
+      out.push_back(std::conj(z));
+    }
+  } else if (mm > 2) {
     // Companion matrix in upper Hessenberg form: first row -c_1..-c_m, ones below.
     Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(mm), static_cast<Eigen::Index>(mm));
     for (std::size_t j = 0; j < mm; ++j) comp(0, static_cast<Eigen::Index>(j)) = -cr[j + 1];
