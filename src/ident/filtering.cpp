@@ -28,6 +28,13 @@ std::vector<double> filter(const std::vector<double>& num, const std::vector<dou
   return y;
 }
 
+std::vector<double> filter_valid(const std::vector<double>& fir, const std::vector<double>& den,
+                                 const std::vector<double>& x, std::size_t valid_from) {
+  std::vector<double> s = filter(fir, {1.0}, x);
+  for (std::size_t t = 0; t < valid_from && t < s.size(); ++t) s[t] = 0.0;
+  return filter({1.0}, den, s);
+}
+
 std::vector<double> delayed(const std::vector<double>& x, int k) {
   std::vector<double> out(x.size(), 0.0);
   const auto ks = static_cast<std::size_t>(std::max(k, 0));

@@ -9,6 +9,12 @@ namespace fesctl::ident::detail {
 /// y = (num(q^-1) / den(q^-1)) x from zero initial conditions; den[0] != 0.
 std::vector<double> filter(const std::vector<double>& num, const std::vector<double>& den,
                            const std::vector<double>& x);
+/// (fir / den) x where the FIR part is only trusted once it has real samples: the
+/// FIR output is set to 0 for t < valid_from, then filtered by 1/den from rest. Used for
+/// prediction errors D/C (A y - w), whose FIR part must not see zero-padded outputs
+/// (a detrended output is not 0 before the record starts).
+std::vector<double> filter_valid(const std::vector<double>& fir, const std::vector<double>& den,
+                                 const std::vector<double>& x, std::size_t valid_from);
 /// x delayed by k samples, zeros shifted in: out(t) = x(t - k).
 std::vector<double> delayed(const std::vector<double>& x, int k);
 /// Coefficients of the product of two polynomials (convolution).

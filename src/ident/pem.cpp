@@ -45,6 +45,7 @@ struct Problem {
   detail::Parameterization par;
   std::vector<double> ud;  // u(k - nk)
   std::size_t n0 = 0;
+  std::size_t valid_from = 0;  // deg A + deg D: first sample of a trusted FIR part
   double radius = 0.999;
 };
 
@@ -58,7 +59,7 @@ Evaluation evaluate(const Problem& pr, const PolynomialModel& m) {
   ev.w = filter(m.B.coeffs(), m.F.coeffs(), pr.ud);
   ev.v = filter(m.A.coeffs(), {1.0}, pr.data->y());
   for (std::size_t t = 0; t < ev.v.size(); ++t) ev.v[t] -= ev.w[t];
-  ev.eps = filter(m.D.coeffs(), m.C.coeffs(), ev.v);
+  ev.eps = detail::filter_valid(m.D.coeffs(), m.C.coeffs(), ev.v, pr.valid_from);
   double s = 0.0;
   for (std::size_t t = pr.n0; t < ev.eps.size(); ++t) s += ev.eps[t] * ev.eps[t];
   ev.V = s / static_cast<double>(ev.eps.size() - pr.n0);
@@ -72,20 +73,25 @@ Eigen::MatrixXd jacobian(const Problem& pr, const PolynomialModel& m, const Eval
   const auto rows = static_cast<Eigen::Index>(N - pr.n0);
   Eigen::MatrixXd J(rows, pr.par.size());
   Eigen::Index col = 0;
-  const std::vector<double> CF = multiply(m.C.coeffs(), m.F.coeffs());
-  auto fill = [&](const std::vector<double>& base, int first_lag, int count, double sign) {
+  // Each column is the derivative of s = D (A y - w) (trusted from valid_from on, like
+  // eps itself) filtered by 1/C; the lag is applied before the windowing.
+  std::vector<double> shifted(N);
+  auto fill = [&](const std::vector<double>& base, int first_lag, int count, double sign,
+                  bool windowed) {
     for (int i = 0; i < count; ++i, ++col) {
       const auto lag = static_cast<std::size_t>(first_lag + i);
-      for (std::size_t t = pr.n0; t < N; ++t) {
-        J(static_cast<Eigen::Index>(t - pr.n0), col) = t >= lag ? sign * base[t - lag] : 0.0;
+      for (std::size_t t = 0; t < N; ++t) {
+        shifted[t] = (t >= lag && (!windowed || t >= pr.valid_from)) ? sign * base[t - lag] : 0.0;
       }
+      const std::vector<double> column = filter({1.0}, m.C.coeffs(), shifted);
+      for (std::size_t t = pr.n0; t < N; ++t) J(static_cast<Eigen::Index>(t - pr.n0), col) = column[t];
     }
   };
-  if (o.na > 0) fill(filter(m.D.coeffs(), m.C.coeffs(), pr.data->y()), 1, o.na, 1.0);
-  fill(filter(m.D.coeffs(), CF, pr.ud), 0, o.nb + 1, -1.0);
-  if (o.nc > 0) fill(filter({1.0}, m.C.coeffs(), ev.eps), 1, o.nc, -1.0);
-  if (pr.par.nd_free() > 0) fill(filter({1.0}, m.C.coeffs(), ev.v), 1, pr.par.nd_free(), 1.0);
-  if (o.nf > 0) fill(filter(m.D.coeffs(), CF, ev.w), 1, o.nf, 1.0);
+  if (o.na > 0) fill(filter(m.D.coeffs(), {1.0}, pr.data->y()), 1, o.na, 1.0, true);
+  fill(filter(m.D.coeffs(), m.F.coeffs(), pr.ud), 0, o.nb + 1, -1.0, true);
+  if (o.nc > 0) fill(ev.eps, 1, o.nc, -1.0, false);
+  if (pr.par.nd_free() > 0) fill(ev.v, 1, pr.par.nd_free(), 1.0, true);
+  if (o.nf > 0) fill(filter(m.D.coeffs(), m.F.coeffs(), ev.w), 1, o.nf, 1.0, true);
   return J;
 }
 
@@ -169,10 +175,39 @@ Estimate levenberg_marquardt(const Problem& pr, PolynomialModel m, const std::st
   return finish(pr, m, ev, it, converged, start);
 }
 
-// Linear least squares with a rank check (starting points only).
+// Linear least squares for starting points: normal equations (fast; a start needs no
+// last digits), falling back to a pivoting QR when they are not positive definite.
 Eigen::VectorXd least_squares(const Eigen::MatrixXd& phi, const Eigen::VectorXd& Y) {
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
-  return qr.solve(Y);
+  Eigen::MatrixXd G(phi.cols(), phi.cols());
+  G.setZero();
+  G.selfadjointView<Eigen::Lower>().rankUpdate(phi.transpose());
+  Eigen::LLT<Eigen::MatrixXd> llt(G);
+  if (llt.info() == Eigen::Success) {
+    const Eigen::VectorXd th = llt.solve(phi.transpose() * Y);
+    if (th.allFinite()) return th;
+  }
+  return phi.colPivHouseholderQr().solve(Y);
+}
+
+// Long ARX fit y = -a y(t-i) + b u(t-nk-i) (orders nh, nh) and its residuals e(t), with
+// e = 0 before the first full regressor row: the innovations estimate.
+std::vector<double> long_arx_innovations(const Dataset& d, int nh, int nk) {
+  const std::size_t n = d.size();
+  const auto t0 = static_cast<std::size_t>(nh + nk);
+  Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), 2 * nh + 1);
+  Eigen::VectorXd Y(static_cast<Eigen::Index>(n - t0));
+  for (std::size_t t = t0; t < n; ++t) {
+    const auto r = static_cast<Eigen::Index>(t - t0);
+    Eigen::Index c = 0;
+    Y(r) = d.y()[t];
+    for (int i = 1; i <= nh; ++i) phi(r, c++) = -d.y()[t - static_cast<std::size_t>(i)];
+    for (int i = 0; i <= nh; ++i) phi(r, c++) = d.u()[t - static_cast<std::size_t>(nk + i)];
+  }
+  const Eigen::VectorXd th = least_squares(phi, Y);
+  const Eigen::VectorXd res = Y - phi * th;
+  std::vector<double> e(n, 0.0);
+  for (std::size_t t = t0; t < n; ++t) e[t] = res(static_cast<Eigen::Index>(t - t0));
+  return e;
 }
 
 // Long-AR residuals of s: the innovations estimate of the Hannan-Rissanen method.
@@ -192,17 +227,19 @@ std::vector<double> long_ar_innovations(const std::vector<double>& s, int order)
   return filter(a, {1.0}, s);
 }
 
-int long_order(std::size_t n) {
-  return static_cast<int>(std::clamp<std::size_t>(n / 50, 2, 25));
+// Long-model order: enough for 1/C to decay (a few times the orders involved), bounded by
+// the record length.
+int long_order(std::size_t n, int orders) {
+  const int by_orders = std::clamp(3 * orders + 4, 6, 20);
+  return std::max(1, std::min(by_orders, static_cast<int>(n / 40)));
 }
 
 // Hannan-Rissanen ARMAX start for (y, u): regress y on its past, the input and the
 // innovations of a long ARX fit.
 PolynomialModel hannan_rissanen_armax(const Dataset& d, const ModelOrders& o) {
-  const int nh = long_order(d.size());
-  ModelOrders long_o{nh, std::max(nh, o.nb), 0, 0, 0, o.nk};
-  const std::vector<double> e = arx(d, long_o).model.residuals(d);
-  const std::size_t t0 = static_cast<std::size_t>(std::max({o.na, o.nk + o.nb, o.nc, nh + o.nk + long_o.nb}));
+  const int nh = std::max(long_order(d.size(), o.na + o.nc), o.nb);
+  const std::vector<double> e = long_arx_innovations(d, nh, o.nk);
+  const std::size_t t0 = static_cast<std::size_t>(std::max({o.na, o.nk + o.nb, 2 * nh + o.nk}));
   const std::size_t n = d.size();
   const int p = o.na + o.nb + 1 + o.nc;
   Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), p);
@@ -243,7 +280,7 @@ void noise_start(const std::vector<double>& r, int nc, int nd, const std::vector
   one[0] = 1.0;
   m.D = fixed ? Polynomial(fixed_D) : Polynomial(one);
   if (nc == 0 && nd_free == 0) return;
-  const int nh = long_order(s.size());
+  const int nh = long_order(s.size(), nc + nd_free);
   const std::vector<double> e = long_ar_innovations(s, nh);
   const auto t0 = static_cast<std::size_t>(nh + std::max(nc, nd_free) + (fixed ? static_cast<int>(fixed_D.size()) : 0));
   const std::size_t n = s.size();
@@ -310,6 +347,7 @@ Problem make_problem(const Dataset& data, ModelStructure s, const ModelOrders& o
   pr.par = detail::Parameterization{s, o, fixed};
   pr.ud = detail::delayed(data.u(), o.nk);
   pr.n0 = startup_samples(o);
+  pr.valid_from = static_cast<std::size_t>(o.na + o.nd);
   pr.radius = opt.stability_radius;
   check_length(who, data.size(), pr.n0, pr.par.size());
   return pr;

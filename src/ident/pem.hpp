@@ -6,7 +6,9 @@
 //   eps(k, theta) = D/C (A y(k) - q^-nk B/F u(k))
 //
 // and theta minimises V = 1/N sum eps^2 over k >= n0 (n0 = na+nb+nc+nd+nf+nk, the filters'
-// start-up, from zero initial conditions). Its Jacobian J = d eps/d theta is obtained by
+// start-up). B/F u starts from rest (detrended data: the plant at its operating point);
+// the FIR part D (A y - w) is used only from k = na + nd on, where it sees real samples,
+// so that a nonzero output at the record's start (drift, ripple) leaves no transient. Its Jacobian J = d eps/d theta is obtained by
 // filtering (Ljung §10.3):
 //   d eps/d a_i = D/C y(k-i)          d eps/d b_i = -D/(C F) u(k-nk-i)
 //   d eps/d c_i = -1/C eps(k-i)        d eps/d d_i =  1/C v(k-i),   v = A y - B/F u

@@ -71,7 +71,7 @@ std::vector<double> PolynomialModel::residuals(const Dataset& data) const {
   const std::vector<double> w = detail::filter(B.coeffs(), F.coeffs(), detail::delayed(data.u(), nk));
   std::vector<double> v = detail::filter(A.coeffs(), {1.0}, data.y());
   for (std::size_t t = 0; t < v.size(); ++t) v[t] -= w[t];
-  return detail::filter(D.coeffs(), C.coeffs(), v);
+  return detail::filter_valid(D.coeffs(), C.coeffs(), v, static_cast<std::size_t>(A.size() + D.size() - 2));
 }
 
 std::vector<double> PolynomialModel::predict(const Dataset& data, int horizon) const {

@@ -60,7 +60,9 @@ struct PolynomialModel {
   model::TransferFunction plant() const;
   /// Deterministic response x = q^-nk B/(A F) u from rest (a "simulation").
   std::vector<double> simulate(const std::vector<double>& u) const;
-  /// One-step prediction errors eps = D/C (A y - q^-nk B/F u) from rest.
+  /// One-step prediction errors eps = D/C (A y - q^-nk B/F u): B/F u from rest (the
+  /// plant at its operating point, so detrend first), A y and the FIR part D used only
+  /// where they have real samples, eps = 0 for k < deg A + deg D.
   std::vector<double> residuals(const Dataset& data) const;
   /// horizon-step-ahead prediction y^(k|k-horizon) = y - Hbar_h eps, where Hbar_h holds the
   /// first horizon impulse-response coefficients of the noise model H = C/(A D).
