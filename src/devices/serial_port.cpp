@@ -67,7 +67,15 @@ SerialPort::SerialPort(const std::string& path, const SerialSettings& s) : path_
   tio.c_cc[VTIME] = 0;
   ::cfsetispeed(&tio, speed_of(s.baud));
   ::cfsetospeed(&tio, speed_of(s.baud));
-  if (::tcsetattr(fd_, TCSANOW, &tio) != 0) {
+  int rc = ::tcsetattr(fd_, TCSANOW, &tio);
+  if (rc != 0 && errno == EINVAL) {
+    // Pseudo-terminals (the emulator) have no parity, stop bits or hardware handshake;
+    // the C library may then refuse the settings. Retry without them.
+    tio.c_cflag &= ~static_cast<tcflag_t>(PARENB | CSTOPB | CRTSCTS);
+    rc = ::tcsetattr(fd_, TCSANOW, &tio);
+    line_settings_ignored_ = rc == 0;
+  }
+  if (rc != 0) {
     const int err = errno;
     ::close(fd_);
     throw std::runtime_error(

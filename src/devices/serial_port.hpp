@@ -51,6 +51,8 @@ class SerialPort {
   bool ok() const noexcept { return error_[0] == '\0'; }
   const char* error() const noexcept { return error_; }
   bool low_latency_enabled() const noexcept { return low_latency_; }
+  /// True when the port refused parity / stop bits / RTS-CTS (a pseudo-terminal).
+  bool line_settings_ignored() const noexcept { return line_settings_ignored_; }
   const std::string& path() const noexcept { return path_; }
 
  private:
@@ -58,6 +60,7 @@ class SerialPort {
   std::string path_;
   int fd_ = -1;
   bool low_latency_ = false;
+  bool line_settings_ignored_ = false;
   char error_[160] = {};
 };
 

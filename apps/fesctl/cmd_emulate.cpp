@@ -1,0 +1,155 @@
+// fesctl emulate rehastim2|rehastim1 --link PATH: a byte-exact emulated stimulator (and
+// MOTOmed) on a pseudo-terminal linked at PATH, until SIGINT/SIGTERM or --duration-s.
+// Prints what the device saw (handshakes, watchdog expiries, gaps between packets).
+#include <fmt/format.h>
+#include <signal.h>
+
+#include <chrono>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "command_registry.hpp"
+#include "emulator/emulator_runner.hpp"
+
+namespace {
+
+using namespace fesctl::emulator;
+
+struct EmulateArgs {
+  std::string link;
+  bool motomed = false;
+  double duration_s = 0.0;
+  bool json = false;
+};
+
+// Blocks SIGINT/SIGTERM (before the emulator threads start, so they inherit the mask)
+// and waits for one synchronously: no signal handler, no global flag.
+class SignalWait {
+ public:
+  SignalWait() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &old_);
+  }
+  ~SignalWait() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  /// True when a signal arrived within `seconds`.
+  bool wait(double seconds) {
+    timespec ts{static_cast<time_t>(seconds), static_cast<long>((seconds - static_cast<double>(static_cast<time_t>(seconds))) * 1e9)};
+    return sigtimedwait(&set_, nullptr, &ts) > 0;
+  }
+
+ private:
+  sigset_t set_{};
+  sigset_t old_{};
+};
+
+template <class Runner>
+void run_until_done(Runner& emu, const EmulateArgs& a, SignalWait& signals) {
+  std::cerr << fmt::format("fesctl emulate: device on {} (linked at {}); Ctrl-C to stop\n",
+                           emu.port(), a.link);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    if (signals.wait(0.2)) break;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (a.duration_s > 0.0 && t >= a.duration_s) break;
+  }
+}
+
+nlohmann::json gaps(const fesctl::devices::GapStatistics& g) {
+  return {{"count", g.count},
+          {"min_ms", g.count ? g.min_ms : 0.0},
+          {"mean_ms", g.mean_ms()},
+          {"max_ms", g.max_ms},
+          {"over_1200_ms", g.over_limit}};
+}
+
+void run_rehastim2(const EmulateArgs& a) {
+  SignalWait signals;
+  Rehastim2DeviceOptions o;
+  o.motomed = a.motomed;
+  Rehastim2Emulator emu(a.link, Rehastim2Device{o});
+  run_until_done(emu, a, signals);
+  const nlohmann::json j = emu.with_device([&](Rehastim2Device& d, double t) {
+    const auto& s = d.stats();
+    const auto& c = d.decoder_counters();
+    return nlohmann::json{{"device", "rehastim2"},
+                          {"motomed", a.motomed},
+                          {"uptime_s", t},
+                          {"handshakes", s.handshakes},
+                          {"inits_sent", s.inits_sent},
+                          {"watchdog_expiries", s.watchdog_expiries},
+                          {"frames_received", s.frames_received},
+                          {"receive_errors", c.errors()},
+                          {"acks_sent", s.acks_sent},
+                          {"errors_answered", s.errors_answered},
+                          {"unknown_commands", s.unknown_commands},
+                          {"list_passes", s.list_passes},
+                          {"single_pulses", s.single_pulses},
+                          {"actual_values_sent", s.actual_values_sent},
+                          {"rx_gaps", gaps(s.rx_gaps)},
+                          {"last_stop_reason", s.last_stop_reason}};
+  });
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format(
+        "rehastim2 emulator: {} handshakes, {} watchdog expiries, {} frames ({} receive errors), "
+        "{} list passes; gaps between packets max {:.2f} ms (mean {:.2f}, n {})\n",
+        j["handshakes"].get<std::uint64_t>(), j["watchdog_expiries"].get<std::uint64_t>(),
+        j["frames_received"].get<std::uint64_t>(), j["receive_errors"].get<std::uint64_t>(),
+        j["list_passes"].get<std::uint64_t>(), j["rx_gaps"]["max_ms"].get<double>(),
+        j["rx_gaps"]["mean_ms"].get<double>(), j["rx_gaps"]["count"].get<std::uint64_t>());
+  }
+}
+
+void run_rehastim1(const EmulateArgs& a) {
+  SignalWait signals;
+  Rehastim1Emulator emu(a.link, Rehastim1Device{});
+  run_until_done(emu, a, signals);
+  const nlohmann::json j = emu.with_device([&](Rehastim1Device& d, double t) {
+    const auto& s = d.stats();
+    return nlohmann::json{{"device", "rehastim1"},
+                          {"uptime_s", t},
+                          {"commands", s.commands},
+                          {"receive_errors", d.decoder_counters().errors()},
+                          {"acks", s.acks},
+                          {"nacks", s.nacks},
+                          {"list_passes", s.list_passes},
+                          {"single_pulses", s.single_pulses}};
+  });
+  std::cout << (a.json ? j.dump(2) : j.dump()) << "\n";
+}
+
+void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
+  cmd->add_option("--link", a->link, "Path of the symlink to the emulated serial port")->required();
+  cmd->add_option("--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+      ->capture_default_str();
+  cmd->add_flag("--json", a->json, "Print the device's statistics as JSON on exit");
+}
+
+fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
+  auto* emulate = root.add_subcommand("emulate", "Byte-exact emulated devices on a pseudo-terminal");
+  emulate->require_subcommand(1);
+  auto a2 = std::make_shared<EmulateArgs>();
+  auto* rs2 = emulate->add_subcommand("rehastim2", "RehaStim2 (ScienceMode2), optionally with a MOTOmed");
+  add_common(rs2, a2);
+  rs2->add_flag("--motomed", a2->motomed, "A MOTOmed is connected (ActualValues at 50 Hz)");
+  rs2->callback([a2] {
+    if (a2->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a2->duration_s));
+    run_rehastim2(*a2);
+  });
+  auto a1 = std::make_shared<EmulateArgs>();
+  auto* rs1 = emulate->add_subcommand("rehastim1", "RehaStim (ScienceMode1)");
+  add_common(rs1, a1);
+  rs1->callback([a1] {
+    if (a1->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a1->duration_s));
+    run_rehastim1(*a1);
+  });
+}};
+
+}  // namespace
