@@ -1,0 +1,167 @@
+// fesctl simulate cycling --subject S1|S2|FILE --duration-s T --seed K --out run.csv
+//     (--pulse-width-us P | --prbs-mean-us M --prbs-amplitude-us A --prbs-hold H)
+//     [--resistance R | --resistance-schedule "0:0.4,60:0.6"] [--start-cadence-rpm C] [--json]
+// fesctl simulate subject S1|S2|FILE   prints the subject as a TOML file to start from.
+//
+// Open-loop runs of the virtual FES cyclist (rider + trike + cycle trainer, plants/) with
+// its crank-angle stimulation pattern (stim/), recorded at the 50 ms control rate.
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "plants/cycling_run.hpp"
+#include "plants/subject_file.hpp"
+
+namespace {
+
+using namespace fesctl;
+
+struct CyclingArgs {
+  std::string subject = "S1";
+  double duration_s = 60.0;
+  std::uint64_t seed = 1;
+  std::string out;
+  std::optional<double> pulse_width_us;
+  std::optional<double> prbs_mean_us;
+  std::optional<double> prbs_amplitude_us;
+  int prbs_hold = 40;
+  std::optional<double> resistance;
+  std::string resistance_schedule;
+  double start_cadence_rpm = 50.0;
+  bool json = false;
+};
+
+/// Pseudo-random binary sequence between mean - amplitude and mean + amplitude: bits of a
+/// 10-bit maximum-length LFSR (x^10 + x^7 + 1, period 1023 bits), each held `hold` samples.
+std::vector<double> prbs_levels(std::size_t n, double mean_us, double amplitude_us, int hold) {
+  std::vector<double> u;
+  u.reserve(n);
+  unsigned lfsr = 0x3ffu;
+  while (u.size() < n) {
+    const unsigned bit = lfsr & 1u;
+    const unsigned feedback = (lfsr ^ (lfsr >> 3)) & 1u;
+    lfsr = (lfsr >> 1) | (feedback << 9);
+    for (int h = 0; h < hold && u.size() < n; ++h) u.push_back(bit ? mean_us + amplitude_us : mean_us - amplitude_us);
+  }
+  return u;
+}
+
+void run_cycling(const CyclingArgs& a) {
+  const plants::VirtualSubject subject = plants::load_subject(a.subject);
+  plants::CyclingRunOptions options;
+  options.duration_s = a.duration_s;
+  options.seed = a.seed;
+  options.start_cadence_rpm = a.start_cadence_rpm;
+  if (a.resistance && !a.resistance_schedule.empty()) {
+    throw std::invalid_argument("--resistance and --resistance-schedule exclude each other");
+  }
+  if (a.resistance) {
+    if (!std::isfinite(*a.resistance) || *a.resistance < 0.0) {
+      throw std::invalid_argument("--resistance must be >= 0, got " + std::to_string(*a.resistance));
+    }
+    options.resistance = {{0.0, *a.resistance}};
+  } else if (!a.resistance_schedule.empty()) {
+    options.resistance = plants::parse_resistance_schedule(a.resistance_schedule);
+  }
+  const bool prbs = a.prbs_mean_us || a.prbs_amplitude_us;
+  if (prbs == a.pulse_width_us.has_value()) {
+    throw std::invalid_argument("give either --pulse-width-us or --prbs-mean-us with --prbs-amplitude-us");
+  }
+  const std::size_t n = static_cast<std::size_t>(std::llround(a.duration_s / options.sample_period_s));
+  std::vector<double> widths;
+  if (prbs) {
+    if (!a.prbs_mean_us || !a.prbs_amplitude_us) {
+      throw std::invalid_argument("--prbs-mean-us and --prbs-amplitude-us go together");
+    }
+    if (a.prbs_hold < 1) throw std::invalid_argument("--prbs-hold must be >= 1, got " + std::to_string(a.prbs_hold));
+    if (*a.prbs_amplitude_us < 0.0 || *a.prbs_mean_us - *a.prbs_amplitude_us < 0.0) {
+      throw std::invalid_argument("--prbs-mean-us minus --prbs-amplitude-us must be >= 0");
+    }
+    widths = prbs_levels(n, *a.prbs_mean_us, *a.prbs_amplitude_us, a.prbs_hold);
+  } else {
+    if (!std::isfinite(*a.pulse_width_us) || *a.pulse_width_us < 0.0) {
+      throw std::invalid_argument("--pulse-width-us must be >= 0, got " + std::to_string(*a.pulse_width_us));
+    }
+    widths.assign(n, *a.pulse_width_us);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const plants::CyclingRecord record =
+      plants::simulate_cycling(subject, options, [&widths](std::size_t k) { return widths[k]; });
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!a.out.empty()) {
+    std::ofstream file(a.out);
+    if (!file) throw std::invalid_argument("--out: cannot write '" + a.out + "'");
+    plants::write_cycling_csv(record, file);
+  } else if (!a.json) {
+    plants::write_cycling_csv(record, std::cout);
+  }
+  double mean = 0.0;
+  for (double c : record.true_cadence_rpm) mean += c;
+  mean /= static_cast<double>(std::max<std::size_t>(record.size(), 1));
+  if (a.json) {
+    nlohmann::json j{{"subject", subject.cyclist.name},
+                     {"samples", record.size()},
+                     {"sample_period_s", options.sample_period_s},
+                     {"duration_s", a.duration_s},
+                     {"seed", a.seed},
+                     {"mean_cadence_rpm", mean},
+                     {"final_cadence_rpm", record.size() ? record.cadence_rpm.back() : 0.0},
+                     {"out", a.out},
+                     {"wall_time_s", wall_s}};
+    std::cout << j.dump(2) << "\n";
+  } else if (!a.out.empty()) {
+    std::cout << "wrote " << record.size() << " samples (" << a.duration_s << " s, mean cadence " << mean
+              << " rpm) to " << a.out << "\n";
+  }
+}
+
+CLI::App& simulate_command(CLI::App& root) {
+  try {
+    return *root.get_subcommand_ptr("simulate");
+  } catch (const CLI::OptionNotFound&) {
+    CLI::App* simulate = root.add_subcommand("simulate", "Run a virtual patient open loop");
+    simulate->require_subcommand(1);
+    return *simulate;
+  }
+}
+
+const fesctl::app::CommandRegistrar registrar{"simulate", [](CLI::App& root) {
+  CLI::App& simulate = simulate_command(root);
+  auto a = std::make_shared<CyclingArgs>();
+  CLI::App* cycling = simulate.add_subcommand(
+      "cycling",
+      "Virtual FES cyclist (rider + trike + cycle trainer) with its stimulation pattern, open loop; "
+      "CSV at 50 ms: t_s, crank_angle_rad, cadence_rpm, true_cadence_rpm, pulse_width_us, resistance, "
+      "active_torque_Nm, trainer_power_W");
+  cycling->add_option("--subject", a->subject, "preset S1 or S2, or a subject TOML file")->capture_default_str();
+  cycling->add_option("--duration-s", a->duration_s, "simulated time in s")->capture_default_str();
+  cycling->add_option("--seed", a->seed, "seed of the subject's noise")->capture_default_str();
+  cycling->add_option("--out", a->out, "CSV file (default: standard output)");
+  cycling->add_option("--pulse-width-us", a->pulse_width_us, "constant common pulse width in us");
+  cycling->add_option("--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us");
+  cycling->add_option("--prbs-amplitude-us", a->prbs_amplitude_us, "PRBS amplitude A in us (levels M-A, M+A)");
+  cycling->add_option("--prbs-hold", a->prbs_hold, "each PRBS level is held a multiple of H samples (50 ms)")
+      ->capture_default_str();
+  cycling->add_option("--resistance", a->resistance, "trainer resistance in N m s/rad (default: the subject's)");
+  cycling->add_option("--resistance-schedule", a->resistance_schedule,
+                      "resistance steps 't0:R0,t1:R1,...' (t in s, R in N m s/rad)");
+  cycling->add_option("--start-cadence-rpm", a->start_cadence_rpm, "cadence at t = 0 (after a push-off)")
+      ->capture_default_str();
+  cycling->add_flag("--json", a->json, "print a JSON summary (and write the CSV only with --out)");
+  cycling->callback([a] { run_cycling(*a); });
+
+  auto subject_name = std::make_shared<std::string>();
+  CLI::App* subject = simulate.add_subcommand("subject", "Print a virtual subject (S1, S2 or FILE) as TOML");
+  subject->add_option("subject", *subject_name, "S1, S2 or a subject TOML file")->required();
+  subject->callback([subject_name] { std::cout << plants::format_subject(plants::load_subject(*subject_name)); });
+}};
+
+}  // namespace

@@ -1,0 +1,220 @@
+#include "plants/cyclist_parameters.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "stim/crank_angle.hpp"
+
+namespace fesctl::plants {
+namespace {
+
+[[noreturn]] void fail(const std::string& where, const char* field, double value, const char* rule) {
+  throw std::invalid_argument(where + "." + field + " must be " + rule + ", got " + std::to_string(value));
+}
+
+void positive(const std::string& where, const char* field, double v) {
+  if (!std::isfinite(v) || v <= 0.0) fail(where, field, v, "finite and > 0");
+}
+void non_negative(const std::string& where, const char* field, double v) {
+  if (!std::isfinite(v) || v < 0.0) fail(where, field, v, "finite and >= 0");
+}
+void fraction(const std::string& where, const char* field, double v) {
+  if (!std::isfinite(v) || v < 0.0 || v > 1.0) fail(where, field, v, "in [0, 1]");
+}
+
+}  // namespace
+
+void MuscleParameters::validate() const {
+  const std::string where = "muscle '" + name + "'";
+  if (channel < 0 || channel >= devices::kMaxStimChannels) {
+    fail(where, "channel", channel, "in 0..7");
+  }
+  non_negative(where, "max_torque_Nm", max_torque_Nm);
+  non_negative(where, "threshold_charge_nC", threshold_charge_nC);
+  positive(where, "saturation_charge_nC", saturation_charge_nC);
+  if (saturation_charge_nC <= threshold_charge_nC) {
+    fail(where, "saturation_charge_nC", saturation_charge_nC, "above threshold_charge_nC");
+  }
+  non_negative(where, "contraction_delay_s", contraction_delay_s);
+  positive(where, "activation_time_constant_s", activation_time_constant_s);
+  non_negative(where, "relaxation_delay_s", relaxation_delay_s);
+  positive(where, "relaxation_time_constant_s", relaxation_time_constant_s);
+  positive(where, "fatigue_time_constant_s", fatigue_time_constant_s);
+  positive(where, "recovery_time_constant_s", recovery_time_constant_s);
+  fraction(where, "min_fitness", min_fitness);
+  non_negative(where, "coactivation_ratio", coactivation_ratio);
+  positive(where, "max_shortening_velocity_rad_s", max_shortening_velocity_rad_s);
+  if (!std::isfinite(max_lengthening_factor) || max_lengthening_factor < 1.0) {
+    fail(where, "max_lengthening_factor", max_lengthening_factor, ">= 1");
+  }
+  if (contraction_delay_s > 1.0 || relaxation_delay_s > 1.0) {
+    fail(where, "contraction/relaxation delay", std::max(contraction_delay_s, relaxation_delay_s), "<= 1 s");
+  }
+}
+
+void CyclistParameters::validate() const {
+  const std::string where = "cyclist '" + name + "'";
+  try {
+    geometry.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+  non_negative(where, "thigh_mass_kg", thigh_mass_kg);
+  non_negative(where, "shank_mass_kg", shank_mass_kg);
+  fraction(where, "thigh_com_fraction", thigh_com_fraction);
+  fraction(where, "shank_com_fraction", shank_com_fraction);
+  fraction(where, "thigh_gyration_fraction", thigh_gyration_fraction);
+  fraction(where, "shank_gyration_fraction", shank_gyration_fraction);
+  positive(where, "crank_inertia_kgm2", crank_inertia_kgm2);
+  non_negative(where, "static_friction_Nm", static_friction_Nm);
+  positive(where, "static_friction_smoothing_rad_s", static_friction_smoothing_rad_s);
+  non_negative(where, "viscous_friction_Nms", viscous_friction_Nms);
+  non_negative(where, "nominal_resistance_Nms", nominal_resistance_Nms);
+  non_negative(where, "torque_noise_Nm", torque_noise_Nm);
+  positive(where, "torque_noise_time_constant_s", torque_noise_time_constant_s);
+  positive(where, "pulse_hold_s", pulse_hold_s);
+  if (encoder_bits < 4 || encoder_bits > 24) fail(where, "encoder_bits", encoder_bits, "in 4..24");
+  positive(where, "sensor_period_s", sensor_period_s);
+  positive(where, "cadence_window_s", cadence_window_s);
+  if (cadence_window_s / sensor_period_s > 64.5) {
+    fail(where, "cadence_window_s", cadence_window_s, "at most 64 sensor periods");
+  }
+  non_negative(where, "cadence_filter_time_constant_s", cadence_filter_time_constant_s);
+  positive(where, "integration_step_s", integration_step_s);
+  if (integration_step_s > 0.01) fail(where, "integration_step_s", integration_step_s, "<= 0.01 s");
+  if (sensor_period_s < integration_step_s) {
+    fail(where, "sensor_period_s", sensor_period_s, ">= integration_step_s");
+  }
+  if (muscles.size() > static_cast<std::size_t>(devices::kMaxStimChannels)) {
+    fail(where, "muscles (count)", static_cast<double>(muscles.size()), "at most 8");
+  }
+  for (const MuscleParameters& m : muscles) m.validate();
+}
+
+namespace {
+
+MuscleParameters muscle(const char* name, MuscleGroup group, Side side, int channel, double torque_Nm) {
+  MuscleParameters m;
+  m.name = name;
+  m.group = group;
+  m.side = side;
+  m.channel = channel;
+  m.max_torque_Nm = torque_Nm;
+  if (group == MuscleGroup::gluteus) m.coactivation_ratio = 0.0;
+  return m;
+}
+
+// Subject S1 (thesis Table 4.1: T8/9, 28 years): model M1 of seed 000 Table 2 / thesis
+// Table 6.2, pattern of thesis Table 6.1. The numbers below were tuned as described in
+// docs/cycling-model.md.
+VirtualSubject make_s1() {
+  VirtualSubject s;
+  CyclistParameters& p = s.cyclist;
+  p.name = "S1";
+  p.description =
+      "Paraplegic subject S1 on trike I and cycle trainer (Hunt thesis Table 4.1, pattern Table 6.1); "
+      "tuned so that a PRBS test around 50 rpm identifies model M1 (seed 000 Tabelle 2).";
+  p.geometry = stim::RiderGeometry{0.45, 0.50, 0.10, 0.82, stim::deg_to_rad(2.0)};
+  p.thigh_mass_kg = 7.0;
+  p.shank_mass_kg = 4.5;
+  p.crank_inertia_kgm2 = 2.1;
+  p.static_friction_Nm = 0.4;
+  p.viscous_friction_Nms = 0.05;
+  p.nominal_resistance_Nms = 0.4;
+  p.muscles = {muscle("right_quadriceps", MuscleGroup::quadriceps, Side::right, 0, 24.0),
+               muscle("left_quadriceps", MuscleGroup::quadriceps, Side::left, 1, 21.6),
+               muscle("right_hamstrings", MuscleGroup::hamstrings, Side::right, 2, 12.0),
+               muscle("left_hamstrings", MuscleGroup::hamstrings, Side::left, 3, 10.8),
+               muscle("right_gluteus", MuscleGroup::gluteus, Side::right, 4, 15.0),
+               muscle("left_gluteus", MuscleGroup::gluteus, Side::left, 5, 13.2)};
+  for (MuscleParameters& m : p.muscles) {
+    m.threshold_charge_nC = 11000.0;
+    m.fatigue_time_constant_s = 250.0;
+    m.saturation_charge_nC = 40000.0;
+    m.max_shortening_velocity_rad_s = 12.0;
+  }
+  s.pattern.channels.clear();
+  struct Row {
+    const char* name;
+    MuscleGroup group;
+    Side side;
+    double start_deg, stop_deg, current_mA;
+  };
+  const Row table_6_1[] = {{"right_quadriceps", MuscleGroup::quadriceps, Side::right, 55, 155, 90},
+                           {"left_quadriceps", MuscleGroup::quadriceps, Side::left, 235, 335, 80},
+                           {"right_hamstrings", MuscleGroup::hamstrings, Side::right, 190, 265, 80},
+                           {"left_hamstrings", MuscleGroup::hamstrings, Side::left, 10, 85, 90},
+                           {"right_gluteus", MuscleGroup::gluteus, Side::right, 90, 180, 70},
+                           {"left_gluteus", MuscleGroup::gluteus, Side::left, 270, 0, 80}};
+  int channel = 0;
+  for (const Row& r : table_6_1) {
+    stim::ChannelSettings c;
+    c.name = r.name;
+    c.muscle = r.group;
+    c.side = r.side;
+    c.channel = channel++;
+    c.start_rad = stim::deg_to_rad(r.start_deg);
+    c.stop_rad = stim::wrap_angle(stim::deg_to_rad(r.stop_deg));
+    c.current_mA = r.current_mA;
+    c.latency_s = 0.150;
+    s.pattern.channels.push_back(c);
+  }
+  s.nominal_pulse_width_us = 300.0;
+  return s;
+}
+
+// Subject S2 (thesis Table 4.1: T10, 57 years): geometry of thesis Table 4.2, model M2,
+// a pattern proposed from the geometry (Table 4.3 intervals less 25 degrees at each end),
+// latency 130 ms (thesis §4.4.3).
+VirtualSubject make_s2() {
+  VirtualSubject s;
+  CyclistParameters& p = s.cyclist;
+  p.name = "S2";
+  p.description =
+      "Paraplegic subject S2 on trike I and cycle trainer (Hunt thesis Table 4.1, geometry Table 4.2, "
+      "pattern from the Table 4.3 intervals); tuned so that a PRBS test around 50 rpm identifies "
+      "model M2 (seed 000 Tabelle 2).";
+  p.geometry = stim::RiderGeometry{};  // Table 4.2
+  p.thigh_mass_kg = 6.5;
+  p.shank_mass_kg = 4.2;
+  p.crank_inertia_kgm2 = 1.9;
+  p.static_friction_Nm = 0.6;
+  p.viscous_friction_Nms = 0.05;
+  p.nominal_resistance_Nms = 0.9;
+  p.muscles = {muscle("right_quadriceps", MuscleGroup::quadriceps, Side::right, 0, 25.0),
+               muscle("left_quadriceps", MuscleGroup::quadriceps, Side::left, 1, 22.0),
+               muscle("right_hamstrings", MuscleGroup::hamstrings, Side::right, 2, 12.0),
+               muscle("left_hamstrings", MuscleGroup::hamstrings, Side::left, 3, 11.0),
+               muscle("right_gluteus", MuscleGroup::gluteus, Side::right, 4, 14.0),
+               muscle("left_gluteus", MuscleGroup::gluteus, Side::left, 5, 13.0)};
+  for (MuscleParameters& m : p.muscles) {
+    m.threshold_charge_nC = 5000.0;
+    m.fatigue_time_constant_s = 300.0;
+    m.saturation_charge_nC = 29000.0;
+    m.max_shortening_velocity_rad_s = 8.0;
+  }
+  stim::PatternProposal proposal;
+  proposal.margin_rad = stim::deg_to_rad(25.0);
+  proposal.quadriceps_current_mA = 90.0;
+  proposal.hamstrings_current_mA = 80.0;
+  proposal.gluteus_current_mA = 80.0;
+  proposal.latency_s = 0.130;
+  s.pattern = stim::propose_pattern(p.geometry, proposal);
+  s.nominal_pulse_width_us = 300.0;
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> cyclist_preset_names() { return {"S1", "S2"}; }
+
+VirtualSubject subject_preset(const std::string& name) {
+  if (name == "S1" || name == "s1") return make_s1();
+  if (name == "S2" || name == "s2") return make_s2();
+  throw std::invalid_argument("unknown subject preset '" + name + "' (S1, S2)");
+}
+
+CyclistParameters cyclist_preset(const std::string& name) { return subject_preset(name).cyclist; }
+
+}  // namespace fesctl::plants
