@@ -73,6 +73,49 @@ double crank_harmonic_amplitude(std::span<const double> t_s, std::span<const dou
   return std::hypot(c(2), c(3));
 }
 
+std::vector<double> remove_crank_ripple(std::span<const double> angle_rad, std::span<const double> y,
+                                        int window, int harmonics, double transient_change) {
+  if (harmonics < 1) throw std::invalid_argument(fmt::format("harmonics = {} must be >= 1", harmonics));
+  const std::size_t n = std::min(angle_rad.size(), y.size());
+  std::vector<double> out(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n));
+  if (n < static_cast<std::size_t>(4 * harmonics + 8)) return out;
+  Eigen::MatrixXd Phi(static_cast<Eigen::Index>(n), 2 * harmonics);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int h = 1; h <= harmonics; ++h) {
+      Phi(static_cast<Eigen::Index>(k), 2 * h - 2) = std::cos(h * angle_rad[k]);
+      Phi(static_cast<Eigen::Index>(k), 2 * h - 1) = std::sin(h * angle_rad[k]);
+    }
+  }
+  // The slow part is estimated by a moving average of y minus the current ripple estimate;
+  // a few rounds remove the bias from the average's leakage of the ripple. Samples where
+  // the slow part moves by more than transient_change within a window (steps) are left
+  // out of the fit: there the average's error would look like ripple.
+  Eigen::VectorXd ripple = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  std::vector<double> deripple(n);
+  const std::ptrdiff_t half = window / 2;
+  for (int round = 0; round < 4; ++round) {
+    for (std::size_t k = 0; k < n; ++k) deripple[k] = y[k] - ripple(static_cast<Eigen::Index>(k));
+    const std::vector<double> base = centred_moving_average(deripple, window);
+    std::vector<Eigen::Index> rows;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t lo = k >= static_cast<std::size_t>(half) ? k - half : 0;
+      const std::size_t hi = std::min(n - 1, k + static_cast<std::size_t>(half));
+      if (std::abs(base[hi] - base[lo]) <= transient_change) rows.push_back(static_cast<Eigen::Index>(k));
+    }
+    if (rows.size() < static_cast<std::size_t>(4 * harmonics + 8)) break;
+    Eigen::MatrixXd P(static_cast<Eigen::Index>(rows.size()), 2 * harmonics);
+    Eigen::VectorXd r(static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      P.row(static_cast<Eigen::Index>(i)) = Phi.row(rows[i]);
+      r(static_cast<Eigen::Index>(i)) = y[static_cast<std::size_t>(rows[i])] - base[static_cast<std::size_t>(rows[i])];
+    }
+    const Eigen::VectorXd c = P.colPivHouseholderQr().solve(r);
+    ripple = Phi * c;
+  }
+  for (std::size_t k = 0; k < n; ++k) out[k] = y[k] - ripple(static_cast<Eigen::Index>(k));
+  return out;
+}
+
 double rms_difference(std::span<const double> a, std::span<const double> b, std::size_t first,
                       std::size_t last) {
   last = std::min({last, a.size(), b.size()});

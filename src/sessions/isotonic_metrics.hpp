@@ -22,6 +22,15 @@ namespace fesctl::sessions {
 /// Centred moving average of odd length n (shrinks at the ends). n = 1 copies.
 std::vector<double> centred_moving_average(std::span<const double> y, int n);
 
+/// y with its intra-cycle ripple removed without smoothing the slow part: the first
+/// `harmonics` crank-angle harmonics of y - MA(y) (MA over `window` samples, about one
+/// revolution) are fitted by least squares over the whole record -- leaving out samples
+/// where the slow part changes by more than transient_change within one window (steps) --
+/// and subtracted. Unlike a moving average this does not stretch a step, so rise times
+/// stay unbiased.
+std::vector<double> remove_crank_ripple(std::span<const double> angle_rad, std::span<const double> y,
+                                        int window, int harmonics = 2, double transient_change = 1.0);
+
 /// 10-90 % rise time of y after a step at t_step_s from level y0 to y1, searched until
 /// t_end_s; NaN when the 90 % level is not reached.
 double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, double t_step_s,

@@ -59,6 +59,25 @@ TEST(CrankHarmonic, RecoversTheRippleAmplitudeUnderTrendAndNoise) {
   EXPECT_NEAR(crank_harmonic_amplitude(t, theta, second, 0, y.size(), 2), 1.2, 1e-9);
 }
 
+TEST(RemoveCrankRipple, TakesTheHarmonicsOutAndLeavesTheStep) {
+  // a 20 rpm step at t = 10 s with 2 cos(theta) + 0.7 sin(2 theta) on top
+  std::vector<double> theta, y, clean;
+  double th = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    const double t = 0.05 * k;
+    const double v = t < 10.0 ? 40.0 : 60.0;
+    theta.push_back(std::fmod(th, 2 * M_PI));
+    clean.push_back(v);
+    y.push_back(v + 2.0 * std::cos(th) + 0.7 * std::sin(2.0 * th));
+    th += v * 2 * M_PI / 60.0 * 0.05;
+  }
+  const std::vector<double> r = remove_crank_ripple(theta, y, 25, 2);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.size(); ++k) worst = std::max(worst, std::abs(r[k] - clean[k]));
+  EXPECT_LT(worst, 0.05);
+  EXPECT_THROW(remove_crank_ripple(theta, y, 25, 0), std::invalid_argument);
+}
+
 TEST(Metrics, MovingAverageRmsAndIndex) {
   const std::vector<double> y = {1, 2, 3, 4, 5};
   const std::vector<double> m = centred_moving_average(y, 3);

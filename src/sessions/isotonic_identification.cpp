@@ -1,0 +1,97 @@
+#include "sessions/isotonic_identification.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "ident/dataset.hpp"
+#include "ident/delay.hpp"
+#include "ident/order_selection.hpp"
+#include "ident/preprocess.hpp"
+#include "ident/validation.hpp"
+#include "sessions/isotonic_metrics.hpp"
+
+namespace fesctl::sessions {
+
+IdentificationResult identify_cadence_model(const TestRecord& prbs, const IsotonicConfig& config) {
+  const double Ts = config.Ts_s();
+  if (!prbs.loop.completed()) {
+    throw std::runtime_error(fmt::format("Test PRBS did not complete (stopped: {} at {:.2f} s)",
+                                         runtime::to_string(prbs.loop.stop_reason), prbs.loop.stop_time_s));
+  }
+  const std::size_t first = index_at(prbs.t_s, config.prbs.trim_start_s);
+  // the last tick is the end-of-test stop (pulse width 0): leave it out
+  const std::size_t last = prbs.t_s.size() - 1;
+  if (last <= first + 100) throw std::runtime_error("Test PRBS is too short to identify a model");
+  IdentificationResult r;
+  r.t_s.assign(prbs.t_s.begin() + first, prbs.t_s.begin() + last);
+  r.u_us.assign(prbs.pulse_width_us.begin() + first, prbs.pulse_width_us.begin() + last);
+  r.y_rpm.assign(prbs.cadence_rpm.begin() + first, prbs.cadence_rpm.begin() + last);
+
+  const ident::Dataset raw(r.u_us, r.y_rpm, Ts, {"pulse_width", "us"}, {"cadence", "rpm"});
+  const ident::DetrendedDataset d = ident::detrend(raw, ident::Detrend::linear);
+
+  ident::DelayOptions delay_opt;
+  delay_opt.max_delay = config.identification.max_delay;
+  const ident::DelayEstimate delay = ident::estimate_delay(d.data, delay_opt);
+  r.nk = delay.nk;
+  r.delay_correlation = delay.correlation;
+  r.delay_bound = delay.bound;
+
+  const auto [estimation, validation] = d.data.split(0.3);
+  ident::OrderSearch search;
+  search.structure = ident::ModelStructure::oe;
+  for (int na = 1; na <= config.identification.max_den_order; ++na) {
+    ident::ModelOrders o;
+    o.nf = na;
+    o.nb = config.identification.num_coeffs - 1;
+    o.nk = r.nk;
+    search.candidates.push_back(o);
+  }
+  const ident::OrderComparison cmp = ident::compare_orders(estimation, validation, search);
+
+  const std::size_t N = d.data.size();
+  for (int na = 1; na <= config.identification.max_den_order; ++na) {
+    const auto it = std::find_if(cmp.ranked.begin(), cmp.ranked.end(),
+                                 [&](const ident::RankedCandidate& c) { return c.orders.nf == na; });
+    if (it == cmp.ranked.end()) continue;
+    CandidateModel c;
+    c.den_degree = na;
+    c.nb = it->orders.nb;
+    c.nk = it->orders.nk;
+    c.B = it->estimate.model.B.coeffs();
+    c.F = it->estimate.model.F.coeffs();
+    c.fit_validation_percent = it->validation.fit_percent;
+    c.fit_estimation_percent = it->estimate.fit_percent;
+    // Bild 9: the deterministic model response to the whole record, trend restored
+    const std::vector<double> x = it->estimate.model.simulate(d.data.u());
+    c.response.resize(N);
+    for (std::size_t k = 0; k < N; ++k) c.response[k] = x[k] + d.output_trend.at(static_cast<double>(k));
+    r.candidates.push_back(std::move(c));
+  }
+  if (r.candidates.empty()) throw std::runtime_error("no candidate model could be estimated");
+  const int best_na = cmp.ranked.front().orders.nf;
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    if (r.candidates[i].den_degree == best_na) r.chosen = i;
+  }
+  const CandidateModel& m = r.candidates[r.chosen];
+  r.plant = model::TransferFunction(poly::Polynomial(m.B), poly::Polynomial(m.F), m.nk, Ts);
+  if (!r.plant.is_stable()) {
+    throw std::runtime_error(fmt::format("the identified model (deg F = {}) is unstable", m.den_degree));
+  }
+  r.dc_gain_rpm_per_us = r.plant.dc_gain();
+  double slowest = 0.0;
+  for (const poly::Complex& p : r.plant.poles()) slowest = std::max(slowest, std::abs(p));
+  r.time_constant_s = slowest > 0.0 ? -Ts / std::log(slowest) : 0.0;
+  const int n_step = static_cast<int>(std::min(20000.0, std::max(200.0, 12.0 * r.time_constant_s / Ts)));
+  const std::vector<double> step = r.plant.step_response(n_step);
+  std::vector<double> t(step.size());
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<double>(k) * Ts;
+  r.rise_time_s = rise_time_10_90(t, step, 0.0, 0.0, r.dc_gain_rpm_per_us, t.back());
+  return r;
+}
+
+}  // namespace fesctl::sessions
