@@ -182,6 +182,8 @@ Dataset dataset_from_csv_text(const std::string& text, const CsvColumns& columns
             source_name, table.line_numbers[k], columns.time, t[k], t[k - 1], dt, Ts));
       }
     }
+    // Uniform: the mean step is the most accurate sample time (printed stamps are rounded).
+    if (!columns.Ts_s) Ts = (t.back() - t.front()) / static_cast<double>(n - 1);
   } else if (columns.Ts_s) {
     Ts = *columns.Ts_s;
   } else {
