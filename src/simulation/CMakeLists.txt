@@ -1,0 +1,1 @@
+fesctl_module(NAME simulation DEPS fesctl::plants fesctl::devices)
