@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -147,6 +148,34 @@ TEST(Rst, AntiWindupUnderSaturation) {
     umax = std::max(umax, u1);
   }
   EXPECT_GT(aw.saturation_count(), 0u);
+  // The recorded signals satisfy (2.76) at every sample, saturated or not.
+  {
+    Rst c(des.rst);
+    Plant p(m1());
+    std::vector<double> rr, yy, uu, vv;
+    for (std::size_t k = 0; k < 600; ++k) {
+      const double y = p.output();
+      const double u = c.step(60.0, y);
+      p.advance(y, u);
+      rr.push_back(60.0);
+      yy.push_back(y);
+      uu.push_back(u);
+      vv.push_back(c.unsaturated_output());
+    }
+    const auto& P = des.rst;
+    auto at = [](const std::vector<double>& x, std::size_t k, int i) {
+      return static_cast<int>(k) - i >= 0 ? x[k - static_cast<std::size_t>(i)] : 0.0;
+    };
+    for (std::size_t k = 0; k < rr.size(); ++k) {
+      double lhs = 0.0, rhs = 0.0;
+      for (int i = 0; i < P.A_aw.size(); ++i) lhs += P.A_aw[i] * at(vv, k, i);
+      for (int i = 0; i < P.T.size(); ++i) rhs += P.T[i] * at(rr, k, i);
+      for (int i = 0; i < P.S.size(); ++i) rhs -= P.S[i] * at(yy, k, i);
+      for (int i = 1; i < std::max(P.A_aw.size(), P.R.size()); ++i) rhs += (P.A_aw[i] - P.R[i]) * at(uu, k, i);
+      ASSERT_NEAR(lhs, rhs, 1e-9 * std::max(1.0, std::abs(lhs))) << "k = " << k;
+      ASSERT_EQ(uu[k], std::clamp(vv[k], 0.0, 300.0));
+    }
+  }
   EXPECT_GE(umin, 0.0);
   EXPECT_LE(umax, 300.0);
   // Anti-windup (2.76): little overshoot; the windup controller overshoots far more.
@@ -154,6 +183,52 @@ TEST(Rst, AntiWindupUnderSaturation) {
   EXPECT_GT(y2max - 60.0, 3.0 * (y1max - 60.0));
   // Both settle at the reference (integral action).
   EXPECT_NEAR(p1.output(), 60.0, 1e-3);
+}
+
+TEST(Rst, RepetitivePluginRejectsThePeriodicDisturbanceAsAnalysed) {
+  // Thesis §5.7 motor cadence controller with the plug-in (N = 75, k_r = 0.2, Q = fir3) run by
+  // the run-time Rst against the plant (5.34) with a periodic output disturbance; the number
+  // of periods until the ripple stays below 10 % of the feedback-only ripple must equal the
+  // design's analysis (same linear loop, computed there by filtering with S).
+  const model::TransferFunction motor(poly::Polynomial{0.3217}, poly::Polynomial{1.0, -0.4576}, 3, 0.02);
+  design::DesignSpec s;
+  s.method = design::Method::pole_placement;
+  s.Sd = {design::WeightingFactor::nyquist()};
+  s.separation = design::Separation::incomplete;
+  s.reference_rise_time_s = 0.10;
+  s.observer_rise_time_s = 0.08;
+  s.repetitive = design::RepetitiveSpec{};
+  s.repetitive->period_samples = 75;
+  s.repetitive->gain = 0.2;
+  s.repetitive->q_filter = design::QFilter::fir3;
+  const design::Design d = design::design_controller(motor, s);
+  ASSERT_TRUE(d.analysis->periods_to_10pct);
+  const int N = 75, periods = 200;
+  std::vector<double> r(static_cast<std::size_t>(N * periods), 0.0), dist(r.size());
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const double ph = 2.0 * 3.141592653589793 * static_cast<double>(k % N) / N;
+    dist[k] = std::sin(ph) + 0.5 * std::sin(2.0 * ph + 1.0);
+  }
+  Rst with_plugin(d.rst), feedback_only(d.feedback_rst);
+  const LoopRun a = simulate(motor, with_plugin, r, dist);
+  const LoopRun b = simulate(motor, feedback_only, r, dist);
+  auto rms = [&](const std::vector<double>& y, int p) {
+    double acc = 0.0;
+    for (int k = p * N; k < (p + 1) * N; ++k) acc += y[static_cast<std::size_t>(k)] * y[static_cast<std::size_t>(k)];
+    return std::sqrt(acc / N);
+  };
+  const double baseline = rms(b.y, periods - 1);
+  int first = -1;
+  for (int p = 0; p < periods; ++p) {
+    if (rms(a.y, p) <= 0.1 * baseline) {
+      if (first < 0) first = p + 1;
+    } else {
+      first = -1;
+    }
+  }
+  EXPECT_EQ(first, *d.analysis->periods_to_10pct);
+  // Q = (q + 2 + q^-1)/4 trades a small steady residual (|Q| < 1 above w = 0) for robustness.
+  EXPECT_LT(rms(a.y, periods - 1), 0.05 * baseline);
 }
 
 TEST(Rst, SaturationBoundsAndLinearAgreementWhileUnsaturated) {

@@ -104,7 +104,10 @@ Margins ClosedLoop::margins(int grid_points) const {
         m.phase_deg = pm_deg;
         m.w_gain_crossover_rad_s = wc;
       }
-      m.delay_s = std::min(m.delay_s, pm > 0 ? pm / wc : 0.0);
+      // Delay margin: the extra lag that brings L(w_gc) onto -1, (pi + arg L) mod 2 pi, over w_gc.
+      double lag = std::fmod(kPi + std::arg(loop(wc)), 2.0 * kPi);
+      if (lag < 0) lag += 2.0 * kPi;
+      m.delay_s = std::min(m.delay_s, lag / wc);
     }
   }
   // A loop that is real and negative exactly at the Nyquist frequency crosses there.

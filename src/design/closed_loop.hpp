@@ -11,8 +11,10 @@
 //   Tr = q^-nk B T / P     reference -> y
 //   L  = q^-nk B S / (A R) loop transfer function                           (2.15)
 // Margins (2.16)-(2.20): gain margin 1/|L(w180)| (the smallest over all phase crossovers),
-// phase margin pi + arg L(w_gc) (smallest over all gain crossovers), delay margin
-// phi_m / w_gc, and s_m = max |S| (design goal s_m < 2, giving g_m >= 2, phi_m >= 29 deg).
+// phase margin pi + arg L(w_gc) wrapped into (-180, 180] deg (smallest over all gain
+// crossovers; negative when L(w_gc) lies in the upper half plane, i.e. |phi_m| of phase lead
+// reaches -1), delay margin min over w_gc of ((pi + arg L) mod 2 pi)/w_gc — the extra delay that
+// brings L onto -1 — and s_m = max |S| (design goal s_m < 2, giving g_m >= 2, phi_m >= 29 deg).
 #include <optional>
 #include <vector>
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -164,6 +165,26 @@ Analysis analyze(const Design& d) {
     if (a.stable) a.periods_to_10pct = periods_to_10pct(d.plant, d.feedback_rst, d.rst, d.repetitive->spec.period_samples);
   }
   return a;
+}
+
+std::vector<std::string> margin_violations(const Analysis& a, const MarginRequirements& req) {
+  std::vector<std::string> out;
+  auto fmt = [](const char* what, double v, const char* op, double limit) {
+    std::ostringstream os;
+    os << what << " = " << v << " " << op << " " << limit;
+    return os.str();
+  };
+  if (!a.stable) out.push_back("closed loop is unstable (max |pole| = " + std::to_string(spectral_radius(a.closed_loop_poles)) + ")");
+  const double sm = std::max(a.margins.max_sensitivity, a.max_sensitivity_with_repetitive.value_or(0.0));
+  if (!(sm < req.max_sensitivity)) out.push_back(fmt("max|S|", sm, ">=", req.max_sensitivity));
+  if (!(a.margins.gain >= req.min_gain_margin)) out.push_back(fmt("gain margin", a.margins.gain, "<", req.min_gain_margin));
+  if (!(a.margins.phase_deg >= req.min_phase_margin_deg))
+    out.push_back(fmt("phase margin (deg)", a.margins.phase_deg, "<", req.min_phase_margin_deg));
+  if (!(a.margins.delay_s >= req.min_delay_margin_s))
+    out.push_back(fmt("delay margin (s)", a.margins.delay_s, "<", req.min_delay_margin_s));
+  if (req.require_repetitive_stability && a.repetitive_stability && !a.repetitive_stability->stable)
+    out.push_back(fmt("repetitive stability ratio (2.68)", a.repetitive_stability->worst_ratio, ">=", 1.0));
+  return out;
 }
 
 Design design_controller(const model::TransferFunction& plant, const DesignSpec& spec) {

@@ -15,6 +15,7 @@
 //     windup observer A_aw, then the optional plug-in repetitive controller (2.66) and
 //     (2.73)-(2.75).
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "design/closed_loop.hpp"
@@ -67,6 +68,21 @@ struct Design {
   poly::Polynomial R0() const;
   poly::Polynomial S0() const;
 };
+
+/// Robustness requirements a session checks before it closes the loop. The defaults are the
+/// thesis' design goal s_m = max|S| < 2, which guarantees g_m >= 2 and phi_m >= 29 deg
+/// (2.20)-(2.22).
+struct MarginRequirements {
+  double max_sensitivity = 2.0;
+  double min_gain_margin = 2.0;
+  double min_phase_margin_deg = 29.0;
+  double min_delay_margin_s = 0.0;
+  bool require_repetitive_stability = true;  ///< (2.68) when a plug-in is present
+};
+
+/// Empty when the analysed design meets the requirements (and is stable); otherwise one
+/// message per violated requirement naming the value, e.g. "max|S| = 2.31 >= 2".
+std::vector<std::string> margin_violations(const Analysis& a, const MarginRequirements& req = {});
 
 /// Design and analyse. Throws std::invalid_argument (or LqgConditionError,
 /// poly::NotCoprimeError) naming the failing value or condition.

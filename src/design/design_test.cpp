@@ -176,6 +176,25 @@ TEST(DesignLqg, CancellingTheWellDampedPoleKeepsEquations) {
   EXPECT_TRUE(d.analysis->stable);
 }
 
+TEST(MarginViolations, ThesisGoalSmBelowTwo) {
+  const Design m1 = design_controller(m1_plant(), m1_spec());
+  EXPECT_TRUE(margin_violations(*m1.analysis).empty());
+  // Dead-beat knee design (Ā_cl = 1, A+ = A): (1 - q^-1)(1 + r̄_1 q^-1) + s̄_0 b q^-2 = 1 gives
+  // r̄_1 = 1 (hand), so S = Ā R̄ = 1 - q^-2 with max |S| = 2 at w = pi/(2 Ts): s_m < 2 fails.
+  DesignSpec s = knee_spec(2);
+  s.reference_rise_time_s = 0.15;
+  s.closed_loop_rise_time_s = 0.0;
+  const Design fast = design_controller(knee_plant(), s);
+  EXPECT_NEAR(fast.analysis->margins.max_sensitivity, 2.0, 1e-9);
+  EXPECT_NEAR(fast.analysis->margins.w_max_sensitivity_rad_s, std::numbers::pi / 0.2, 1e-4);
+  const std::vector<std::string> v = margin_violations(*fast.analysis);
+  ASSERT_FALSE(v.empty());
+  EXPECT_NE(v.front().find("max|S|"), std::string::npos) << v.front();
+  MarginRequirements strict;
+  strict.min_phase_margin_deg = 80.0;
+  EXPECT_FALSE(margin_violations(*m1.analysis, strict).empty());
+}
+
 TEST(DesignSpecValidation, NamesTheField) {
   DesignSpec s = m1_spec();
   s.rho = -1.0;
