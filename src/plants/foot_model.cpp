@@ -23,6 +23,8 @@ void FootParameters::validate() const {
           recruitment_threshold, "in [0, 1)");
   require(recruitment_saturation > recruitment_threshold, "recruitment_saturation",
           recruitment_saturation, "> recruitment_threshold");
+  require(recruitment_sigmoid >= 0.0 && recruitment_sigmoid <= 1.0, "recruitment_sigmoid",
+          recruitment_sigmoid, "in [0, 1]");
   require(activation_delay_samples >= 0 && activation_delay_samples <= 100,
           "activation_delay_samples", activation_delay_samples, "in [0, 100]");
   require(activation_time_constant_s > 0.0, "activation_time_constant_s",
@@ -60,10 +62,12 @@ void VirtualFoot::begin_stride() {
 
 double VirtualFoot::step(double u) {
   const double u_clipped = std::isfinite(u) ? std::clamp(u, 0.0, 1.0) : 0.0;
-  const double recruited =
-      std::clamp((u_clipped - p_.recruitment_threshold) /
-                     (p_.recruitment_saturation - p_.recruitment_threshold),
-                 0.0, 1.0);
+  const double z = std::clamp((u_clipped - p_.recruitment_threshold) /
+                                  (p_.recruitment_saturation - p_.recruitment_threshold),
+                              0.0, 1.0);
+  // Recruitment: a blend of the linear ramp and the S-shaped smoothstep z^2 (3 - 2z).
+  const double sigmoid = p_.recruitment_sigmoid;
+  const double recruited = (1.0 - sigmoid) * z + sigmoid * z * z * (3.0 - 2.0 * z);
   // Delay line: the value written now comes out activation_delay_samples periods later.
   delay_line_[delay_head_] = recruited;
   delay_head_ = (delay_head_ + 1) % delay_line_.size();

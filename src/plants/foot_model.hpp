@@ -5,7 +5,8 @@
 // and the foot pitch angle seen by an inertial sensor, normalised to [0, 1].
 //
 // Per stimulation period (Ts = 20 ms), integrated with `substeps` explicit steps:
-//   recruitment   rho(u) = clamp((u - u_thr)/(u_sat - u_thr), 0, 1)
+//   recruitment   z = clamp((u - u_thr)/(u_sat - u_thr), 0, 1),
+//                 rho = (1 - sigma) z + sigma z^2 (3 - 2 z)   (sigma: S-shape, steepest mid-range)
 //   delay         rho is applied activation_delay_samples periods later
 //   activation    a'  = (rho_delayed - a)/tau_act
 //   fatigue       f'  = -a f/tau_fat + (1 - f)/tau_rec                (slow drift, Bild 7)
@@ -15,8 +16,11 @@
 // natural frequency and damping, and a viscoelastic (Maxwell) element kappa/tau_creep.
 // A step in activation first moves the foot to g/(1+kappa) and then creeps to g with
 // time constant tau_creep (1 + kappa): with the default numbers this is close to the
-// identified model (7), q^-10 (1.0494 - 1.0174 q^-1)/(1 - 0.9816 q^-1): fast gain 1.04,
-// static gain 1.74, slow pole exp(-0.02 / 1.08 s) = 0.9816, delay 8 + ~2 periods.
+// identified model (7), q^-10 (1.0494 - 1.0174 q^-1)/(1 - 0.9816 q^-1): fast to static
+// gain ratio 1/1.678, slow pole exp(-0.02 / 1.08 s) = 0.9816, delay 7 + ~2-3 periods of
+// activation and ankle lag. An output-error fit of a first-order model with delay to
+// typical profiles (the session's identification) gives
+// q^-10 (1.007 - 0.981 q^-1)/(1 - 0.985 q^-1) for seed 1.
 // Stride-to-stride variability: each stride draws a muscle gain factor s ~ N(1, sd) and
 // a sensor offset; the measurement adds white noise. All randomness comes from one
 // member generator seeded by `seed`, so a copy of the foot reproduces the same future.
@@ -30,12 +34,13 @@ struct FootParameters {
   int substeps = 10;
   double recruitment_threshold = 0.08;   ///< normalised pulse width
   double recruitment_saturation = 0.95;  ///< normalised pulse width
-  int activation_delay_samples = 8;
-  double activation_time_constant_s = 0.03;
-  double muscle_gain = 1.51;              ///< static normalised angle per unit activation
+  double recruitment_sigmoid = 0.0;      ///< 0: linear ramp, 1: S-shaped (smoothstep)
+  int activation_delay_samples = 7;
+  double activation_time_constant_s = 0.02;
+  double muscle_gain = 1.75;              ///< static normalised angle per unit activation
   double creep_ratio = 0.678;             ///< kappa
   double creep_time_constant_s = 0.642;   ///< tau_creep
-  double ankle_natural_frequency_hz = 4.0;
+  double ankle_natural_frequency_hz = 6.0;
   double ankle_damping_ratio = 0.9;
   double fatigue_time_constant_s = 400.0;
   double recovery_time_constant_s = 800.0;

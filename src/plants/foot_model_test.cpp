@@ -25,18 +25,18 @@ std::vector<double> step_response(VirtualFoot& foot, double u, int samples) {
 }
 
 TEST(VirtualFoot, StepResponseIsCloseToTheIdentifiedModel) {
-  // (7): q^-10 (1.0494 - 1.0174 q^-1)/(1 - 0.9816 q^-1) has fast gain ~1.04 (after the
-  // delay) and static gain 0.032/0.0184 = 1.739 per unit input. Hand for the foot: the
-  // recruitment slope is 1/(0.95 - 0.08) = 1.1494, so a step to u = 0.5 (rho = 0.4828)
-  // settles at 1.51 * 0.4828 = 0.7289 and first reaches 0.7289/1.678 = 0.4344.
+  // (7): q^-10 (1.0494 - 1.0174 q^-1)/(1 - 0.9816 q^-1) jumps to 1.0494 after the delay
+  // and creeps to 0.032/0.0184 = 1.739, ratio 1.657. Hand for the foot: the recruitment
+  // slope is 1/(0.95 - 0.08) = 1.1494, so a step to u = 0.5 (rho = 0.4828) settles at
+  // 1.75 * 0.4828 = 0.8448 and first reaches 0.8448/1.678 = 0.5035.
   VirtualFoot foot(deterministic());
   foot.begin_stride();
   const std::vector<double> y = step_response(foot, 0.5, 500);
-  for (int k = 0; k < 8; ++k) EXPECT_EQ(y[static_cast<std::size_t>(k)], 0.0) << k;  // delay
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(y[static_cast<std::size_t>(k)], 0.0) << k;  // delay
   EXPECT_GT(y[12], 0.2);
-  EXPECT_NEAR(y[499], 1.51 * (0.5 - 0.08) / 0.87, 2e-3);
+  EXPECT_NEAR(y[499], 1.75 * (0.5 - 0.08) / 0.87, 2e-3);
   // The plateau after the fast rise (~0.2 s) is near the fast gain ...
-  EXPECT_NEAR(y[20], 0.4344, 0.06);
+  EXPECT_NEAR(y[20], 0.5035, 0.06);
   // ... and the remainder creeps with time constant ~1.08 s (pole 0.9816 per 20 ms): after
   // 54 samples about 1/e of the gap is left.
   const double gap0 = y[499] - y[25], gap54 = y[499] - y[25 + 54];
@@ -111,6 +111,28 @@ TEST(VirtualFoot, ParametersAreValidatedByName) {
   p = FootParameters{};
   p.substeps = 1;
   EXPECT_THROW(VirtualFoot{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fesctl::plants
+
+namespace fesctl::plants {
+namespace {
+
+TEST(VirtualFoot, SigmoidRecruitmentIsTheSmoothstepBlend) {
+  // Hand: with sigma = 1, u = u_thr + 0.25 (u_sat - u_thr) recruits 0.25^2 (3 - 0.5) =
+  // 0.15625 instead of 0.25; the static angle scales the same way.
+  FootParameters p = deterministic();
+  FootParameters q = p;
+  q.recruitment_sigmoid = 1.0;
+  const double u = 0.08 + 0.25 * 0.87;
+  VirtualFoot linear(p), sigmoid(q);
+  const double y_linear = step_response(linear, u, 600).back();
+  const double y_sigmoid = step_response(sigmoid, u, 600).back();
+  EXPECT_NEAR(y_sigmoid / y_linear, 0.15625 / 0.25, 1e-3);
+  FootParameters bad = p;
+  bad.recruitment_sigmoid = 1.5;
+  EXPECT_THROW(VirtualFoot{bad}, std::invalid_argument);
 }
 
 }  // namespace

@@ -39,6 +39,8 @@ void DropFootConfig::validate() const {
     bad("identification.level_max", id.level_max, "need 0 <= level_min <= level_max <= 1");
   if (!(id.excitation >= 0.0 && id.excitation <= 0.5))
     bad("identification.excitation", id.excitation, "must be in [0, 0.5]");
+  if (id.method != "oe" && id.method != "arx")
+    throw std::invalid_argument("identification.method = \"" + id.method + "\": must be oe or arx");
   if (id.na < 1 || id.na > 5) bad("identification.na", id.na, "must be in [1, 5]");
   if (id.nb < 0 || id.nb > 5) bad("identification.nb", id.nb, "must be in [0, 5]");
   if (id.nk_min < 0 || id.nk_max < id.nk_min || id.nk_max > 40)
@@ -93,6 +95,7 @@ DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::s
   f.substeps = to_int(ft, "substeps", f.substeps);
   f.recruitment_threshold = ft.number("recruitment_threshold", f.recruitment_threshold);
   f.recruitment_saturation = ft.number("recruitment_saturation", f.recruitment_saturation);
+  f.recruitment_sigmoid = ft.number("recruitment_sigmoid", f.recruitment_sigmoid);
   f.activation_delay_samples = to_int(ft, "activation_delay_samples", f.activation_delay_samples);
   f.activation_time_constant_s = ft.number("activation_time_constant_s", f.activation_time_constant_s);
   f.muscle_gain = ft.number("muscle_gain", f.muscle_gain);
@@ -130,6 +133,7 @@ DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::s
   i.level_min = id.number("level_min", i.level_min);
   i.level_max = id.number("level_max", i.level_max);
   i.excitation = id.number("excitation", i.excitation);
+  i.method = id.string("method", i.method);
   i.na = to_int(id, "na", i.na);
   i.nb = to_int(id, "nb", i.nb);
   i.nk_min = to_int(id, "nk_min", i.nk_min);

@@ -32,7 +32,9 @@ struct DropFootIdentification {
   double level_min = 0.3;    ///< their trapezoid levels span [level_min, level_max]
   double level_max = 0.7;
   double excitation = 0.06;  ///< +- random steps on top (held 3 samples)
-  int na = 1;                ///< ARX orders of (7): first order ...
+  /// oe: output error (simulation error, suits the lifted model P); arx: least squares.
+  std::string method = "oe";
+  int na = 1;                ///< orders of (7): first-order denominator (A or F) ...
   int nb = 1;                ///< ... with b_0, b_1 ...
   int nk_min = 6;            ///< ... and a delay searched in [nk_min, nk_max]
   int nk_max = 14;

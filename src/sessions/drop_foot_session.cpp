@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "ident/arx.hpp"
+#include "ident/pem.hpp"
 #include "ident/dataset.hpp"
 #include "ilc/convergence.hpp"
 #include "ilc/learner.hpp"
@@ -87,14 +88,20 @@ DropFootIdentified identify(plants::VirtualFoot& foot, const DropFootConfig& c, 
   double best_loss = std::numeric_limits<double>::infinity();
   for (int nk = id.nk_min; nk <= id.nk_max; ++nk) {
     ident::ModelOrders orders;
-    orders.na = id.na;
     orders.nb = id.nb;
     orders.nk = nk;
-    const ident::Estimate e = ident::arx(data, orders);
+    ident::Estimate e;
+    if (id.method == "arx") {
+      orders.na = id.na;
+      e = ident::arx(data, orders);
+    } else {
+      orders.nf = id.na;
+      e = ident::oe(data, orders);
+    }
     if (e.loss < best_loss) {
       best_loss = e.loss;
       best.num = e.model.B.coeffs();
-      best.den = e.model.A.coeffs();
+      best.den = id.method == "arx" ? e.model.A.coeffs() : e.model.F.coeffs();
       best.nk = nk;
       best.fit_percent = e.fit_percent;
     }
@@ -184,7 +191,9 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config) {
     s.stride = j;
     const Eigen::VectorXd& u = learner.profile();
     s.profile.assign(u.data(), u.data() + n);
-    const auto profile_at = [&](int i) { return i < n ? u(i) : 0.0; };  // u_j(i + 1)
+    // u_j(i + 1) = u(i + 1 - phi). The window ends phi samples before the swing does; the
+    // last value is held until heel strike, since the real delay may be shorter than phi.
+    const auto profile_at = [&](int i) { return i < n ? u(i) : u(n - 1); };
     foot.begin_stride();
     const int stance = std::max(samples_of(c.swing.stance_s + jitter(rng), Ts), phi);
     for (int k = 0; k < stance - phi; ++k) foot.step(0.0);

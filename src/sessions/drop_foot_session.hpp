@@ -10,7 +10,8 @@
 //  3. learning: strides of stance (no stimulation, except the phase-lead samples of the
 //     profile just before toe-off) and swing phase of at most n_bar samples; the swing
 //     ends at the first sample below the toe-contact curve c(k) (§3), and the learner gets
-//     the n_j samples measured up to there (1). The simulation also runs a copy of the foot
+//     the n_j samples measured up to there (1). The profile window u(1-phi)..u(n_bar-phi)
+//     ends phi samples before the swing; its last value is held until the swing ends. The simulation also runs a copy of the foot
 //     through the whole swing without abort, which gives the max-pass-length error.
 #include <string>
 #include <vector>
