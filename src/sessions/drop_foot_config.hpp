@@ -22,9 +22,9 @@ struct DropFootSwing {
 /// window (phase lead samples before the swing), holds `level`, ramps down over fall_s
 /// at its end.
 struct TrapezoidProfile {
-  double level = 0.3;
+  double level = 0.2;
   double rise_s = 0.2;
-  double fall_s = 0.1;
+  double fall_s = 0.0;
 };
 
 struct DropFootIdentification {
@@ -49,7 +49,9 @@ struct DropFootLearning {
   std::string q_filter = "butterworth";       ///< butterworth | identity
   int q_order = 2;
   double q_cutoff_hz = 5.0;
-  std::string q_edge = "truncated";           ///< truncated | row_normalised
+  /// row_normalised (default): unit DC gain in every row; truncated: the plain symmetric
+  /// Toeplitz Q of §4, whose edge rows shrink the profile ends by ~40 % every pass.
+  std::string q_edge = "row_normalised";
   double high_angle_weight = 1.0;             ///< §6 asymmetric law; 1 = linear law (1)
 };
 

@@ -68,8 +68,10 @@ DropFootIdentified identify(plants::VirtualFoot& foot, const DropFootConfig& c, 
     const double level =
         id.profiles == 1 ? id.level_min
                          : id.level_min + (id.level_max - id.level_min) * p / (id.profiles - 1.0);
-    TrapezoidProfile shape;
+    TrapezoidProfile shape;  // typical profile: 0.2 s rise, 0.1 s fall
     shape.level = level;
+    shape.rise_s = 0.2;
+    shape.fall_s = 0.1;
     std::vector<double> u = trapezoid(shape, n, Ts);
     double offset = 0.0;
     for (int i = 0; i < n; ++i) {

@@ -35,7 +35,7 @@ TEST(DropFootSession, IdentifiesAModelCloseToTheSeedModel) {
   // Seed model (7): q^-10 (1.0494 - 1.0174 q^-1)/(1 - 0.9816 q^-1). The virtual foot was
   // built to be near it; the output-error fit of the same structure must find the delay,
   // the slow pole and the fast gain.
-  const DropFootResult r = run_with(0.6, 0.3, 1);
+  const DropFootResult r = run_with(0.6, 0.2, 1);
   EXPECT_EQ(r.model.nk, 10);
   ASSERT_EQ(r.model.den.size(), 2u);
   EXPECT_NEAR(-r.model.den[1], 0.9816, 0.01);
@@ -47,31 +47,33 @@ TEST(DropFootSession, IdentifiesAModelCloseToTheSeedModel) {
 }
 
 TEST(DropFootSession, ModerateGainReachesTheFullPassLengthWithinAFewStrides) {
-  // §5: lambda in [0.3, 0.7] from a somewhat too low first profile: the first swing ends
-  // early and the full pass length is reached within a few strides (Bild 7 left/middle;
-  // the paper: two to three learning steps at lambda = 0.6).
+  // §5: lambda in [0.3, 0.7] from a too low first profile: the first swings end early and
+  // the full pass length is reached within a few strides (Bild 7 left: three aborted
+  // swings at lambda = 0.6).
   for (double lambda : {0.3, 0.5, 0.6, 0.7}) {
-    const DropFootResult r = run_with(lambda, 0.3, 8);
-    EXPECT_LT(r.strides.front().pass_length, r.full_pass_length) << lambda;
-    EXPECT_GE(r.first_full_stride(), 2) << lambda;
-    EXPECT_LE(r.first_full_stride(), lambda < 0.4 ? 8 : 4) << lambda;
-    EXPECT_LT(r.strides.back().error_l1_mpl, 0.3 * r.strides.front().error_l1_mpl) << lambda;
+    const DropFootResult r = run_with(lambda, 0.2, 8);
+    EXPECT_LT(r.strides.front().pass_length, r.full_pass_length - 5) << lambda;
+    EXPECT_GE(r.first_full_stride(), 3) << lambda;
+    EXPECT_LE(r.first_full_stride(), 5) << lambda;
+    EXPECT_LT(r.strides.back().error_l1_mpl, 0.2 * r.strides.front().error_l1_mpl) << lambda;
   }
+  // Bild 7 middle: a better first profile reaches the full length earlier.
+  EXPECT_LT(run_with(0.6, 0.25, 5).first_full_stride(), run_with(0.6, 0.2, 5).first_full_stride());
 }
 
 TEST(DropFootSession, SmallGainIsSlow) {
-  // §5: lambda in [0.1, 0.2]: n_j < n_bar for the first strides.
-  const DropFootResult slow = run_with(0.1, 0.3, 9);
+  // §5: lambda in [0.1, 0.2]: n_j < n_bar for all j < 10.
+  const DropFootResult slow = run_with(0.1, 0.2, 9);
   EXPECT_EQ(slow.first_full_stride(), 0);
-  const DropFootResult fast = run_with(0.6, 0.3, 9);
-  EXPECT_GT(slow.strides[4].error_l1_mpl, 2.0 * fast.strides[4].error_l1_mpl);
+  const DropFootResult fast = run_with(0.6, 0.2, 9);
+  EXPECT_GT(slow.strides[4].error_l1_mpl, 3.0 * fast.strides[4].error_l1_mpl);
 }
 
 TEST(DropFootSession, TooLargeGainOscillatesAndShortensPassesAgain) {
   // §5: a too large lambda alternates good reduction with a growing error that shortens
   // the passes again after the full length was reached. On the virtual foot the model is
   // accurate, so this happens beyond the theoretical monotone range (about 1.5 here).
-  const DropFootResult r = run_with(1.7, 0.3, 12);
+  const DropFootResult r = run_with(1.7, 0.2, 12);
   const int first_full = r.first_full_stride();
   ASSERT_GT(first_full, 0);
   const std::vector<int> n = pass_lengths(r);
