@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "design/polynomial_tools.hpp"
+#include "model/step_info.hpp"
 
 namespace fesctl::design {
 
@@ -155,50 +156,18 @@ std::vector<double> ClosedLoop::output_response_to_disturbance(const std::vector
 }
 
 StepMetrics ClosedLoop::reference_step(int max_samples) const {
-  const std::vector<poly::Complex> p = poles();
-  const double rmax = spectral_radius(p);
-  StepMetrics nan_metrics;
-  nan_metrics.final_value = nan_metrics.rise_time_s = nan_metrics.overshoot_pct = nan_metrics.settling_time_s =
-      std::numeric_limits<double>::quiet_NaN();
-  if (!(rmax < 1.0)) return nan_metrics;
-  // Ten time constants of the slowest pole plus the loop's delay and degree.
-  const double tau = rmax > 0.0 ? -1.0 / std::log(rmax) : 1.0;
-  const int n = std::clamp(static_cast<int>(std::ceil(12.0 * tau)) + P_.size() + Bd_.size() + 20, 50, max_samples);
-  return step_metrics(reference_step_response(n), Ts_s_);
-}
-
-StepMetrics step_metrics(const std::vector<double>& y, double Ts_s) {
   StepMetrics m;
-  if (y.empty()) return m;
-  const double yf = y.back();
-  m.final_value = yf;
-  if (yf == 0.0) {
-    m.rise_time_s = m.overshoot_pct = m.settling_time_s = std::numeric_limits<double>::quiet_NaN();
-    return m;
+  m.final_value = m.rise_time_s = m.overshoot_pct = m.settling_time_s = std::numeric_limits<double>::quiet_NaN();
+  if (!stable()) return m;
+  try {
+    const model::StepInfo info = model::step_info(model::TransferFunction(Bd_ * T_, P_, 0, Ts_s_), {}, max_samples);
+    m.final_value = info.y_final;
+    m.rise_time_s = info.rise_time_s;
+    m.overshoot_pct = info.overshoot_pct;
+    m.settling_time_s = info.settling_time_s;
+  } catch (const std::exception&) {
+    // A reference response that never crosses its rise levels keeps NaN metrics.
   }
-  auto crossing = [&](double level) {
-    for (std::size_t k = 0; k < y.size(); ++k) {
-      if (y[k] / yf >= level) {
-        if (k == 0) return 0.0;
-        const double y0 = y[k - 1] / yf, y1 = y[k] / yf;
-        return (static_cast<double>(k - 1) + (level - y0) / (y1 - y0)) * Ts_s;
-      }
-    }
-    return std::numeric_limits<double>::quiet_NaN();
-  };
-  m.rise_time_s = crossing(0.9) - crossing(0.1);
-  double peak = 0.0;
-  for (double v : y) peak = std::max(peak, v / yf);
-  m.overshoot_pct = std::max(0.0, (peak - 1.0) * 100.0);
-  std::size_t last_out = 0;
-  bool any_out = false;
-  for (std::size_t k = 0; k < y.size(); ++k) {
-    if (std::abs(y[k] - yf) > 0.02 * std::abs(yf)) {
-      last_out = k;
-      any_out = true;
-    }
-  }
-  m.settling_time_s = any_out ? static_cast<double>(last_out + 1) * Ts_s : 0.0;
   return m;
 }
 

@@ -38,15 +38,14 @@ struct Margins {
   double w_max_sensitivity_rad_s = 0.0;
 };
 
-/// Step metrics as MATLAB's stepinfo: rise time 10-90 % of the final value (linearly
-/// interpolated), overshoot relative to the final value, settling time into a 2 % band.
+/// Reference step metrics as MATLAB's stepinfo (model::step_info): rise time 10-90 %,
+/// overshoot, settling time into a 2 % band; NaN for an unstable loop.
 struct StepMetrics {
   double final_value = 0.0;
   double rise_time_s = 0.0;
   double overshoot_pct = 0.0;
   double settling_time_s = 0.0;
 };
-StepMetrics step_metrics(const std::vector<double>& response, double Ts_s);
 
 class ClosedLoop {
  public:
@@ -60,10 +59,10 @@ class ClosedLoop {
   /// Margins on a logarithmic grid of grid_points frequencies in (0, pi/Ts], crossings refined by
   /// bisection and the peak of |S| by golden-section search.
   Margins margins(int grid_points = 2000) const;
-  /// Reference step response y (n samples) and its metrics; n is chosen from the slowest pole
-  /// when 0 (at most max_samples).
+  /// Reference step response y (n samples) and its metrics (horizon from the slowest pole,
+  /// at most max_samples).
   std::vector<double> reference_step_response(int n) const;
-  StepMetrics reference_step(int max_samples = 20000) const;
+  StepMetrics reference_step(int max_samples = 200000) const;
   /// y for an output disturbance sequence d (S filter).
   std::vector<double> output_response_to_disturbance(const std::vector<double>& d) const;
 

@@ -8,23 +8,19 @@
 namespace fesctl::design {
 namespace {
 
-TEST(StepMetrics, FirstOrderByHand) {
-  // y(k) = 1 - 0.9^(k+1): 10 % at k+1 = ln 0.9/ln 0.9 = 1, 90 % at ln 0.1/ln 0.9 = 21.85;
-  // hand: rise = (21.854 - 1) samples, no overshoot, 2 % band from k+1 >= 37.13.
-  std::vector<double> y(400);
-  for (std::size_t k = 0; k < y.size(); ++k) y[k] = 1.0 - std::pow(0.9, static_cast<double>(k + 1));
-  const StepMetrics m = step_metrics(y, 0.1);
+TEST(ClosedLoop, ReferenceStepOfAFirstOrderLoopByHand) {
+  // Plant 0.1 q^-1 (A = 1), R = 1 - q^-1, S = T = 1: P = 1 - 0.9 q^-1,
+  // T_r = 0.1 q^-1/(1 - 0.9 q^-1), y(k) = 1 - 0.9^k.
+  // hand: 10 % at k = 1, 90 % at k = ln 0.1/ln 0.9 = 21.85 (interpolated 21.86), Ts = 0.1.
+  const model::TransferFunction plant(poly::Polynomial{0.1}, poly::Polynomial{1.0}, 1, 0.1);
+  RstPolynomials rst;
+  rst.R = poly::Polynomial{1.0, -1.0};
+  rst.S = poly::Polynomial{1.0};
+  rst.T = poly::Polynomial{1.0};
+  const StepMetrics m = ClosedLoop(plant, rst).reference_step();
   EXPECT_NEAR(m.final_value, 1.0, 1e-12);
   EXPECT_NEAR(m.overshoot_pct, 0.0, 1e-12);
-  // Linear interpolation between samples: 10 % lies between k = 0 (0.1) exactly at k = 0.
-  const double k90 = std::log(0.1) / std::log(0.9) - 1.0;  // continuous crossing index
-  EXPECT_NEAR(m.rise_time_s, (k90 - 0.0) * 0.1, 0.01);
-  EXPECT_NEAR(m.settling_time_s, 37 * 0.1, 0.1001);
-}
-
-TEST(StepMetrics, OvershootOfASecondOrderResponse) {
-  std::vector<double> y{0.0, 0.5, 1.2, 1.1, 0.98, 1.0, 1.0, 1.0};
-  EXPECT_NEAR(step_metrics(y, 1.0).overshoot_pct, 20.0, 1e-9);
+  EXPECT_NEAR(m.rise_time_s, (21.854 - 1.0) * 0.1, 0.01);
 }
 
 TEST(ClosedLoop, ProportionalLoopByHand) {

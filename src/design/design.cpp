@@ -153,7 +153,7 @@ Analysis analyze(const Design& d) {
   a.closed_loop_poles = loop.poles();
   a.stable = all_inside_unit_circle(a.closed_loop_poles);
   a.margins = ClosedLoop(d.plant, d.feedback_rst).margins();
-  if (d.repetitive) a.max_sensitivity_with_repetitive = loop.margins(8000).max_sensitivity;
+  if (d.repetitive) a.max_sensitivity_with_repetitive = loop.margins(4000).max_sensitivity;
   a.reference_gain = loop.at(0.0).Tr.real();
   if (a.stable) a.reference_step = loop.reference_step();
   else {

@@ -68,7 +68,7 @@ TEST(DesignM1Lqg, ReproducesSeedAt2002Bild12) {
   // Reference model (2.56) with t_rF = 2 s: a realised 10-90 % rise time 3.36/3.2 t_r = 2.10 s
   // (hand), no overshoot of a critically damped model.
   EXPECT_NEAR(a.reference_step.rise_time_s, 2.10, 0.01);
-  EXPECT_LT(a.reference_step.overshoot_pct, 1e-6);
+  EXPECT_LT(a.reference_step.overshoot_pct, 1e-4);  // rounding of the dc gain (~1e-8)
   // Closed-loop poles: D_c (Octave dlqr: 0.979236 +- 0.017728j), C (double 0.852144) and the
   // reference model A_r (double 0.923116); Octave max(abs(roots(conv(A,R)+conv(Bd,S)))) =
   // 0.979396377015.

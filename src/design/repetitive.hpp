@@ -59,6 +59,6 @@ RstPolynomials combine_with_repetitive(const RstPolynomials& feedback, const Rep
 /// nullopt when that does not happen within max_periods.
 std::optional<int> periods_to_10pct(const model::TransferFunction& plant, const RstPolynomials& feedback,
                                     const RstPolynomials& with_repetitive, int period_samples,
-                                    int max_periods = 200);
+                                    int max_periods = 80);
 
 }  // namespace fesctl::design

@@ -14,14 +14,20 @@ namespace {
 
 using namespace fesctl::design::testing;
 
-Design motor_with_plugin(QFilter q) {
-  DesignSpec s = motor_spec();
-  RepetitiveSpec r;
-  r.period_samples = 75;  // thesis (5.33): floor(1/((40/60) 0.02)) = 75
-  r.gain = 0.2;
-  r.q_filter = q;
-  s.repetitive = r;
-  return design_controller(motor_plant(), s);
+// Designed once per filter and shared by the tests (a plug-in loop has ~85 poles).
+const Design& motor_with_plugin(QFilter q) {
+  auto make = [](QFilter filter) {
+    DesignSpec s = motor_spec();
+    RepetitiveSpec r;
+    r.period_samples = 75;  // thesis (5.33): floor(1/((40/60) 0.02)) = 75
+    r.gain = 0.2;
+    r.q_filter = filter;
+    s.repetitive = r;
+    return design_controller(motor_plant(), s);
+  };
+  static const Design unity = make(QFilter::unity);
+  static const Design fir3 = make(QFilter::fir3);
+  return q == QFilter::unity ? unity : fir3;
 }
 
 TEST(Repetitive, PeriodFromCadenceIsThesis533) {
@@ -30,7 +36,7 @@ TEST(Repetitive, PeriodFromCadenceIsThesis533) {
 }
 
 TEST(Repetitive, UnityFilterRejectsEveryHarmonic) {
-  const Design d = motor_with_plugin(QFilter::unity);
+  const Design& d = motor_with_plugin(QFilter::unity);
   ASSERT_TRUE(d.repetitive);
   const ClosedLoop loop(d.plant, d.rst);
   // (2.64): S = 0 and (2.65): T = 1 at w_i = 2 pi i/(N Ts), i = 0.. N/2; thesis §5.7 names
@@ -47,7 +53,7 @@ TEST(Repetitive, UnityFilterRejectsEveryHarmonic) {
 
 TEST(Repetitive, CombinedRstEqualsThesis264) {
   // (2.73)-(2.75) assembled, compared with (2.64)/(2.65) built from the pieces directly.
-  const Design d = motor_with_plugin(QFilter::fir3);
+  const Design& d = motor_with_plugin(QFilter::fir3);
   const RepetitiveController& rc = *d.repetitive;
   const ClosedLoop loop(d.plant, d.rst);
   const double Ts = 0.02;
@@ -72,13 +78,13 @@ TEST(Repetitive, CombinedRstEqualsThesis264) {
 TEST(Repetitive, StabilityTest268) {
   // fir3: |Q| = (1 + cos w)/2 and with the nominal model LHS = |1 - k_r |B_p-|^2/b|: the worst
   // point is w = 0 where |B_p-(1)|^2 = b (all coefficients of B_p- have one sign) -> 1 - k_r.
-  const Design fir = motor_with_plugin(QFilter::fir3);
+  const Design& fir = motor_with_plugin(QFilter::fir3);
   ASSERT_TRUE(fir.analysis->repetitive_stability);
   EXPECT_TRUE(fir.analysis->repetitive_stability->stable);
   EXPECT_NEAR(fir.analysis->repetitive_stability->worst_ratio, 0.8, 1e-9);
   // Q = 1: the Nyquist zero of S̄_d = 1 + q^-1 is a zero of B_p- on the unit circle, so LHS = 1
   // at w = pi: (2.68) holds only with equality there (marginal; thesis claims LHS < 1).
-  const Design uni = motor_with_plugin(QFilter::unity);
+  const Design& uni = motor_with_plugin(QFilter::unity);
   EXPECT_FALSE(uni.analysis->repetitive_stability->stable);
   EXPECT_NEAR(uni.analysis->repetitive_stability->worst_ratio, 1.0, 1e-9);
   EXPECT_NEAR(uni.analysis->repetitive_stability->w_worst_rad_s, std::numbers::pi / 0.02, 1e-6);
@@ -97,7 +103,7 @@ TEST(Repetitive, PeriodsToTenPercent) {
   // Per period the harmonic error contracts by |Q (1 - k_r |B_p-|^2/b)| (nominal model):
   // 0.8 at low frequency for k_r = 0.2, so 0.8^p < 0.1 needs p >= 10.3 periods (hand), plus
   // the transient of the feedback loop.
-  const Design d = motor_with_plugin(QFilter::fir3);
+  const Design& d = motor_with_plugin(QFilter::fir3);
   ASSERT_TRUE(d.analysis->periods_to_10pct);
   EXPECT_GE(*d.analysis->periods_to_10pct, 11);
   EXPECT_LE(*d.analysis->periods_to_10pct, 14);

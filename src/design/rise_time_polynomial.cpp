@@ -1,5 +1,7 @@
 #include "design/rise_time_polynomial.hpp"
 
+#include "model/rise_time_spec.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,10 +21,8 @@ poly::Polynomial rise_time_polynomial(double rise_time_s, double Ts_s, int order
                                 " must be 1 or 2");
   }
   if (rise_time_s == 0.0) return poly::Polynomial{1.0};
-  if (order == 1) return poly::Polynomial{1.0, -std::exp(-Ts_s / rise_time_s)};  // (2.55)
-  const double w0 = 3.2 / rise_time_s;                                          // (2.56)
-  const double p = std::exp(-w0 * Ts_s);
-  return poly::Polynomial{1.0, -2.0 * p, p * p};
+  if (order == 1) return model::first_order_from_rise_time(rise_time_s, Ts_s);  // (2.55)
+  return model::second_order_from_rise_time(rise_time_s, Ts_s);                 // (2.56)
 }
 
 }  // namespace fesctl::design

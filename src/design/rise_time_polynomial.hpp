@@ -1,6 +1,6 @@
 #pragma once
 // Closed-loop, observer and reference-model polynomials from a rise time (Hunt thesis
-// (2.55)-(2.56)). Kept in design until the model module offers the same specification.
+// (2.55)-(2.56), model/rise_time_spec.hpp), selected by order, with t_r = 0 for dead beat.
 //
 //   order 1:  1 - e^{-Ts/t_r} q^-1                                   (2.55)
 //   order 2:  1 - 2 e^{-w0 Ts} q^-1 + e^{-2 w0 Ts} q^-2,  w0 = 3.2/t_r  (2.56)
