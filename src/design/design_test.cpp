@@ -167,6 +167,40 @@ TEST(DesignPolePlacement, DiophantineIdentityForManyPlants) {
   }
 }
 
+TEST(DesignPolePlacement, CancelledZerosAndPolesBecomeControllerFactors) {
+  // Plant (1 + 0.5 q^-1) q^-1 / ((1 - 0.6 q^-1)(1 + 0.7 q^-1)): the zero -0.5 and the pole 0.6 are
+  // well damped (|z| < 0.9; damping 0.215 and 1 >= 0.2), the pole -0.7 is not (0.113, hand:
+  // -ln 0.7/hypot(ln 0.7, pi)). (2.23)-(2.24): B+ divides R, A+ divides S, both are closed-loop
+  // poles, and T_r still equals the reference model with unity gain.
+  const model::TransferFunction plant(poly::Polynomial{1.0, 0.5},
+                                      poly::Polynomial{1.0, -0.6} * poly::Polynomial{1.0, 0.7}, 1, 0.05);
+  DesignSpec s;
+  s.method = Method::pole_placement;
+  s.cancel = Cancellation::well_damped;
+  s.cancel_max_radius = 0.9;
+  s.cancel_min_damping = 0.2;
+  s.closed_loop_rise_time_s = 0.3;
+  s.reference_rise_time_s = 0.5;
+  const Design d = design_controller(plant, s);
+  expect_design_equations(d);
+  EXPECT_TRUE(poly::approx_equal(d.B_plus, poly::Polynomial{1.0, 0.5}, 1e-9));
+  EXPECT_TRUE(poly::approx_equal(d.A_plus, poly::Polynomial{1.0, -0.6}, 1e-9));
+  EXPECT_NO_THROW(exact_divide(d.rst.R, d.B_plus, "R / B+", 1e-9));
+  EXPECT_NO_THROW(exact_divide(d.rst.S, d.A_plus, "S / A+", 1e-9));
+  EXPECT_NO_THROW(exact_divide(d.A_cl, d.A_plus * d.B_plus, "A_cl / A+ B+", 1e-9));
+  const ClosedLoop loop(d.plant, d.rst);
+  for (double w : {0.5, 3.0, 20.0}) {
+    const auto hr = d.H_r_num.at_frequency(w, 0.05) / d.H_r_den.at_frequency(w, 0.05);
+    EXPECT_NEAR(std::abs(loop.at(w).Tr - hr), 0.0, 1e-9) << w;  // model matching (2.50)
+  }
+  // Cancelling all zeros of a plant with an unstable zero keeps that zero in B-.
+  const model::TransferFunction nmp(poly::Polynomial{1.0, -1.5}, poly::Polynomial{1.0, -0.6}, 1, 0.05);
+  s.cancel = Cancellation::zeros;
+  const Design e = design_controller(nmp, s);
+  EXPECT_EQ(e.B_plus.degree(), 0);
+  expect_design_equations(e);
+}
+
 TEST(DesignLqg, CancellingTheWellDampedPoleKeepsEquations) {
   DesignSpec s = m1_spec();
   s.cancel = Cancellation::poles;  // A+ = 1 - 0.985 q^-1 into S_d: (C4) fails, Theorem 2.3.1
