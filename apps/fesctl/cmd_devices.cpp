@@ -22,7 +22,9 @@ nlohmann::json gaps_json(const GapStatistics& g) {
   return {{"count", g.count},
           {"min_ms", g.count ? g.min_ms : 0.0},
           {"mean_ms", g.mean_ms()},
-          {"max_ms", g.max_ms}};
+          {"max_ms", g.max_ms},
+          {"limit_ms", g.limit_ms},
+          {"over_limit", g.over_limit}};
 }
 
 nlohmann::json report_json(const DeviceCheckOptions& o, const DeviceCheckReport& r) {
@@ -37,6 +39,7 @@ nlohmann::json report_json(const DeviceCheckOptions& o, const DeviceCheckReport&
           {"steps", steps},
           {"protocol_version", r.protocol_version},
           {"low_latency", r.low_latency},
+          {"realtime", r.realtime},
           {"packets_sent", r.packets_sent},
           {"updates_sent", r.updates_sent},
           {"watchdogs_sent", r.watchdogs_sent},
@@ -66,9 +69,9 @@ void print_text(const DeviceCheckOptions& o, const DeviceCheckReport& r) {
   }
   std::cout << fmt::format(
       "  packets sent {} (updates {}, watchdogs {}), ack timeouts {}, resends {}, "
-      "receive errors {}, low-latency {}\n",
+      "receive errors {}, low-latency {}, realtime thread {}\n",
       r.packets_sent, r.updates_sent, r.watchdogs_sent, r.ack_timeouts, r.resends,
-      r.decoder.errors(), r.low_latency ? "on" : "unavailable");
+      r.decoder.errors(), r.low_latency ? "on" : "unavailable", r.realtime ? "yes" : "no");
   if (r.tx_gaps.count) {
     std::cout << fmt::format("  gaps between sent packets: n {} min {:.2f} mean {:.2f} max {:.2f} ms\n",
                              r.tx_gaps.count, r.tx_gaps.min_ms, r.tx_gaps.mean_ms(),

@@ -79,6 +79,7 @@ void run_rehastim2(const EmulateArgs& a) {
     const auto& c = d.decoder_counters();
     return nlohmann::json{{"device", "rehastim2"},
                           {"motomed", a.motomed},
+                          {"realtime", emu.realtime()},
                           {"uptime_s", t},
                           {"handshakes", s.handshakes},
                           {"inits_sent", s.inits_sent},

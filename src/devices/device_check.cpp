@@ -43,6 +43,23 @@ void soak(Stim& stim, double soak_s, bool& ok) {
   } while (Clock::now() < end);
 }
 
+void fill_sm2(Rehastim2Driver& drv, DeviceCheckReport& r) {
+  const Rehastim2Diagnostics d = drv.diagnostics();
+  r.low_latency = d.low_latency;
+  r.realtime = d.realtime;
+  r.packets_sent = d.packets_sent;
+  r.updates_sent = d.updates_sent;
+  r.watchdogs_sent = d.watchdogs_sent;
+  r.ack_timeouts = d.ack_timeouts;
+  r.resends = d.resends;
+  r.decoder = d.decoder;
+  r.tx_gaps = d.tx_gaps;
+  const StimulatorStatus s = drv.status();
+  if (s.fault != StimulatorFault::none) r.fault = std::string(s.detail());
+}
+
+void sm2_steps(const DeviceCheckOptions& o, DeviceCheckReport& r, Rehastim2Driver& drv);
+
 void run_sm2(const DeviceCheckOptions& o, DeviceCheckReport& r) {
   StepTimer open_t;
   std::unique_ptr<Rehastim2Driver> drv;
@@ -53,6 +70,12 @@ void run_sm2(const DeviceCheckOptions& o, DeviceCheckReport& r) {
     return;
   }
   r.steps.push_back({"open port (460800 8E1)", true, "", open_t.ms()});
+  sm2_steps(o, r, *drv);
+  fill_sm2(*drv, r);
+}
+
+void sm2_steps(const DeviceCheckOptions& o, DeviceCheckReport& r, Rehastim2Driver& drv_ref) {
+  Rehastim2Driver* drv = &drv_ref;
   StepTimer hs;
   if (!drv->wait_connected(3000ms)) {
     r.steps.push_back({"handshake Init/InitAck", false,
@@ -71,12 +94,16 @@ void run_sm2(const DeviceCheckOptions& o, DeviceCheckReport& r) {
     return ok;
   };
   if (o.idle_s > 0) {
+    // An Init still in flight when we answered the previous one may arrive once more;
+    // let it settle before counting.
+    std::this_thread::sleep_for(600ms);
     StepTimer idle_t;
+    const std::uint64_t inits_before = drv->diagnostics().inits_received;
     std::this_thread::sleep_for(std::chrono::duration<double>(o.idle_s));
-    const bool alive = drv->status().fault == StimulatorFault::none &&
-                       drv->diagnostics().inits_received == 1;
+    const std::uint64_t restarts = drv->diagnostics().inits_received - inits_before;
+    const bool alive = drv->status().fault == StimulatorFault::none && restarts == 0;
     r.steps.push_back({"idle link kept alive by the watchdog", alive,
-                       fmt::format("{} Init packets seen", drv->diagnostics().inits_received),
+                       fmt::format("device restarted the handshake {} times", restarts),
                        idle_t.ms()});
     if (!alive) return;
   }
@@ -104,17 +131,6 @@ void run_sm2(const DeviceCheckOptions& o, DeviceCheckReport& r) {
   std::this_thread::sleep_for(100ms);
   r.steps.push_back({"StopChannelListMode", true, "", stop_t.ms()});
   query("GetStimulationMode (expect start)", sm2::StimulationMode::start);
-  const Rehastim2Diagnostics d = drv->diagnostics();
-  r.low_latency = d.low_latency;
-  r.packets_sent = d.packets_sent;
-  r.updates_sent = d.updates_sent;
-  r.watchdogs_sent = d.watchdogs_sent;
-  r.ack_timeouts = d.ack_timeouts;
-  r.resends = d.resends;
-  r.decoder = d.decoder;
-  r.tx_gaps = d.tx_gaps;
-  const StimulatorStatus s = drv->status();
-  if (s.fault != StimulatorFault::none) r.fault = std::string(s.detail());
 }
 
 void run_sm1(const DeviceCheckOptions& o, DeviceCheckReport& r) {
@@ -153,6 +169,7 @@ void run_sm1(const DeviceCheckOptions& o, DeviceCheckReport& r) {
   const Rehastim1Diagnostics d = stim->diagnostics();
   r.steps.push_back({"channel-list stop (acknowledged)", d.acks > d1.acks, "", stop_t.ms()});
   r.low_latency = d.low_latency;
+  r.realtime = d.realtime;
   r.packets_sent = d.commands_sent;
   r.updates_sent = stim->status().updates_sent;
   r.ack_timeouts = d.missed_acks;

@@ -36,6 +36,7 @@ struct DeviceCheckReport {
   std::vector<DeviceCheckStep> steps;
   int protocol_version = -1;     ///< SM2 Init data byte
   bool low_latency = false;
+  bool realtime = false;         ///< the port thread got SCHED_FIFO
   std::uint64_t packets_sent = 0;
   std::uint64_t updates_sent = 0;
   std::uint64_t watchdogs_sent = 0;

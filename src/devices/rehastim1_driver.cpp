@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "devices/channel_list_timing.hpp"
+#include "devices/realtime_thread.hpp"
 
 namespace fesctl::devices {
 namespace {
@@ -30,6 +31,10 @@ void Rehastim1Options::validate() const {
     throw std::invalid_argument(
         fmt::format("Rehastim1Options: max_missed_acks = {} outside 1..20", max_missed_acks));
   }
+  if (realtime_priority < 0 || realtime_priority > 99) {
+    throw std::invalid_argument(fmt::format(
+        "Rehastim1Options: realtime_priority = {} outside 0..99", realtime_priority));
+  }
   if (!(keepalive_ms >= 20.0 && keepalive_ms <= 5000.0)) {
     throw std::invalid_argument(
         fmt::format("Rehastim1Options: keepalive_ms = {} outside 20..5000", keepalive_ms));
@@ -43,7 +48,14 @@ Rehastim1Stimulator::Rehastim1Stimulator(const std::string& port, Rehastim1Optio
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (wake_fd_ < 0) throw std::runtime_error("Rehastim1Stimulator: eventfd failed");
   diag_.low_latency = port_->low_latency_enabled();
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    const bool rt = make_current_thread_realtime(options_.realtime_priority);
+    {
+      std::lock_guard lock(mutex_);
+      diag_.realtime = rt;
+    }
+    run();
+  });
 }
 
 Rehastim1Stimulator::~Rehastim1Stimulator() {

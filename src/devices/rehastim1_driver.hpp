@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "devices/gap_statistics.hpp"
+#include "devices/pi_mutex.hpp"
 #include "devices/serial_port.hpp"
 #include "devices/sm1_codec.hpp"
 #include "devices/stimulator.hpp"
@@ -31,6 +32,7 @@ struct Rehastim1Options {
   double ack_timeout_ms = 100.0;
   int max_missed_acks = 3;
   double keepalive_ms = 250.0;
+  int realtime_priority = 40;  ///< SCHED_FIFO priority of the port thread (0 = normal)
   void validate() const;
 };
 
@@ -42,6 +44,7 @@ struct Rehastim1Diagnostics {
   std::uint64_t stray_bytes = 0;
   GapStatistics tx_gaps{};
   bool low_latency = false;
+  bool realtime = false;
 };
 
 class Rehastim1Stimulator final : public Stimulator {
@@ -70,8 +73,8 @@ class Rehastim1Stimulator final : public Stimulator {
   std::thread thread_;
   std::atomic<bool> quit_{false};
 
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  mutable PiMutex mutex_;
+  std::condition_variable_any cv_;
   StimulatorStatus status_{};
   bool port_lost_ = false;
   Wait waiting_ = Wait::none;

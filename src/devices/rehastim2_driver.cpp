@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "devices/channel_list_timing.hpp"
+#include "devices/realtime_thread.hpp"
 
 namespace fesctl::devices {
 namespace {
@@ -62,6 +63,10 @@ void Rehastim2Options::validate() const {
     throw std::invalid_argument(fmt::format("Rehastim2Options: handshake_timeout_ms = {}",
                                             handshake_timeout_ms));
   }
+  if (realtime_priority < 0 || realtime_priority > 99) {
+    throw std::invalid_argument(fmt::format(
+        "Rehastim2Options: realtime_priority = {} outside 0..99", realtime_priority));
+  }
   if (motomed_trainer != 0 && motomed_trainer != 1) {
     throw std::invalid_argument(
         fmt::format("Rehastim2Options: motomed_trainer = {} (0 legs, 1 arms)", motomed_trainer));
@@ -77,7 +82,14 @@ Rehastim2Driver::Rehastim2Driver(const std::string& port, Rehastim2Options optio
   diag_.low_latency = port_->low_latency_enabled();
   diag_.tx_gaps.limit_ms = options_.watchdog_period_ms;
   opened_at_ = Clock::now();
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    const bool rt = make_current_thread_realtime(options_.realtime_priority);
+    {
+      std::lock_guard lock(mutex_);
+      diag_.realtime = rt;
+    }
+    run();
+  });
 }
 
 Rehastim2Driver::~Rehastim2Driver() {

@@ -29,6 +29,7 @@
 
 #include "devices/ergometer.hpp"
 #include "devices/gap_statistics.hpp"
+#include "devices/pi_mutex.hpp"
 #include "devices/serial_port.hpp"
 #include "devices/sm2_frame.hpp"
 #include "devices/sm2_messages.hpp"
@@ -42,6 +43,9 @@ struct Rehastim2Options {
   int max_retries = 2;                ///< resends after a lost / refused-busy command
   double handshake_timeout_ms = 2500.0;
   int motomed_trainer = 0;            ///< 0 legs, 1 arms (InitPhaseTraining)
+  /// SCHED_FIFO priority of the port thread (0 = normal scheduling); falls back to normal
+  /// scheduling when not permitted (Rehastim2Diagnostics::realtime says which).
+  int realtime_priority = 40;
   void validate() const;              ///< throws std::invalid_argument naming the field
 };
 
@@ -61,6 +65,7 @@ struct Rehastim2Diagnostics {
   std::uint64_t stale_acks = 0;
   std::uint64_t actual_values = 0;
   bool low_latency = false;
+  bool realtime = false;  ///< the port thread runs SCHED_FIFO
 };
 
 class Rehastim2Driver {
@@ -136,8 +141,8 @@ class Rehastim2Driver {
   std::atomic<bool> quit_{false};
   Clock::time_point opened_at_;
 
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  mutable PiMutex mutex_;
+  std::condition_variable_any cv_;
   // --- guarded by mutex_ ---
   sm2::FrameDecoder decoder_;
   bool connected_ = false;

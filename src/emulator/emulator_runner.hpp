@@ -11,6 +11,8 @@
 #include <string>
 #include <thread>
 
+#include "devices/pi_mutex.hpp"
+#include "devices/realtime_thread.hpp"
 #include "emulator/pty_link.hpp"
 #include "emulator/rehastim1_device.hpp"
 #include "emulator/rehastim2_device.hpp"
@@ -23,7 +25,11 @@ class EmulatorRunner {
   /// Creates the pty (symlinked at `link_path` when not empty) and starts the thread.
   EmulatorRunner(const std::string& link_path, Device device)
       : link_(link_path), device_(std::move(device)), epoch_(std::chrono::steady_clock::now()) {
-    thread_ = std::thread([this] { run(); });
+    thread_ = std::thread([this] {
+      // The real device is a microcontroller: keep the emulated one on time as well.
+      realtime_ = devices::make_current_thread_realtime(45);
+      run();
+    });
   }
   ~EmulatorRunner() {
     quit_ = true;
@@ -33,6 +39,7 @@ class EmulatorRunner {
   EmulatorRunner& operator=(const EmulatorRunner&) = delete;
 
   const std::string& port() const noexcept { return link_.slave_path(); }
+  bool realtime() const noexcept { return realtime_; }
   double now_s() const noexcept {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
   }
@@ -69,8 +76,9 @@ class EmulatorRunner {
   PtyLink link_;
   Device device_;
   std::chrono::steady_clock::time_point epoch_;
-  std::mutex mutex_;
+  devices::PiMutex mutex_;
   std::atomic<bool> quit_{false};
+  std::atomic<bool> realtime_{false};
   std::thread thread_;
 };
 

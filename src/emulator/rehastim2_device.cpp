@@ -69,11 +69,15 @@ void Rehastim2Device::reset_to_handshake(double t_s, const char* reason) {
 }
 
 void Rehastim2Device::receive(std::span<const std::uint8_t> bytes, double t_s) {
-  tick(t_s);
-  if (deaf_) return;
-  for (std::uint8_t b : bytes) {
-    if (decoder_.push(b)) handle(decoder_.frame(), t_s);
+  // Bytes first, timers second: bytes that waited in the line while the emulator was
+  // not scheduled arrived before t_s (a real device timestamps them on arrival), so
+  // they must feed the watchdog before it is checked.
+  if (!deaf_) {
+    for (std::uint8_t b : bytes) {
+      if (decoder_.push(b)) handle(decoder_.frame(), t_s);
+    }
   }
+  tick(t_s);
 }
 
 void Rehastim2Device::handle(const sm2::Frame& frame, double t_s) {

@@ -218,3 +218,40 @@ TEST(Rehastim2Device, MotomedActualValuesAt50HzAndBusyUntilCommandDone) {
 
 }  // namespace
 }  // namespace fesctl::emulator
+
+namespace fesctl::emulator {
+namespace {
+
+// Bytes that pyScienceMode (a third-party ScienceMode2 client) actually sends, as recorded
+// in the protocol digest (§1.14 "divergences observed when running pyScienceMode's
+// builder"): it escapes 0x0A as well, which a generically unstuffing device accepts, and
+// it sends GetStimulationMode with the command id XOR-ed in place (0x5F), which a device
+// can only answer with UnknownCommand.
+TEST(Rehastim2Device, UnderstandsPyScienceModeFramingQuirks) {
+  Rehastim2Device dev;
+  Pc pc;
+  pc.connect(dev, 0.0);
+  (void)pc.read(dev);
+  pc.send(dev, sm2::InitChannelList{0, 0x01, 0, 13, 48, 0}, 0.01, 5);
+  ASSERT_EQ(result_of(pc.read(dev).at(0)), Result::ok);
+  // StartChannelListMode packet 6, ch1 single 250 us 10 mA, with 0x0A escaped.
+  const std::vector<std::uint8_t> start = {0xF0, 0x81, 0x70, 0x81, 0x52, 0x06, 0x20,
+                                           0x00, 0x00, 0xFA, 0x81, 0x5F, 0x0F};
+  dev.receive(start, 0.02);
+  std::vector<sm2::Decoded> got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].packet_number, 6);
+  EXPECT_EQ(result_of(got[0]), Result::ok);
+  EXPECT_EQ(dev.pulses().channels[0].current_mA, 10);
+  EXPECT_EQ(dev.pulses().channels[0].pulse_width_us, 250);
+  // pyScienceMode's GetStimulationMode, packet 1.
+  const std::vector<std::uint8_t> query = {0xF0, 0x81, 0xDA, 0x81, 0x57, 0x01, 0x5F, 0x0F};
+  dev.receive(query, 0.03);
+  got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(std::get<sm2::ByteCommand>(got[0].message).command, Command::unknown_command);
+  EXPECT_EQ(std::get<sm2::ByteCommand>(got[0].message).value, 0x5F);
+}
+
+}  // namespace
+}  // namespace fesctl::emulator
