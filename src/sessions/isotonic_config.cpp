@@ -50,7 +50,7 @@ runtime::StepSchedule read_schedule(TomlReader& t, const std::string& initial_ke
 std::vector<ChannelSetting> table_6_1_channels() {
   return {
       {"right_quadriceps", 55.0, 155.0, 90.0}, {"left_quadriceps", 235.0, 335.0, 80.0},
-      {"right_hamstring", 190.0, 265.0, 80.0}, {"left_hamstring", 10.0, 85.0, 90.0},
+      {"right_hamstrings", 190.0, 265.0, 80.0}, {"left_hamstrings", 10.0, 85.0, 90.0},
       {"right_gluteus", 90.0, 180.0, 70.0},    {"left_gluteus", 270.0, 0.0, 80.0},
   };
 }
@@ -65,7 +65,7 @@ void IsotonicConfig::validate() const {
   if (!(stimulation.latency_ms >= 0.0) || stimulation.latency_ms > 500.0) {
     bad("stimulation.latency_ms", stimulation.latency_ms, "must be in [0, 500] ms");
   }
-  if (stimulation.channels.empty() || stimulation.channels.size() > devices::kMaxStimChannels) {
+  if (stimulation.channels.size() > devices::kMaxStimChannels) {
     bad("stimulation.channel (count)", static_cast<double>(stimulation.channels.size()),
         fmt::format("must be 1..{}", devices::kMaxStimChannels));
   }
@@ -117,6 +117,7 @@ void IsotonicConfig::validate() const {
   if (!(initial_cadence_rpm >= v_lo && initial_cadence_rpm <= v_hi)) {
     bad("initial_cadence_rpm", initial_cadence_rpm, fmt::format("must be in [{}, {}] (safety cadence range)", v_lo, v_hi));
   }
+  if (nominal_resistance && !(*nominal_resistance > 0.0)) bad("nominal_resistance", *nominal_resistance, "must be > 0");
   if (!(ct.duration_s > 0.0)) bad("ct.duration_s", ct.duration_s, "must be > 0");
   if (!(ct.resistance >= 0.0)) bad("ct.resistance", ct.resistance, "must be >= 0");
   check_schedule(ct.reference_rpm, "ct.reference", v_lo, v_hi, ct.duration_s);
@@ -144,14 +145,13 @@ IsotonicConfig parse_isotonic_config(const std::string& toml_text, const std::st
   c.seed = static_cast<std::uint64_t>(seed);
   c.initial_cadence_rpm = r.number("initial_cadence_rpm", c.initial_cadence_rpm);
   c.compare_without_sd = r.boolean("compare_without_sd", c.compare_without_sd);
+  if (r.has("nominal_resistance")) c.nominal_resistance = r.number("nominal_resistance", 1.0);
 
   TomlReader st = r.table("stimulation");
   c.stimulation.frequency_Hz = st.number("frequency_Hz", c.stimulation.frequency_Hz);
   c.stimulation.latency_ms = st.number("latency_ms", c.stimulation.latency_ms);
   std::vector<TomlReader> channels = st.tables("channel");
-  if (channels.empty()) {
-    c.stimulation.channels = table_6_1_channels();
-  } else {
+  {
     for (TomlReader& ch : channels) {
       ChannelSetting s;
       s.muscle = ch.required_string("muscle");

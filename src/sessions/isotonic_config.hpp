@@ -4,9 +4,10 @@
 // missing subject is rejected -- naming the key -- before any device is touched.
 //
 // Defaults are the seeds' values: 20 Hz stimulation (seed 000 §2.3), the stimulation
-// settings of thesis Table 6.1, rho = 0.1, t_obs = 1 s, t_rF = 2 s (seed 000 Table 2),
+// subject's stimulation pattern (S1: thesis Table 6.1), rho = 0.1, t_obs = 1 s, t_rF = 2 s (seed 000 Table 2),
 // S_d at the reference cadence 50 rpm (5.24 rad/s, seed 000 §4.2), R_d = Delta.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,17 +26,18 @@ struct ChannelSetting {
 struct StimulationSettings {
   double frequency_Hz = 20.0;  ///< also the sample rate of identification and control
   double latency_ms = 150.0;   ///< activation/relaxation delay, pattern shift (4.4)
-  std::vector<ChannelSetting> channels;  ///< default: thesis Table 6.1 (subject S1)
+  /// Empty: the virtual subject's own pattern (S1: thesis Table 6.1); required with hardware.
+  std::vector<ChannelSetting> channels;
 };
 
 struct PrbsSettings {
-  double duration_s = 120.0;
-  double mean_us = 250.0;       ///< PRBS mean pulse width ("close to the midrange")
-  double amplitude_us = 100.0;  ///< +- around the mean
+  double duration_s = 150.0;
+  double mean_us = 300.0;       ///< PRBS mean pulse width ("close to the midrange")
+  double amplitude_us = 50.0;   ///< +- around the mean
   int register_bits = 7;        ///< maximal-length sequence of 2^n - 1 bits
-  int bit_samples = 10;         ///< samples per PRBS bit (0.5 s at 20 Hz)
-  double resistance = 1.0;      ///< constant trainer resistance
-  double trim_start_s = 5.0;    ///< start-up transient cut before identification
+  int bit_samples = 40;         ///< samples per PRBS bit (2 s at 20 Hz, ~ the rise time)
+  double resistance = 1.0;      ///< constant trainer resistance (factor of the nominal)
+  double trim_start_s = 20.0;   ///< start-up transient cut before identification
 };
 
 struct IdentificationSettings {
@@ -70,6 +72,10 @@ struct IsotonicConfig {
   std::string subject;         ///< required: virtual subject preset ("S1", "S2") or the person
   std::uint64_t seed = 1;      ///< seeds the PRBS phase and the simulated noise
   double initial_cadence_rpm = 50.0;  ///< the crank is brought up to speed before a test
+  /// Trainer units per resistance factor 1.0 (the resistances in [prbs], [ct], [dr] are
+  /// factors of it). Default: the virtual subject's nominal brake (N m s/rad); 1.0 with
+  /// hardware (the factors are then device levels).
+  std::optional<double> nominal_resistance;
   StimulationSettings stimulation;
   runtime::SafetyLimits safety;
   PrbsSettings prbs;

@@ -22,10 +22,13 @@ TEST(IsotonicConfig, DefaultsAreTheSeedValues) {
   EXPECT_DOUBLE_EQ(c.design.t_obs_s, 1.0);
   EXPECT_DOUBLE_EQ(c.design.t_rF_s, 2.0);
   EXPECT_DOUBLE_EQ(c.design.sd_cadence_rpm, 50.0);
-  ASSERT_EQ(c.stimulation.channels.size(), 6u);  // thesis Table 6.1
-  EXPECT_EQ(c.stimulation.channels[5].muscle, "left_gluteus");
-  EXPECT_DOUBLE_EQ(c.stimulation.channels[5].start_deg, 270.0);
-  EXPECT_DOUBLE_EQ(c.stimulation.channels[0].current_mA, 90.0);
+  EXPECT_TRUE(c.stimulation.channels.empty());  // the subject's own pattern
+  const std::vector<ChannelSetting> t61 = table_6_1_channels();  // thesis Table 6.1
+  ASSERT_EQ(t61.size(), 6u);
+  EXPECT_EQ(t61[5].muscle, "left_gluteus");
+  EXPECT_DOUBLE_EQ(t61[5].start_deg, 270.0);
+  EXPECT_DOUBLE_EQ(t61[0].current_mA, 90.0);
+  EXPECT_FALSE(c.nominal_resistance.has_value());
   EXPECT_DOUBLE_EQ(c.stimulation.latency_ms, 150.0);
   EXPECT_TRUE(c.compare_without_sd);
 }
@@ -88,7 +91,7 @@ TEST(IsotonicConfig, ImpossibleValuesAreRejectedByName) {
   const std::string s = "subject = \"S1\"\n";
   EXPECT_NE(error_of(s + "[design]\nrho = -1\n").find("design.rho = -1"), std::string::npos);
   EXPECT_NE(error_of(s + "[design]\nt_rF_s = 0\n").find("design.t_rF_s = 0"), std::string::npos);
-  EXPECT_NE(error_of(s + "[prbs]\nmean_us = 450\n").find("prbs.mean_us = 450"), std::string::npos);
+  EXPECT_NE(error_of(s + "[prbs]\nmean_us = 470\n").find("prbs.mean_us = 470"), std::string::npos);
   EXPECT_NE(error_of(s + "[prbs]\nduration_s = \"long\"\n").find("prbs.duration_s = 'long': must be a number"),
             std::string::npos);
   EXPECT_NE(error_of(s + "[stimulation]\nfrequency_Hz = 200\n").find("stimulation.frequency_Hz = 200"), std::string::npos);
@@ -109,6 +112,7 @@ TEST(IsotonicConfig, ImpossibleValuesAreRejectedByName) {
   EXPECT_NE(error_of(s + "[dr]\nreference_rpm = 120\n").find("dr.reference_rpm = 120"), std::string::npos);
   EXPECT_NE(error_of(s + "[safety]\nmax_cadence_rpm = 1\n").find("max_cadence_rpm = 1"), std::string::npos);
   EXPECT_NE(error_of(s + "seed = -3\n").find("seed = -3"), std::string::npos);
+  EXPECT_NE(error_of(s + "nominal_resistance = 0\n").find("nominal_resistance = 0"), std::string::npos);
   EXPECT_NE(error_of(s + "[design\n").find("TOML syntax error"), std::string::npos);
   // the file name and line travel with the message
   EXPECT_NE(error_of(s + "\n\n[design]\nrho = \"x\"\n").find("test.toml:5"), std::string::npos);
@@ -117,6 +121,7 @@ TEST(IsotonicConfig, ImpossibleValuesAreRejectedByName) {
 TEST(IsotonicConfig, TheShippedExampleIsValid) {
   const IsotonicConfig c = load_isotonic_config("examples/isotonic_cadence.toml");
   EXPECT_EQ(c.subject, "S1");
+  EXPECT_EQ(load_isotonic_config("examples/isotonic_cadence_s2.toml").subject, "S2");
   EXPECT_THROW(load_isotonic_config("examples/does_not_exist.toml"), std::invalid_argument);
 }
 

@@ -114,11 +114,14 @@ json evaluate_tracking(const TestRecord& ct, const IsotonicConfig& config) {
   const auto& steps = config.ct.reference_rpm.steps();
   for (std::size_t i = 0; i < steps.size(); ++i) {
     if (steps[i].t_s >= config.ct.duration_s) break;
-    const double y0 = i == 0 ? config.ct.reference_rpm.initial() : steps[i - 1].value;
+    // from the level the cadence actually had before the step (mean over the last second)
+    const double y0 = mean(smooth, index_at(ct.t_s, steps[i].t_s - 1.0), index_at(ct.t_s, steps[i].t_s));
     const double t_end = i + 1 < steps.size() ? std::min(steps[i + 1].t_s, config.ct.duration_s) : config.ct.duration_s;
     const double tr = rise_time_10_90(std::span<const double>(ct.t_s.data(), end), std::span<const double>(smooth.data(), end),
                                       steps[i].t_s, y0, steps[i].value, t_end);
-    rise.push_back({{"t_s", steps[i].t_s}, {"from_rpm", y0}, {"to_rpm", steps[i].value}, {"rise_time_s", tr}});
+    const double r_before = i == 0 ? config.ct.reference_rpm.initial() : steps[i - 1].value;
+    rise.push_back({{"t_s", steps[i].t_s}, {"from_reference_rpm", r_before}, {"from_cadence_rpm", y0},
+                    {"to_rpm", steps[i].value}, {"rise_time_s", tr}});
     if (std::isfinite(tr)) rises.push_back(tr);
   }
   j["steps"] = rise;

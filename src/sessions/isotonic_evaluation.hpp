@@ -12,7 +12,8 @@ namespace fesctl::sessions {
 /// Samples at the start of a test left out of error statistics (the controller starting).
 inline constexpr double kStartupSkip_s = 2.0;
 
-/// Test CT: rise_time_s (mean over the steps), rise_times_s, rms_error_rpm (raw and with
+/// Test CT: rise_time_s (mean over the steps; 10-90 % from the cadence of the last second
+/// before the step to the new reference), rise_times_s, rms_error_rpm (raw and with
 /// the ripple averaged out), steady_state_error_rpm (largest |mean r - v| over the last 3 s
 /// of each reference level), pulse_width_range_us, per-segment means, stop reason.
 nlohmann::json evaluate_tracking(const TestRecord& ct, const IsotonicConfig& config);

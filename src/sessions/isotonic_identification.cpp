@@ -34,16 +34,50 @@ IdentificationResult identify_cadence_model(const TestRecord& prbs, const Isoton
   const ident::Dataset raw(r.u_us, r.y_rpm, Ts, {"pulse_width", "us"}, {"cadence", "rpm"});
   const ident::DetrendedDataset d = ident::detrend(raw, ident::Detrend::linear);
 
+  const auto [estimation, validation] = d.data.split(0.3);
   ident::DelayOptions delay_opt;
   delay_opt.max_delay = config.identification.max_delay;
-  const ident::DelayEstimate delay = ident::estimate_delay(d.data, delay_opt);
-  r.nk = delay.nk;
-  r.delay_correlation = delay.correlation;
-  r.delay_bound = delay.bound;
+  // Correlation first (seed 000 §4.1). It is taken when conclusive: the chosen lag's |r|
+  // at least 1.5 times the confidence bound and not the last lag searched (a crossing at
+  // the end of the range is chance, the plant's impulse response would have shown
+  // earlier). Otherwise the delay whose first-order output-error model fits the
+  // validation data best (comparison of loss functions over the delay, Ljung §16.4).
+  std::string why_not;
+  try {
+    const ident::DelayEstimate delay = ident::estimate_delay(d.data, delay_opt);
+    r.delay_correlation = delay.correlation;
+    r.delay_bound = delay.bound;
+    const double strength = std::abs(delay.correlation.at(static_cast<std::size_t>(delay.nk))) / delay.bound;
+    if (strength >= 1.5 && delay.nk < delay_opt.max_delay) {
+      r.nk = delay.nk;
+      r.nk_method = "correlation";
+    } else {
+      why_not = fmt::format("lag {} has |r| = {:.2f} x the bound", delay.nk, strength);
+    }
+  } catch (const std::invalid_argument& e) {
+    why_not = e.what();
+  }
+  if (r.nk_method.empty()) {
+    r.nk_method = "validation fit (correlation inconclusive: " + why_not + ")";
+    ident::OrderSearch delays;
+    delays.structure = ident::ModelStructure::oe;
+    for (int nk = 1; nk <= config.identification.max_delay; ++nk) {
+      ident::ModelOrders o;
+      o.nf = 1;
+      o.nb = config.identification.num_coeffs - 1;
+      o.nk = nk;
+      delays.candidates.push_back(o);
+    }
+    delays.parsimony_percent = 0.0;
+    const ident::OrderComparison by_fit = ident::compare_orders(estimation, validation, delays);
+    r.nk = by_fit.ranked.front().orders.nk;
+  }
 
-  const auto [estimation, validation] = d.data.split(0.3);
   ident::OrderSearch search;
   search.structure = ident::ModelStructure::oe;
+  // "all describe the system well enough, so the simplest was used" (seed 000 §4.1): a
+  // higher order has to improve the validation fit by more than 2 points to be chosen.
+  search.parsimony_percent = 2.0;
   for (int na = 1; na <= config.identification.max_den_order; ++na) {
     ident::ModelOrders o;
     o.nf = na;

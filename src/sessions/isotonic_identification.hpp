@@ -6,11 +6,13 @@
 //  2. remove mean and linear drift (fatigue) from input and output, seed 000 §3.2
 //     ("nachdem Mittelwerte und lineare Drift ... entfernt wurden");
 //  3. nk by correlation analysis of the prewhitened data (seed 000 §4.1 found nk = 3);
+//     when that is inconclusive (no lag, or only a weak one or the last one, significant),
+//     the delay of the best-fitting first-order model;
 //  4. output-error models q^-nk B/F (prediction-error method) with deg F = 1..max_den_order
 //     and the configured B (seed 000 Bild 9 compares deg F = 1, 2, 3), estimated on the
 //     first 70 % and compared
-//     by their simulation fit on the last 30 %; the simplest model within the parsimony
-//     margin of the best is kept (seed 000: "Folglich wurde das einfachste Modell ...
+//     by their simulation fit on the last 30 %; the simplest model within 2 points of the
+//     best fit is kept (seed 000: "Folglich wurde das einfachste Modell ...
 //     verwendet").
 //
 // Seed 000 §3.2 fits H_p by plain least squares (ARX). With the intra-cycle ripple on the
@@ -42,6 +44,7 @@ struct CandidateModel {
 
 struct IdentificationResult {
   int nk = 0;
+  std::string nk_method;                  ///< "correlation", or the fallback and why
   std::vector<double> delay_correlation;  ///< r(0..max_delay)
   double delay_bound = 0.0;
   std::vector<CandidateModel> candidates;  ///< deg F = 1..max, in that order

@@ -34,16 +34,19 @@ double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, d
   if (y1 == y0) return nan;
   const double dir = y1 > y0 ? 1.0 : -1.0;
   const double lo = y0 + 0.1 * (y1 - y0), hi = y0 + 0.9 * (y1 - y0);
+  const auto crossing = [&](std::size_t k, double level) {
+    if (k == 0 || y[k] == y[k - 1]) return t_s[k];
+    const double f = std::clamp((level - y[k - 1]) / (y[k] - y[k - 1]), 0.0, 1.0);
+    return t_s[k - 1] + (t_s[k] - t_s[k - 1]) * f;  // linear interpolation
+  };
+  const std::size_t first = index_at(t_s, t_step_s);
+  // Already past the 10 % level when the step comes (the previous level was never
+  // reached): no rise time can be measured.
+  if (first >= y.size() || dir * (y[first] - lo) >= 0.0) return nan;
   double t10 = nan;
-  for (std::size_t k = index_at(t_s, t_step_s); k < y.size() && t_s[k] <= t_end_s; ++k) {
-    if (std::isnan(t10) && dir * (y[k] - lo) >= 0.0) {
-      // linear interpolation between the samples around the crossing
-      t10 = k == 0 ? t_s[k] : t_s[k - 1] + (t_s[k] - t_s[k - 1]) * (lo - y[k - 1]) / (y[k] - y[k - 1]);
-    }
-    if (!std::isnan(t10) && dir * (y[k] - hi) >= 0.0) {
-      const double t90 = k == 0 ? t_s[k] : t_s[k - 1] + (t_s[k] - t_s[k - 1]) * (hi - y[k - 1]) / (y[k] - y[k - 1]);
-      return t90 - t10;
-    }
+  for (std::size_t k = first; k < y.size() && t_s[k] <= t_end_s; ++k) {
+    if (std::isnan(t10) && dir * (y[k] - lo) >= 0.0) t10 = crossing(k, lo);
+    if (!std::isnan(t10) && dir * (y[k] - hi) >= 0.0) return crossing(k, hi) - t10;
   }
   return nan;
 }

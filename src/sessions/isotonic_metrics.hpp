@@ -32,7 +32,8 @@ std::vector<double> remove_crank_ripple(std::span<const double> angle_rad, std::
                                         int window, int harmonics = 2, double transient_change = 1.0);
 
 /// 10-90 % rise time of y after a step at t_step_s from level y0 to y1, searched until
-/// t_end_s; NaN when the 90 % level is not reached.
+/// t_end_s; NaN when the 90 % level is not reached, or when y is already past the 10 %
+/// level at the step (it never settled at y0).
 double rise_time_10_90(std::span<const double> t_s, std::span<const double> y, double t_step_s,
                        double y0, double y1, double t_end_s);
 

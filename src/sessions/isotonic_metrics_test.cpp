@@ -29,6 +29,8 @@ TEST(RiseTime, FirstOrderStepIsTauLn9) {
   EXPECT_NEAR(rise_time_10_90(t, down, 1.0, 60.0, 40.0, 30.0), tau * std::log(9.0), 1e-3);
   // never reaching 90 % in the window
   EXPECT_TRUE(std::isnan(rise_time_10_90(t, y, 0.0, 0.0, 1.0, 5.0)));
+  // already beyond the 10 % level at the step: not measurable
+  EXPECT_TRUE(std::isnan(rise_time_10_90(t, y, 10.0, 0.0, 1.0, 30.0)));
 }
 
 TEST(CrankHarmonic, RecoversTheRippleAmplitudeUnderTrendAndNoise) {

@@ -14,10 +14,12 @@
 
 namespace fesctl::simulation {
 
-/// Limits of the simulated stimulator hardware (RehaStim-like: 0..127 mA, 0..500 us).
+/// Limits of the simulated stimulator hardware: the trike's 8-channel stimulator of seed
+/// 000 §2.1 (currents up to 120 mA, pulse widths 0..800 us; 127 mA is the 7-bit current
+/// field of ScienceMode). The session's safety limits are normally tighter.
 struct SimulatedStimulatorLimits {
   double max_current_mA = 127.0;
-  double max_pulse_width_us = 500.0;
+  double max_pulse_width_us = 800.0;
 };
 
 class SimulatedStimulator final : public devices::Stimulator {

@@ -88,7 +88,7 @@ TEST(SimulatedStimulator, MasksInactiveChannelsAndRefusesOutOfRangePulses) {
   EXPECT_DOUBLE_EQ(world.pending_pulse(0).pulse_width_us, 0.0);  // channel 0 is inactive
   EXPECT_DOUBLE_EQ(world.pending_pulse(1).pulse_width_us, 200.0);
   EXPECT_EQ(stim.status().updates_sent, 1u);
-  const std::vector<devices::ChannelPulse> too_long = {{0.0, 0.0}, {80.0, 600.0}};
+  const std::vector<devices::ChannelPulse> too_long = {{0.0, 0.0}, {80.0, 900.0}};
   stim.update(too_long);
   EXPECT_EQ(stim.status().fault, devices::StimulatorFault::limit_violation);
   EXPECT_FALSE(stim.status().running);

@@ -1,0 +1,162 @@
+#include "sessions/isotonic_rig.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "devices/device_spec.hpp"
+#include "plants/cyclist_parameters.hpp"
+#include "plants/virtual_cyclist.hpp"
+#include "runtime/signal_recorder.hpp"
+#include "stim/crank_angle.hpp"
+#include "stim/pattern_file.hpp"
+
+namespace fesctl::sessions {
+
+stim::PatternSettings session_pattern(const IsotonicConfig& config,
+                                      const stim::PatternSettings* subject_pattern) {
+  stim::PatternSettings p;
+  if (!config.stimulation.channels.empty()) {
+    for (std::size_t i = 0; i < config.stimulation.channels.size(); ++i) {
+      const ChannelSetting& c = config.stimulation.channels[i];
+      stim::ChannelSettings s;
+      s.name = c.muscle;
+      if (!stim::muscle_from_name(c.muscle, s.muscle, s.side)) {
+        s.muscle = stim::MuscleGroup::other;
+        s.side = stim::Side::right;
+      }
+      s.channel = static_cast<int>(i);
+      s.start_rad = stim::wrap_angle(stim::deg_to_rad(c.start_deg));
+      s.stop_rad = stim::wrap_angle(stim::deg_to_rad(c.stop_deg));
+      s.current_mA = c.current_mA;
+      s.latency_s = config.stimulation.latency_ms / 1000.0;
+      s.limits.max_current_mA = config.safety.max_current_mA;
+      s.limits.max_pulse_width_us = config.safety.max_pulse_width_us;
+      s.limits.max_frequency_Hz = config.safety.max_frequency_Hz;
+      p.channels.push_back(s);
+    }
+  } else if (subject_pattern != nullptr) {
+    p = *subject_pattern;
+    for (stim::ChannelSettings& s : p.channels) {
+      s.limits.max_current_mA = std::min(s.limits.max_current_mA, config.safety.max_current_mA);
+      s.limits.max_pulse_width_us = std::min(s.limits.max_pulse_width_us, config.safety.max_pulse_width_us);
+    }
+  } else {
+    throw std::invalid_argument(
+        "stimulation.channel: no channels given, and only a virtual subject brings its own pattern");
+  }
+  p.decision_period_s = config.Ts_s();
+  p.stimulation_period_decisions = 1;
+  p.validate();
+  return p;
+}
+
+IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device_spec,
+                         const std::string& log_dir)
+    : config_(config), log_dir_(log_dir) {
+  config_.validate();
+  std::optional<plants::VirtualSubject> subject;
+  const devices::DeviceSpec spec = devices::parse_device_spec(device_spec);
+  if (spec.kind == devices::DeviceKind::sim) {
+    try {
+      subject = plants::subject_preset(config_.subject);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("subject = '{}': {}", config_.subject, e.what()));
+    }
+    world_ = std::make_unique<simulation::SimulatedWorld>(
+        plants::VirtualCyclist(subject->cyclist, config_.seed));
+    stimulator_ = std::make_shared<simulation::SimulatedStimulator>(*world_);
+    ergometer_ = std::make_shared<simulation::SimulatedErgometer>(*world_);
+    clock_ = std::make_unique<WorldClock>(*world_);
+    nominal_resistance_ = config_.nominal_resistance.value_or(subject->cyclist.nominal_resistance_Nms);
+  } else {
+    if (config_.stimulation.channels.empty()) {
+      throw std::invalid_argument(fmt::format(
+          "--devices {}: stimulation.channel entries are required with hardware (only a virtual subject brings its own pattern)",
+          device_spec));
+    }
+    // Everything that can be checked without hardware is checked before the port is opened.
+    (void)session_pattern(config_, nullptr);
+    devices::HardwareDevices hw = devices::open_devices(spec);
+    if (!hw.ergometer) {
+      throw std::invalid_argument(fmt::format(
+          "--devices {}: the isotonic session needs a crank sensor / trainer, this device has none", device_spec));
+    }
+    stimulator_ = hw.stimulator;
+    ergometer_ = hw.ergometer;
+    clock_ = std::make_unique<runtime::SteadyClock>();
+    nominal_resistance_ = config_.nominal_resistance.value_or(1.0);
+  }
+  pattern_ = std::make_unique<stim::StimulationPattern>(
+      session_pattern(config_, subject ? &subject->pattern : nullptr));
+  adapter_ = std::make_unique<runtime::StimPatternAdapter>(*pattern_);
+
+  channel_config_ = devices::ChannelListConfig{};
+  channel_config_.main_period_ms = 1000.0 / config_.stimulation.frequency_Hz;
+  for (const stim::ChannelSettings& c : pattern_->settings().channels) {
+    channel_count_ = std::max(channel_count_, c.channel + 1);
+  }
+  currents_mA_.assign(static_cast<std::size_t>(channel_count_), 0.0);
+  for (const stim::ChannelSettings& c : pattern_->settings().channels) {
+    channel_config_.active[c.channel] = true;
+    currents_mA_[c.channel] = c.current_mA;
+  }
+  // The safety supervisor's configuration check, once up front (and again before each test).
+  runtime::SafetySupervisor(config_.safety).check_configuration(channel_config_, currents_mA_);
+
+  runtime::LoopOptions lo;
+  lo.stim_period_s = config_.Ts_s();
+  lo.controller_every = 1;  // cadence control at the stimulation period (50 ms)
+  lo.channel_count = channel_count_;
+  runtime::LoopDevices dev{*stimulator_, *ergometer_, nullptr};
+  loop_ = std::make_unique<runtime::CadenceLoop>(dev, *clock_, *adapter_, lo);
+  ergometer_->set_mode(devices::ErgometerMode::isotonic);
+}
+
+TestRecord IsotonicRig::run_test(const std::string& name, runtime::IntensityCommand& command,
+                                 const runtime::StepSchedule& reference_rpm,
+                                 const runtime::StepSchedule& resistance_factor, double duration_s) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  // Device units for the trainer.
+  std::vector<runtime::Step> steps;
+  for (const runtime::Step& s : resistance_factor.steps()) steps.push_back({s.t_s, s.value * nominal_resistance_});
+  const runtime::StepSchedule resistance(resistance_factor.initial() * nominal_resistance_, steps);
+
+  if (world_) {
+    // Bring the crank up to speed (in the lab: the therapist or the trike's motor).
+    world_->cyclist().set_resistance(resistance.initial());
+    world_->cyclist().start(world_->cyclist().true_crank_angle_rad(), config_.initial_cadence_rpm);
+  }
+  pattern_->reset();
+
+  TestRecord rec;
+  rec.name = name;
+  rec.csv_path = log_dir_ + "/" + name + ".csv";
+  rec.mat_path = log_dir_ + "/" + name + ".mat";
+  runtime::RecorderOptions ro;
+  ro.csv_path = rec.csv_path;
+  ro.mat_path = rec.mat_path;
+  ro.capacity_rows = static_cast<std::size_t>(std::ceil(duration_s / config_.Ts_s())) + 2;
+  runtime::SignalRecorder recorder(runtime::CadenceLoop::channel_names(channel_count_), ro);
+  runtime::SafetySupervisor supervisor(config_.safety);
+  runtime::TestProgram program{command, reference_rpm, resistance, duration_s};
+  rec.loop = loop_->run(program, supervisor, channel_config_, currents_mA_, &recorder);
+  recorder.close();
+
+  const auto copy = [&](const char* channel) {
+    const auto c = recorder.column(channel);
+    return std::vector<double>(c.begin(), c.end());
+  };
+  rec.t_s = copy("t_s");
+  rec.angle_rad = copy("angle_rad");
+  rec.cadence_rpm = copy("cadence_rpm");
+  rec.reference_rpm = copy("reference_rpm");
+  rec.pulse_width_us = copy("pulse_width_us");
+  rec.resistance = copy("resistance");
+  rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return rec;
+}
+
+}  // namespace fesctl::sessions
