@@ -1,5 +1,5 @@
 // Identification speed: a 4000-sample ARMAX problem (the size of a 200 s Test PRBS at
-// Ts = 50 ms), ARX least squares, Box-Jenkins with the fixed D of Hunt et al. 2002 (2), and
+// Ts = 50 ms), ARX least squares, Box-Jenkins with the fixed D of Schauer et al. 2002 (2), and
 // one RLS update.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// fesctl prbs ...      PRBS test-signal design (Hunt thesis §5.7.2) written as CSV.
+// fesctl prbs ...      PRBS test-signal design (Schauer thesis §5.7.2) written as CSV.
 // fesctl identify ...  ARX / ARMAX / OE / BJ identification of a recorded test (docs/ident.md).
 #include <fmt/format.h>
 
@@ -28,7 +28,7 @@ using namespace fesctl;
 using nlohmann::json;
 
 const char* const kOrderHelp =
-    "Orders are polynomial DEGREES as in Hunt thesis (2.2)-(2.3): na = deg A, nb = deg B (nb = 0 is the "
+    "Orders are polynomial DEGREES as in Schauer thesis (2.2)-(2.3): na = deg A, nb = deg B (nb = 0 is the "
     "single coefficient b0), likewise nc, nd, nf; MATLAB counts coefficients instead (MATLAB nb = our nb + 1, "
     "nk is the same). Model: A y = q^-nk B/F u + C/D e.";
 
@@ -325,7 +325,7 @@ void run_identify(const IdentifyArgs& a) {
 const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   auto pa = std::make_shared<PrbsArgs>();
   CLI::App* prbs = root.add_subcommand(
-      "prbs", "Design a pseudo-random binary test signal (Hunt thesis §5.7.2: --samples 2000 --hold 50 "
+      "prbs", "Design a pseudo-random binary test signal (Schauer thesis §5.7.2: --samples 2000 --hold 50 "
               "--mean 40 --amplitude 10) and write it as CSV (t_s,<name>)");
   prbs->add_option("--samples", pa->options.samples, "number of samples")->required();
   prbs->add_option("--hold", pa->options.hold_samples, "minimum hold time after each transition (samples)")
@@ -366,7 +366,7 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   id->add_option("--horizon", a->horizon, "k of the k-step prediction fit (samples)")->capture_default_str();
   id->add_option("--fixed-D", a->fixed_D,
                  "known disturbance polynomial D, lowest power first, e.g. \"1 -2.93 2.93 -1\" for "
-                 "(1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2) (Hunt et al. 2002 (2))");
+                 "(1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2) (Schauer et al. 2002 (2))");
   id->add_flag("--compare", a->compare,
                "rank candidate orders: dynamic degree 1..--max-order, nb 0..--max-nb (validation 0.3 by default)");
   id->add_option("--max-order", a->max_order, "largest na (arx, armax) or nf (oe, bj) for --compare")->capture_default_str();

@@ -35,7 +35,7 @@ class Dataset {
   /// Samples [begin, end). Throws when the range is empty or out of bounds.
   Dataset slice(std::size_t begin, std::size_t end) const;
   /// Copy without the first round(seconds / Ts_s) samples: removes a start-up transient
-  /// (Hunt thesis §5.7.3 cuts off the first second before identification).
+  /// (Schauer thesis §5.7.3 cuts off the first second before identification).
   Dataset without_transient(double seconds) const;
   /// (estimation, validation): the last round(fraction * N) samples validate, the rest
   /// estimate. fraction in (0, 1); both parts keep at least 2 samples.

@@ -50,7 +50,7 @@ TEST(Dataset, SliceSplitAndTransient) {
   EXPECT_EQ(est.size(), 70u);
   EXPECT_EQ(val.size(), 30u);
   EXPECT_DOUBLE_EQ(val.u().front(), 70.0);
-  // Hunt thesis §5.7.3 drops the first second: 1 s / 0.02 s = 50 samples.
+  // Schauer thesis §5.7.3 drops the first second: 1 s / 0.02 s = 50 samples.
   const Dataset cut = d.without_transient(1.0);
   EXPECT_EQ(cut.size(), 50u);
   EXPECT_DOUBLE_EQ(cut.y().front(), -50.0);

@@ -1,5 +1,5 @@
 #pragma once
-// Input delay nk by correlation analysis (Hunt et al. 2002 §4.1 found nk = 3 this way):
+// Input delay nk by correlation analysis (Schauer et al. 2002 §4.1 found nk = 3 this way):
 // the input is prewhitened by a long AR filter L fitted to it, L u = eps_u, and the same
 // filter applied to the output, so that the cross-correlation
 //   r(k) = sum_t eps_u(t) (L y)(t + k) / sqrt(sum eps_u^2 sum (L y)^2)

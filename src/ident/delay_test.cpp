@@ -20,7 +20,7 @@ std::vector<double> held_prbs(int n, int hold, std::uint32_t seed) {
 }
 
 TEST(Delay, FindsThreeStepsForTheCadenceModel) {
-  // Hunt et al. 2002 §4.1 / Table 2 M1: 0.0035 q^-3 / (1 - 0.985 q^-1); nk = 3 found by
+  // Schauer et al. 2002 §4.1 / Table 2 M1: 0.0035 q^-3 / (1 - 0.985 q^-1); nk = 3 found by
   // correlation analysis. PRBS held for 50 samples as in the thesis' Test PRBS.
   PolynomialModel m;
   m.B = Polynomial{0.0035};

@@ -1,6 +1,6 @@
 #pragma once
-// Comparison and ranking of candidate model orders on a validation record (Hunt et al.
-// 2002 §4.1: deg F = 1, 2, 3 all described the data well, so the simplest was kept; Hunt
+// Comparison and ranking of candidate model orders on a validation record (Schauer et al.
+// 2002 §4.1: deg F = 1, 2, 3 all described the data well, so the simplest was kept; Schauer
 // thesis §6.3.3: "a range of model orders can be tested and models compared and validated").
 //
 // Ranking: candidates whose validation simulation fit is within parsimony_percent of the

@@ -40,8 +40,8 @@ TEST(OrderSelection, ArxRightOrderRanksFirstWrongOrderBelow) {
   }
 }
 
-TEST(OrderSelection, BoxJenkinsDegFOneTwoThreeAsInHunt2002Bild9) {
-  // Hunt et al. 2002 Bild 9: deg F = 1, 2, 3 with deg B = 1 describe the data about
+TEST(OrderSelection, BoxJenkinsDegFOneTwoThreeAsInSchauer2002Bild9) {
+  // Schauer et al. 2002 Bild 9: deg F = 1, 2, 3 with deg B = 1 describe the data about
   // equally well, so deg F = 1 (fewest parameters) is chosen. Truth here has deg F = 1.
   const double Ts = 0.05;
   const double fd = 50.0 / 60.0 * 2.0 * std::numbers::pi;

@@ -1,6 +1,6 @@
 #pragma once
 // Prediction-error estimation of ARMAX, output-error and Box-Jenkins models (thesis §5.7.1,
-// §6.3.1; Hunt et al. 2002 (1)-(2)). For the model of polynomial_model.hpp the one-step
+// §6.3.1; Schauer et al. 2002 (1)-(2)). For the model of polynomial_model.hpp the one-step
 // prediction error is
 //
 //   eps(k, theta) = D/C (A y(k) - q^-nk B/F u(k))
@@ -23,7 +23,7 @@
 //
 // The parameter covariance is lambda (J^T J)^-1 with lambda = N V / (N - p).
 //
-// A known disturbance polynomial D (Hunt et al. 2002 (2): D = (1 - q^-1)(1 - 2 cos(f_d Ts)
+// A known disturbance polynomial D (Schauer et al. 2002 (2): D = (1 - q^-1)(1 - 2 cos(f_d Ts)
 // q^-1 + q^-2)) may be fixed: it then filters the data but is not estimated. Roots of a
 // fixed D on the unit circle are allowed; C stays stable.
 #include <optional>

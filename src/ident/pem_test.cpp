@@ -106,8 +106,8 @@ TEST(OutputError, RecoversPlantUnderColouredNoise) {
   EXPECT_NEAR(est.model.plant().dc_gain(), 0.3217 / (1 - 0.4576), 0.02);
 }
 
-TEST(BoxJenkins, FixedRippleAndDriftPolynomialAsInHunt2002) {
-  // Hunt et al. 2002 Table 2 model M1: H_p = 0.0035 q^-3 / (1 - 0.985 q^-1), Ts = 50 ms,
+TEST(BoxJenkins, FixedRippleAndDriftPolynomialAsInSchauer2002) {
+  // Schauer et al. 2002 Table 2 model M1: H_p = 0.0035 q^-3 / (1 - 0.985 q^-1), Ts = 50 ms,
   // pulse width in us, cadence in rpm. Disturbance: cadence ripple at the crank frequency
   // f_d (50 rpm -> 5.236 rad/s), a linear fatigue drift, and C/D e with the known
   // D = (1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2) of eq. (2).

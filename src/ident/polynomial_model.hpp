@@ -1,13 +1,13 @@
 #pragma once
 // The general linear polynomial model of identification (Ljung's family, which holds the
-// thesis' Table 2.1 and the Box-Jenkins model of Hunt et al. 2002 eq. (1)):
+// thesis' Table 2.1 and the Box-Jenkins model of Schauer et al. 2002 eq. (1)):
 //
 //   A(q^-1) y(k) = q^-nk B(q^-1)/F(q^-1) u(k) + C(q^-1)/D(q^-1) e(k),   e white, var lambda
 //
 //   ARX     C = D = F = 1          thesis Table 2.1, Schauer et al. 2000 (1)
 //   ARMAX   D = F = 1              thesis Table 2.1, §5.7.1, §6.3.1
 //   OE      A = C = D = 1
-//   BJ      A = 1                  Hunt et al. 2002 (1) (F there is the plant denominator)
+//   BJ      A = 1                  Schauer et al. 2002 (1) (F there is the plant denominator)
 //
 // A, C, D, F are monic (first coefficient 1). All coefficients are stored lowest power of
 // q^-1 first. ORDERS ARE POLYNOMIAL DEGREES (thesis (2.2)-(2.3)): na = deg A (na free

@@ -1,5 +1,5 @@
 #pragma once
-// Pseudo-random binary test signals (Hunt thesis §5.7.2: period 2000 samples, constant for
+// Pseudo-random binary test signals (Schauer thesis §5.7.2: period 2000 samples, constant for
 // at least 50 samples after each transition, mean 40 %, amplitude 10 %; §6.3.3 Test PRBS).
 //
 // A maximum-length sequence from an n-bit Fibonacci shift register (period 2^n - 1 bits)

@@ -28,7 +28,7 @@ TEST(Prbs, EveryRegisterGivesAMaximumLengthSequence) {
 }
 
 TEST(Prbs, ThesisTestPrbsHoldsFiftySamplesAroundFortyPercent) {
-  // Hunt thesis §5.7.2: period 2000, constant >= 50 samples, mean 40 %, amplitude 10 %.
+  // Schauer thesis §5.7.2: period 2000, constant >= 50 samples, mean 40 %, amplitude 10 %.
   PrbsOptions o;
   o.samples = 4000;
   o.period_samples = 2000;

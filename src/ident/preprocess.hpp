@@ -1,6 +1,6 @@
 #pragma once
 // Pre-processing before estimation: removal of the mean or of a straight line (the slow
-// drift that muscle fatigue puts on cadence, Hunt et al. 2002 §3.2: "nachdem Mittelwerte und
+// drift that muscle fatigue puts on cadence, Schauer et al. 2002 §3.2: "nachdem Mittelwerte und
 // lineare Drift entfernt wurden"), applied to input and output alike.
 #include <string>
 #include <vector>

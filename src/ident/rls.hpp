@@ -1,5 +1,5 @@
 #pragma once
-// Recursive least squares with exponential forgetting (Hunt thesis (6.7)-(6.9), there for
+// Recursive least squares with exponential forgetting (Schauer thesis (6.7)-(6.9), there for
 // the scalar gain b with regressor phi = u(k-1) - u_threshold), for y(k) = phi(k)^T theta + e:
 //
 //   eps(k)   = y(k) - phi(k)^T theta(k-1)                       a-priori error

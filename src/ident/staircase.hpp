@@ -1,5 +1,5 @@
 #pragma once
-// Ramp and step-staircase inputs for threshold tests (Hunt thesis §6.4.3 Test T: the pulse
+// Ramp and step-staircase inputs for threshold tests (Schauer thesis §6.4.3 Test T: the pulse
 // width is raised in steps until an active torque appears; Schauer et al. 2000 §2.1 apply a
 // pulse-width ramp to find the operating range).
 #include <vector>

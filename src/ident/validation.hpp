@@ -1,5 +1,5 @@
 #pragma once
-// Model validation on data the model was not estimated from (Hunt et al. 2002 Bild 9
+// Model validation on data the model was not estimated from (Schauer et al. 2002 Bild 9
 // compares multi-step predictions of deg F = 1, 2, 3; Schauer et al. 2000 split the record
 // into estimation and validation parts).
 //
