@@ -16,6 +16,7 @@
 #include "ident/dataset_csv.hpp"
 #include "ident/dataset_mat.hpp"
 #include "ident/delay.hpp"
+#include "ident/identify.hpp"
 #include "ident/order_selection.hpp"
 #include "ident/pem.hpp"
 #include "ident/preprocess.hpp"
@@ -179,22 +180,18 @@ void run_identify(const IdentifyArgs& a) {
     pem.fixed_D = poly::Polynomial::parse(a.fixed_D);
     fixed_degree = pem.fixed_D->trimmed().degree();
   }
-  ident::Dataset data = load(a);
-  if (a.cut_s > 0.0) data = data.without_transient(a.cut_s);
-  const ident::DetrendedDataset pre = ident::detrend(data, detrend_mode);
-  const double validate_fraction = a.compare && a.validate == 0.0 ? 0.3 : a.validate;
-  const bool split = validate_fraction > 0.0;
-  const auto parts = split ? pre.data.split(validate_fraction) : std::make_pair(pre.data, pre.data);
-  const ident::Dataset& est = parts.first;
-  const ident::Dataset& val = parts.second;
-
+  const ident::Dataset data = load(a);
+  ident::IdentifyOptions opt;
+  opt.structure = structure;
+  opt.detrend = detrend_mode;
+  opt.transient_s = a.cut_s;
+  opt.validation_fraction = a.validate;
+  opt.pem = pem;
+  opt.validation.prediction_horizon = a.horizon;
+  opt.delay.max_delay = a.max_delay;
   int nk = 0;
-  std::optional<ident::DelayEstimate> delay;
   if (a.nk == "auto") {
-    ident::DelayOptions d;
-    d.max_delay = a.max_delay;
-    delay = ident::estimate_delay(est, d);
-    nk = delay->nk;
+    opt.auto_delay = true;
   } else {
     std::size_t used = 0;
     try {
@@ -206,17 +203,14 @@ void run_identify(const IdentifyArgs& a) {
       throw std::invalid_argument(fmt::format("--nk must be a delay in samples >= 0 or 'auto', got '{}'", a.nk));
     }
   }
-  ident::ModelOrders orders = orders_for(a, structure, nk, fixed_degree);
-  ident::ValidationOptions vopt;
-  vopt.prediction_horizon = a.horizon;
+  opt.orders = orders_for(a, structure, nk, fixed_degree);
 
   if (a.compare) {
-    ident::OrderSearch search;
-    search.structure = structure;
-    search.pem = pem;
-    search.validation = vopt;
-    search.candidates = ident::order_grid(structure, orders, a.max_order, a.max_nb);
-    const ident::OrderComparison c = ident::compare_orders(est, val, search);
+    const ident::OrderIdentification oi = ident::identify_orders(
+        data, opt, ident::order_grid(structure, opt.orders, a.max_order, a.max_nb));
+    const ident::OrderComparison& c = oi.comparison;
+    const double validate_fraction = oi.validation_fraction;
+    nk = oi.nk;
     if (a.json) {
       json rows = json::array();
       for (std::size_t i = 0; i < c.ranked.size(); ++i) {
@@ -251,8 +245,15 @@ void run_identify(const IdentifyArgs& a) {
     return;
   }
 
-  const ident::Estimate e = ident::estimate(est, structure, orders, pem);
-  const ident::ValidationReport rep = ident::validate(e.model, val, vopt, ident::startup_samples(orders));
+  const ident::Identification result = ident::identify(data, opt);
+  const ident::Estimate& e = result.estimate;
+  const ident::ValidationReport& rep = result.validation;
+  const ident::ModelOrders& orders = result.orders;
+  const std::optional<ident::DelayEstimate>& delay = result.delay;
+  const bool split = result.validated_on_fresh_data;
+  const ident::Dataset& est = result.estimation_data;
+  const ident::Dataset& val = result.validation_data;
+  nk = orders.nk;
   const ident::PolynomialModel& m = e.model;
   if (a.json) {
     json std_dev{{"A", e.std_dev.A}, {"B", e.std_dev.B}, {"C", e.std_dev.C}, {"D", e.std_dev.D}, {"F", e.std_dev.F}};
@@ -288,10 +289,10 @@ void run_identify(const IdentifyArgs& a) {
            {"samples_estimation", est.size()},
            {"samples_validation", split ? val.size() : 0},
            {"detrend", {{"mode", ident::to_string(detrend_mode)},
-                        {"input_offset", pre.input_trend.offset},
-                        {"input_slope_per_sample", pre.input_trend.slope_per_sample},
-                        {"output_offset", pre.output_trend.offset},
-                        {"output_slope_per_sample", pre.output_trend.slope_per_sample}}},
+                        {"input_offset", result.input_trend.offset},
+                        {"input_slope_per_sample", result.input_trend.slope_per_sample},
+                        {"output_offset", result.output_trend.offset},
+                        {"output_slope_per_sample", result.output_trend.slope_per_sample}}},
            {"optimizer", {{"start", e.start}, {"iterations", e.iterations}, {"converged", e.converged}, {"loss", e.loss}}},
            {"residual_tests", {{"whiteness", test_json(rep.tests.whiteness)},
                                {"input_correlation", test_json(rep.tests.input_correlation)}}}};
@@ -304,7 +305,7 @@ void run_identify(const IdentifyArgs& a) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::cout << fmt::format("{} model, {} = q^-{} B/(A F) {} + C/(A D) e, Ts = {} s ({})\n", ident::to_string(structure),
+  std::cout << fmt::format("{} model, {} = q^-{} B/(A F) {} + C/(A D) e, Ts = {:g} s ({})\n", ident::to_string(structure),
                            data.output().name, nk, data.input().name, m.Ts_s, orders.to_string());
   if (delay) std::cout << fmt::format("nk = {} from correlation analysis (bound {:.3g})\n", nk, delay->bound);
   std::cout << "coefficients, lowest power of q^-1 first (+- one standard deviation):\n";

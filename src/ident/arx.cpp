@@ -13,11 +13,6 @@
 
 namespace fesctl::ident {
 
-double Estimate::aic() const {
-  return static_cast<double>(samples_used) * std::log(std::max(loss, 1e-300)) +
-         2.0 * static_cast<double>(theta.size());
-}
-
 namespace {
 
 // Rows t = t0..N-1 of phi(t) = [-s(t-1)..-s(t-na), u(t-nk)..u(t-nk-nb)] for a signal s

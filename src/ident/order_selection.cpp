@@ -39,15 +39,24 @@ OrderComparison compare_orders(const Dataset& est_data, const Dataset& val_data,
   if (all.empty()) {
     throw std::invalid_argument(fmt::format("order search: no candidate could be estimated ({})", last_error));
   }
-  double best = all.front().validation.fit_percent;
-  for (const auto& c : all) best = std::max(best, c.validation.fit_percent);
+  if (search.rank_by == RankBy::aic) {
+    std::stable_sort(all.begin(), all.end(),
+                     [](const RankedCandidate& a, const RankedCandidate& b) { return a.aic < b.aic; });
+    return OrderComparison{std::move(all)};
+  }
+  const bool by_prediction = search.rank_by == RankBy::prediction_fit;
+  auto fit = [by_prediction](const RankedCandidate& c) {
+    return by_prediction ? c.validation.prediction_fit_percent : c.validation.fit_percent;
+  };
+  double best = fit(all.front());
+  for (const auto& c : all) best = std::max(best, fit(c));
   const double cut = best - search.parsimony_percent;
-  std::stable_sort(all.begin(), all.end(), [cut](const RankedCandidate& a, const RankedCandidate& b) {
-    const bool ga = a.validation.fit_percent >= cut;
-    const bool gb = b.validation.fit_percent >= cut;
+  std::stable_sort(all.begin(), all.end(), [cut, &fit](const RankedCandidate& a, const RankedCandidate& b) {
+    const bool ga = fit(a) >= cut;
+    const bool gb = fit(b) >= cut;
     if (ga != gb) return ga;
     if (ga && a.parameters != b.parameters) return a.parameters < b.parameters;
-    return a.validation.fit_percent > b.validation.fit_percent;
+    return fit(a) > fit(b);
   });
   return OrderComparison{std::move(all)};
 }

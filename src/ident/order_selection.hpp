@@ -3,9 +3,13 @@
 // 2002 §4.1: deg F = 1, 2, 3 all described the data well, so the simplest was kept; Schauer
 // thesis §6.3.3: "a range of model orders can be tested and models compared and validated").
 //
-// Ranking: candidates whose validation simulation fit is within parsimony_percent of the
-// best form the leading group, ordered by parameter count (fewest first), then by fit; the
-// other candidates follow by fit. rank 0 is the recommended model.
+// Ranking (rank_by = prediction_fit, the default): candidates whose k-step prediction fit
+// on the validation record (k = validation.prediction_horizon) is within parsimony_percent
+// of the best form the leading group, ordered by parameter count (fewest first), then by
+// fit; the other candidates follow by fit. rank 0 is the recommended model. The k-step fit
+// is used because the simulation fit of a slow plant under coloured noise scatters by
+// more than the differences between adequate orders; simulation_fit ranks the same way by
+// the simulation fit, aic by Akaike's criterion on the estimation data (lowest first).
 #include <vector>
 
 #include "ident/dataset.hpp"
@@ -15,8 +19,11 @@
 
 namespace fesctl::ident {
 
+enum class RankBy { prediction_fit, simulation_fit, aic };
+
 struct OrderSearch {
   ModelStructure structure = ModelStructure::arx;
+  RankBy rank_by = RankBy::prediction_fit;
   std::vector<ModelOrders> candidates;
   PemOptions pem;
   ValidationOptions validation;

@@ -31,11 +31,20 @@ TEST(OrderSelection, ArxRightOrderRanksFirstWrongOrderBelow) {
   ASSERT_EQ(c.ranked.size(), 9u);
   EXPECT_EQ(c.ranked[0].orders.na, 2);
   EXPECT_EQ(c.ranked[0].orders.nb, 1);
+  // Akaike's criterion agrees on this record.
+  search.rank_by = RankBy::aic;
+  const OrderComparison by_aic = compare_orders(est, val, search);
+  EXPECT_EQ(by_aic.ranked[0].orders.na, 2);
+  EXPECT_EQ(by_aic.ranked[0].orders.nb, 1);
   // Every under-parameterised candidate (na = 1, or nb = 0) ranks below the true order.
   for (std::size_t i = 1; i < c.ranked.size(); ++i) {
     const ModelOrders& o = c.ranked[i].orders;
     if (o.na < 2 || o.nb < 1) {
       EXPECT_LT(c.ranked[i].validation.fit_percent, c.ranked[0].validation.fit_percent - 0.5);
+    }
+    // A first-order model also predicts clearly worse (na = 3, nb = 0 can mimic b1 there).
+    if (o.na == 1) {
+      EXPECT_LT(c.ranked[i].validation.prediction_fit_percent, c.ranked[0].validation.prediction_fit_percent - 0.5);
     }
   }
 }
