@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "ident/prbs.hpp"
 #include "plants/cycling_run.hpp"
 #include "plants/subject_file.hpp"
 
@@ -38,21 +39,6 @@ struct CyclingArgs {
   double start_cadence_rpm = 50.0;
   bool json = false;
 };
-
-/// Pseudo-random binary sequence between mean - amplitude and mean + amplitude: bits of a
-/// 10-bit maximum-length LFSR (x^10 + x^7 + 1, period 1023 bits), each held `hold` samples.
-std::vector<double> prbs_levels(std::size_t n, double mean_us, double amplitude_us, int hold) {
-  std::vector<double> u;
-  u.reserve(n);
-  unsigned lfsr = 0x3ffu;
-  while (u.size() < n) {
-    const unsigned bit = lfsr & 1u;
-    const unsigned feedback = (lfsr ^ (lfsr >> 3)) & 1u;
-    lfsr = (lfsr >> 1) | (feedback << 9);
-    for (int h = 0; h < hold && u.size() < n; ++h) u.push_back(bit ? mean_us + amplitude_us : mean_us - amplitude_us);
-  }
-  return u;
-}
 
 void run_cycling(const CyclingArgs& a) {
   const plants::VirtualSubject subject = plants::load_subject(a.subject);
@@ -85,7 +71,12 @@ void run_cycling(const CyclingArgs& a) {
     if (*a.prbs_amplitude_us < 0.0 || *a.prbs_mean_us - *a.prbs_amplitude_us < 0.0) {
       throw std::invalid_argument("--prbs-mean-us minus --prbs-amplitude-us must be >= 0");
     }
-    widths = prbs_levels(n, *a.prbs_mean_us, *a.prbs_amplitude_us, a.prbs_hold);
+    ident::PrbsOptions o;  // maximum-length sequence, each bit held prbs_hold samples
+    o.samples = static_cast<int>(n);
+    o.hold_samples = a.prbs_hold;
+    o.mean = *a.prbs_mean_us;
+    o.amplitude = *a.prbs_amplitude_us;
+    widths = ident::prbs(o);
   } else {
     if (!std::isfinite(*a.pulse_width_us) || *a.pulse_width_us < 0.0) {
       throw std::invalid_argument("--pulse-width-us must be >= 0, got " + std::to_string(*a.pulse_width_us));

@@ -27,9 +27,9 @@ struct MuscleParameters {
   double saturation_charge_nC = 40000.0;
   /// Fig. 4.14: contraction delay t1, activation time constant (t2), relaxation delay t3,
   /// relaxation time constant (t4).
-  double contraction_delay_s = 0.06;
-  double activation_time_constant_s = 0.06;
-  double relaxation_delay_s = 0.06;
+  double contraction_delay_s = 0.04;
+  double activation_time_constant_s = 0.05;
+  double relaxation_delay_s = 0.04;
   double relaxation_time_constant_s = 0.10;
   /// Fatigue/recovery of the fitness f in [min_fitness, 1] (Riener-type first order).
   double fatigue_time_constant_s = 600.0;
@@ -72,7 +72,7 @@ struct CyclistParameters {
   int encoder_bits = 10;
   double sensor_period_s = 0.01;
   double cadence_window_s = 0.05;
-  double cadence_filter_time_constant_s = 0.05;
+  double cadence_filter_time_constant_s = 0.04;
   double integration_step_s = 0.001;
   std::vector<MuscleParameters> muscles;
   /// Throws std::invalid_argument naming the field and value.

@@ -85,10 +85,11 @@ LegDynamicsTable::LegDynamicsTable(const CyclistParameters& p) : samples_(kSampl
 LinkageSample LegDynamicsTable::at(double crank_angle_rad) const noexcept {
   // floor + mask instead of fmod: the dynamics step calls this 4 times per millisecond.
   const double x = crank_angle_rad * (kSamples / stim::kTwoPi);
-  const double fl = std::floor(x);
-  if (!std::isfinite(fl) || std::abs(fl) > 4.0e15) return samples_[0];
-  const std::size_t i = static_cast<std::size_t>(static_cast<long long>(fl) & (kSamples - 1));
-  const double f = x - fl;
+  if (!(std::abs(x) < 4.0e15)) return samples_[0];  // NaN, inf, absurd angles
+  long long whole = static_cast<long long>(x);       // truncation, then floor by hand
+  if (static_cast<double>(whole) > x) --whole;       // (std::floor is a libm call here)
+  const std::size_t i = static_cast<std::size_t>(whole & (kSamples - 1));
+  const double f = x - static_cast<double>(whole);
   const LinkageSample& a = samples_[i];
   const LinkageSample& b = samples_[i + 1];
   auto mix = [f](double u, double v) { return u + f * (v - u); };

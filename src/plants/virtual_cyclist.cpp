@@ -94,7 +94,10 @@ double VirtualCyclist::excitation(const MuscleState& m, const MuscleParameters& 
     const PulseEvent& e = m.events[static_cast<std::size_t>((m.newest - k + kEventSlots) % kEventSlots)];
     // 1 ns slack: t accumulates integration steps, the event time is exact.
     if (e.time_s + mp.contraction_delay_s <= t + 1e-9) {
-      return t + 1e-9 < e.time_s + p_.pulse_hold_s + mp.relaxation_delay_s ? e.recruitment : 0.0;
+      // It lasts one pulse period after its onset, and at the end of a train for the
+      // relaxation delay after the period (whichever is later: a train stays fused).
+      const double end_s = e.time_s + p_.pulse_hold_s + std::max(mp.contraction_delay_s, mp.relaxation_delay_s);
+      return t + 1e-9 < end_s ? e.recruitment : 0.0;
     }
   }
   return 0.0;

@@ -24,7 +24,8 @@
 //
 // Each pulse {I, pw} excites the muscle with the recruitment r = sat((I pw - q_thr) /
 // (q_sat - q_thr)) for one stimulation period, seen after the contraction delay t1 and
-// for a further relaxation delay t3 after the train ends (thesis Fig. 4.14); the
+// for a further max(t1, t3) after the period (t3 the relaxation delay; so a 20 Hz train
+// stays fused and the force outlasts the train by t3, thesis Fig. 4.14); the
 // activation follows first order,
 //   a' = (u - a) / t_act  when u > a,   (u - a) / t_rel  otherwise,
 // and the fitness fatigues while active and recovers while at rest,
