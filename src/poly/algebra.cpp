@@ -396,7 +396,6 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
   // stable D (no root pair z_i z_j = 1) but its condition grows as roots approach |z| = 1,
   // so we keep the best iterate and stop after two steps without progress.
   Polynomial current = D;
-  double current_res = res;
   int stalls = 0;
   for (int it = 0; it < 8 && res > 1e-15 && stalls < 2; ++it) {
     const LaurentPolynomial dd = LaurentPolynomial::para_product(current);
@@ -411,24 +410,46 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
         M(k, j) = v;
       }
     }
-    const Eigen::VectorXd delta = M.colPivHouseholderQr().solve(e);
-    std::vector<double> c(current.coeffs());
-    c.resize(static_cast<std::size_t>(n) + 1, 0.0);
-    bool finite = true;
-    for (int j = 0; j <= n; ++j) {
-      c[static_cast<std::size_t>(j)] += delta(j);
-      finite = finite && std::isfinite(c[static_cast<std::size_t>(j)]);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+    Eigen::VectorXd delta = qr.solve(e);
+    // Two steps of iterative refinement (residual of the linear system in long double):
+    // the Jacobian's condition grows as roots approach the circle or cluster.
+    for (int refine = 0; refine < 2; ++refine) {
+      Eigen::VectorXd lin_res(n + 1);
+      for (int k = 0; k <= n; ++k) {
+        long double acc = e(k);
+        for (int j = 0; j <= n; ++j) acc -= static_cast<long double>(M(k, j)) * delta(j);
+        lin_res(k) = static_cast<double>(acc);
+      }
+      delta += qr.solve(lin_res);
     }
-    if (!finite) break;
-    current = Polynomial(std::move(c));
-    current_res = spectral_residual(current, phi, n);
-    if (current_res < res) {
-      D = current;
-      res = current_res;
-      stalls = 0;
-    } else {
-      ++stalls;
+    // Full step first; when it does not reduce the residual (the quadratic term Delta Delta*
+    // dominates for ill-conditioned factors) try shorter steps.
+    bool improved = false;
+    std::optional<Polynomial> full_step;
+    for (double t = 1.0; t >= 0.125 && !improved; t *= 0.5) {
+      std::vector<double> c(current.coeffs());
+      c.resize(static_cast<std::size_t>(n) + 1, 0.0);
+      bool finite = true;
+      for (int j = 0; j <= n; ++j) {
+        c[static_cast<std::size_t>(j)] += t * delta(j);
+        finite = finite && std::isfinite(c[static_cast<std::size_t>(j)]);
+      }
+      if (!finite) break;
+      Polynomial trial(std::move(c));
+      const double trial_res = spectral_residual(trial, phi, n);
+      if (trial_res < res) {
+        D = trial;
+        res = trial_res;
+        current = std::move(trial);
+        improved = true;
+      } else if (t == 1.0) {
+        full_step = std::move(trial);
+      }
     }
+    // Without progress, continue from the full Newton step (it may pass a worse point).
+    if (!improved && full_step) current = std::move(*full_step);
+    stalls = improved ? 0 : stalls + 1;
   }
   if (D[0] < 0.0) D *= -1.0;
   out.D = std::move(D);

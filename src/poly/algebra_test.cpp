@@ -81,6 +81,28 @@ TEST(Factorization, Stable) {
   EXPECT_THROW(factor_stable(p, 1.5), std::invalid_argument);
 }
 
+// Property: random P = g q^-k prod(...) -> cancellable * rest == P, cancellable monic, and
+// every root sits on the side of the threshold its factor says.
+TEST(Factorization, RandomProperty) {
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::uniform_int_distribution<int> deg(1, 9), delay(0, 3);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> c(static_cast<std::size_t>(deg(gen)) + 1);
+    for (double& v : c) v = u(gen);
+    const Polynomial p = Polynomial(c).shifted(delay(gen));
+    const Factorization f = factor_well_damped(p, 0.9, 0.4);
+    EXPECT_EQ(f.cancellable[0], 1.0);
+    EXPECT_TRUE(approx_equal(f.cancellable * f.rest, p, 1e-10 * max_abs(p))) << p.to_string();
+    for (const Complex& z : f.cancellable.roots()) {
+      EXPECT_LT(std::abs(z), 0.9 + 1e-9);
+      EXPECT_GE(damping_ratio(z), 0.4 - 1e-9);
+    }
+    for (const Complex& z : f.rest.roots()) EXPECT_TRUE(std::abs(z) >= 0.9 - 1e-9 || damping_ratio(z) < 0.4 + 1e-9);
+    EXPECT_EQ(f.rest.delay_order(), p.delay_order());
+  }
+}
+
 TEST(CommonRoot, FindsSharedFactor) {
   const Polynomial a = Polynomial{1.0, -1.0} * Polynomial{1.0, -0.985};
   const Polynomial b = Polynomial{0.0, 0.0, 0.0, 0.0035} * Polynomial{1.0, -0.985};
@@ -297,6 +319,22 @@ TEST(Spectral, LqgDensityOfM1) {
   for (const Complex& z : f.D.roots()) EXPECT_LT(std::abs(z), 1.0);
   // D D* reproduces phi (property) and D(1)^2 = phi(1) (hand: 0.0035^2 + 0.1 * 0.015^2).
   EXPECT_NEAR(f.D.sum() * f.D.sum(), 0.0035 * 0.0035 + 0.1 * 0.015 * 0.015, 1e-16);
+}
+
+// A delay in D cancels in D D*: the factor of q^-2 (1 - 0.5 q^-1) is 1 - 0.5 q^-1 (hand).
+TEST(Spectral, DelayCancels) {
+  const SpectralFactor f = spectral_factorize(LaurentPolynomial::para_product(Polynomial{0.0, 0.0, 1.0, -0.5}));
+  EXPECT_TRUE(approx_equal(f.D, Polynomial{1.0, -0.5}, 1e-15)) << f.D.to_string();
+  // Stored range wider than the support (zeros at both ends) is accepted.
+  const SpectralFactor g = spectral_factorize(LaurentPolynomial(-2, {0.0, -0.5, 1.25, -0.5, 0.0}));
+  EXPECT_TRUE(approx_equal(g.D, Polynomial{1.0, -0.5}, 1e-15)) << g.D.to_string();
+}
+
+// An unstable root of the generating polynomial is reflected: (1 - 2 q^-1)(1 - 2 q) =
+// 4 (1 - 0.5 q^-1)(1 - 0.5 q), so D = 2 - q^-1 (hand).
+TEST(Spectral, ReflectsUnstableRoots) {
+  const SpectralFactor f = spectral_factorize(LaurentPolynomial::para_product(Polynomial{1.0, -2.0}));
+  EXPECT_TRUE(approx_equal(f.D, Polynomial{2.0, -1.0}, 1e-14)) << f.D.to_string();
 }
 
 TEST(Spectral, RejectsAsymmetric) {

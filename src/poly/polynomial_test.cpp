@@ -234,6 +234,17 @@ TEST(Polynomial, RootsBadlyScaled) {
   EXPECT_NEAR(r[2].real() / 1e-4, 1.0, 1e-12);
 }
 
+// A fourfold root: computed roots scatter by ~eps^(1/4) around 0.5, yet they are a
+// backward-stable answer and multiply back to the polynomial.
+TEST(Polynomial, ClusteredRoots) {
+  const Polynomial p = Polynomial::from_roots({{0.5, 0}, {0.5, 0}, {0.5, 0}, {0.5, 0}});
+  const std::vector<Complex> r = p.roots();
+  ASSERT_EQ(r.size(), 4u);
+  for (const Complex& z : r) EXPECT_NEAR(std::abs(z - 0.5), 0.0, 1e-3);
+  EXPECT_TRUE(approx_equal(Polynomial::from_roots(r), p, 1e-13));
+  EXPECT_LT(roots_backward_error(p.coeffs(), r), 1e-15);
+}
+
 TEST(Polynomial, ToString) {
   EXPECT_EQ(Polynomial({1.0, -0.985}).to_string(), "1 - 0.985 q^-1");
   EXPECT_EQ(Polynomial({0.0, 0.0, 0.0, 0.0035}).to_string(), "0.0035 q^-3");

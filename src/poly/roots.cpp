@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,17 +29,32 @@ double horner_abs(const std::vector<double>& c, double r) {
   return acc;
 }
 
+// Newton steps on p from an eigenvalue z. A step is kept only while |p| decreases. The
+// polish is abandoned (z returned unchanged) for a root in a cluster: when the first step
+// is not small against the distance to the nearest other root, or when the steps shrink
+// only linearly (a multiple root). Moving the members of a cluster independently would
+// destroy the collective backward stability of the eigenvalues.
 template <typename T>
-T newton_polish(const std::vector<double>& c, T z) {
+T newton_polish(const std::vector<double>& c, T z, double separation) {
+  const T z0 = z;
   T value, derivative;
   horner(c, z, value, derivative);
   double best = std::abs(value);
+  double previous_step = 0.0;
   for (int it = 0; it < 8 && best > 0.0; ++it) {
     if (derivative == T(0)) break;
-    const T candidate = z - value / derivative;
+    const T step = value / derivative;
+    const double size = std::abs(step);
+    if (it == 0 && size > separation / 8.0) return z0;
+    if (it > 0 && size > 0.25 * previous_step &&
+        size > 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(z))) {
+      return z0;
+    }
+    previous_step = size;
+    const T candidate = z - step;
     T v2, d2;
     horner(c, candidate, v2, d2);
-    if (!(std::abs(v2) < best)) break;  // no progress: at rounding level or a multiple root
+    if (!(std::abs(v2) < best)) break;  // no progress: at rounding level
     z = candidate;
     value = v2;
     derivative = d2;
@@ -113,8 +129,8 @@ std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in
     const double disc = b * b - 4.0 * c2;
     if (disc >= 0.0) {
       const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-      out.emplace_back(newton_polish<double>(cr, q), 0.0);
-      out.emplace_back(newton_polish<double>(cr, c2 / q), 0.0);
+      out.emplace_back(q, 0.0);
+      out.emplace_back(c2 / q, 0.0);
     } else {
       const Complex z(-0.5 * b, 0.5 * std::sqrt(-disc));
       out.push_back(z);
@@ -131,12 +147,19 @@ std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in
       throw std::runtime_error("polynomial roots: companion eigenvalue iteration did not converge");
     }
     const Eigen::VectorXcd ev = es.eigenvalues();
+    auto separation = [&](Eigen::Index i) {
+      double d = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < ev.size(); ++j) {
+        if (j != i) d = std::min(d, std::abs(ev(j) - ev(i)));
+      }
+      return d;
+    };
     for (Eigen::Index i = 0; i < ev.size(); ++i) {
       const Complex z = ev(i);
       if (z.imag() == 0.0) {
-        out.emplace_back(newton_polish<double>(cr, z.real()), 0.0);
+        out.emplace_back(newton_polish<double>(cr, z.real(), separation(i)), 0.0);
       } else if (z.imag() > 0.0) {
-        Complex p = newton_polish<Complex>(cr, z);
+        Complex p = newton_polish<Complex>(cr, z, separation(i));
         if (p.imag() <= 0.0) p = z;  // keep the pair structure
         out.push_back(p);
         out.push_back(std::conj(p));
