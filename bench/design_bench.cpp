@@ -72,7 +72,7 @@ void BM_SynthesizeLqgDegree5(benchmark::State& state) {
 }
 BENCHMARK(BM_SynthesizeLqgDegree5);
 
-void BM_SynthesizeLqgCadenceM1(benchmark::State& state) {  // seed at 2002, isotonic session
+void BM_SynthesizeLqgCadenceM1(benchmark::State& state) {  // Hunt/Schauer et al., at 2002,, isotonic session
   const model::TransferFunction plant(poly::Polynomial{0.0035}, poly::Polynomial{1.0, -0.985}, 3, 0.05);
   design::DesignSpec s;
   s.method = design::Method::lqg;

@@ -65,7 +65,7 @@ struct DesignSpec {
   AntiWindup anti_windup = AntiWindup::observer;
   double u_min = -std::numeric_limits<double>::infinity();
   double u_max = std::numeric_limits<double>::infinity();
-  /// k_p multiplying S and T (seed at IFAC 2000 Fig. 2): k_p < 1 buys gain margin for
+  /// k_p multiplying S and T (Schauer/Hunt, IFAC 2000 Fig. 2): k_p < 1 buys gain margin for
   /// operating points with larger plant gain.
   double gain_scale = 1.0;
 

@@ -67,8 +67,8 @@ TEST(DesignSpecToml, BadValuesAreRejectedByName) {
   expect_error_naming("[plant\n", "t.toml:1");
 }
 
-TEST(DesignSpecToml, ExamplesReproduceTheSeedDesigns) {
-  // Every example parses and designs; the three seed designs match the API designs of the
+TEST(DesignSpecToml, ExamplesReproduceThePublishedDesigns) {
+  // Every example parses and designs; the three published designs match the API designs of the
   // tests in design_test.cpp coefficient for coefficient.
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator("examples/design")) {

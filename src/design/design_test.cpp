@@ -36,13 +36,15 @@ void expect_design_equations(const Design& d) {
   EXPECT_NO_THROW(exact_divide(d.rst.S, d.Sd, "S / S_d", 1e-9));
 }
 
-TEST(DesignM1Lqg, ReproducesSeedAt2002Bild12) {
+TEST(DesignM1Lqg, ReproducesAt2002Bild12) {
   const Design d = design_controller(m1_plant(), m1_spec());
   expect_design_equations(d);
   ASSERT_TRUE(d.Dc && d.C);
   EXPECT_FALSE(d.coupled_equations);
   // LQG: A_cl = D_c C (2.47).
   EXPECT_TRUE(poly::approx_equal(d.A_cl, *d.Dc * *d.C, 1e-12));
+  // Windup observer = D_c made monic (thesis §6.3).
+  EXPECT_TRUE(poly::approx_equal(d.rst.A_aw, *d.Dc * (1.0 / (*d.Dc)[0]), 1e-12));
   // Bild 12: at 50 rpm = 5.24 rad/s the disturbance passes to the cadence (|S| = 1) and does
   // not reach the pulse width (|W| = 0): S̄_d = D_s is an internal model in S.
   const FrequencyPoint f = ClosedLoop(d.plant, d.rst).at(5.24);
@@ -103,7 +105,7 @@ TEST(DesignMotorCadence, ReproducesThesisSection57) {
   EXPECT_TRUE(poly::approx_equal(d.rst.A_aw, d.A_o, 1e-15));
 }
 
-TEST(DesignKnee, SeedAtIfac2000Table1GainScaling) {
+TEST(DesignKnee, Ifac2000Table1GainScaling) {
   // Octave: margin(tf(conv(Bd,S),conv(A,R),0.1)):
   //   C1 gm = 6.684134775, pm = 71.67711478; C2 gm = 3.631932442, pm = 67.63183459;
   //   C3 gm = 7.263864884, pm = 78.87480289; max|S| 1.290572925, 1.451465215, 1.195784766.
@@ -121,7 +123,7 @@ TEST(DesignKnee, SeedAtIfac2000Table1GainScaling) {
   }
   // The faster C2 has less gain margin; k_p = 0.5 doubles it (C3 = C2 with S, T halved).
   EXPECT_NEAR(gm[2] / gm[1], 2.0, 1e-6);
-  // At a low-extension operating point the plant gain is ~5x larger (seed: "gain decreases by a
+  // At a low-extension operating point the plant gain is ~5x larger (IFAC 2000 paper: "gain decreases by a
   // factor of approximately 5-15"): C2 loses stability, C1 and C3 keep it.
   const model::TransferFunction high_gain = knee_plant(5.0);
   EXPECT_TRUE(ClosedLoop(high_gain, design_controller(knee_plant(), knee_spec(1)).rst).stable());

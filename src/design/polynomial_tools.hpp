@@ -1,5 +1,5 @@
 #pragma once
-// Small polynomial helpers the design steps share (all allocate; design time only).
+// Small polynomial utilities the design steps share (all allocate; design time only).
 #include <vector>
 
 #include "poly/polynomial.hpp"

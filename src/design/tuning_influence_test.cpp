@@ -1,5 +1,5 @@
-// Thesis Tables 2.3-2.5 (and seed at 2002 Tabelle 1): the influence of each tuning parameter
-// on command response, disturbance rejection and noise sensitivity, measured on the seed
+// Thesis Tables 2.3-2.5 (and Hunt/Schauer et al., at 2002 Tabelle 1): the influence of each tuning parameter
+// on command response, disturbance rejection and noise sensitivity, measured on the published
 // plants.
 //   command response     : 10-90 % rise time of the reference step
 //   disturbance rejection: integral of |y| after a unit step output disturbance (S step)

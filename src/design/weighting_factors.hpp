@@ -8,7 +8,7 @@
 //
 // A factor in R̄_d makes |S| = 0 at its frequencies (the disturbance is rejected at the
 // output); a factor in S̄_d makes |W| = 0 and |S| = 1 there (the disturbance passes to the
-// output but does not excite the control signal), seed at 2002 §3.3.
+// output but does not excite the control signal), Hunt/Schauer et al., at 2002 §3.3.
 #include <string>
 #include <vector>
 
