@@ -148,6 +148,24 @@ TEST(BoxJenkins, FixedRippleAndDriftPolynomialAsInSchauer2002) {
   EXPECT_NEAR(est.model.plant().dc_gain(), 0.0035 / 0.015, 0.02);
 }
 
+TEST(BoxJenkins, EstimatedNoiseModelWithinThreeSigma) {
+  // BJ with its noise denominator estimated too: plant and noise dynamics differ.
+  PolynomialModel truth;
+  truth.structure = ModelStructure::bj;
+  truth.B = Polynomial{0.5, 0.3};
+  truth.F = Polynomial{1.0, -0.8};
+  truth.C = Polynomial{1.0, 0.4};
+  truth.D = Polynomial{1.0, -0.9};
+  truth.nk = 1;
+  truth.Ts_s = 0.05;
+  const ModelOrders o{0, 1, 1, 1, 1, 1};
+  const Dataset d = simulate_model(truth, test_prbs(4000, 2, 0.0, 1.0, 13), 0.3, 14);
+  const Estimate est = bj(d, o);
+  ASSERT_EQ(est.parameter_names, (std::vector<std::string>{"b0", "b1", "c1", "d1", "f1"}));
+  const Eigen::VectorXd z = z_scores(est, true_theta(truth, o, false));
+  for (Eigen::Index i = 0; i < z.size(); ++i) EXPECT_LT(std::abs(z(i)), 3.0) << est.parameter_names[static_cast<std::size_t>(i)];
+}
+
 TEST(Pem, RefineProjectsAnUnstableStartIntoTheDisc) {
   const PolynomialModel truth = armax_truth();
   const Dataset d = simulate_model(truth, test_prbs(1500, 3, 0.0, 1.0, 2), 0.5, 3);

@@ -10,7 +10,7 @@
 namespace fesctl::ident {
 
 namespace {
-// Feedback taps (1-based stage numbers) of maximal-length Fibonacci LFSRs, 2..24 bits
+// Feedback taps (1-based stage numbers) of maximal-length Fibonacci LFSRs, 2..20 bits
 // (Xilinx XAPP 052 table); the tests check each period is 2^n - 1.
 std::vector<int> taps_for(int n) {
   switch (n) {
@@ -33,11 +33,7 @@ std::vector<int> taps_for(int n) {
     case 18: return {18, 11};
     case 19: return {19, 6, 2, 1};
     case 20: return {20, 17};
-    case 21: return {21, 19};
-    case 22: return {22, 21};
-    case 23: return {23, 18};
-    case 24: return {24, 23, 22, 17};
-    default: throw std::invalid_argument(fmt::format("prbs: register length {} outside 2..24", n));
+    default: throw std::invalid_argument(fmt::format("prbs: register length {} outside 2..20 (a PRBS of more than 2^20 - 1 bits)", n));
   }
 }
 }  // namespace

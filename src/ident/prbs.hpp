@@ -32,7 +32,7 @@ struct PrbsOptions {
 
 std::vector<double> prbs(const PrbsOptions& options);
 
-/// Bits of the maximum-length sequence of an n-bit register (2 <= n <= 24), one period.
+/// Bits of the maximum-length sequence of an n-bit register (2 <= n <= 20), one period.
 std::vector<int> maximum_length_sequence(int register_bits, std::uint32_t seed = 1);
 
 struct SpectrumCheck {

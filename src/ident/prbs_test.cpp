@@ -11,19 +11,23 @@ namespace {
 TEST(Prbs, EveryRegisterGivesAMaximumLengthSequence) {
   // Property of a maximal LFSR: period 2^n - 1 (no earlier repeat of the n-bit state
   // window) and 2^(n-1) ones per period.
-  for (int n = 2; n <= 16; ++n) {
+  for (int n = 2; n <= 20; ++n) {
     const std::vector<int> bits = maximum_length_sequence(n);
     const std::size_t period = (std::size_t{1} << n) - 1;
     ASSERT_EQ(bits.size(), period);
     EXPECT_EQ(std::accumulate(bits.begin(), bits.end(), 0), 1 << (n - 1)) << "n = " << n;
     // Every nonzero n-bit window appears exactly once per period.
-    std::vector<int> seen(period + 1, 0);
+    std::vector<char> seen(period + 1, 0);
+    const std::size_t mask = period;  // 2^n - 1
+    std::size_t w = 0;
+    for (int j = 0; j < n - 1; ++j) w = (w << 1) | static_cast<std::size_t>(bits[static_cast<std::size_t>(j)]);
+    int repeats = 0;
     for (std::size_t i = 0; i < period; ++i) {
-      std::size_t w = 0;
-      for (int j = 0; j < n; ++j) w = (w << 1) | static_cast<std::size_t>(bits[(i + static_cast<std::size_t>(j)) % period]);
+      w = ((w << 1) | static_cast<std::size_t>(bits[(i + static_cast<std::size_t>(n) - 1) % period])) & mask;
       ASSERT_GT(w, 0u);
-      EXPECT_EQ(seen[w]++, 0) << "n = " << n << " window " << w;
+      if (seen[w]++) ++repeats;
     }
+    EXPECT_EQ(repeats, 0) << "n = " << n;
   }
 }
 
