@@ -22,6 +22,7 @@ using namespace fesctl::emulator;
 struct EmulateArgs {
   std::string link;
   bool motomed = false;
+  std::string rider = "simple";
   double duration_s = 0.0;
   bool json = false;
 };
@@ -72,6 +73,7 @@ void run_rehastim2(const EmulateArgs& a) {
   SignalWait signals;
   Rehastim2DeviceOptions o;
   o.motomed = a.motomed;
+  o.rider = a.rider;
   Rehastim2Emulator emu(a.link, Rehastim2Device{o});
   run_until_done(emu, a, signals);
   const nlohmann::json j = emu.with_device([&](Rehastim2Device& d, double t) {
@@ -80,6 +82,7 @@ void run_rehastim2(const EmulateArgs& a) {
     return nlohmann::json{{"device", "rehastim2"},
                           {"motomed", a.motomed},
                           {"realtime", emu.realtime()},
+                          {"rider", a.rider},
                           {"uptime_s", t},
                           {"handshakes", s.handshakes},
                           {"inits_sent", s.inits_sent},
@@ -110,7 +113,7 @@ void run_rehastim2(const EmulateArgs& a) {
 
 void run_rehastim1(const EmulateArgs& a) {
   SignalWait signals;
-  Rehastim1Emulator emu(a.link, Rehastim1Device{});
+  Rehastim1Emulator emu(a.link, Rehastim1Device{a.rider});
   run_until_done(emu, a, signals);
   const nlohmann::json j = emu.with_device([&](Rehastim1Device& d, double t) {
     const auto& s = d.stats();
@@ -131,6 +134,10 @@ void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
   cmd->add_option("--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the device's statistics as JSON on exit");
+  cmd->add_option("--rider", a->rider,
+                  "Crank driven by the delivered stimulation: simple, or a virtual cyclist "
+                  "preset (S1, S2)")
+      ->capture_default_str();
 }
 
 fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {

@@ -1,1 +1,1 @@
-fesctl_module(NAME emulator DEPS fesctl::devices Threads::Threads fmt::fmt)
+fesctl_module(NAME emulator DEPS fesctl::devices fesctl::plants Threads::Threads fmt::fmt)

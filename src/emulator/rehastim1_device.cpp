@@ -100,11 +100,11 @@ void Rehastim1Device::handle(const sm1::Command& c, double t_s) {
       const bool ok = p.pulse_width_us <= sm1::kMaxPulseWidth_us &&
                       p.current_mA <= sm1::kMaxCurrent_mA;
       if (ok) {
-        if (t_s > crank_t_s_) {
-          crank_.step(t_s - crank_t_s_);
-          crank_t_s_ = t_s;
-        }
-        crank_.deliver_pulse(p.current_mA, p.pulse_width_us);
+        crank_->advance_to(t_s);
+        crank_->deliver(p.channel_index,
+                        devices::ChannelPulse{static_cast<double>(p.current_mA),
+                                              static_cast<double>(p.pulse_width_us),
+                                              devices::PulseMode::single});
         ++stats_.single_pulses;
         if (p.current_mA > 0 && p.pulse_width_us > 0) stats_.last_pulse_t_s = t_s;
       }
@@ -116,10 +116,7 @@ void Rehastim1Device::handle(const sm1::Command& c, double t_s) {
 
 void Rehastim1Device::list_pass(double t_s) {
   ++stats_.list_passes;
-  if (t_s > crank_t_s_) {
-    crank_.step(t_s - crank_t_s_);
-    crank_t_s_ = t_s;
-  }
+  crank_->advance_to(t_s);
   const bool lf_pass = init_.n_factor == 0 || pass_index_ % (init_.n_factor + 1u) == 0;
   bool any = false;
   std::size_t slot = 0;
@@ -128,7 +125,9 @@ void Rehastim1Device::list_pass(double t_s) {
     const sm1::ChannelUpdate& u = update_.channels[slot++];
     if ((init_.channel_lf & (1u << ch)) != 0 && !lf_pass) continue;
     if (u.current_mA == 0 || u.pulse_width_us == 0) continue;
-    for (int k = 0; k <= u.mode; ++k) crank_.deliver_pulse(u.current_mA, u.pulse_width_us);
+    crank_->deliver(ch, devices::ChannelPulse{static_cast<double>(u.current_mA),
+                                              static_cast<double>(u.pulse_width_us),
+                                              static_cast<devices::PulseMode>(u.mode)});
     any = true;
   }
   ++pass_index_;

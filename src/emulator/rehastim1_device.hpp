@@ -8,11 +8,13 @@
 // §5.5.1). The list is processed every t1 (one-shot: once per update when MT = 0).
 // ScienceMode1 has no watchdog: the device keeps stimulating when the PC goes silent.
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "devices/sm1_codec.hpp"
-#include "emulator/virtual_crank.hpp"
+#include "emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 
@@ -27,7 +29,8 @@ struct Rehastim1DeviceStats {
 
 class Rehastim1Device {
  public:
-  explicit Rehastim1Device(VirtualCrankParameters crank = {}) : crank_(crank) {}
+  explicit Rehastim1Device(const std::string& rider = "simple")
+      : crank_(make_crank_model(rider)) {}
   void receive(std::span<const std::uint8_t> bytes, double t_s);
   void tick(double t_s);
   std::vector<std::uint8_t> take_output();
@@ -39,7 +42,7 @@ class Rehastim1Device {
   const devices::sm1::DecoderCounters& decoder_counters() const noexcept {
     return decoder_.counters();
   }
-  const VirtualCrank& crank() const noexcept { return crank_; }
+  const CrankModel& crank() const noexcept { return *crank_; }
 
  private:
   void handle(const devices::sm1::Command& c, double t_s);
@@ -54,8 +57,7 @@ class Rehastim1Device {
   devices::sm1::Update update_{};
   double next_pass_s_ = 0.0;
   std::uint64_t pass_index_ = 0;
-  double crank_t_s_ = 0.0;
-  VirtualCrank crank_;
+  std::unique_ptr<CrankModel> crank_;
   Rehastim1DeviceStats stats_{};
 };
 

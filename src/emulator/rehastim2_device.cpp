@@ -22,7 +22,7 @@ constexpr std::int8_t kMmStart = 0, kMmPhaseInit = 1, kMmPhaseStarted = 2, kMmPh
 }  // namespace
 
 Rehastim2Device::Rehastim2Device(Rehastim2DeviceOptions options)
-    : options_(options), crank_(options.crank) {
+    : options_(options), crank_(make_crank_model(options.rider, options.crank)) {
   stats_.rx_gaps.limit_ms = options_.watchdog_timeout_ms;
 }
 
@@ -63,7 +63,7 @@ void Rehastim2Device::reset_to_handshake(double t_s, const char* reason) {
   stats_.last_stop_reason = reason;
   motomed_mode_ = kMmStart;
   motomed_done_s_ = -1.0;
-  crank_.set_passive(false, 0.0);
+  crank_->set_passive(false, 0.0);
   connected_ = false;
   next_init_s_ = t_s;
 }
@@ -187,7 +187,10 @@ void Rehastim2Device::handle(const sm2::Frame& frame, double t_s) {
         return ack(pn, c, Result::parameter_error);
       }
       advance_crank(t_s);
-      crank_.deliver_pulse(m.current_mA, std::max<double>(m.pulse_width_us, m.pulse_width_us ? 20.0 : 0.0));
+      crank_->deliver(m.channel_index,
+                      devices::ChannelPulse{static_cast<double>(m.current_mA),
+                                            std::max<double>(m.pulse_width_us, m.pulse_width_us ? 20.0 : 0.0),
+                                            devices::PulseMode::single});
       ++stats_.single_pulses;
       if (m.current_mA > 0 && m.pulse_width_us > 0) stats_.last_pulse_t_s = t_s;
       return ack(pn, c, Result::ok);
@@ -249,21 +252,21 @@ void Rehastim2Device::handle_motomed(const sm2::Decoded& d, double t_s) {
           send_unsolicited(pr);
         }
         next = kMmPhaseStarted;
-        crank_.set_gear(p.gear);
-        crank_.set_passive(p.variant == 1, (p.direction ? 1.0 : -1.0) * p.passive_speed_rpm);
+        crank_->set_gear(p.gear);
+        crank_->set_passive(p.variant == 1, (p.direction ? 1.0 : -1.0) * p.passive_speed_rpm);
       }
       break;
     }
     case Command::pause_phase:
       if (m != kMmPhaseStarted) r = Result::wrong_mode; else next = kMmPhaseBreak;
-      if (r == Result::ok) crank_.set_passive(false, 0.0);
+      if (r == Result::ok) crank_->set_passive(false, 0.0);
       break;
     case Command::stop_phase_training:
       if (m != kMmPhaseInit && !phase_running) {
         r = Result::wrong_mode;
       } else {
         next = kMmStart;
-        crank_.set_passive(false, 0.0);
+        crank_->set_passive(false, 0.0);
         sm2::PhaseResult pr;
         pr.phase_counter = phase_counter_++;
         send_unsolicited(pr);
@@ -276,12 +279,12 @@ void Rehastim2Device::handle_motomed(const sm2::Decoded& d, double t_s) {
     case Command::set_speed:
       if (!phase_running && !basic_running) r = Result::wrong_mode;
       else if (value() > 60) r = Result::parameter_error;
-      else crank_.set_passive(true, value());
+      else crank_->set_passive(true, value());
       break;
     case Command::set_gear:
       if (!phase_running && !basic_running) r = Result::wrong_mode;
       else if (value() > 20) r = Result::parameter_error;
-      else crank_.set_gear(value());
+      else crank_->set_gear(value());
       break;
     case Command::set_keyboard_lock:
       if (value() > 1) r = Result::parameter_error;
@@ -320,19 +323,15 @@ void Rehastim2Device::list_pass(double t_s) {
     if ((list_.low_frequency_channels & (1u << ch)) != 0 && !lf_pass) continue;
     if (e.current_mA == 0 || e.pulse_width_us == 0) continue;
     const double pw = std::max<double>(e.pulse_width_us, 20.0);  // firmware clamps < 20 us
-    for (int k = 0; k <= e.mode; ++k) crank_.deliver_pulse(e.current_mA, pw);
+    crank_->deliver(ch, devices::ChannelPulse{static_cast<double>(e.current_mA), pw,
+                                              static_cast<devices::PulseMode>(e.mode)});
     any = true;
   }
   ++pass_index_;
   if (any) stats_.last_pulse_t_s = t_s;
 }
 
-void Rehastim2Device::advance_crank(double t_s) {
-  if (t_s > crank_t_s_) {
-    crank_.step(t_s - crank_t_s_);
-    crank_t_s_ = t_s;
-  }
-}
+void Rehastim2Device::advance_crank(double t_s) { crank_->advance_to(t_s); }
 
 double Rehastim2Device::next_event_s() const noexcept {
   double t = std::numeric_limits<double>::infinity();
@@ -376,9 +375,9 @@ void Rehastim2Device::tick(double t_s) {
   if (options_.motomed && connected_ && t_s >= next_actual_values_s_) {
     advance_crank(t_s);
     sm2::ActualValues av;
-    av.angle_deg = static_cast<std::uint16_t>(std::lround(crank_.angle_deg()) % 360);
-    av.speed_rpm = static_cast<std::int16_t>(std::lround(crank_.speed_rpm()));
-    av.torque_dNm = static_cast<std::int16_t>(std::lround(crank_.torque_Nm() * 10.0));
+    av.angle_deg = static_cast<std::uint16_t>(std::lround(crank_->angle_deg()) % 360);
+    av.speed_rpm = static_cast<std::int16_t>(std::lround(crank_->speed_rpm()));
+    av.torque_dNm = static_cast<std::int16_t>(std::lround(crank_->torque_Nm() * 10.0));
     send_unsolicited(av);
     ++stats_.actual_values_sent;
     const double dt = options_.actual_values_interval_ms / 1000.0;
@@ -394,7 +393,7 @@ void Rehastim2Device::inject_stimulation_error(Result code, double t_s) {
 void Rehastim2Device::inject_motomed_error(Result code, double t_s) {
   (void)t_s;
   motomed_mode_ = kMmStart;
-  crank_.set_passive(false, 0.0);
+  crank_->set_passive(false, 0.0);
   if (connected_) send_unsolicited(sm2::ResultPacket{Command::motomed_error, code});
 }
 

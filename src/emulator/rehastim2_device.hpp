@@ -24,7 +24,9 @@
 #include "devices/gap_statistics.hpp"
 #include "devices/sm2_frame.hpp"
 #include "devices/sm2_messages.hpp"
-#include "emulator/virtual_crank.hpp"
+#include <memory>
+
+#include "emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 
@@ -35,6 +37,7 @@ struct Rehastim2DeviceOptions {
   double actual_values_interval_ms = 20.0;
   double motomed_done_delay_ms = 30.0;
   VirtualCrankParameters crank{};
+  std::string rider = "simple";  ///< crank model: "simple" or a plants preset ("S1", "S2")
 };
 
 struct Rehastim2DeviceStats {
@@ -83,7 +86,7 @@ class Rehastim2Device {
   const devices::sm2::DecoderCounters& decoder_counters() const noexcept {
     return decoder_.counters();
   }
-  const VirtualCrank& crank() const noexcept { return crank_; }
+  const CrankModel& crank() const noexcept { return *crank_; }
 
  private:
   void handle(const devices::sm2::Frame& frame, double t_s);
@@ -114,9 +117,8 @@ class Rehastim2Device {
   std::int8_t motomed_mode_ = 0;
   double motomed_done_s_ = -1.0;
   double next_actual_values_s_ = 0.0;
-  double crank_t_s_ = 0.0;
   std::uint8_t phase_counter_ = 0;
-  VirtualCrank crank_;
+  std::unique_ptr<CrankModel> crank_;
   Rehastim2DeviceStats stats_{};
 };
 

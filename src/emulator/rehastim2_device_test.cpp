@@ -255,3 +255,48 @@ TEST(Rehastim2Device, UnderstandsPyScienceModeFramingQuirks) {
 
 }  // namespace
 }  // namespace fesctl::emulator
+
+namespace fesctl::emulator {
+namespace {
+
+// The MOTOmed reading a plants virtual cyclist (preset S1): passive phase at 30 rpm, all
+// channels stimulated at 100 mA / 500 us, 20 Hz. The reported speed follows the motor and
+// the muscles produce torque (values are the model's; the test checks the wiring).
+TEST(Rehastim2Device, MotomedReadsThePlantsVirtualCyclist) {
+  Rehastim2DeviceOptions o;
+  o.motomed = true;
+  o.rider = "S1";
+  Rehastim2Device dev(o);
+  Pc pc;
+  pc.connect(dev, 0.0);
+  pc.send(dev, sm2::ByteCommand{Command::init_phase_training, 0}, 0.0);
+  sm2::StartPhase passive;
+  passive.variant = 1;
+  passive.passive_speed_rpm = 30;
+  pc.send(dev, sm2::InitChannelList{0, 0x3F, 0, 13, 98, 0}, 0.0);
+  sm2::StartChannelList s;
+  s.count = 6;
+  for (std::size_t i = 0; i < 6; ++i) s.channels[i] = {0, 500, 100};
+  pc.send(dev, s, 0.0);
+  double max_torque = 0.0, last_speed = 0.0;
+  for (double t = 0.001; t <= 3.0; t += 0.001) {
+    dev.tick(t);
+    if (std::abs(t - 0.1) < 1e-9) pc.send(dev, passive, t);
+    if (static_cast<int>(std::lround(t * 1000)) % 500 == 0) {
+      pc.send(dev, sm2::EmptyCommand{Command::watchdog}, t);
+    }
+    for (const auto& d : pc.read(dev)) {
+      if (const auto* av = std::get_if<sm2::ActualValues>(&d.message)) {
+        max_torque = std::max(max_torque, std::abs(av->torque_dNm / 10.0));
+        last_speed = av->speed_rpm;
+        EXPECT_LT(av->angle_deg, 360);
+      }
+    }
+  }
+  EXPECT_NEAR(last_speed, 30.0, 3.0);
+  EXPECT_GT(max_torque, 0.5);
+  EXPECT_GT(dev.crank().total_charge_uC(), 0.0);
+}
+
+}  // namespace
+}  // namespace fesctl::emulator
