@@ -1,6 +1,7 @@
 // fesctl model info: analysis of a discrete plant q^-nk B(q^-1)/A(q^-1) (thesis (2.1)-(2.3)):
 // dc gain, MATLAB-stepinfo step metrics, dominant time constant, poles and zeros.
 // fesctl model step: the step response samples (CSV or JSON).
+// fesctl model bode: magnitude and unwrapped phase on a log grid up to the Nyquist frequency.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "model/frequency_response.hpp"
 #include "model/step_info.hpp"
 #include "model/transfer_function.hpp"
 #include "poly/polynomial.hpp"
@@ -29,6 +31,8 @@ struct ModelArgs {
   int nk = 0;
   double Ts_s = 0.05;
   int samples = 0;
+  int points = 50;
+  double omega_min_rad_s = 0.01;
   bool json = false;
 };
 
@@ -152,6 +156,28 @@ void run_step(const ModelArgs& a) {
     std::cout << fmt::format("{:.6g},{:.10g}\n", static_cast<double>(k) * G.Ts_s(), y[k]);
 }
 
+void run_bode(const ModelArgs& a) {
+  const TransferFunction G = make_model(a);
+  if (a.points < 2) throw std::invalid_argument(fmt::format("--points = {} must be >= 2", a.points));
+  const double nyquist = 3.141592653589793 / G.Ts_s();
+  if (!(a.omega_min_rad_s > 0.0) || !(a.omega_min_rad_s < nyquist)) {
+    throw std::invalid_argument(
+        fmt::format("--omega-min = {} rad/s must lie in (0, pi/Ts = {:.6g})", a.omega_min_rad_s, nyquist));
+  }
+  const std::vector<fesctl::model::FrequencyPoint> f =
+      fesctl::model::frequency_response(G, fesctl::model::log_frequency_grid(a.omega_min_rad_s, nyquist, a.points));
+  if (a.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& p : f)
+      out.push_back({{"omega_rad_s", p.omega_rad_s}, {"magnitude", p.magnitude}, {"magnitude_db", p.magnitude_db},
+                     {"phase_deg", p.phase_deg}});
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+  std::cout << "omega_rad_s,magnitude_db,phase_deg\n";
+  for (const auto& p : f) std::cout << fmt::format("{:.6g},{:.6g},{:.6g}\n", p.omega_rad_s, p.magnitude_db, p.phase_deg);
+}
+
 void add_model_options(CLI::App* cmd, ModelArgs& args) {
   cmd->add_option("--num", args.num, "numerator B(q^-1), lowest power of q^-1 first, e.g. \"0.0035\"")->required();
   cmd->add_option("--den", args.den, "denominator A(q^-1), lowest power first, e.g. \"1 -0.985\"")
@@ -175,6 +201,13 @@ const fesctl::app::CommandRegistrar registrar{"model", [](CLI::App& root) {
   add_model_options(step, *step_args);
   step->add_option("--samples", step_args->samples, "number of samples (default: until settled)");
   step->callback([step_args] { run_step(*step_args); });
+
+  auto bode_args = std::make_shared<ModelArgs>();
+  CLI::App* bode = model->add_subcommand("bode", "frequency response (dB, unwrapped phase) up to pi/Ts (CSV or JSON)");
+  add_model_options(bode, *bode_args);
+  bode->add_option("--points", bode_args->points, "number of log-spaced frequencies")->capture_default_str();
+  bode->add_option("--omega-min", bode_args->omega_min_rad_s, "lowest frequency in rad/s")->capture_default_str();
+  bode->callback([bode_args] { run_bode(*bode_args); });
 }};
 
 }  // namespace
