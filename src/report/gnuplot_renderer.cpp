@@ -1,11 +1,18 @@
 #include "report/gnuplot_renderer.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
+
+extern char** environ;
 
 namespace fesctl::report {
 
@@ -111,13 +118,32 @@ std::string gnuplot_script(const Figure& figure, const std::string& output_path,
 
 void render_figure(const Figure& figure, const std::string& output_path, const std::string& format) {
   const std::string script = gnuplot_script(figure, output_path, format);
-  std::FILE* p = popen("gnuplot >/dev/null 2>&1", "w");
-  if (p == nullptr) throw std::runtime_error(fmt::format("figure '{}': cannot run gnuplot", figure.name));
-  const bool written = std::fwrite(script.data(), 1, script.size(), p) == script.size();
-  const int status = pclose(p);
-  if (!written || status != 0) {
-    throw std::runtime_error(
-        fmt::format("figure '{}': gnuplot failed (exit status {})", figure.name, status));
+  // The script is kept next to the figure (restyle and re-run it by hand); gnuplot reads
+  // a file much faster than a pipe.
+  const std::string script_path = output_path + ".gp";
+  {
+    std::FILE* f = std::fopen(script_path.c_str(), "w");
+    if (f == nullptr) throw std::runtime_error(fmt::format("figure '{}': cannot write '{}'", figure.name, script_path));
+    const bool ok = std::fwrite(script.data(), 1, script.size(), f) == script.size();
+    if (std::fclose(f) != 0 || !ok) {
+      throw std::runtime_error(fmt::format("figure '{}': cannot write '{}'", figure.name, script_path));
+    }
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  char arg0[] = "gnuplot";
+  std::vector<char> arg1(script_path.begin(), script_path.end());
+  arg1.push_back('\0');
+  char* argv[] = {arg0, arg1.data(), nullptr};
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error(fmt::format("figure '{}': cannot run gnuplot", figure.name));
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(fmt::format("figure '{}': gnuplot failed on '{}'", figure.name, script_path));
   }
   std::error_code ec;
   if (!std::filesystem::exists(output_path, ec) || std::filesystem::file_size(output_path, ec) == 0) {

@@ -1,7 +1,8 @@
 #pragma once
-// Draws a Figure with gnuplot (Debian gnuplot-nox: svg and pngcairo terminals) by piping
-// a script with the data inline ($data << EOD blocks, gnuplot >= 5) to `gnuplot`; no
-// temporary data files, no shell (popen runs the fixed command "gnuplot").
+// Draws a Figure with gnuplot (Debian gnuplot-nox: svg and pngcairo terminals): a script
+// with the data inline ($data << EOD blocks, gnuplot >= 5) is written next to the figure
+// (<figure>.gp, to restyle and re-run by hand) and run by `gnuplot` (spawned directly, no
+// shell).
 #include <string>
 
 #include "report/plot.hpp"
@@ -16,7 +17,7 @@ bool gnuplot_available();
 std::string gnuplot_script(const Figure& figure, const std::string& output_path,
                            const std::string& format);
 
-/// Writes the figure as an SVG (or PNG) file. Throws std::runtime_error naming the figure
+/// Writes the figure as an SVG (or PNG) file and its script as <output_path>.gp. Throws std::runtime_error naming the figure
 /// when gnuplot fails or is missing, std::invalid_argument when the figure is invalid.
 void render_figure(const Figure& figure, const std::string& output_path,
                    const std::string& format = "svg");

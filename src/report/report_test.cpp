@@ -105,6 +105,7 @@ TEST(GnuplotRenderer, WritesSvgAndPngThatTheReportEmbeds) {
   const std::string png = dir + "/bode.png";
   render_figure(bode_like(), svg, "svg");
   render_figure(bode_like(), png, "png");
+  EXPECT_TRUE(std::filesystem::exists(svg + ".gp"));  // the script, for restyling by hand
   const std::string svg_text = slurp(svg);
   EXPECT_NE(svg_text.find("<svg"), std::string::npos);
   EXPECT_NE(svg_text.find("second panel"), std::string::npos);
