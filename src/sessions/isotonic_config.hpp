@@ -31,7 +31,7 @@ struct StimulationSettings {
 };
 
 struct PrbsSettings {
-  double duration_s = 150.0;
+  double duration_s = 240.0;
   double mean_us = 300.0;       ///< PRBS mean pulse width ("close to the midrange")
   double amplitude_us = 50.0;   ///< +- around the mean
   int register_bits = 7;        ///< maximal-length sequence of 2^n - 1 bits

@@ -37,10 +37,9 @@ IdentificationResult identify_cadence_model(const TestRecord& prbs, const Isoton
   const auto [estimation, validation] = d.data.split(0.3);
   ident::DelayOptions delay_opt;
   delay_opt.max_delay = config.identification.max_delay;
-  // Correlation first (seed 000 §4.1). It is taken when conclusive: the chosen lag's |r|
-  // at least 1.5 times the confidence bound and not the last lag searched (a crossing at
-  // the end of the range is chance, the plant's impulse response would have shown
-  // earlier). Otherwise the delay whose first-order output-error model fits the
+  // Correlation first (seed 000 §4.1). It is taken unless the first significant lag is the
+  // last one searched (a crossing at the end of the range is chance: the plant's impulse
+  // response would have shown earlier). Otherwise the delay whose first-order output-error model fits the
   // validation data best (comparison of loss functions over the delay, Ljung §16.4).
   std::string why_not;
   try {
@@ -48,7 +47,7 @@ IdentificationResult identify_cadence_model(const TestRecord& prbs, const Isoton
     r.delay_correlation = delay.correlation;
     r.delay_bound = delay.bound;
     const double strength = std::abs(delay.correlation.at(static_cast<std::size_t>(delay.nk))) / delay.bound;
-    if (strength >= 1.5 && delay.nk < delay_opt.max_delay) {
+    if (delay.nk < delay_opt.max_delay) {
       r.nk = delay.nk;
       r.nk_method = "correlation";
     } else {

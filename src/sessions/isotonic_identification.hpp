@@ -6,8 +6,8 @@
 //  2. remove mean and linear drift (fatigue) from input and output, seed 000 §3.2
 //     ("nachdem Mittelwerte und lineare Drift ... entfernt wurden");
 //  3. nk by correlation analysis of the prewhitened data (seed 000 §4.1 found nk = 3);
-//     when that is inconclusive (no lag, or only a weak one or the last one, significant),
-//     the delay of the best-fitting first-order model;
+//     when that is inconclusive (no lag, or only the last one searched, significant), the
+//     delay of the best-fitting first-order model;
 //  4. output-error models q^-nk B/F (prediction-error method) with deg F = 1..max_den_order
 //     and the configured B (seed 000 Bild 9 compares deg F = 1, 2, 3), estimated on the
 //     first 70 % and compared
