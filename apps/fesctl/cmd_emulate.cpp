@@ -23,6 +23,8 @@ struct EmulateArgs {
   std::string link;
   bool motomed = false;
   std::string rider = "simple";
+  double initial_cadence_rpm = 0.0;
+  double gear_resistance_Nms = 0.05;
   double duration_s = 0.0;
   bool json = false;
 };
@@ -74,6 +76,8 @@ void run_rehastim2(const EmulateArgs& a) {
   Rehastim2DeviceOptions o;
   o.motomed = a.motomed;
   o.rider = a.rider;
+  o.initial_cadence_rpm = a.initial_cadence_rpm;
+  o.gear_resistance_Nms = a.gear_resistance_Nms;
   Rehastim2Emulator emu(a.link, Rehastim2Device{o});
   run_until_done(emu, a, signals);
   const nlohmann::json j = emu.with_device([&](Rehastim2Device& d, double t) {
@@ -147,6 +151,12 @@ fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
   auto* rs2 = emulate->add_subcommand("rehastim2", "RehaStim2 (ScienceMode2), optionally with a MOTOmed");
   add_common(rs2, a2);
   rs2->add_flag("--motomed", a2->motomed, "A MOTOmed is connected (ActualValues at 50 Hz)");
+  rs2->add_option("--initial-cadence-rpm", a2->initial_cadence_rpm,
+                  "Cyclist riders: crank speed at power-on (as if brought up to speed)")
+      ->capture_default_str();
+  rs2->add_option("--gear-resistance-Nms", a2->gear_resistance_Nms,
+                  "Cyclist riders: trainer resistance per MOTOmed gear, N m s")
+      ->capture_default_str();
   rs2->callback([a2] {
     if (a2->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a2->duration_s));
     run_rehastim2(*a2);

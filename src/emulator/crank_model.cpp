@@ -80,11 +80,13 @@ class CyclistCrank final : public CrankModel {
 
 std::unique_ptr<CrankModel> make_crank_model(const std::string& rider,
                                              const VirtualCrankParameters& simple,
-                                             double gear_resistance_Nms) {
+                                             double gear_resistance_Nms,
+                                             double initial_cadence_rpm) {
   if (rider == "simple") return std::make_unique<SimpleCrank>(simple);
   try {
-    return std::make_unique<CyclistCrank>(plants::VirtualCyclist::preset(rider),
-                                          gear_resistance_Nms);
+    plants::VirtualCyclist cyclist = plants::VirtualCyclist::preset(rider);
+    if (initial_cadence_rpm != 0.0) cyclist.start(0.0, initial_cadence_rpm);
+    return std::make_unique<CyclistCrank>(std::move(cyclist), gear_resistance_Nms);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("--rider " + rider + ": not 'simple' nor a preset subject (" +
                                 e.what() + ")");

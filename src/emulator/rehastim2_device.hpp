@@ -38,6 +38,8 @@ struct Rehastim2DeviceOptions {
   double motomed_done_delay_ms = 30.0;
   VirtualCrankParameters crank{};
   std::string rider = "simple";  ///< crank model: "simple" or a plants preset ("S1", "S2")
+  double initial_cadence_rpm = 0.0;   ///< cyclist riders: cadence at power-on
+  double gear_resistance_Nms = 0.05;  ///< cyclist riders: trainer resistance per gear
 };
 
 struct Rehastim2DeviceStats {
