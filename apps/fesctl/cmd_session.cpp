@@ -1,5 +1,7 @@
 // fesctl session isotonic-cadence: the isotonic cadence-control session (seed 000 §3-4,
 // thesis §6.3) on simulated or real devices.
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,6 +14,13 @@
 #include "sessions/isotonic_session.hpp"
 
 namespace {
+
+// Ctrl-C / SIGTERM: stop stimulation at the next loop tick, start no further test, still
+// write summary and report. A signal handler can reach nothing but a global lock-free
+// atomic, hence the one global of the program.
+std::atomic<bool> g_operator_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_stop_signal(int) { g_operator_stop.store(true); }
 
 struct IsotonicArgs {
   std::string config_path;
@@ -31,6 +40,9 @@ void run_isotonic(const IsotonicArgs& a) {
   if (a.seed >= 0) o.seed = static_cast<std::uint64_t>(a.seed);
   o.progress = (a.quiet || a.json) ? nullptr : &std::cout;
   o.plots = !a.no_plots;
+  o.stop_flag = &g_operator_stop;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   const fesctl::sessions::IsotonicSessionResult r = fesctl::sessions::run_isotonic_session(config, o);
   if (a.json) {
     std::cout << r.summary.dump(2) << '\n';
@@ -41,6 +53,9 @@ void run_isotonic(const IsotonicArgs& a) {
     std::cerr << "fesctl: error: the controller design failed its margins: "
               << r.summary["controller"]["with_sd"]["refusal"].get<std::string>() << '\n';
     fesctl::app::set_exit_code(2);
+  } else if (g_operator_stop.load()) {
+    std::cerr << "fesctl: stopped by the operator (stimulation stopped; summary and report written)\n";
+    fesctl::app::set_exit_code(130);
   } else if (!r.all_tests_completed) {
     std::cerr << "fesctl: warning: a test was stopped by the safety supervisor (see summary.json stop_reasons)\n";
     fesctl::app::set_exit_code(3);

@@ -78,7 +78,9 @@ bool CadenceLoop::tick(TestProgram& test, SafetySupervisor& supervisor,
   const devices::CrankSample sample = devices_.ergometer.read();
   supervisor.check_sample(sample, t);
   supervisor.check_devices(devices_.stimulator.status(), devices_.ergometer.faulted(), t);
-  if (operator_stop_.load()) supervisor.request_stop(StopReason::operator_stop, t);
+  if (operator_stop_.load() || (options_.stop_flag != nullptr && options_.stop_flag->load())) {
+    supervisor.request_stop(StopReason::operator_stop, t);
+  }
   const bool finished = t >= test.duration_s - 1e-9;
   if (finished) supervisor.request_stop(StopReason::end_of_test, t);
 

@@ -36,6 +36,9 @@ struct LoopOptions {
   double stim_period_s = 0.05;  ///< sensing and pattern decisions (20 Hz)
   int controller_every = 1;     ///< controller period = controller_every * stim_period_s
   int channel_count = 6;        ///< channels driven (QL, QR, HL, HR, GL, GR)
+  /// Optional operator stop flag owned by the caller (e.g. set by a SIGINT handler);
+  /// checked every tick like request_operator_stop().
+  const std::atomic<bool>* stop_flag = nullptr;
   void validate() const;        ///< throws std::invalid_argument naming the field
 };
 

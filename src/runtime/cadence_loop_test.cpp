@@ -136,6 +136,23 @@ TEST(CadenceLoop, OperatorStopLatchesAtTheNextTick) {
   EXPECT_EQ(rig.stim.stops, 1);
 }
 
+TEST(CadenceLoop, AnExternalStopFlagActsAsOperatorStop) {
+  Rig rig;
+  std::atomic<bool> flag{false};
+  rig.options.stop_flag = &flag;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(100.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TestProgram test{cmd, ref, res, 10.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  TimingStatistics timing;
+  loop.begin(0.0, timing);
+  ASSERT_TRUE(loop.tick(test, sup, nullptr));
+  flag.store(true);  // e.g. from a SIGINT handler
+  EXPECT_FALSE(loop.tick(test, sup, nullptr));
+  EXPECT_EQ(sup.stop_reason(), StopReason::operator_stop);
+}
+
 TEST(CadenceLoop, DeviceFaultStopsStimulation) {
   Rig rig;
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
@@ -168,7 +185,7 @@ TEST(CadenceLoop, BadConfigurationIsRejectedBeforeAnyStimulation) {
   const std::vector<double> ok = {80.0, 80.0};
   EXPECT_THROW(loop.run(test, sup, wrong_rate, ok, nullptr), std::invalid_argument);
   EXPECT_EQ(rig.stim.starts, 0);
-  EXPECT_THROW(CadenceLoop({rig.stim, rig.erg}, rig.clock, rig.pattern, LoopOptions{0.05, 0, 2}),
+  EXPECT_THROW(CadenceLoop({rig.stim, rig.erg}, rig.clock, rig.pattern, LoopOptions{0.05, 0, 2, nullptr}),
                std::invalid_argument);
 }
 

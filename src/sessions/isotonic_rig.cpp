@@ -54,7 +54,7 @@ stim::PatternSettings session_pattern(const IsotonicConfig& config,
 }
 
 IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device_spec,
-                         const std::string& log_dir)
+                         const std::string& log_dir, const std::atomic<bool>* stop_flag)
     : config_(config), log_dir_(log_dir) {
   config_.validate();
   std::optional<plants::VirtualSubject> subject;
@@ -110,6 +110,7 @@ IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device
   lo.stim_period_s = config_.Ts_s();
   lo.controller_every = 1;  // cadence control at the stimulation period (50 ms)
   lo.channel_count = channel_count_;
+  lo.stop_flag = stop_flag;
   runtime::LoopDevices dev{*stimulator_, *ergometer_, nullptr};
   loop_ = std::make_unique<runtime::CadenceLoop>(dev, *clock_, *adapter_, lo);
   ergometer_->set_mode(devices::ErgometerMode::isotonic);

@@ -6,6 +6,7 @@
 //
 // Resistances in the session file are multiples of the trainer's nominal resistance (the
 // load of the identification test); the rig turns them into device units.
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,7 +42,8 @@ class IsotonicRig {
   /// checks (device spec, unknown subject preset, pattern settings, channel limits) happen
   /// here, before any stimulation. Throws std::invalid_argument naming the offending value
   /// (std::runtime_error when a port cannot be opened).
-  IsotonicRig(const IsotonicConfig& config, const std::string& device_spec, const std::string& log_dir);
+  IsotonicRig(const IsotonicConfig& config, const std::string& device_spec, const std::string& log_dir,
+              const std::atomic<bool>* stop_flag = nullptr);
 
   /// Runs one test: resistance_factor multiplies the nominal resistance. The signals are
   /// journalled to <log_dir>/<name>.csv (flushed every second) and <name>.mat.

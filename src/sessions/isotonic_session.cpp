@@ -135,7 +135,8 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
                        options.devices, config.seed, Ts));
   // Every check on configuration and devices happens in the rig's constructor, before any
   // stimulation.
-  IsotonicRig rig(config, options.devices, logs);
+  IsotonicRig rig(config, options.devices, logs, options.stop_flag);
+  const auto operator_stopped = [&] { return options.stop_flag != nullptr && options.stop_flag->load(); };
   log.line(fmt::format("  stimulation: {} channels, {} Hz; nominal resistance {:.3g}", rig.pattern_settings().channels.size(),
                        config.stimulation.frequency_Hz, rig.nominal_resistance()));
 
@@ -177,6 +178,21 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
 
   // 2. identification
   log.line("[2/6] identification: linear detrend, nk by correlation, deg F compared");
+  if (operator_stopped() || !report.prbs.loop.completed()) {
+    // Nothing to identify from: write what there is and stop.
+    summary["stop_reasons"] = stop_reasons;
+    summary["design_accepted"] = false;
+    summary["all_tests_completed"] = false;
+    summary["timing"] = timing;
+    result.summary = summary;
+    std::ofstream(result.summary_path) << summary.dump(2) << '\n';
+    report.summary = &result.summary;
+    write_isotonic_report(report, out, options.plots);
+    log.line(fmt::format("      Test PRBS did not complete ({}): session ended", stop_text(report.prbs)));
+    log.line(fmt::format("summary: {}", result.summary_path));
+    log.line(fmt::format("report:  {}", result.report_path));
+    return result;
+  }
   report.identification = identify_cadence_model(report.prbs, config);
   const IdentificationResult& id = *report.identification;
   json model;
@@ -240,37 +256,49 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
                          stop_text(*report.ct), summary["ct"]["rise_time_s"].is_number() ? summary["ct"]["rise_time_s"].get<double>() : NAN,
                          config.design.t_rF_s, summary["ct"]["rms_error_rpm"].get<double>(),
                          summary["ct"]["pulse_width_range_us"][0].get<double>(), summary["ct"]["pulse_width_range_us"][1].get<double>()));
-    // 5. Test DR
+    // 5. Test DR -- not after an operator stop
     const double rd = config.dr.reference_rpm;
-    log.line(fmt::format("[5/6] Test DR: {:.0f} s at {} rpm, resistance steps", config.dr.duration_s, rd));
-    report.dr = run_closed_loop(rig, "dr", ctl, steady_pulse_width(id, config, rd), rd, rd, runtime::StepSchedule(rd),
-                                config.dr.resistance, config.dr.duration_s);
-    summary["dr"] = evaluate_rejection(*report.dr, config);
-    timing["dr"] = timing_json(*report.dr);
     json ripple;
     ripple["omega_d_rad_s"] = ctl.omega_d_rad_s;
-    ripple["with_sd"] = evaluate_ripple(*report.dr, config);
-    log.line(fmt::format("      {}; max deviation {:.2f} rpm; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
-                         stop_text(*report.dr), summary["dr"]["max_deviation_rpm"].get<double>(),
-                         ripple["with_sd"]["cadence_rpm"].get<double>(), ripple["with_sd"]["pulse_width_us"].get<double>()));
-    all_completed = all_completed && report.ct->loop.completed() && report.dr->loop.completed();
+    if (operator_stopped()) {
+      log.line("      operator stop: no further test");
+      all_completed = false;
+    } else {
+      log.line(fmt::format("[5/6] Test DR: {:.0f} s at {} rpm, resistance steps", config.dr.duration_s, rd));
+      report.dr = run_closed_loop(rig, "dr", ctl, steady_pulse_width(id, config, rd), rd, rd, runtime::StepSchedule(rd),
+                                  config.dr.resistance, config.dr.duration_s);
+      summary["dr"] = evaluate_rejection(*report.dr, config);
+      timing["dr"] = timing_json(*report.dr);
+      ripple["with_sd"] = evaluate_ripple(*report.dr, config);
+      log.line(fmt::format("      {}; max deviation {:.2f} rpm; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
+                           stop_text(*report.dr), summary["dr"]["max_deviation_rpm"].get<double>(),
+                           ripple["with_sd"]["cadence_rpm"].get<double>(), ripple["with_sd"]["pulse_width_us"].get<double>()));
+      all_completed = all_completed && report.ct->loop.completed() && report.dr->loop.completed();
+    }
     // 6. the comparison without S_d
-    if (report.without_sd && report.without_sd->accepted) {
+    if (operator_stopped()) {
+      // nothing more
+    } else if (report.without_sd && report.without_sd->accepted) {
       log.line("[6/6] Tests CT and DR with the controller designed without S_d");
       const CadenceController& c2 = *report.without_sd;
       report.ct_without = run_closed_loop(rig, "ct_without_sd", c2, steady_pulse_width(id, config, r0), r0, r0,
                                           config.ct.reference_rpm, runtime::StepSchedule(config.ct.resistance), config.ct.duration_s);
-      report.dr_without = run_closed_loop(rig, "dr_without_sd", c2, steady_pulse_width(id, config, rd), rd, rd,
-                                          runtime::StepSchedule(rd), config.dr.resistance, config.dr.duration_s);
       summary["ct_without_sd"] = evaluate_tracking(*report.ct_without, config);
-      summary["dr_without_sd"] = evaluate_rejection(*report.dr_without, config);
       timing["ct_without_sd"] = timing_json(*report.ct_without);
-      timing["dr_without_sd"] = timing_json(*report.dr_without);
-      ripple["without_sd"] = evaluate_ripple(*report.dr_without, config);
-      log.line(fmt::format("      CT {}, DR {}; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
-                           stop_text(*report.ct_without), stop_text(*report.dr_without),
-                           ripple["without_sd"]["cadence_rpm"].get<double>(), ripple["without_sd"]["pulse_width_us"].get<double>()));
-      all_completed = all_completed && report.ct_without->loop.completed() && report.dr_without->loop.completed();
+      all_completed = all_completed && report.ct_without->loop.completed();
+      if (!operator_stopped()) {
+        report.dr_without = run_closed_loop(rig, "dr_without_sd", c2, steady_pulse_width(id, config, rd), rd, rd,
+                                            runtime::StepSchedule(rd), config.dr.resistance, config.dr.duration_s);
+        summary["dr_without_sd"] = evaluate_rejection(*report.dr_without, config);
+        timing["dr_without_sd"] = timing_json(*report.dr_without);
+        ripple["without_sd"] = evaluate_ripple(*report.dr_without, config);
+        log.line(fmt::format("      CT {}, DR {}; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
+                             stop_text(*report.ct_without), stop_text(*report.dr_without),
+                             ripple["without_sd"]["cadence_rpm"].get<double>(), ripple["without_sd"]["pulse_width_us"].get<double>()));
+        all_completed = all_completed && report.dr_without->loop.completed();
+      } else {
+        all_completed = false;
+      }
     } else if (report.without_sd) {
       log.line("[6/6] comparison skipped: the design without S_d was refused (" + report.without_sd->refusal + ")");
     } else {

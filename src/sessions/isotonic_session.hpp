@@ -12,6 +12,7 @@
 // Writes <out>/summary.json, <out>/session.log (everything shown on the terminal),
 // <out>/logs/<test>.csv|.mat (every signal, journalled while it runs), <out>/plots/*.svg
 // and <out>/report.html. Same configuration and seed -> the same numbers.
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <ostream>
@@ -29,6 +30,10 @@ struct IsotonicSessionOptions {
   std::optional<std::uint64_t> seed;  ///< overrides the file's seed
   std::ostream* progress = nullptr;   ///< terminal progress (nullptr: quiet)
   bool plots = true;                  ///< render figures with gnuplot (when installed)
+  /// Operator stop (e.g. set by the CLI's SIGINT handler): the running test stops
+  /// stimulation at its next tick, no further test is started, summary and report are
+  /// still written.
+  const std::atomic<bool>* stop_flag = nullptr;
 };
 
 struct IsotonicSessionResult {

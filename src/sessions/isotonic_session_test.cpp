@@ -126,6 +126,21 @@ TEST(IsotonicSession, BadSubjectIsRejectedBeforeAnyStimulation) {
   EXPECT_THROW(run_isotonic_session(c, o), std::invalid_argument);
 }
 
+TEST(IsotonicSession, OperatorStopEndsTheSessionAndKeepsTheRecord) {
+  const std::atomic<bool> stop{true};  // as if Ctrl-C came right at the start
+  IsotonicSessionOptions o;
+  o.out_dir = out_dir("operator_stop");
+  o.plots = false;
+  o.stop_flag = &stop;
+  const IsotonicSessionResult r = run_isotonic_session(short_config("S1"), o);
+  EXPECT_EQ(r.summary["stop_reasons"]["prbs"], "operator_stop");
+  EXPECT_FALSE(r.all_tests_completed);
+  EXPECT_FALSE(r.summary.contains("ct"));
+  EXPECT_TRUE(fs::exists(r.summary_path));
+  EXPECT_TRUE(fs::exists(r.report_path));
+  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "logs/prbs.csv"));
+}
+
 TEST(IsotonicSession, RefusedDesignRunsNoClosedLoopTest) {
   IsotonicConfig c = short_config("S1");
   c.design.min_phase_margin_deg = 89.0;
