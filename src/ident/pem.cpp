@@ -146,11 +146,19 @@ Estimate levenberg_marquardt(const Problem& pr, PolynomialModel m, const std::st
                                                   ev.eps.data() + pr.n0, J.rows());
     const Eigen::MatrixXd H = J.transpose() * J;
     const Eigen::VectorXd scale = H.diagonal().cwiseMax(1e-12 * std::max(H.diagonal().maxCoeff(), 1e-300));
+    const double sum_sq = ev.V * static_cast<double>(J.rows());
     bool accepted = false;
     while (!accepted) {
       Eigen::MatrixXd Hm = H;
       Hm.diagonal() += mu * scale;
       const Eigen::VectorXd delta = -Hm.ldlt().solve(g);
+      // Decrease of the sum of squares that the local quadratic model promises; when even
+      // that is negligible the minimum is reached (saves the rejected trial steps).
+      const double promised = -g.dot(delta) - 0.5 * delta.dot(H * delta);
+      if (delta.allFinite() && promised < opt.relative_tolerance * sum_sq) {
+        converged = true;
+        break;
+      }
       PolynomialModel cand = pr.par.to_model(theta + delta, m.Ts_s);
       if (delta.allFinite() && project(pr, cand)) {
         Evaluation ev_c = evaluate(pr, cand);
@@ -230,7 +238,7 @@ std::vector<double> long_ar_innovations(const std::vector<double>& s, int order)
 // Long-model order: enough for 1/C to decay (a few times the orders involved), bounded by
 // the record length.
 int long_order(std::size_t n, int orders) {
-  const int by_orders = std::clamp(3 * orders + 4, 6, 20);
+  const int by_orders = std::clamp(2 * orders + 2, 4, 20);
   return std::max(1, std::min(by_orders, static_cast<int>(n / 40)));
 }
 
