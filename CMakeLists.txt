@@ -26,7 +26,6 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 

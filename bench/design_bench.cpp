@@ -1,4 +1,4 @@
-// Controller design speed: the self-tuning controller of Hunt thesis §6.4 redesigns every crank
+// Controller design speed: the self-tuning controller of Schauer thesis §6.4 redesigns every crank
 // cycle, so synthesis must take microseconds. Results: README (2-core x86_64 sandbox).
 #include <benchmark/benchmark.h>
 
@@ -72,7 +72,7 @@ void BM_SynthesizeLqgDegree5(benchmark::State& state) {
 }
 BENCHMARK(BM_SynthesizeLqgDegree5);
 
-void BM_SynthesizeLqgCadenceM1(benchmark::State& state) {  // Hunt/Schauer et al., at 2002,, isotonic session
+void BM_SynthesizeLqgCadenceM1(benchmark::State& state) {  // Schauer et al., at 2002,, isotonic session
   const model::TransferFunction plant(poly::Polynomial{0.0035}, poly::Polynomial{1.0, -0.985}, 3, 0.05);
   design::DesignSpec s;
   s.method = design::Method::lqg;

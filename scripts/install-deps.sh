@@ -14,7 +14,6 @@ packages=(
   nlohmann-json3-dev                                  # --json answers, summary.json
   libfmt-dev                                          # formatting
   libmatio-dev                                        # MATLAB .mat datasets and logs
-  libboost-dev                                        # Boost.Asio serial transport
   gnuplot-nox                                         # report plots
 )
 

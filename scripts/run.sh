@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/run.sh: install what is missing, build (Release) and run the main job: the
-# isotonic cadence-control session (Schauer/Hunt at 2002 §3-4, Hunt thesis §6.3) on the
+# isotonic cadence-control session (Schauer et al. at 2002 §3-4, Schauer thesis §6.3) on the
 # virtual subject S1 -- Test PRBS, identification, LQG design with S_d, Tests CT and DR,
 # and the comparison without S_d. Prints where the report is.
 set -euo pipefail

@@ -1,5 +1,5 @@
 // fesctl design spec.toml [--json] [--at W ...] [--bode out.csv] [--plant-gain F ...]
-// Polynomial 2-DOF controller design and analysis (Hunt thesis chapter 2) from a TOML spec
+// Polynomial 2-DOF controller design and analysis (Schauer thesis chapter 2) from a TOML spec
 // (docs/design.md, examples/design/*.toml).
 #include <fmt/format.h>
 

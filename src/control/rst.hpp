@@ -1,5 +1,5 @@
 #pragma once
-// Run-time RST controller with anti-windup (Hunt thesis §2.5):
+// Run-time RST controller with anti-windup (Schauer thesis §2.5):
 //
 //   A_aw ū(k) = T r(k) - S y(k) + (A_aw - R) u(k),   u(k) = sat(ū(k))          (2.76)-(2.77)
 //

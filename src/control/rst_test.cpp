@@ -13,7 +13,7 @@
 namespace fesctl::control {
 namespace {
 
-// Hunt/Schauer et al., at 2002: LQG cadence controller for M1 (rho = 0.1, t_obs = 1 s, t_rF = 2 s).
+// Schauer et al., at 2002: LQG cadence controller for M1 (rho = 0.1, t_obs = 1 s, t_rF = 2 s).
 model::TransferFunction m1() {
   return model::TransferFunction(poly::Polynomial{0.0035}, poly::Polynomial{1.0, -0.985}, 3, 0.05);
 }

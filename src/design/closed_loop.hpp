@@ -1,5 +1,5 @@
 #pragma once
-// Analysis of an RST loop around a plant (Hunt thesis §2.3.2, (2.9)-(2.22)).
+// Analysis of an RST loop around a plant (Schauer thesis §2.3.2, (2.9)-(2.22)).
 //
 // With P = A R + q^-nk B S (the characteristic polynomial of the loop as implemented; for a
 // design without plug-in it equals A_cl A_t up to scaling, with plug-in (2.64)):

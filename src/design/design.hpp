@@ -1,5 +1,5 @@
 #pragma once
-// A complete 2-DOF polynomial design and its analysis (Hunt thesis §2.3.8 steps 2-6, §2.4,
+// A complete 2-DOF polynomial design and its analysis (Schauer thesis §2.3.8 steps 2-6, §2.4,
 // §2.5). Nothing ships unanalysed: design_controller() returns the RST polynomials together
 // with closed-loop poles, margins, sensitivity peak and the reference step; synthesize()
 // skips the analysis for redesign inside a control loop (self-tuning, §6.4).

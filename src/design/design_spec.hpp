@@ -1,5 +1,5 @@
 #pragma once
-// What a 2-DOF polynomial design is asked to do (Hunt thesis §2.3.8, design steps 2-6).
+// What a 2-DOF polynomial design is asked to do (Schauer thesis §2.3.8, design steps 2-6).
 //
 // The plant is q^-nk B / A (model::TransferFunction). The controller is the RST law
 //   R u = T r - S y                                                        (2.69)
@@ -65,7 +65,7 @@ struct DesignSpec {
   AntiWindup anti_windup = AntiWindup::observer;
   double u_min = -std::numeric_limits<double>::infinity();
   double u_max = std::numeric_limits<double>::infinity();
-  /// k_p multiplying S and T (Schauer/Hunt, IFAC 2000 Fig. 2): k_p < 1 buys gain margin for
+  /// k_p multiplying S and T (Schauer et al., IFAC 2000 Fig. 2): k_p < 1 buys gain margin for
   /// operating points with larger plant gain.
   double gain_scale = 1.0;
 

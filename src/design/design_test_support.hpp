@@ -4,11 +4,11 @@
 
 namespace fesctl::design::testing {
 
-/// Hunt/Schauer et al., at 2002 Tabelle 2 / thesis Table 6.2: M1 = 0.0035 q^-3 / (1 - 0.985 q^-1), Ts = 50 ms.
+/// Schauer et al., at 2002 Tabelle 2 / thesis Table 6.2: M1 = 0.0035 q^-3 / (1 - 0.985 q^-1), Ts = 50 ms.
 inline model::TransferFunction m1_plant() {
   return model::TransferFunction(poly::Polynomial{0.0035}, poly::Polynomial{1.0, -0.985}, 3, 0.05);
 }
-/// Hunt/Schauer et al., at 2002 §3.3: LQG, R_d = Delta, S_d = D_s at 50 rpm = 5.24 rad/s, rho = 0.1,
+/// Schauer et al., at 2002 §3.3: LQG, R_d = Delta, S_d = D_s at 50 rpm = 5.24 rad/s, rho = 0.1,
 /// t_obs = 1 s, t_rF = 2 s.
 inline DesignSpec m1_spec() {
   DesignSpec s;
@@ -36,12 +36,12 @@ inline DesignSpec motor_spec() {
   s.observer_rise_time_s = 0.08;
   return s;
 }
-/// Schauer/Hunt, IFAC 2000 (14): knee 0.0005534 q^-2 / (1 - 1.21 q^-1 + 0.41 q^-2), Ts = 100 ms.
+/// Schauer et al., IFAC 2000 (14): knee 0.0005534 q^-2 / (1 - 1.21 q^-1 + 0.41 q^-2), Ts = 100 ms.
 inline model::TransferFunction knee_plant(double gain_factor = 1.0) {
   return model::TransferFunction(poly::Polynomial{0.0005534 * gain_factor}, poly::Polynomial{1.0, -1.21, 0.41}, 2,
                                  0.1);
 }
-/// Schauer/Hunt, IFAC 2000 Table 1 (A+ = A, B+ = 1, integral action): C1 (t_rAm 1 s, t_rAo 0.9 s),
+/// Schauer et al., IFAC 2000 Table 1 (A+ = A, B+ = 1, integral action): C1 (t_rAm 1 s, t_rAo 0.9 s),
 /// C2 (0.5 s, 0.4 s), C3 = C2 with k_p = 0.5.
 inline DesignSpec knee_spec(int controller) {
   DesignSpec s;

@@ -1,5 +1,5 @@
 #pragma once
-// Polynomial LQG feedback design (Hunt thesis §2.3.6, Hunt/Schauer et al., at 2002 §3.3).
+// Polynomial LQG feedback design (Schauer thesis §2.3.6, Schauer et al., at 2002 §3.3).
 //
 // Minimises J = E{(S_d y)^2 + rho (R_d u)^2}                               (2.42)
 // for the plant q^-nk B/A. The Hurwitz spectral factor D_c solves

@@ -11,7 +11,7 @@
 namespace fesctl::design {
 namespace {
 
-// Hunt/Schauer et al., at 2002 Tabelle 2, model M1, with R_d = 1 - q^-1, S_d = sinusoid at 5.24 rad/s,
+// Schauer et al., at 2002 Tabelle 2, model M1, with R_d = 1 - q^-1, S_d = sinusoid at 5.24 rad/s,
 // rho = 0.1, C from t_obs = 1 s (second order (2.56)).
 LqgProblem m1_problem() {
   LqgProblem p;
@@ -117,7 +117,7 @@ TEST(Lqg, ConditionC1FailsOnSharedUnstableFactor) {
 }
 
 TEST(Lqg, ConditionC2ChecksTheDisturbanceModel) {
-  // Hunt/Schauer et al., at 2002 (2): D = (1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2), R_d = Delta, S_d = D_s: holds.
+  // Schauer et al., at 2002 (2): D = (1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2), R_d = Delta, S_d = D_s: holds.
   LqgProblem p = m1_problem();
   p.disturbance = p.Rd * p.Sd;
   EXPECT_NO_THROW(solve_lqg(p));

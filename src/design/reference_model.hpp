@@ -1,5 +1,5 @@
 #pragma once
-// Reference model and pre-filter (Hunt thesis §2.3.7).
+// Reference model and pre-filter (Schauer thesis §2.3.7).
 //
 //   H_r = (A_r(1)/B-(1)) q^-nk B- / A_r                                       (2.51)
 // Complete separation (A_r not a factor of Ā_cl):

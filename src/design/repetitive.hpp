@@ -1,5 +1,5 @@
 #pragma once
-// Plug-in repetitive controller (Hunt thesis §2.4, after Tomizuka and Chew/Tomizuka).
+// Plug-in repetitive controller (Schauer thesis §2.4, after Tomizuka and Chew/Tomizuka).
 //
 // The feedback loop R0 u = -S0 y (R0 = R̄ R_d, S0 = S̄ S_d, both scaled so R0 is monic) seen
 // by the plug-in is

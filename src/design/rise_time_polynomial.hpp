@@ -1,5 +1,5 @@
 #pragma once
-// Closed-loop, observer and reference-model polynomials from a rise time (Hunt thesis
+// Closed-loop, observer and reference-model polynomials from a rise time (Schauer thesis
 // (2.55)-(2.56), model/rise_time_spec.hpp), selected by order, with t_r = 0 for dead beat.
 //
 //   order 1:  1 - e^{-Ts/t_r} q^-1                                   (2.55)

@@ -1,5 +1,5 @@
 #pragma once
-// The RST controller a design hands to the run time (Hunt thesis §2.5):
+// The RST controller a design hands to the run time (Schauer thesis §2.5):
 //
 //   R(q^-1) u(k) = T(q^-1) r(k) - S(q^-1) y(k)                              (2.69)
 //

@@ -1,4 +1,4 @@
-// Thesis Tables 2.3-2.5 (and Hunt/Schauer et al., at 2002 Tabelle 1): the influence of each tuning parameter
+// Thesis Tables 2.3-2.5 (and Schauer et al., at 2002 Tabelle 1): the influence of each tuning parameter
 // on command response, disturbance rejection and noise sensitivity, measured on the published
 // plants.
 //   command response     : 10-90 % rise time of the reference step

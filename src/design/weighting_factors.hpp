@@ -1,5 +1,5 @@
 #pragma once
-// Internal-model and weighting factors for R̄_d and S̄_d (Hunt thesis Table 2.2, §2.3.4).
+// Internal-model and weighting factors for R̄_d and S̄_d (Schauer thesis Table 2.2, §2.3.4).
 //
 //   integrator          1 - q^-1                    rejects constants            (2.27)
 //   nyquist             1 + q^-1                    zero at the Nyquist frequency (§5.7, §6.4)
@@ -8,7 +8,7 @@
 //
 // A factor in R̄_d makes |S| = 0 at its frequencies (the disturbance is rejected at the
 // output); a factor in S̄_d makes |W| = 0 and |S| = 1 there (the disturbance passes to the
-// output but does not excite the control signal), Hunt/Schauer et al., at 2002 §3.3.
+// output but does not excite the control signal), Schauer et al., at 2002 §3.3.
 #include <string>
 #include <vector>
 

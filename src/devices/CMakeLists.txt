@@ -1,1 +1,1 @@
-fesctl_module(NAME devices DEPS Threads::Threads Boost::headers fmt::fmt)
+fesctl_module(NAME devices DEPS Threads::Threads fmt::fmt)

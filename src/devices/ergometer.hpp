@@ -8,7 +8,11 @@ namespace fesctl::devices {
 
 struct CrankSample {
   double t_s = 0.0;             ///< time stamp of the measurement
-  double angle_rad = 0.0;       ///< crank angle in [0, 2 pi), 0 = right crank at top
+  /// Crank angle in [0, 2 pi), in the convention of the stimulation pattern it feeds: the
+  /// simulated trike uses the thesis Fig. 4.12 zero (arms horizontal, right crank towards
+  /// the hip, stim/crank_angle.hpp); the MOTOmed driver reports the right crank at top
+  /// (the device's left crank at 12 o'clock + 180 deg). A pattern file must match its device.
+  double angle_rad = 0.0;
   double cadence_rpm = 0.0;     ///< crank speed
   double torque_Nm = 0.0;       ///< measured crank torque (0 if the device has none)
   double power_W = 0.0;         ///< measured mechanical power (0 if none)

@@ -113,7 +113,7 @@ VirtualSubject make_s1() {
   CyclistParameters& p = s.cyclist;
   p.name = "S1";
   p.description =
-      "Paraplegic subject S1 on trike I and cycle trainer (Hunt thesis Table 4.1, pattern Table 6.1); "
+      "Paraplegic subject S1 on trike I and cycle trainer (Schauer thesis Table 4.1, pattern Table 6.1); "
       "tuned so that a PRBS test around 50 rpm identifies model M1 (seed 000 Tabelle 2).";
   p.geometry = stim::RiderGeometry{0.45, 0.50, 0.10, 0.82, stim::deg_to_rad(2.0)};
   p.thigh_mass_kg = 7.0;
@@ -172,7 +172,7 @@ VirtualSubject make_s2() {
   CyclistParameters& p = s.cyclist;
   p.name = "S2";
   p.description =
-      "Paraplegic subject S2 on trike I and cycle trainer (Hunt thesis Table 4.1, geometry Table 4.2, "
+      "Paraplegic subject S2 on trike I and cycle trainer (Schauer thesis Table 4.1, geometry Table 4.2, "
       "pattern from the Table 4.3 intervals); tuned so that a PRBS test around 50 rpm identifies "
       "model M2 (seed 000 Tabelle 2).";
   p.geometry = stim::RiderGeometry{};  // Table 4.2

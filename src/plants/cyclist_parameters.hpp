@@ -1,6 +1,6 @@
 #pragma once
 // Parameters of the virtual FES cyclist: a paraplegic rider on a recumbent trike mounted
-// on an isotonic cycle trainer (Hunt thesis §4.4, seed 000 §2). The model equations are in
+// on an isotonic cycle trainer (Schauer thesis §4.4, seed 000 §2). The model equations are in
 // virtual_cyclist.hpp; docs/cycling-model.md says where every number comes from.
 #include <cstdint>
 #include <string>

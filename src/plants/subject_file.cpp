@@ -154,7 +154,7 @@ std::string format_subject(const VirtualSubject& s) {
     << "name = " << quoted(p.name) << "\n"
     << "description = " << quoted(p.description) << "\n"
     << "nominal_pulse_width_us = " << num(s.nominal_pulse_width_us) << "\n\n"
-    << "[geometry]  # five-bar linkage, Hunt thesis (4.1)-(4.3), Table 4.2\n"
+    << "[geometry]  # five-bar linkage, Schauer thesis (4.1)-(4.3), Table 4.2\n"
     << "thigh_m = " << num(p.geometry.thigh_m) << "\n"
     << "shank_m = " << num(p.geometry.shank_m) << "\n"
     << "crank_m = " << num(p.geometry.crank_m) << "\n"

@@ -1,6 +1,6 @@
 #pragma once
 // The virtual FES cyclist: rider + recumbent trike on an isotonic cycle trainer
-// (Hunt thesis §4.4, Fig. 4.10; seed 000 §2). One degree of freedom, the crank angle
+// (Schauer thesis §4.4, Fig. 4.10; seed 000 §2). One degree of freedom, the crank angle
 // theta (the five-bar linkage, thesis (4.1)-(4.3), fixes the legs), Lagrange's equation
 //
 //   M(theta) theta'' + 1/2 M'(theta) theta'^2 =

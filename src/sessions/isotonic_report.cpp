@@ -91,7 +91,7 @@ std::string write_isotonic_report(const ReportInputs& in, const std::string& out
   const bool draw = plots && report::gnuplot_available();
   report::HtmlReport html(fmt::format("Isotonic cadence control — subject {}", cfg.subject));
   html.paragraph(fmt::format(
-      "Session of Schauer/Hunt et al. (at 2002 §3-4) and Hunt's thesis §6.3 on devices '{}', seed {}, "
+      "Session of Schauer et al. (at 2002 §3-4) and Schauer's thesis §6.3 on devices '{}', seed {}, "
       "sample time {} s. Test PRBS → identification → LQG design (R_d = Δ, S_d at {} rpm) → Tests CT and DR, "
       "and the same tests with a controller designed without S_d.",
       sum.value("devices", "sim"), cfg.seed, cfg.Ts_s(), cfg.design.sd_cadence_rpm));

@@ -4,7 +4,7 @@
 // and the pattern never pulses a channel more often than max_frequency_Hz (checked when
 // the pattern is built, enforced per pulse).
 //
-// Defaults follow the trike stimulator of Hunt thesis §4.4.2 (currents up to 120 mA) and
+// Defaults follow the trike stimulator of Schauer thesis §4.4.2 (currents up to 120 mA) and
 // the pulse-width range of the RehaStim (thesis Table 5.5: 0, 20 ... 500 us); the trike
 // itself allowed up to 800 us (seed 000 §2.1), which a subject file may set.
 #include "devices/stimulator.hpp"

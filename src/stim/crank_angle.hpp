@@ -2,7 +2,7 @@
 // Crank-angle arithmetic. Angles are in radians inside fesctl, degrees only at the edges
 // (files, command line). The crank angle counts in the cycling direction; zero is the
 // position where the crank arms are horizontal and the right crank points towards the hip
-// (Hunt thesis §4.4.3, Fig. 4.12).
+// (Schauer thesis §4.4.3, Fig. 4.12).
 #include <numbers>
 
 namespace fesctl::stim {

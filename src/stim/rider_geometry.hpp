@@ -1,5 +1,5 @@
 #pragma once
-// Rider-trike geometry as a five-bar linkage (Hunt thesis §4.4.3, Fig. 4.12, (4.1)-(4.3)).
+// Rider-trike geometry as a five-bar linkage (Schauer thesis §4.4.3, Fig. 4.12, (4.1)-(4.3)).
 //
 // Links: thigh l_t (hip H to knee K), shank l_s (knee to ankle/pedal axis P, the ankle is
 // fixed by the orthosis), crank arm l_c (crank axis C to P). The hip sits at distance

@@ -1,5 +1,5 @@
 #pragma once
-// Crank-angle stimulation pattern (Hunt thesis §4.4.2-4.4.3, §5.5.2-5.5.3; seed 000 §2.2-2.3).
+// Crank-angle stimulation pattern (Schauer thesis §4.4.2-4.4.3, §5.5.2-5.5.3; seed 000 §2.2-2.3).
 //
 // Each channel stimulates one muscle group inside a static (zero-cadence) crank-angle
 // interval [start, stop) with a fixed current; one common pulse width is applied to all
