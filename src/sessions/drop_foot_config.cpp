@@ -70,13 +70,7 @@ void DropFootConfig::validate() const {
 }
 
 DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::string& source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(fmt::format("{}:{}: TOML syntax error: {}", source_name,
-                                            e.source().begin.line, e.description()));
-  }
+  const toml::table root = parse_toml_text(toml_text, source_name);
   DropFootConfig c;
   TomlReader r(root, "", source_name);
   const std::int64_t seed = r.integer("seed", 1);

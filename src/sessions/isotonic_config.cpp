@@ -129,13 +129,7 @@ void IsotonicConfig::validate() const {
 }
 
 IsotonicConfig parse_isotonic_config(const std::string& toml_text, const std::string& source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(fmt::format("{}:{}: TOML syntax error: {}", source_name,
-                                            e.source().begin.line, e.description()));
-  }
+  const toml::table root = parse_toml_text(toml_text, source_name);
   IsotonicConfig c;
   TomlReader r(root, "", source_name);
   // read with a fallback so that a misspelt key ("subjekt") is reported as unknown first

@@ -8,6 +8,15 @@
 
 namespace fesctl::sessions {
 
+toml::table parse_toml_text(const std::string& toml_text, const std::string& source_name) {
+  try {
+    return toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(fmt::format("{}:{}: TOML syntax error: {}", source_name,
+                                            e.source().begin.line, e.description()));
+  }
+}
+
 TomlReader::TomlReader(const toml::table& table, std::string path, std::string source)
     : table_(&table), path_(std::move(path)), source_(std::move(source)) {}
 

@@ -12,6 +12,9 @@
 
 namespace fesctl::sessions {
 
+/// Parses a session file; a syntax error throws std::invalid_argument "<source>:<line>: ...".
+toml::table parse_toml_text(const std::string& toml_text, const std::string& source_name);
+
 class TomlReader {
  public:
   /// path: the dotted prefix of this table ("" for the root); source: the file name.
