@@ -14,3 +14,10 @@ foreach(module IN LISTS FESCTL_MODULES)
 endforeach()
 fesctl_warnings(fesctl)
 fesctl_sanitize(fesctl)
+
+# Exit codes and messages of the command line (tests/cli_test.sh).
+foreach(cli_case IN ITEMS prbs_stopped unknown_key bad_devices hardware_needs_channels motomed_spin_up_limit)
+  add_test(NAME cli.${cli_case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:fesctl> ${cli_case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()

@@ -25,6 +25,7 @@ struct EmulateArgs {
   std::string rider = "simple";
   double initial_cadence_rpm = 0.0;
   double gear_resistance_Nms = 0.05;
+  std::uint64_t seed = 1;
   double duration_s = 0.0;
   bool json = false;
 };
@@ -78,6 +79,7 @@ void run_rehastim2(const EmulateArgs& a) {
   o.rider = a.rider;
   o.initial_cadence_rpm = a.initial_cadence_rpm;
   o.gear_resistance_Nms = a.gear_resistance_Nms;
+  o.seed = a.seed;
   Rehastim2Emulator emu(a.link, Rehastim2Device{o});
   run_until_done(emu, a, signals);
   const nlohmann::json j = emu.with_device([&](Rehastim2Device& d, double t) {
@@ -156,6 +158,9 @@ fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
       ->capture_default_str();
   rs2->add_option("--gear-resistance-Nms", a2->gear_resistance_Nms,
                   "Cyclist riders: trainer resistance per MOTOmed gear, N m s")
+      ->capture_default_str();
+  rs2->add_option("--seed", a2->seed,
+                  "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)")
       ->capture_default_str();
   rs2->callback([a2] {
     if (a2->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a2->duration_s));

@@ -24,6 +24,9 @@ class CrankSensor {
  public:
   virtual ~CrankSensor() = default;
   virtual CrankSample read() noexcept = 0;
+  /// Mean age of the sample read() returns (report interval / 2 + transfer): the link's
+  /// share of the angle's delay, added to the pattern latency like the stimulator's.
+  virtual double sample_age_s() const noexcept { return 0.0; }
 };
 
 enum class ErgometerMode : std::uint8_t {

@@ -318,6 +318,14 @@ StimulatorStatus Rehastim1Stimulator::status() const noexcept {
   return status_;
 }
 
+double Rehastim1Stimulator::delivery_latency_s(const ChannelListConfig& config) const noexcept {
+  sm1::Update update;
+  for (bool a : config.active) update.count = static_cast<std::uint8_t>(update.count + (a ? 1 : 0));
+  std::array<std::uint8_t, 64> bytes{};
+  const double frame_s = static_cast<double>(sm1::encode(update, bytes)) * 12.0 / 115200.0;
+  return config.one_shot ? frame_s : frame_s + 0.5e-3 * config.main_period_ms;
+}
+
 Rehastim1Diagnostics Rehastim1Stimulator::diagnostics() const {
   std::lock_guard lock(mutex_);
   return diag_;

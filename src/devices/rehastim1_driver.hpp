@@ -55,6 +55,8 @@ class Rehastim1Stimulator final : public Stimulator {
   void update(std::span<const ChannelPulse> pulses) noexcept override;
   void stop() noexcept override;
   StimulatorStatus status() const noexcept override;
+  /// t1 / 2 (the next pass) plus the update's bytes at 115200 baud, 12 bits each (8N2).
+  double delivery_latency_s(const ChannelListConfig& config) const noexcept override;
   Rehastim1Diagnostics diagnostics() const;
 
  private:

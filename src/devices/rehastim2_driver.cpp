@@ -708,7 +708,7 @@ void Rehastim2Driver::set_motomed(ErgometerMode mode, int gear, int speed) noexc
   motomed_desired_.requested = true;
   motomed_desired_.mode = mode;
   motomed_desired_.gear = std::clamp(gear, 0, 20);
-  motomed_desired_.speed_rpm = std::clamp(speed, 0, 60);
+  motomed_desired_.speed_rpm = std::clamp(speed, 0, static_cast<int>(kMotomedMaxSpeed_rpm));
   wake();
 }
 
@@ -729,7 +729,7 @@ void Rehastim2Driver::set_motomed_mode(ErgometerMode mode) noexcept {
 void Rehastim2Driver::set_motomed_speed(int speed) noexcept {
   std::lock_guard lock(mutex_);
   motomed_desired_.requested = true;
-  motomed_desired_.speed_rpm = std::clamp(speed, 0, 60);
+  motomed_desired_.speed_rpm = std::clamp(speed, 0, static_cast<int>(kMotomedMaxSpeed_rpm));
   wake();
 }
 
@@ -749,6 +749,23 @@ Rehastim2Diagnostics Rehastim2Driver::diagnostics() const {
 
 Rehastim2Stimulator::Rehastim2Stimulator(std::shared_ptr<Rehastim2Driver> driver)
     : driver_(std::move(driver)) {}
+
+namespace {
+/// Time on the wire of `bytes` bytes of 11 bits (start, 8 data, even parity, stop).
+double sm2_wire_time_s(double bytes) noexcept { return bytes * 11.0 / 460800.0; }
+}  // namespace
+
+double Rehastim2Stimulator::delivery_latency_s(const ChannelListConfig& config) const noexcept {
+  int n = 0;
+  for (bool a : config.active) n += a ? 1 : 0;
+  const double frame_s = sm2_wire_time_s(8.0 + 4.0 * n);
+  return config.one_shot ? frame_s : frame_s + 0.5e-3 * config.main_period_ms;
+}
+
+double MotomedErgometer::sample_age_s() const noexcept {
+  // ActualValues: F0, CRC and length pairs, packet number, id, 8 data bytes, 0F
+  return 0.5 * 0.020 + sm2_wire_time_s(16.0);
+}
 
 MotomedErgometer::MotomedErgometer(std::shared_ptr<Rehastim2Driver> driver)
     : driver_(std::move(driver)) {}

@@ -185,11 +185,17 @@ class Rehastim2Stimulator final : public Stimulator {
   void update(std::span<const ChannelPulse> pulses) noexcept override { driver_->update(pulses); }
   void stop() noexcept override { driver_->stop(); }
   StimulatorStatus status() const noexcept override { return driver_->status(); }
+  /// Continuous list: an update waits for the next pass, t1 / 2 on average, plus its frame
+  /// (8 + 4 n bytes of 11 bits at 460800 baud); one-shot: the frame only.
+  double delivery_latency_s(const ChannelListConfig& config) const noexcept override;
   Rehastim2Driver& driver() noexcept { return *driver_; }
 
  private:
   std::shared_ptr<Rehastim2Driver> driver_;
 };
+
+/// The MOTOmed motor's speed range (StartPhase / SetSpeed, 0..60 rpm).
+inline constexpr double kMotomedMaxSpeed_rpm = 60.0;
 
 /// devices::Ergometer for a MOTOmed connected to the RehaStim2. Resistance level = MOTOmed
 /// gear 0..20; isotonic = "standard active" phase, isokinetic/passive = "standard passive"
@@ -198,6 +204,8 @@ class MotomedErgometer final : public Ergometer {
  public:
   explicit MotomedErgometer(std::shared_ptr<Rehastim2Driver> driver);
   CrankSample read() noexcept override { return driver_->crank(); }
+  /// ActualValues every 20 ms: 10 ms on average, plus the frame (~1/3 ms at 460800 baud).
+  double sample_age_s() const noexcept override;
   void set_resistance(double level) noexcept override;
   void set_mode(ErgometerMode mode) noexcept override { driver_->set_motomed_mode(mode); }
   void set_motor_cadence_rpm(double cadence_rpm) noexcept override;

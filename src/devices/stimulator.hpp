@@ -73,6 +73,14 @@ class Stimulator {
   /// Stops all stimulation now. Safe to call at any time, repeatedly.
   virtual void stop() noexcept = 0;
   virtual StimulatorStatus status() const noexcept = 0;
+  /// Mean time from update() to the pulses leaving the device, for a list started with
+  /// `config`: the link's share of the delay from decision to pulse, which the pattern's
+  /// latency compensation (thesis (4.4)) must add to the muscles' own. 0 for a device that
+  /// delivers at once (the simulated one).
+  virtual double delivery_latency_s(const ChannelListConfig& config) const noexcept {
+    (void)config;
+    return 0.0;
+  }
 };
 
 }  // namespace fesctl::devices

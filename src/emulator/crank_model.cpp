@@ -81,10 +81,10 @@ class CyclistCrank final : public CrankModel {
 std::unique_ptr<CrankModel> make_crank_model(const std::string& rider,
                                              const VirtualCrankParameters& simple,
                                              double gear_resistance_Nms,
-                                             double initial_cadence_rpm) {
+                                             double initial_cadence_rpm, std::uint64_t seed) {
   if (rider == "simple") return std::make_unique<SimpleCrank>(simple);
   try {
-    plants::VirtualCyclist cyclist = plants::VirtualCyclist::preset(rider);
+    plants::VirtualCyclist cyclist = plants::VirtualCyclist::preset(rider, seed);
     if (initial_cadence_rpm != 0.0) cyclist.start(0.0, initial_cadence_rpm);
     return std::make_unique<CyclistCrank>(std::move(cyclist), gear_resistance_Nms);
   } catch (const std::invalid_argument& e) {

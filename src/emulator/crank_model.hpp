@@ -32,11 +32,13 @@ class CrankModel {
 };
 
 /// Builds the model named `rider` (a cyclist starts at `initial_cadence_rpm`, as if the
-/// therapist had brought the crank up to speed) ("simple", or a plants preset "S1", "S2"); throws
+/// therapist had brought the crank up to speed, with torque noise from `seed`) ("simple",
+/// or a plants preset "S1", "S2"); throws
 /// std::invalid_argument naming an unknown rider.
 std::unique_ptr<CrankModel> make_crank_model(const std::string& rider,
                                              const VirtualCrankParameters& simple = {},
                                              double gear_resistance_Nms = 0.05,
-                                             double initial_cadence_rpm = 0.0);
+                                             double initial_cadence_rpm = 0.0,
+                                             std::uint64_t seed = 1);
 
 }  // namespace fesctl::emulator

@@ -23,7 +23,7 @@ constexpr std::int8_t kMmStart = 0, kMmPhaseInit = 1, kMmPhaseStarted = 2, kMmPh
 
 Rehastim2Device::Rehastim2Device(Rehastim2DeviceOptions options)
     : options_(options), crank_(make_crank_model(options.rider, options.crank, options.gear_resistance_Nms,
-                              options.initial_cadence_rpm)) {
+                              options.initial_cadence_rpm, options.seed)) {
   stats_.rx_gaps.limit_ms = options_.watchdog_timeout_ms;
 }
 
@@ -64,6 +64,7 @@ void Rehastim2Device::reset_to_handshake(double t_s, const char* reason) {
   stats_.last_stop_reason = reason;
   motomed_mode_ = kMmStart;
   motomed_done_s_ = -1.0;
+  passive_phase_ = false;
   crank_->set_passive(false, 0.0);
   connected_ = false;
   next_init_s_ = t_s;
@@ -254,19 +255,24 @@ void Rehastim2Device::handle_motomed(const sm2::Decoded& d, double t_s) {
         }
         next = kMmPhaseStarted;
         crank_->set_gear(p.gear);
-        crank_->set_passive(p.variant == 1, (p.direction ? 1.0 : -1.0) * p.passive_speed_rpm);
+        passive_phase_ = p.variant == 1;
+        crank_->set_passive(passive_phase_, (p.direction ? 1.0 : -1.0) * p.passive_speed_rpm);
       }
       break;
     }
     case Command::pause_phase:
       if (m != kMmPhaseStarted) r = Result::wrong_mode; else next = kMmPhaseBreak;
-      if (r == Result::ok) crank_->set_passive(false, 0.0);
+      if (r == Result::ok) {
+        passive_phase_ = false;
+        crank_->set_passive(false, 0.0);
+      }
       break;
     case Command::stop_phase_training:
       if (m != kMmPhaseInit && !phase_running) {
         r = Result::wrong_mode;
       } else {
         next = kMmStart;
+        passive_phase_ = false;
         crank_->set_passive(false, 0.0);
         sm2::PhaseResult pr;
         pr.phase_counter = phase_counter_++;
@@ -280,7 +286,9 @@ void Rehastim2Device::handle_motomed(const sm2::Decoded& d, double t_s) {
     case Command::set_speed:
       if (!phase_running && !basic_running) r = Result::wrong_mode;
       else if (value() > 60) r = Result::parameter_error;
-      else crank_->set_passive(true, value());
+      // the motor speed: it drives the crank in a passive phase (and in basic training);
+      // an active phase keeps the rider free
+      else if (basic_running || passive_phase_) crank_->set_passive(true, value());
       break;
     case Command::set_gear:
       if (!phase_running && !basic_running) r = Result::wrong_mode;
@@ -394,6 +402,7 @@ void Rehastim2Device::inject_stimulation_error(Result code, double t_s) {
 void Rehastim2Device::inject_motomed_error(Result code, double t_s) {
   (void)t_s;
   motomed_mode_ = kMmStart;
+  passive_phase_ = false;
   crank_->set_passive(false, 0.0);
   if (connected_) send_unsolicited(sm2::ResultPacket{Command::motomed_error, code});
 }

@@ -40,6 +40,7 @@ struct Rehastim2DeviceOptions {
   std::string rider = "simple";  ///< crank model: "simple" or a plants preset ("S1", "S2")
   double initial_cadence_rpm = 0.0;   ///< cyclist riders: cadence at power-on
   double gear_resistance_Nms = 0.05;  ///< cyclist riders: trainer resistance per gear
+  std::uint64_t seed = 1;             ///< cyclist riders: torque-noise seed (as a session's `seed`)
 };
 
 struct Rehastim2DeviceStats {
@@ -120,6 +121,7 @@ class Rehastim2Device {
   double motomed_done_s_ = -1.0;
   double next_actual_values_s_ = 0.0;
   std::uint8_t phase_counter_ = 0;
+  bool passive_phase_ = false;  ///< the running phase is passive (motor drives the crank)
   std::unique_ptr<CrankModel> crank_;
   Rehastim2DeviceStats stats_{};
 };

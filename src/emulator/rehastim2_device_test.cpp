@@ -298,5 +298,40 @@ TEST(Rehastim2Device, MotomedReadsThePlantsVirtualCyclist) {
   EXPECT_GT(dev.crank().total_charge_uC(), 0.0);
 }
 
+
+// SetSpeed is the motor speed: it drives the crank in a passive phase, while an active
+// phase leaves the rider free (the crank, started at 40 rpm with no stimulation, coasts
+// down against gear 10). Expected values follow from the phase semantics, not the model.
+TEST(Rehastim2Device, SetSpeedDrivesTheCrankOnlyInAPassivePhase) {
+  const auto speed_after_set_speed = [](std::uint8_t variant) {
+    Rehastim2DeviceOptions o;
+    o.motomed = true;
+    o.rider = "S1";
+    o.initial_cadence_rpm = 40.0;
+    Rehastim2Device dev(o);
+    Pc pc;
+    pc.connect(dev, 0.0);
+    pc.send(dev, sm2::ByteCommand{Command::init_phase_training, 0}, 0.0);
+    sm2::StartPhase phase;
+    phase.variant = variant;
+    phase.passive_speed_rpm = 40;
+    phase.gear = 10;
+    double speed = -1.0;
+    for (double t = 0.001; t <= 4.0; t += 0.001) {
+      dev.tick(t);
+      const int ms = static_cast<int>(std::lround(t * 1000));
+      if (ms == 100) pc.send(dev, phase, t);
+      if (ms == 200) pc.send(dev, sm2::ByteCommand{Command::set_speed, 30}, t);
+      if (ms % 500 == 0) pc.send(dev, sm2::EmptyCommand{Command::watchdog}, t);
+      for (const auto& d : pc.read(dev)) {
+        if (const auto* av = std::get_if<sm2::ActualValues>(&d.message)) speed = av->speed_rpm;
+      }
+    }
+    return speed;
+  };
+  EXPECT_NEAR(speed_after_set_speed(1), 30.0, 1.5);  // passive: the motor holds 30 rpm
+  EXPECT_LT(speed_after_set_speed(0), 27.0);         // active: coasting, not held at 30
+}
+
 }  // namespace
 }  // namespace fesctl::emulator

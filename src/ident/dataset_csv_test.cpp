@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_output_dir.hpp"
+
 namespace fesctl::ident {
 namespace {
 
@@ -76,7 +78,7 @@ TEST(DatasetCsv, FileRoundTripIsExact) {
   const std::vector<double> u{200.0, 1.0 / 3.0, -2.5e-7, 300.0};
   const std::vector<double> y{41.1, 42.123456789012345, 0.1 + 0.2, -7.0};
   const Dataset d(u, y, 0.05, {"pw", "us"}, {"cad", "rpm"});
-  const std::string path = (std::filesystem::temp_directory_path() / "fesctl_ident_rt.csv").string();
+  const std::string path = (fesctl::test::fresh_output_dir("ident_csv") / "rt.csv").string();
   write_csv(d, path);
   CsvColumns cols;
   cols.input = "pw";

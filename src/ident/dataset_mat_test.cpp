@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_output_dir.hpp"
+
 namespace fesctl::ident {
 namespace {
 
@@ -15,7 +17,7 @@ TEST(DatasetMat, RoundTripKeepsValuesSampleTimeAndUnits) {
   const std::vector<double> u{200, 250, 250, 1.0 / 3.0};
   const std::vector<double> y{41.5, 41.25, 42, -1e-9};
   const Dataset d(u, y, 0.05, {"pulse_width", "us"}, {"cadence", "rpm"});
-  const std::string path = (std::filesystem::temp_directory_path() / "fesctl_ident_rt.mat").string();
+  const std::string path = (fesctl::test::fresh_output_dir("ident_mat") / "rt.mat").string();
   write_mat(d, path);
   MatVariables vars;
   vars.input = "pulse_width";

@@ -4,18 +4,16 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "report/gnuplot_renderer.hpp"
 #include "report/html_report.hpp"
+#include "test_output_dir.hpp"
 
 namespace fesctl::report {
 namespace {
 
 std::string temp_dir() {
-  const auto d = std::filesystem::temp_directory_path() / ("fesctl_report_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
+  return fesctl::test::fresh_output_dir("report").string();
 }
 
 std::string slurp(const std::string& path) {

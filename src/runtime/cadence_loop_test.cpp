@@ -4,10 +4,10 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "allocation_counter.hpp"
 #include "runtime/fake_devices_test_support.hpp"
+#include "test_output_dir.hpp"
 
 namespace fesctl::runtime {
 namespace {
@@ -101,9 +101,7 @@ TEST(CadenceLoop, SupervisorStopReachesTheStimulatorAndIsRecorded) {
   const std::vector<double> currents = {80.0, 80.0};
   rig.erg.advance_sequence = false;  // the sensor freezes from the first sample on
   RecorderOptions ro;
-  ro.csv_path = (std::filesystem::temp_directory_path() /
-                 ("fesctl_loop_stale_" + std::to_string(::getpid()) + ".csv"))
-                    .string();
+  ro.csv_path = (fesctl::test::fresh_output_dir("loop_stale") / "loop.csv").string();
   ro.capacity_rows = 200;
   SignalRecorder rec(CadenceLoop::channel_names(2), ro);
   const LoopResult r = loop.run(test, sup, config_2ch(), currents, &rec);
@@ -197,9 +195,7 @@ TEST(CadenceLoop, ATickAllocatesNothing) {
   TestProgram test{cmd, ref, res, 100.0};
   SafetySupervisor sup{SafetyLimits{}};
   RecorderOptions ro;
-  ro.csv_path = (std::filesystem::temp_directory_path() /
-                 ("fesctl_loop_alloc_" + std::to_string(::getpid()) + ".csv"))
-                    .string();
+  ro.csv_path = (fesctl::test::fresh_output_dir("loop_alloc") / "loop.csv").string();
   ro.capacity_rows = 1000;
   SignalRecorder rec(CadenceLoop::channel_names(2), ro);
   TimingStatistics timing;

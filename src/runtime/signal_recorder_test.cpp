@@ -1,7 +1,6 @@
 #include "runtime/signal_recorder.hpp"
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -9,6 +8,8 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+
+#include "test_output_dir.hpp"
 #include <matio.h>
 
 #include "allocation_counter.hpp"
@@ -17,9 +18,7 @@ namespace fesctl::runtime {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "fesctl_recorder_test";
-  std::filesystem::create_directories(dir);
-  return (dir / (name + "_" + std::to_string(::getpid()))).string();
+  return (fesctl::test::fresh_output_dir("recorder_" + name) / name).string();
 }
 
 std::vector<double> read_mat_column(const std::string& path, const char* name) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_output_dir.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -129,9 +131,7 @@ TEST(DropFootSession, WritesSummaryAndFigures) {
   DropFootConfig c = example();
   c.strides = 3;
   const DropFootResult r = run_drop_foot_session(c);
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "fesctl_drop_foot_session_test";
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path dir = fesctl::test::fresh_output_dir("drop_foot_session");
   const std::vector<std::string> figures = write_drop_foot_outputs(r, c, dir.string());
   std::ifstream in(dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -117,6 +117,9 @@ void IsotonicConfig::validate() const {
   if (!(initial_cadence_rpm >= v_lo && initial_cadence_rpm <= v_hi)) {
     bad("initial_cadence_rpm", initial_cadence_rpm, fmt::format("must be in [{}, {}] (safety cadence range)", v_lo, v_hi));
   }
+  if (!(spin_up_timeout_s > 0.0 && spin_up_timeout_s <= 120.0)) {
+    bad("spin_up_timeout_s", spin_up_timeout_s, "must be in (0, 120]");
+  }
   if (nominal_resistance && !(*nominal_resistance > 0.0)) bad("nominal_resistance", *nominal_resistance, "must be > 0");
   if (!(ct.duration_s > 0.0)) bad("ct.duration_s", ct.duration_s, "must be > 0");
   if (!(ct.resistance >= 0.0)) bad("ct.resistance", ct.resistance, "must be >= 0");
@@ -138,6 +141,7 @@ IsotonicConfig parse_isotonic_config(const std::string& toml_text, const std::st
   if (seed < 0) r.fail("seed", "must be >= 0");
   c.seed = static_cast<std::uint64_t>(seed);
   c.initial_cadence_rpm = r.number("initial_cadence_rpm", c.initial_cadence_rpm);
+  c.spin_up_timeout_s = r.number("spin_up_timeout_s", c.spin_up_timeout_s);
   c.compare_without_sd = r.boolean("compare_without_sd", c.compare_without_sd);
   if (r.has("nominal_resistance")) c.nominal_resistance = r.number("nominal_resistance", 1.0);
 

@@ -72,6 +72,9 @@ struct IsotonicConfig {
   std::string subject;         ///< required: virtual subject preset ("S1", "S2") or the person
   std::uint64_t seed = 1;      ///< seeds the PRBS phase and the simulated noise
   double initial_cadence_rpm = 50.0;  ///< the crank is brought up to speed before a test
+  /// Hardware: the longest the ergometer's motor may take to bring the crank up to speed
+  /// (IsotonicRig::spin_up); the test then starts anyway and the supervisor decides.
+  double spin_up_timeout_s = 15.0;
   /// Trainer units per resistance factor 1.0 (the resistances in [prbs], [ct], [dr] are
   /// factors of it). Default: the virtual subject's nominal brake (N m s/rad); 1.0 with
   /// hardware (the factors are then device levels).

@@ -113,6 +113,7 @@ TEST(IsotonicConfig, ImpossibleValuesAreRejectedByName) {
   EXPECT_NE(error_of(s + "[safety]\nmax_cadence_rpm = 1\n").find("max_cadence_rpm = 1"), std::string::npos);
   EXPECT_NE(error_of(s + "seed = -3\n").find("seed = -3"), std::string::npos);
   EXPECT_NE(error_of(s + "nominal_resistance = 0\n").find("nominal_resistance = 0"), std::string::npos);
+  EXPECT_NE(error_of(s + "spin_up_timeout_s = 0\n").find("spin_up_timeout_s = 0"), std::string::npos);
   EXPECT_NE(error_of(s + "[design\n").find("TOML syntax error"), std::string::npos);
   // the file name and line travel with the message
   EXPECT_NE(error_of(s + "\n\n[design]\nrho = \"x\"\n").find("test.toml:5"), std::string::npos);

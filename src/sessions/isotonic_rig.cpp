@@ -55,7 +55,7 @@ stim::PatternSettings session_pattern(const IsotonicConfig& config,
 
 IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device_spec,
                          const std::string& log_dir, const std::atomic<bool>* stop_flag)
-    : config_(config), log_dir_(log_dir) {
+    : config_(config), log_dir_(log_dir), stop_flag_(stop_flag) {
   config_.validate();
   std::optional<plants::VirtualSubject> subject;
   const devices::DeviceSpec spec = devices::parse_device_spec(device_spec);
@@ -79,6 +79,11 @@ IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device
     }
     // Everything that can be checked without hardware is checked before the port is opened.
     (void)session_pattern(config_, nullptr);
+    if (config_.initial_cadence_rpm > devices::kMotomedMaxSpeed_rpm) {
+      throw std::invalid_argument(fmt::format(
+          "initial_cadence_rpm = {}: the MOTOmed's motor brings the crank up to speed, at most {} rpm",
+          config_.initial_cadence_rpm, devices::kMotomedMaxSpeed_rpm));
+    }
     devices::HardwareDevices hw = devices::open_devices(spec);
     if (!hw.ergometer) {
       throw std::invalid_argument(fmt::format(
@@ -89,20 +94,25 @@ IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device
     clock_ = std::make_unique<runtime::SteadyClock>();
     nominal_resistance_ = config_.nominal_resistance.value_or(1.0);
   }
-  pattern_ = std::make_unique<stim::StimulationPattern>(
-      session_pattern(config_, subject ? &subject->pattern : nullptr));
-  adapter_ = std::make_unique<runtime::StimPatternAdapter>(*pattern_);
-
+  stim::PatternSettings settings = session_pattern(config_, subject ? &subject->pattern : nullptr);
   channel_config_ = devices::ChannelListConfig{};
   channel_config_.main_period_ms = 1000.0 / config_.stimulation.frequency_Hz;
-  for (const stim::ChannelSettings& c : pattern_->settings().channels) {
+  for (const stim::ChannelSettings& c : settings.channels) {
     channel_count_ = std::max(channel_count_, c.channel + 1);
   }
   currents_mA_.assign(static_cast<std::size_t>(channel_count_), 0.0);
-  for (const stim::ChannelSettings& c : pattern_->settings().channels) {
+  for (const stim::ChannelSettings& c : settings.channels) {
     channel_config_.active[c.channel] = true;
     currents_mA_[c.channel] = c.current_mA;
   }
+  // What the link adds between the crank sample and the pulse (hardware: the sample's age
+  // and the wait for the next channel-list pass) is latency the pattern rotation (4.4)
+  // must compensate like the muscles' own; the simulated devices add none.
+  link_latency_s_ = stimulator_->delivery_latency_s(channel_config_) + ergometer_->sample_age_s();
+  for (stim::ChannelSettings& c : settings.channels) c.latency_s += link_latency_s_;
+  settings.validate();
+  pattern_ = std::make_unique<stim::StimulationPattern>(settings);
+  adapter_ = std::make_unique<runtime::StimPatternAdapter>(*pattern_);
   // The safety supervisor's configuration check, once up front (and again before each test).
   runtime::SafetySupervisor(config_.safety).check_configuration(channel_config_, currents_mA_);
 
@@ -125,14 +135,16 @@ TestRecord IsotonicRig::run_test(const std::string& name, runtime::IntensityComm
   for (const runtime::Step& s : resistance_factor.steps()) steps.push_back({s.t_s, s.value * nominal_resistance_});
   const runtime::StepSchedule resistance(resistance_factor.initial() * nominal_resistance_, steps);
 
+  TestRecord rec;
   if (world_) {
     // Bring the crank up to speed (in the lab: the therapist or the trike's motor).
     world_->cyclist().set_resistance(resistance.initial());
     world_->cyclist().start(world_->cyclist().true_crank_angle_rad(), config_.initial_cadence_rpm);
+  } else {
+    rec.spun_up = spin_up(resistance.initial(), rec.spin_up_s);
   }
   pattern_->reset();
 
-  TestRecord rec;
   rec.name = name;
   rec.csv_path = log_dir_ + "/" + name + ".csv";
   rec.mat_path = log_dir_ + "/" + name + ".mat";
@@ -158,6 +170,37 @@ TestRecord IsotonicRig::run_test(const std::string& name, runtime::IntensityComm
   rec.resistance = copy("resistance");
   rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return rec;
+}
+
+bool IsotonicRig::spin_up(double resistance, double& elapsed_s) {
+  constexpr double kPoll_s = 0.02;       // the MOTOmed reports at 50 Hz
+  constexpr double kTolerance_rpm = 3.0;
+  constexpr double kHold_s = 0.5;
+  const double target_rpm = config_.initial_cadence_rpm;
+  ergometer_->set_resistance(resistance);
+  ergometer_->set_motor_cadence_rpm(target_rpm);
+  ergometer_->set_mode(devices::ErgometerMode::passive);
+  const double t0 = clock_->now_s();
+  double t = t0, held_since = -1.0;
+  bool reached = false;
+  while (t - t0 < config_.spin_up_timeout_s) {
+    t += kPoll_s;
+    clock_->sleep_until(t);
+    if (ergometer_->faulted() || (stop_flag_ != nullptr && stop_flag_->load())) break;
+    const devices::CrankSample s = ergometer_->read();
+    if (s.valid && std::abs(s.cadence_rpm - target_rpm) <= kTolerance_rpm) {
+      if (held_since < 0.0) held_since = t;
+      if (t - held_since >= kHold_s) {
+        reached = true;
+        break;
+      }
+    } else {
+      held_since = -1.0;
+    }
+  }
+  ergometer_->set_mode(devices::ErgometerMode::isotonic);
+  elapsed_s = clock_->now_s() - t0;
+  return reached;
 }
 
 }  // namespace fesctl::sessions

@@ -54,12 +54,23 @@ class IsotonicRig {
   double nominal_resistance() const { return nominal_resistance_; }
   const stim::PatternSettings& pattern_settings() const { return pattern_->settings(); }
   bool simulated() const { return world_ != nullptr; }
+  /// Latency the devices' link adds (Stimulator::delivery_latency_s + the crank sample's
+  /// age), included in every channel's pattern latency; 0 in simulation.
+  double link_latency_s() const { return link_latency_s_; }
   /// The virtual cyclist (simulation only), e.g. for the fatigue state in the report.
   const simulation::SimulatedWorld* world() const { return world_.get(); }
+
+  /// Hardware: the ergometer's motor drives the legs at the initial cadence (passive
+  /// mode) until the measured cadence has stayed within 3 rpm of it for 0.5 s, then frees
+  /// the crank (isotonic) -- on a MOTOmed what the simulation's start() does at once.
+  /// Never throws: after spin_up_timeout_s (or an operator stop, or an ergometer fault)
+  /// it frees the crank anyway, returns false, and the test's supervisor decides.
+  bool spin_up(double resistance, double& elapsed_s);
 
  private:
   IsotonicConfig config_;
   std::string log_dir_;
+  const std::atomic<bool>* stop_flag_ = nullptr;
   std::unique_ptr<simulation::SimulatedWorld> world_;
   std::shared_ptr<devices::Stimulator> stimulator_;
   std::shared_ptr<devices::Ergometer> ergometer_;
@@ -70,6 +81,7 @@ class IsotonicRig {
   devices::ChannelListConfig channel_config_;
   std::vector<double> currents_mA_;
   double nominal_resistance_ = 1.0;
+  double link_latency_s_ = 0.0;
   int channel_count_ = 0;
 };
 

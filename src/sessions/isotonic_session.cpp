@@ -74,17 +74,23 @@ json controller_json(const CadenceController& c) {
 
 json timing_json(const TestRecord& r) {
   const runtime::TimingStatistics& t = r.loop.timing;
-  return {{"ticks", r.loop.ticks},
+  json j = {{"ticks", r.loop.ticks},
           {"tick_compute_mean_us", t.compute_s().mean * 1e6},
           {"tick_compute_max_us", t.compute_s().max * 1e6},
           {"overruns", t.overruns()},
           {"wall_time_s", r.wall_time_s},
           {"speed_vs_real_time", r.wall_time_s > 0 ? r.loop.duration_s / r.wall_time_s : 0.0}};
+  if (r.spin_up_s > 0.0) {  // hardware: the motor brought the crank up to speed first
+    j["spin_up_s"] = r.spin_up_s;
+    j["spun_up"] = r.spun_up;
+  }
+  return j;
 }
 
 std::string stop_text(const TestRecord& r) {
-  if (r.loop.completed()) return "completed";
-  return fmt::format("STOPPED at {:.2f} s: {}", r.loop.stop_time_s, runtime::to_string(r.loop.stop_reason));
+  const std::string spin = r.spun_up ? "" : fmt::format(" (the motor had not brought the crank up to speed in {:.1f} s)", r.spin_up_s);
+  if (r.loop.completed()) return "completed" + spin;
+  return fmt::format("STOPPED at {:.2f} s: {}{}", r.loop.stop_time_s, runtime::to_string(r.loop.stop_reason), spin);
 }
 
 /// Pulse width that holds the reference r0 at the end of Test PRBS, by the model gain: a
@@ -139,11 +145,16 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
   const auto operator_stopped = [&] { return options.stop_flag != nullptr && options.stop_flag->load(); };
   log.line(fmt::format("  stimulation: {} channels, {} Hz; nominal resistance {:.3g}", rig.pattern_settings().channels.size(),
                        config.stimulation.frequency_Hz, rig.nominal_resistance()));
+  if (!rig.simulated()) {
+    log.line(fmt::format("  link latency {:.1f} ms (sample age + next channel-list pass) added to the pattern latency",
+                         rig.link_latency_s() * 1e3));
+  }
 
   json summary;
   summary["session"] = "isotonic-cadence";
   summary["subject"] = config.subject;
   summary["devices"] = options.devices;
+  summary["link_latency_s"] = rig.link_latency_s();
   summary["seed"] = config.seed;
   summary["Ts_s"] = Ts;
   json timing;

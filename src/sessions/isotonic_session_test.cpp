@@ -1,12 +1,13 @@
 // The isotonic session end to end on the virtual subjects, with short tests (ctest runs it).
 #include "sessions/isotonic_session.hpp"
 
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+
+#include "test_output_dir.hpp"
 
 namespace fesctl::sessions {
 namespace {
@@ -14,9 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string out_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fesctl_session_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  return d.string();
+  return fesctl::test::fresh_output_dir("isotonic_session_" + name).string();
 }
 
 /// An example session, shortened: PRBS 80 s, CT 40 s (50 -> 60 -> 40 rpm), DR 40 s.

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Command-line behaviour the library tests cannot see: exit codes and the messages a user
+# gets. Usage: cli_test.sh FESCTL CASE (run from the source root; ctest does that).
+set -uo pipefail
+fesctl=$1
+case_name=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# expect CODE REGEX -- COMMAND...: COMMAND exits with CODE and its stderr matches REGEX.
+expect() {
+  local code=$1 regex=$2
+  shift 3
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" -ne "$code" ]; then
+    echo "FAIL: exit code $got, expected $code: $*"; cat "$work/out" "$work/err"; exit 1
+  fi
+  if ! grep -Eq -- "$regex" "$work/err"; then
+    echo "FAIL: stderr does not match /$regex/: $*"; cat "$work/err"; exit 1
+  fi
+  echo "ok: $* -> $got, $(head -c 200 "$work/err")"
+}
+
+example=examples/isotonic_cadence.toml
+case "$case_name" in
+  prbs_stopped)
+    # a trainer 25x too heavy: the crank stalls in Test PRBS, the session ends before design
+    sed 's/^seed = 1 .*/seed = 1\nnominal_resistance = 10/' "$example" >"$work/heavy.toml"
+    expect 3 'Test PRBS was stopped \(cadence_out_of_range\), nothing to identify' -- \
+      "$fesctl" session isotonic-cadence "$work/heavy.toml" --out "$work/run" --no-plots --quiet
+    test -s "$work/run/summary.json" || { echo "FAIL: no summary.json"; exit 1; }
+    ;;
+  unknown_key)
+    printf 'subject = "S1"\nsubjekt = "S2"\n' >"$work/typo.toml"
+    expect 1 'subjekt' -- "$fesctl" session isotonic-cadence "$work/typo.toml" --out "$work/run"
+    ;;
+  bad_devices)
+    expect 1 'rehastim3' -- "$fesctl" session isotonic-cadence "$example" --out "$work/run" --devices rehastim3:/dev/null
+    ;;
+  hardware_needs_channels)
+    expect 1 'stimulation.channel entries are required with hardware' -- \
+      "$fesctl" session isotonic-cadence "$example" --out "$work/run" --devices rehastim2:/dev/nonexistent
+    ;;
+  motomed_spin_up_limit)
+    sed -e 's/^# \(\[\[stimulation.channel\]\]\|muscle\|start_deg\|stop_deg\|current_mA\)/\1/' \
+        -e 's/^initial_cadence_rpm = 50 .*/initial_cadence_rpm = 70/' "$example" >"$work/fast.toml"
+    expect 1 'initial_cadence_rpm = 70: the MOTOmed' -- \
+      "$fesctl" session isotonic-cadence "$work/fast.toml" --out "$work/run" --devices rehastim2:/dev/nonexistent
+    ;;
+  *)
+    echo "unknown case $case_name"; exit 2 ;;
+esac
