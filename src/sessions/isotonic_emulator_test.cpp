@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 
 #include "emulator/emulator_runner.hpp"
+#include "sessions/isotonic_rig.hpp"
 #include "sessions/isotonic_session.hpp"
 #include "test_output_dir.hpp"
 
@@ -164,6 +165,29 @@ TEST(IsotonicSessionOverEmulator, GivesTheResultsOfTheDirectSimulation) {
     EXPECT_EQ(d.decoder_counters().errors(), 0u);
     return 0;
   });
+}
+
+
+// The spin-up gives up after spin_up_timeout_s and the test starts anyway (the supervisor
+// decides): with a 0.1 s timeout the 0.5 s hold cannot be met. (With the default timeout
+// the rig spins up: GivesTheResultsOfTheDirectSimulation checks `spun_up` of every test.)
+TEST(IsotonicSessionOverEmulator, SpinUpGivesUpAfterItsTimeoutAndTheTestStillRuns) {
+  if (std::getenv("FESCTL_SKIP_REALTIME") != nullptr) GTEST_SKIP() << "FESCTL_SKIP_REALTIME is set";
+  IsotonicConfig config = equivalence_config();
+  config.nominal_resistance = 10.0;
+  config.spin_up_timeout_s = 0.1;
+  emulator::Rehastim2DeviceOptions device;
+  device.motomed = true;
+  device.rider = "S1";
+  device.gear_resistance_Nms = 0.04;
+  emulator::Rehastim2Emulator emu("", emulator::Rehastim2Device{device});
+  IsotonicRig rig(config, "rehastim2:" + emu.port(), out_dir("spin_up"));
+  runtime::SequenceCommand constant({300.0}, config.Ts_s());
+  const TestRecord rec =
+      rig.run_test("short", constant, runtime::StepSchedule(0.0), runtime::StepSchedule(1.0), 1.0);
+  EXPECT_FALSE(rec.spun_up);
+  EXPECT_GE(rec.spin_up_s, 0.1);
+  EXPECT_GT(rec.loop.ticks, 0);  // the test ran
 }
 
 }  // namespace
