@@ -1,1 +1,8 @@
 fesctl_module(NAME emulator DEPS fesctl::devices fesctl::plants Threads::Threads fmt::fmt)
+
+# An independent ScienceMode2 client (Python standard library, written from the protocol
+# text) drives `fesctl emulate rehastim2 --motomed` over its pty.
+add_test(NAME emulator.sm2_independent_client
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/sm2_independent_client_test.py
+                 $<TARGET_FILE:fesctl>)
+set_tests_properties(emulator.sm2_independent_client PROPERTIES TIMEOUT 60)
