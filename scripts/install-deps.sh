@@ -15,6 +15,7 @@ packages=(
   libfmt-dev                                          # formatting
   libmatio-dev                                        # MATLAB .mat datasets and logs
   gnuplot-nox                                         # report plots
+  python3                                             # the independent ScienceMode2 client test (standard library only)
 )
 
 missing=()
