@@ -35,7 +35,7 @@ enable_testing()
 
 # Modules in dependency order (architecture.md); a module folder is picked up as soon as it
 # has a CMakeLists.txt, so work on one module never edits this file.
-set(FESCTL_MODULES poly model ident design control ilc estimation stim devices plants simulation
+set(FESCTL_MODULES config poly model ident design control ilc estimation stim devices plants simulation
     runtime report emulator sessions)
 foreach(module IN LISTS FESCTL_MODULES)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt")

@@ -1,1 +1,1 @@
-fesctl_module(NAME design DEPS fesctl::model fesctl::poly Eigen3::Eigen PkgConfig::TOMLPP)
+fesctl_module(NAME design DEPS fesctl::config fesctl::model fesctl::poly Eigen3::Eigen)

@@ -28,7 +28,8 @@
 //
 // A factor is "integrator" (1 - q^-1), "nyquist" (1 + q^-1), { sinusoid_rad_s = W },
 // { period_samples = N }, a coefficient array [1, -1.9, 1], "none", or a list of these.
-// Unknown keys and wrong types are rejected with std::invalid_argument naming the key.
+// Unknown keys and wrong types are rejected with std::invalid_argument naming file, line,
+// full key and value (config::TomlReader: "t.toml:9: controller.rho = 'big': must be a number").
 #include <string>
 
 #include "design/design_spec.hpp"

@@ -49,22 +49,39 @@ Sd = [{ sinusoid_rad_s = 5.24 }, "nyquist", [1, 0.5]])"));
   EXPECT_TRUE(q.spec.Rd.empty());
 }
 
+// Line numbers: kMinimal starts with an empty line, so the first extra line is line 9.
 TEST(DesignSpecToml, UnknownKeysAreRejectedByName) {
-  expect_error_naming(with("rhoo = 0.1"), "controller.rhoo");
-  expect_error_naming(with("[repetitive]\nperiod_samples = 75\nqfilter = \"fir3\""), "repetitive.qfilter");
-  expect_error_naming(std::string(kMinimal) + "\n[analysis]\nx = 1\n", "analysis");
-  expect_error_naming(with("Sd = { sinusoid = 5.24 }"), "controller.Sd.sinusoid");
+  expect_error_naming(with("rhoo = 0.1"), "t.toml:9: unknown key controller.rhoo (known keys: ");
+  expect_error_naming(with("[repetitive]\nperiod_samples = 75\nqfilter = \"fir3\""),
+                      "t.toml:11: unknown key repetitive.qfilter");
+  expect_error_naming(std::string(kMinimal) + "\n[analysis]\nx = 1\n", "t.toml:10: unknown key analysis");
+  expect_error_naming(with("Sd = { sinusoid = 5.24 }"),
+                      "t.toml:9: unknown key controller.Sd.sinusoid (known keys: period_samples, sinusoid_rad_s)");
 }
 
 TEST(DesignSpecToml, BadValuesAreRejectedByName) {
-  expect_error_naming(with("method2 = 1"), "method2");
-  expect_error_naming(with("separation = \"partial\""), "controller.separation");
-  expect_error_naming(with("rho = \"big\""), "controller.rho");
-  expect_error_naming(with("Rd = \"integrater\""), "integrater");
+  expect_error_naming(with("method2 = 1"), "t.toml:9: unknown key controller.method2");
+  expect_error_naming(with("separation = \"partial\""),
+                      "t.toml:9: controller.separation = 'partial': must be one of \"complete\", \"incomplete\"");
+  expect_error_naming(with("rho = \"big\""), "t.toml:9: controller.rho = 'big': must be a number");
+  expect_error_naming(with("Rd = \"integrater\""), "t.toml:9: controller.Rd = 'integrater': unknown factor");
+  expect_error_naming(with("Rd = [\"integrator\", 3]"),
+                      "t.toml:9: controller.Rd[1] = 3: must be a factor name, a factor table, coefficients");
+  expect_error_naming(with("Rd = [\"integrator\", [\"nyquist\"]]"),
+                      "controller.Rd[1] = (array): nested factor lists are not allowed");
+  expect_error_naming(with("Sd = {}"), "controller.Sd = (table): a factor table holds exactly one of");
+  expect_error_naming(with("Sd = { period_samples = 2.5 }"), "t.toml:9: controller.Sd.period_samples = 2.5: must be an integer");
+  expect_error_naming(with("observer_order = 1.5"), "t.toml:9: controller.observer_order = 1.5: must be an integer");
   expect_error_naming(with("rho = -1"), "rho = -1");
-  expect_error_naming(with("[repetitive]\ngain = 0.2"), "repetitive.period_samples");
-  expect_error_naming("[plant]\nnum = [1]\nden = [1]\nnk = 1\n[controller]\nmethod = \"lqg\"\n", "plant.Ts_s");
+  expect_error_naming(with("[repetitive]\ngain = 0.2"), "t.toml: repetitive.period_samples is missing");
+  expect_error_naming("[plant]\nnum = [1]\nden = [1]\nnk = 1\n[controller]\nmethod = \"lqg\"\n",
+                      "t.toml: plant.Ts_s is missing (a number is required)");
+  expect_error_naming("[plant]\nnum = [1]\nden = [1, 'a']\nnk = 1\nTs_s = 0.1\n[controller]\nmethod = \"lqg\"\n",
+                      "t.toml:3: plant.den[1] = 'a': must be a finite number");
+  expect_error_naming("[plant]\nnum = [1]\nden = [1]\nnk = 1\nTs_s = 0.1\n", "t.toml: controller is missing");
+  expect_error_naming("[plant]\nnum = [1]\nden = [1]\nnk = 1\nTs_s = 0.1\n[controller]\n", "t.toml: controller.method is missing");
   expect_error_naming("[plant\n", "t.toml:1");
+  expect_error_naming("[plant\n", "TOML syntax error");
 }
 
 TEST(DesignSpecToml, ExamplesReproduceThePublishedDesigns) {

@@ -6,24 +6,22 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/toml_reader.hpp"
 #include "stim/crank_angle.hpp"
 #include "stim/pattern_file.hpp"
-#include "stim/toml_reader.hpp"
 
 namespace fesctl::plants {
 namespace {
 
-using stim::TomlTableReader;
-
 VirtualSubject read_subject(const toml::table& root, const std::string& source) {
   VirtualSubject s;
   CyclistParameters& p = s.cyclist;
-  TomlTableReader r(root, source);
-  p.name = r.text("name", p.name);
-  p.description = r.text("description", p.description);
+  config::TomlReader r(root, "", source);
+  p.name = r.string("name", p.name);
+  p.description = r.string("description", p.description);
   s.nominal_pulse_width_us = r.number("nominal_pulse_width_us", s.nominal_pulse_width_us);
-  if (const toml::table* t = r.table("geometry")) {
-    TomlTableReader g(*t, source + ": [geometry]");
+  {
+    config::TomlReader g = r.table("geometry");
     p.geometry.thigh_m = g.number("thigh_m", p.geometry.thigh_m);
     p.geometry.shank_m = g.number("shank_m", p.geometry.shank_m);
     p.geometry.crank_m = g.number("crank_m", p.geometry.crank_m);
@@ -32,8 +30,8 @@ VirtualSubject read_subject(const toml::table& root, const std::string& source) 
         stim::deg_to_rad(g.number("hip_crank_slope_deg", stim::rad_to_deg(p.geometry.hip_crank_slope_rad)));
     g.finish();
   }
-  if (const toml::table* t = r.table("legs")) {
-    TomlTableReader g(*t, source + ": [legs]");
+  {
+    config::TomlReader g = r.table("legs");
     p.thigh_mass_kg = g.number("thigh_mass_kg", p.thigh_mass_kg);
     p.shank_mass_kg = g.number("shank_mass_kg", p.shank_mass_kg);
     p.thigh_com_fraction = g.number("thigh_com_fraction", p.thigh_com_fraction);
@@ -42,8 +40,8 @@ VirtualSubject read_subject(const toml::table& root, const std::string& source) 
     p.shank_gyration_fraction = g.number("shank_gyration_fraction", p.shank_gyration_fraction);
     g.finish();
   }
-  if (const toml::table* t = r.table("trainer")) {
-    TomlTableReader g(*t, source + ": [trainer]");
+  {
+    config::TomlReader g = r.table("trainer");
     p.crank_inertia_kgm2 = g.number("crank_inertia_kgm2", p.crank_inertia_kgm2);
     p.static_friction_Nm = g.number("static_friction_Nm", p.static_friction_Nm);
     p.static_friction_smoothing_rad_s = g.number("static_friction_smoothing_rad_s", p.static_friction_smoothing_rad_s);
@@ -51,56 +49,56 @@ VirtualSubject read_subject(const toml::table& root, const std::string& source) 
     p.nominal_resistance_Nms = g.number("nominal_resistance_Nms", p.nominal_resistance_Nms);
     g.finish();
   }
-  if (const toml::table* t = r.table("noise")) {
-    TomlTableReader g(*t, source + ": [noise]");
+  {
+    config::TomlReader g = r.table("noise");
     p.torque_noise_Nm = g.number("torque_noise_Nm", p.torque_noise_Nm);
     p.torque_noise_time_constant_s = g.number("torque_noise_time_constant_s", p.torque_noise_time_constant_s);
     g.finish();
   }
-  if (const toml::table* t = r.table("sensor")) {
-    TomlTableReader g(*t, source + ": [sensor]");
+  {
+    config::TomlReader g = r.table("sensor");
     p.encoder_bits = g.integer("encoder_bits", p.encoder_bits);
     p.sensor_period_s = g.number("sensor_period_s", p.sensor_period_s);
     p.cadence_window_s = g.number("cadence_window_s", p.cadence_window_s);
     p.cadence_filter_time_constant_s = g.number("cadence_filter_time_constant_s", p.cadence_filter_time_constant_s);
     g.finish();
   }
-  if (const toml::table* t = r.table("simulation")) {
-    TomlTableReader g(*t, source + ": [simulation]");
+  {
+    config::TomlReader g = r.table("simulation");
     p.integration_step_s = g.number("integration_step_s", p.integration_step_s);
     p.pulse_hold_s = g.number("pulse_hold_s", p.pulse_hold_s);
     g.finish();
   }
-  if (const toml::array* muscles = r.table_array("muscle")) {
-    int index = 0;
-    for (const toml::node& node : *muscles) {
-      TomlTableReader g(*node.as_table(), source + ": muscle[" + std::to_string(index++) + "]");
-      MuscleParameters m;
-      m.name = g.required_text("name");
-      MuscleGroup group = MuscleGroup::other;
-      Side side = Side::right;
-      stim::muscle_from_name(m.name, group, side);
-      m.group = g.has("group") ? stim::parse_muscle_group(g.text("group", "")) : group;
-      m.side = g.has("side") ? stim::parse_side(g.text("side", "")) : side;
-      m.channel = g.integer("channel", index - 1);
-      m.max_torque_Nm = g.number("max_torque_Nm", m.max_torque_Nm);
-      m.threshold_charge_nC = g.number("threshold_charge_nC", m.threshold_charge_nC);
-      m.saturation_charge_nC = g.number("saturation_charge_nC", m.saturation_charge_nC);
-      m.contraction_delay_s = g.number("contraction_delay_s", m.contraction_delay_s);
-      m.activation_time_constant_s = g.number("activation_time_constant_s", m.activation_time_constant_s);
-      m.relaxation_delay_s = g.number("relaxation_delay_s", m.relaxation_delay_s);
-      m.relaxation_time_constant_s = g.number("relaxation_time_constant_s", m.relaxation_time_constant_s);
-      m.fatigue_time_constant_s = g.number("fatigue_time_constant_s", m.fatigue_time_constant_s);
-      m.recovery_time_constant_s = g.number("recovery_time_constant_s", m.recovery_time_constant_s);
-      m.min_fitness = g.number("min_fitness", m.min_fitness);
-      m.coactivation_ratio = g.number("coactivation_ratio", m.group == MuscleGroup::gluteus ? 0.0 : m.coactivation_ratio);
-      m.max_shortening_velocity_rad_s = g.number("max_shortening_velocity_rad_s", m.max_shortening_velocity_rad_s);
-      m.max_lengthening_factor = g.number("max_lengthening_factor", m.max_lengthening_factor);
-      g.finish();
-      p.muscles.push_back(m);
-    }
+  int index = 0;
+  for (config::TomlReader& g : r.tables("muscle")) {
+    MuscleParameters m;
+    m.name = g.required_string("name");
+    MuscleGroup group = MuscleGroup::other;
+    Side side = Side::right;
+    stim::muscle_from_name(m.name, group, side);
+    m.group = g.has("group") ? stim::parse_muscle_group(g.choice("group", "", stim::kMuscleGroupNames)) : group;
+    m.side = g.has("side") ? stim::parse_side(g.choice("side", "", stim::kSideNames)) : side;
+    m.channel = g.integer("channel", index++);
+    m.max_torque_Nm = g.number("max_torque_Nm", m.max_torque_Nm);
+    m.threshold_charge_nC = g.number("threshold_charge_nC", m.threshold_charge_nC);
+    m.saturation_charge_nC = g.number("saturation_charge_nC", m.saturation_charge_nC);
+    m.contraction_delay_s = g.number("contraction_delay_s", m.contraction_delay_s);
+    m.activation_time_constant_s = g.number("activation_time_constant_s", m.activation_time_constant_s);
+    m.relaxation_delay_s = g.number("relaxation_delay_s", m.relaxation_delay_s);
+    m.relaxation_time_constant_s = g.number("relaxation_time_constant_s", m.relaxation_time_constant_s);
+    m.fatigue_time_constant_s = g.number("fatigue_time_constant_s", m.fatigue_time_constant_s);
+    m.recovery_time_constant_s = g.number("recovery_time_constant_s", m.recovery_time_constant_s);
+    m.min_fitness = g.number("min_fitness", m.min_fitness);
+    m.coactivation_ratio = g.number("coactivation_ratio", m.group == MuscleGroup::gluteus ? 0.0 : m.coactivation_ratio);
+    m.max_shortening_velocity_rad_s = g.number("max_shortening_velocity_rad_s", m.max_shortening_velocity_rad_s);
+    m.max_lengthening_factor = g.number("max_lengthening_factor", m.max_lengthening_factor);
+    g.finish();
+    p.muscles.push_back(m);
   }
-  if (const toml::table* t = r.table("pattern")) s.pattern = stim::read_pattern(*t, source + ": [pattern]");
+  if (r.has("pattern")) {
+    config::TomlReader pattern = r.table("pattern");
+    s.pattern = stim::read_pattern(pattern);
+  }
   r.finish();
   try {
     p.validate();
@@ -130,11 +128,11 @@ std::string quoted(const std::string& text) {
 }  // namespace
 
 VirtualSubject parse_subject(const std::string& toml_text, const std::string& source) {
-  return read_subject(stim::parse_toml_text(toml_text, source), source);
+  return read_subject(config::parse_toml_text(toml_text, source), source);
 }
 
 VirtualSubject load_subject_file(const std::string& path) {
-  return read_subject(stim::parse_toml_file(path), path);
+  return read_subject(config::parse_toml_file(path), path);
 }
 
 VirtualSubject load_subject(const std::string& name_or_path) {

@@ -47,12 +47,17 @@ TEST(SubjectFile, ErrorsNameTheKey) {
     }
     return std::string();
   };
-  EXPECT_NE(message("[trainer]\ncrank_inertia = 2\n").find("[trainer]: unknown key(s) crank_inertia"),
+  EXPECT_NE(message("[trainer]\ncrank_inertia = 2\n").find("x.toml:2: unknown key trainer.crank_inertia (known keys: crank_inertia_kgm2"),
             std::string::npos);
   EXPECT_NE(message("[trainer]\ncrank_inertia_kgm2 = -2\n").find("crank_inertia_kgm2"), std::string::npos);
   EXPECT_NE(message("[[muscle]]\nname = 'q'\nchannel = 9\n").find("channel"), std::string::npos);
-  EXPECT_NE(message("[[muscle]]\nname = 'left_gluteus'\ngroup = 'biceps'\n").find("biceps"), std::string::npos);
-  EXPECT_NE(message("[pattern]\ndecision_period_ms = -1\n").find("decision_period_s"), std::string::npos);
+  EXPECT_NE(message("[[muscle]]\nname = 'left_gluteus'\ngroup = 'biceps'\n")
+                .find("x.toml:3: muscle[0].group = 'biceps': must be one of \"quadriceps\", \"hamstrings\""),
+            std::string::npos);
+  EXPECT_NE(message("[pattern]\n[[pattern.channel]]\nname = 'x'\nstart_deg = 1\nstop_deg = 2\n")
+                .find("x.toml: pattern.channel[0].current_mA is missing"),
+            std::string::npos);
+  EXPECT_NE(message("[pattern]\ndecision_period_ms = -1\n").find("x.toml [pattern]: pattern decision_period_s must be finite and > 0"), std::string::npos);
   EXPECT_THROW(load_subject("no_such_subject"), std::invalid_argument);
 }
 

@@ -6,20 +6,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <toml++/toml.h>
-
-#include "sessions/toml_reader.hpp"
+#include "config/toml_reader.hpp"
 
 namespace fesctl::sessions {
+
+using config::TomlReader;
 
 namespace {
 [[noreturn]] void bad(const std::string& key, double value, const std::string& why) {
   throw std::invalid_argument(fmt::format("{} = {}: {}", key, value, why));
-}
-int to_int(TomlReader& t, const std::string& key, int fallback) {
-  const std::int64_t v = t.integer(key, fallback);
-  if (v < -1000000 || v > 1000000) t.fail(key, "out of range");
-  return static_cast<int>(v);
 }
 }  // namespace
 
@@ -70,27 +65,27 @@ void DropFootConfig::validate() const {
 }
 
 DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::string& source_name) {
-  const toml::table root = parse_toml_text(toml_text, source_name);
+  const toml::table root = config::parse_toml_text(toml_text, source_name);
   DropFootConfig c;
   TomlReader r(root, "", source_name);
-  const std::int64_t seed = r.integer("seed", 1);
+  const std::int64_t seed = r.integer<std::int64_t>("seed", 1);
   if (seed < 0) r.fail("seed", "must be >= 0");
   c.seed = static_cast<std::uint64_t>(seed);
-  c.strides = to_int(r, "strides", c.strides);
+  c.strides = r.integer("strides", c.strides);
 
   TomlReader sw = r.table("swing");
-  c.swing.pass_length = to_int(sw, "pass_length", c.swing.pass_length);
+  c.swing.pass_length = sw.integer("pass_length", c.swing.pass_length);
   c.swing.stance_s = sw.number("stance_s", c.swing.stance_s);
   c.swing.stance_jitter_s = sw.number("stance_jitter_s", c.swing.stance_jitter_s);
   sw.finish();
 
   TomlReader ft = r.table("foot");
   plants::FootParameters& f = c.foot;
-  f.substeps = to_int(ft, "substeps", f.substeps);
+  f.substeps = ft.integer("substeps", f.substeps);
   f.recruitment_threshold = ft.number("recruitment_threshold", f.recruitment_threshold);
   f.recruitment_saturation = ft.number("recruitment_saturation", f.recruitment_saturation);
   f.recruitment_sigmoid = ft.number("recruitment_sigmoid", f.recruitment_sigmoid);
-  f.activation_delay_samples = to_int(ft, "activation_delay_samples", f.activation_delay_samples);
+  f.activation_delay_samples = ft.integer("activation_delay_samples", f.activation_delay_samples);
   f.activation_time_constant_s = ft.number("activation_time_constant_s", f.activation_time_constant_s);
   f.muscle_gain = ft.number("muscle_gain", f.muscle_gain);
   f.creep_ratio = ft.number("creep_ratio", f.creep_ratio);
@@ -123,15 +118,15 @@ DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::s
 
   TomlReader id = r.table("identification");
   DropFootIdentification& i = c.identification;
-  i.profiles = to_int(id, "profiles", i.profiles);
+  i.profiles = id.integer("profiles", i.profiles);
   i.level_min = id.number("level_min", i.level_min);
   i.level_max = id.number("level_max", i.level_max);
   i.excitation = id.number("excitation", i.excitation);
   i.method = id.string("method", i.method);
-  i.na = to_int(id, "na", i.na);
-  i.nb = to_int(id, "nb", i.nb);
-  i.nk_min = to_int(id, "nk_min", i.nk_min);
-  i.nk_max = to_int(id, "nk_max", i.nk_max);
+  i.na = id.integer("na", i.na);
+  i.nb = id.integer("nb", i.nb);
+  i.nk_min = id.integer("nk_min", i.nk_min);
+  i.nk_max = id.integer("nk_max", i.nk_max);
   id.finish();
 
   TomlReader le = r.table("learning");
@@ -140,9 +135,9 @@ DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::s
   l.lambda = le.number("lambda", l.lambda);
   l.l1 = le.number("l1", l.l1);
   l.l2 = le.number("l2", l.l2);
-  l.phase_lead = to_int(le, "phase_lead", l.phase_lead);
+  l.phase_lead = le.integer("phase_lead", l.phase_lead);
   l.q_filter = le.string("q_filter", l.q_filter);
-  l.q_order = to_int(le, "q_order", l.q_order);
+  l.q_order = le.integer("q_order", l.q_order);
   l.q_cutoff_hz = le.number("q_cutoff_hz", l.q_cutoff_hz);
   l.q_edge = le.string("q_edge", l.q_edge);
   l.high_angle_weight = le.number("high_angle_weight", l.high_angle_weight);

@@ -7,9 +7,11 @@
 
 #include <fmt/format.h>
 
-#include "sessions/toml_reader.hpp"
+#include "config/toml_reader.hpp"
 
 namespace fesctl::sessions {
+
+using config::TomlReader;
 
 namespace {
 
@@ -132,12 +134,12 @@ void IsotonicConfig::validate() const {
 }
 
 IsotonicConfig parse_isotonic_config(const std::string& toml_text, const std::string& source_name) {
-  const toml::table root = parse_toml_text(toml_text, source_name);
+  const toml::table root = config::parse_toml_text(toml_text, source_name);
   IsotonicConfig c;
   TomlReader r(root, "", source_name);
   // read with a fallback so that a misspelt key ("subjekt") is reported as unknown first
   c.subject = r.string("subject", "");
-  const std::int64_t seed = r.integer("seed", 1);
+  const std::int64_t seed = r.integer<std::int64_t>("seed", 1);
   if (seed < 0) r.fail("seed", "must be >= 0");
   c.seed = static_cast<std::uint64_t>(seed);
   c.initial_cadence_rpm = r.number("initial_cadence_rpm", c.initial_cadence_rpm);
@@ -176,16 +178,16 @@ IsotonicConfig parse_isotonic_config(const std::string& toml_text, const std::st
   c.prbs.duration_s = pr.number("duration_s", c.prbs.duration_s);
   c.prbs.mean_us = pr.number("mean_us", c.prbs.mean_us);
   c.prbs.amplitude_us = pr.number("amplitude_us", c.prbs.amplitude_us);
-  c.prbs.register_bits = static_cast<int>(pr.integer("register_bits", c.prbs.register_bits));
-  c.prbs.bit_samples = static_cast<int>(pr.integer("bit_samples", c.prbs.bit_samples));
+  c.prbs.register_bits = pr.integer("register_bits", c.prbs.register_bits);
+  c.prbs.bit_samples = pr.integer("bit_samples", c.prbs.bit_samples);
   c.prbs.resistance = pr.number("resistance", c.prbs.resistance);
   c.prbs.trim_start_s = pr.number("trim_start_s", c.prbs.trim_start_s);
   pr.finish();
 
   TomlReader id = r.table("identification");
-  c.identification.max_den_order = static_cast<int>(id.integer("max_den_order", c.identification.max_den_order));
-  c.identification.num_coeffs = static_cast<int>(id.integer("num_coeffs", c.identification.num_coeffs));
-  c.identification.max_delay = static_cast<int>(id.integer("max_delay", c.identification.max_delay));
+  c.identification.max_den_order = id.integer("max_den_order", c.identification.max_den_order);
+  c.identification.num_coeffs = id.integer("num_coeffs", c.identification.num_coeffs);
+  c.identification.max_delay = id.integer("max_delay", c.identification.max_delay);
   id.finish();
 
   TomlReader de = r.table("design");

@@ -1,1 +1,1 @@
-fesctl_module(NAME stim DEPS PkgConfig::TOMLPP)
+fesctl_module(NAME stim DEPS fesctl::config)

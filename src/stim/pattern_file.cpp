@@ -42,61 +42,53 @@ bool muscle_from_name(const std::string& name, MuscleGroup& group, Side& side) {
   return has_side && has_group;
 }
 
-PatternSettings read_pattern(const toml::table& table, const std::string& context) {
-  TomlTableReader r(table, context);
+PatternSettings read_pattern(config::TomlReader& r) {
   PatternSettings p;
   p.decision_period_s = r.number("decision_period_ms", p.decision_period_s * 1e3) * 1e-3;
-  p.stimulation_period_decisions =
-      r.integer("stimulation_period_decisions", p.stimulation_period_decisions);
+  p.stimulation_period_decisions = r.integer("stimulation_period_decisions", p.stimulation_period_decisions);
   p.onset_ramp_pulses = r.integer("onset_ramp_pulses", p.onset_ramp_pulses);
   p.inhibit_reactivation = r.boolean("inhibit_reactivation", p.inhibit_reactivation);
-  const toml::array* channels = r.table_array("channel");
-  r.finish();
-  if (channels != nullptr) {
-    int index = 0;
-    for (const toml::node& node : *channels) {
-      const std::string where = context + ".channel[" + std::to_string(index++) + "]";
-      TomlTableReader c(*node.as_table(), where);
-      ChannelSettings ch;
-      ch.name = c.required_text("name");
-      MuscleGroup group = MuscleGroup::other;
-      Side side = Side::right;
-      muscle_from_name(ch.name, group, side);
-      ch.muscle = c.has("muscle") ? parse_muscle_group(c.text("muscle", "")) : group;
-      ch.side = c.has("side") ? parse_side(c.text("side", "")) : side;
-      ch.channel = c.integer("channel", static_cast<int>(p.channels.size()));
-      ch.start_rad = deg_to_rad(c.required_number("start_deg"));
-      ch.stop_rad = deg_to_rad(c.required_number("stop_deg"));
-      ch.current_mA = c.required_number("current_mA");
-      ch.latency_s = c.number("latency_ms", ch.latency_s * 1e3) * 1e-3;
-      const std::string mode = c.text("mode", "single");
-      if (mode == "single") {
-        ch.mode = PulseMode::single;
-      } else if (mode == "doublet") {
-        ch.mode = PulseMode::doublet;
-      } else if (mode == "triplet") {
-        ch.mode = PulseMode::triplet;
-      } else {
-        throw std::invalid_argument(where + ".mode must be single, doublet or triplet, got '" +
-                                    mode + "'");
-      }
-      ch.limits.max_current_mA = c.number("max_current_mA", ch.limits.max_current_mA);
-      ch.limits.max_pulse_width_us = c.number("max_pulse_width_us", ch.limits.max_pulse_width_us);
-      ch.limits.max_frequency_Hz = c.number("max_frequency_Hz", ch.limits.max_frequency_Hz);
-      c.finish();
-      p.channels.push_back(ch);
-    }
+  for (config::TomlReader& c : r.tables("channel")) {
+    ChannelSettings ch;
+    ch.name = c.required_string("name");
+    MuscleGroup group = MuscleGroup::other;
+    Side side = Side::right;
+    muscle_from_name(ch.name, group, side);
+    ch.muscle = c.has("muscle") ? parse_muscle_group(c.choice("muscle", "", kMuscleGroupNames)) : group;
+    ch.side = c.has("side") ? parse_side(c.choice("side", "", kSideNames)) : side;
+    ch.channel = c.integer("channel", static_cast<int>(p.channels.size()));
+    ch.start_rad = deg_to_rad(c.required_number("start_deg"));
+    ch.stop_rad = deg_to_rad(c.required_number("stop_deg"));
+    ch.current_mA = c.required_number("current_mA");
+    ch.latency_s = c.number("latency_ms", ch.latency_s * 1e3) * 1e-3;
+    const std::string mode = c.choice("mode", "single", {"single", "doublet", "triplet"});
+    ch.mode = mode == "doublet" ? PulseMode::doublet : mode == "triplet" ? PulseMode::triplet : PulseMode::single;
+    ch.limits.max_current_mA = c.number("max_current_mA", ch.limits.max_current_mA);
+    ch.limits.max_pulse_width_us = c.number("max_pulse_width_us", ch.limits.max_pulse_width_us);
+    ch.limits.max_frequency_Hz = c.number("max_frequency_Hz", ch.limits.max_frequency_Hz);
+    c.finish();
+    p.channels.push_back(ch);
   }
+  r.finish();
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(context + ": " + e.what());
+    const std::string table = r.path().empty() ? "" : " [" + r.path() + "]";
+    throw std::invalid_argument(r.source() + table + ": " + e.what());
   }
   return p;
 }
 
+PatternSettings parse_pattern(const std::string& toml_text, const std::string& source) {
+  const toml::table root = config::parse_toml_text(toml_text, source);
+  config::TomlReader r(root, "", source);
+  return read_pattern(r);
+}
+
 PatternSettings load_pattern_file(const std::string& path) {
-  return read_pattern(parse_toml_file(path), path);
+  const toml::table root = config::parse_toml_file(path);
+  config::TomlReader r(root, "", path);
+  return read_pattern(r);
 }
 
 std::string format_pattern(const PatternSettings& p, const std::string& table_prefix) {

@@ -15,20 +15,28 @@
 //   max_pulse_width_us = 500         # optional limits: max_current_mA, max_frequency_Hz
 //
 // A subject file holds the same keys in its [pattern] table.
+#include <initializer_list>
 #include <string>
 
 #include "stim/stimulation_pattern.hpp"
-#include "stim/toml_reader.hpp"
+#include "config/toml_reader.hpp"
 
 namespace fesctl::stim {
 
-/// Reads the pattern keys of `table` (context names it in errors); validates.
-PatternSettings read_pattern(const toml::table& table, const std::string& context);
+/// Reads the pattern keys of the table under `reader` (rejecting unknown ones) and
+/// validates; errors name the file and the full key ("pattern.channel[2].start_deg").
+PatternSettings read_pattern(config::TomlReader& reader);
+/// Parses pattern TOML text; source names it in errors.
+PatternSettings parse_pattern(const std::string& toml_text, const std::string& source);
 /// Loads and validates a pattern file; errors name the file and key.
 PatternSettings load_pattern_file(const std::string& path);
 /// TOML text that read_pattern() turns back into the same settings (degrees rounded to
 /// 1e-9), without a table header: usable as a file or below a [pattern] header.
 std::string format_pattern(const PatternSettings& settings, const std::string& table_prefix = "");
+
+/// The names parse_muscle_group() and parse_side() accept, for TomlReader::choice().
+inline constexpr std::initializer_list<const char*> kMuscleGroupNames = {"quadriceps", "hamstrings", "gluteus", "other"};
+inline constexpr std::initializer_list<const char*> kSideNames = {"right", "left"};
 
 /// The muscle group and side named by e.g. "left_gluteus" (false when it names neither).
 bool muscle_from_name(const std::string& name, MuscleGroup& group, Side& side);

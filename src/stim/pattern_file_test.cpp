@@ -39,7 +39,7 @@ TEST(PatternFile, FormatRoundTrip) {
   p.onset_ramp_pulses = 2;
   p.channels[2].mode = PulseMode::doublet;
   p.channels[2].limits.max_pulse_width_us = 333.0;
-  const PatternSettings q = read_pattern(parse_toml_text(format_pattern(p), "round trip"), "rt");
+  const PatternSettings q = parse_pattern(format_pattern(p), "round trip");
   ASSERT_EQ(q.channels.size(), p.channels.size());
   EXPECT_EQ(q.onset_ramp_pulses, 2);
   for (std::size_t i = 0; i < p.channels.size(); ++i) {
@@ -56,16 +56,23 @@ TEST(PatternFile, FormatRoundTrip) {
 TEST(PatternFile, ErrorsNameTheKey) {
   auto message = [](const std::string& text) {
     try {
-      read_pattern(parse_toml_text(text, "t.toml"), "t.toml");
+      parse_pattern(text, "t.toml");
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg=1\ncurrent_mA=3\n").find("channel[0].stop_deg is missing"),
+  EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg=1\ncurrent_mA=3\n").find("t.toml: channel[0].stop_deg is missing"),
             std::string::npos);
-  EXPECT_NE(message("decision_period_ms = 50\ndecison = 1\n").find("unknown key(s) decison"), std::string::npos);
-  EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg='a'\nstop_deg=2\ncurrent_mA=3\n").find("start_deg must be a number"),
+  EXPECT_NE(message("decision_period_ms = 50\ndecison = 1\n").find("t.toml:2: unknown key decison"), std::string::npos);
+  EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg='a'\nstop_deg=2\ncurrent_mA=3\n")
+                .find("t.toml:3: channel[0].start_deg = 'a': must be a number"),
+            std::string::npos);
+  EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg=1\nstop_deg=2\ncurrent_mA=3\nmode='quad'\n")
+                .find("t.toml:6: channel[0].mode = 'quad': must be one of \"single\", \"doublet\", \"triplet\""),
+            std::string::npos);
+  EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg=1\nstop_deg=2\ncurrent_mA=3\nside='up'\n")
+                .find("t.toml:6: channel[0].side = 'up': must be one of \"right\", \"left\""),
             std::string::npos);
   EXPECT_NE(message("[[channel]]\nname='x'\nstart_deg=1\nstop_deg=2\ncurrent_mA=300\n").find("current_mA 300"),
             std::string::npos);

@@ -1,0 +1,1 @@
+fesctl_module(NAME config DEPS PkgConfig::TOMLPP fmt::fmt)
