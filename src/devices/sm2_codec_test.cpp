@@ -248,6 +248,39 @@ TEST(Sm2Decoder, ResynchronisesOnGarbageAndCountsEveryErrorKind) {
   EXPECT_GE(c.garbage_bytes, 4u);
 }
 
+// A device answers a frame with a checksum or length mismatch with a transfer-error Ack
+// (protocol §5.2), so the decoder names the packet number and command of such a frame on
+// the stop byte that closes it, and only then.
+TEST(Sm2Decoder, NamesThePacketOfAFrameWithATransferError) {
+  FrameDecoder dec;
+  const auto feed = [&dec](const Bytes& bytes) {
+    int rejected_on = -1;
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+      EXPECT_FALSE(dec.push(bytes[i]));
+      if (dec.rejected_transfer()) rejected_on = static_cast<int>(i);
+    }
+    return rejected_on;
+  };
+  Bytes bad_crc = enc(0x81, EmptyCommand{Command::get_stimulation_mode});  // pn stuffed
+  bad_crc[2] ^= 0x01;
+  EXPECT_EQ(feed(bad_crc), static_cast<int>(bad_crc.size()) - 1);
+  EXPECT_EQ(dec.rejected().packet_number, 0x81);
+  EXPECT_EQ(dec.rejected().command, static_cast<std::uint8_t>(Command::get_stimulation_mode));
+  Bytes bad_len = enc(7, InitChannelList{0, 0x03, 0, 13, 48, 0});
+  bad_len[4] ^= 0x01;
+  EXPECT_EQ(feed(bad_len), static_cast<int>(bad_len.size()) - 1);
+  EXPECT_EQ(dec.rejected().packet_number, 7);
+  EXPECT_EQ(dec.rejected().command, static_cast<std::uint8_t>(Command::init_channel_list_mode));
+  // Aborted by a new start byte, or too short to hold a command: nothing to answer.
+  Bytes aborted(bad_len.begin(), bad_len.begin() + 8);
+  EXPECT_EQ(feed(aborted), -1);
+  const Bytes one_byte_body = {0xF0, 0x81, 0x55, 0x81, static_cast<std::uint8_t>(1 ^ 0x55),
+                               0x04, 0x0F};  // crc deliberately wrong
+  EXPECT_EQ(feed(one_byte_body), -1);
+  EXPECT_EQ(dec.counters().crc_errors, 2u);
+  EXPECT_EQ(dec.counters().length_errors, 1u);
+}
+
 TEST(Sm2Decoder, ReportsUnknownCommandsAndBadPayloads) {
   std::array<std::uint8_t, kMaxFrameBytes> buf{};
   FrameDecoder dec;

@@ -68,12 +68,13 @@ void FrameDecoder::begin_frame() noexcept {
 
 bool FrameDecoder::finish_frame() noexcept {
   state_ = State::idle;
-  if (raw_length_ != expected_length_) {
-    ++counters_.length_errors;
-    return false;
-  }
-  if (running_crc_ != expected_crc_) {
-    ++counters_.crc_errors;
+  const bool length_ok = raw_length_ == expected_length_;
+  if (!length_ok || running_crc_ != expected_crc_) {
+    ++(length_ok ? counters_.crc_errors : counters_.length_errors);
+    if (body_size_ >= 2) {
+      rejected_ = {body_[0], body_[1]};
+      rejected_transfer_ = true;
+    }
     return false;
   }
   if (body_size_ < 2) {
@@ -89,6 +90,7 @@ bool FrameDecoder::finish_frame() noexcept {
 }
 
 bool FrameDecoder::push(std::uint8_t byte) noexcept {
+  rejected_transfer_ = false;
   switch (state_) {
     case State::idle:
       if (byte == kStartByte) {

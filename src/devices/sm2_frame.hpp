@@ -69,6 +69,13 @@ struct DecoderCounters {
   }
 };
 
+/// Packet number and command id of a complete frame dropped for a checksum or length
+/// mismatch (ScienceMode2 §5.2: the device answers such a frame with a transfer-error Ack).
+struct RejectedFrame {
+  std::uint8_t packet_number = 0;
+  std::uint8_t command = 0;
+};
+
 /// Streaming decoder: feed bytes as they arrive; it resynchronises on the next start byte
 /// after any error.
 class FrameDecoder {
@@ -77,6 +84,10 @@ class FrameDecoder {
   bool push(std::uint8_t byte) noexcept;
   const Frame& frame() const noexcept { return frame_; }
   const DecoderCounters& counters() const noexcept { return counters_; }
+  /// True when the last push() closed a frame that failed its checksum or length check but
+  /// still held a packet number and command id (then read rejected()).
+  bool rejected_transfer() const noexcept { return rejected_transfer_; }
+  const RejectedFrame& rejected() const noexcept { return rejected_; }
   void reset() noexcept;
 
  private:
@@ -92,6 +103,8 @@ class FrameDecoder {
   std::array<std::uint8_t, 2 + kMaxDataBytes> body_{};
   std::size_t body_size_ = 0;
   Frame frame_{};
+  RejectedFrame rejected_{};
+  bool rejected_transfer_ = false;
   DecoderCounters counters_{};
 };
 
