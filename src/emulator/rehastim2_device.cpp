@@ -45,7 +45,15 @@ void Rehastim2Device::send_unsolicited(const sm2::Message& m) {
 }
 
 void Rehastim2Device::ack(std::uint8_t pn, Command command, Result r) {
-  send(pn, sm2::ResultPacket{static_cast<Command>(static_cast<int>(command) + 1), r});
+  // The two mode queries have their own Ack layouts (result, then the mode only when 0);
+  // a plain ResultPacket with their Ack id does not encode and would send nothing.
+  if (command == Command::get_stimulation_mode) {
+    send(pn, sm2::StimulationModeAck{r, mode_});
+  } else if (command == Command::get_motomed_mode) {
+    send(pn, sm2::MotomedModeAck{r, motomed_mode_});
+  } else {
+    send(pn, sm2::ResultPacket{static_cast<Command>(static_cast<int>(command) + 1), r});
+  }
   ++stats_.acks_sent;
   if (r != Result::ok) ++stats_.errors_answered;
 }

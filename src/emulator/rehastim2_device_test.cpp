@@ -222,6 +222,34 @@ TEST(Rehastim2Device, MotomedActualValuesAt50HzAndBusyUntilCommandDone) {
 namespace fesctl::emulator {
 namespace {
 
+// Too many parameters (§5.1: -2 covers "too many/too few parameters") on the two mode
+// queries: the answer is their own Ack with result -2 and no mode byte. Found by the
+// independent client (sm2_independent_client_test.py): the device used to count the
+// answer but send nothing, so the PC saw a silent device.
+TEST(Rehastim2Device, ModeQueryWithExtraDataIsAnsweredWithParameterError) {
+  Rehastim2Device dev;
+  Pc pc;
+  pc.connect(dev, 0.0);
+  (void)pc.read(dev);
+  std::array<std::uint8_t, sm2::kMaxFrameBytes> buf{};
+  const std::array<std::uint8_t, 1> extra = {0x00};
+  std::size_t n = sm2::encode_frame(21, static_cast<std::uint8_t>(Command::get_stimulation_mode),
+                                    extra, buf);
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 0.01);
+  std::vector<sm2::Decoded> got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].packet_number, 21);
+  EXPECT_EQ(std::get<sm2::StimulationModeAck>(got[0].message).result, Result::parameter_error);
+  n = sm2::encode_frame(22, static_cast<std::uint8_t>(Command::get_motomed_mode), extra, buf);
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 0.02);
+  got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].packet_number, 22);
+  EXPECT_EQ(std::get<sm2::MotomedModeAck>(got[0].message).result, Result::parameter_error);
+  EXPECT_EQ(dev.stats().acks_sent, 2u);
+  EXPECT_EQ(dev.stats().errors_answered, 2u);
+}
+
 // Bytes that pyScienceMode (a third-party ScienceMode2 client) actually sends, as recorded
 // in the protocol digest (§1.14 "divergences observed when running pyScienceMode's
 // builder"): it escapes 0x0A as well, which a generically unstuffing device accepts, and
