@@ -84,10 +84,27 @@ void Rehastim2Device::receive(std::span<const std::uint8_t> bytes, double t_s) {
   // they must feed the watchdog before it is checked.
   if (!deaf_) {
     for (std::uint8_t b : bytes) {
-      if (decoder_.push(b)) handle(decoder_.frame(), t_s);
+      if (decoder_.push(b)) {
+        handle(decoder_.frame(), t_s);
+      } else if (decoder_.rejected_transfer()) {
+        answer_transfer_error(decoder_.rejected());
+      }
     }
   }
   tick(t_s);
+}
+
+void Rehastim2Device::answer_transfer_error(const sm2::RejectedFrame& frame) {
+  // §5.2: a checksum or length error is answered with the command's Ack and result -1
+  // (the PC resends). Such a frame is not "valid", so it does not feed the watchdog, and
+  // before the handshake, or for ids without an Ack (InitAck, Watchdog, device-to-PC ids,
+  // unknown ids), there is nothing to answer.
+  const int id = frame.command;
+  if (!connected_ || id < 10 || id % 2 != 0 || !sm2::is_known_command(frame.command) ||
+      !sm2::is_known_command(static_cast<std::uint8_t>(id + 1))) {
+    return;
+  }
+  ack(frame.packet_number, static_cast<Command>(id), Result::transfer_error);
 }
 
 void Rehastim2Device::handle(const sm2::Frame& frame, double t_s) {

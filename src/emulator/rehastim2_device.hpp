@@ -93,6 +93,7 @@ class Rehastim2Device {
 
  private:
   void handle(const devices::sm2::Frame& frame, double t_s);
+  void answer_transfer_error(const devices::sm2::RejectedFrame& frame);
   void handle_motomed(const devices::sm2::Decoded& d, double t_s);
   void send(std::uint8_t pn, const devices::sm2::Message& m);
   void send_unsolicited(const devices::sm2::Message& m);

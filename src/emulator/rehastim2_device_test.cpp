@@ -250,6 +250,57 @@ TEST(Rehastim2Device, ModeQueryWithExtraDataIsAnsweredWithParameterError) {
   EXPECT_EQ(dev.stats().errors_answered, 2u);
 }
 
+// §5.2 / §5.1: a frame whose checksum or length does not match is answered with the
+// command's Ack and result -1 (transfer error), echoing its packet number; it changes no
+// state and does not feed the watchdog. Found by the independent client: the device used
+// to drop such frames silently.
+TEST(Rehastim2Device, ChecksumOrLengthErrorIsAnsweredWithTransferError) {
+  Rehastim2Device dev;
+  Pc pc;
+  std::array<std::uint8_t, sm2::kMaxFrameBytes> buf{};
+  // Before the handshake there is nothing to answer.
+  std::size_t n = sm2::encode(3, sm2::EmptyCommand{Command::get_stimulation_mode}, buf);
+  buf[2] ^= 0x01;
+  dev.tick(0.0);
+  (void)pc.read(dev);
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 0.0);
+  EXPECT_TRUE(pc.read(dev).empty());
+  pc.connect(dev, 0.5);
+  (void)pc.read(dev);
+  n = sm2::encode(30, sm2::InitChannelList{0, 0x03, 0, 13, 48, 0}, buf);
+  buf[2] ^= 0x01;  // checksum
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 0.6);
+  std::vector<sm2::Decoded> got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].packet_number, 30);
+  EXPECT_EQ(std::get<sm2::ResultPacket>(got[0].message).command, Command::init_channel_list_mode_ack);
+  EXPECT_EQ(result_of(got[0]), Result::transfer_error);
+  EXPECT_EQ(dev.mode(), sm2::StimulationMode::start);
+  n = sm2::encode(31, sm2::EmptyCommand{Command::get_stimulation_mode}, buf);
+  buf[4] ^= 0x01;  // length
+  buf[2] = static_cast<std::uint8_t>(sm2::crc8(std::span<const std::uint8_t>(buf.data() + 5, n - 6)) ^
+                                     sm2::kStuffingKey);
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 0.7);
+  got = pc.read(dev);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].packet_number, 31);
+  EXPECT_EQ(std::get<sm2::StimulationModeAck>(got[0].message).result, Result::transfer_error);
+  // A corrupted Watchdog has no Ack, and corrupted frames are not valid packets: with only
+  // those after the InitAck at t = 0.5 s the watchdog expires at 0.5 + 1.2 s.
+  n = sm2::encode(32, sm2::EmptyCommand{Command::watchdog}, buf);
+  buf[2] ^= 0x01;
+  dev.receive(std::span<const std::uint8_t>(buf.data(), n), 1.5);
+  EXPECT_TRUE(pc.read(dev).empty());
+  dev.tick(1.69);
+  EXPECT_TRUE(dev.connected());
+  dev.tick(1.71);
+  EXPECT_FALSE(dev.connected());
+  EXPECT_EQ(dev.stats().watchdog_expiries, 1u);
+  EXPECT_EQ(dev.decoder_counters().crc_errors, 3u);
+  EXPECT_EQ(dev.decoder_counters().length_errors, 1u);
+  EXPECT_EQ(dev.stats().errors_answered, 2u);
+}
+
 // Bytes that pyScienceMode (a third-party ScienceMode2 client) actually sends, as recorded
 // in the protocol digest (§1.14 "divergences observed when running pyScienceMode's
 // builder"): it escapes 0x0A as well, which a generically unstuffing device accepts, and
