@@ -26,9 +26,15 @@ the text differently is reported, not silently accepted):
   * Watchdog has no answer. "Silence longer than 1200 ms" is an expiry; the device must
     not expire earlier than 1200 ms after our last packet, and it answers with Init.
   * After an expiry the device is back in start mode for stimulation and MOTOmed.
+  * A frame with a checksum or length mismatch is answered (§5.2 "length/CRC errors ->
+    Ack with transfer error") with the Ack of the command id it carries, result -1, echoing
+    its packet number. A query with too many parameters (-2 covers "too many/too few
+    parameters") gets its own Ack with result -2 and, result being non-zero, no mode byte.
+  * A partial frame cut off by a new start byte is dropped without an answer.
   * Device statistics (fesctl's --json, not part of the protocol): frames_received counts
-    every well-formed frame we sent, acks_sent every Ack (ids 11..37 odd, not
-    UnknownCommand), handshakes every accepted InitAck.
+    every well-formed frame we sent, receive_errors every corrupted or cut-off frame we
+    sent, acks_sent every Ack (odd ids 11..87, not UnknownCommand), errors_answered every
+    Ack with a non-zero result, handshakes every accepted InitAck.
 """
 
 import json
@@ -59,7 +65,7 @@ OK, TRANSFER_ERROR, PARAMETER_ERROR, WRONG_MODE = 0, -1, -2, -3
 INIT_REPETITION_S = 0.5
 WATCHDOG_TIMEOUT_S = 1.2
 ACTUAL_VALUES_INTERVAL_S = 0.020
-EMULATOR_DURATION_S = 9.0
+EMULATOR_DURATION_S = 8.0
 REPLY_TIMEOUT_S = 1.0   # generous: the text's MaxResponseTime is 100 ms; CI runs loaded
 
 
@@ -107,6 +113,11 @@ def encode(packet_number, command, data=b""):
 
 def signed8(byte):
     return byte - 256 if byte >= 128 else byte
+
+
+def u8(result):
+    """Signed result code -> its byte on the wire (-2 -> 0xFE)."""
+    return result & 0xFF
 
 
 class Frame:
@@ -219,6 +230,8 @@ class Link:
         self.packet_number = 0
         self.last_sent_t = None
         self.frames_sent = 0
+        self.bad_frames_sent = 0   # corrupted or cut off on purpose
+        self.errors_received = 0   # Acks with a non-zero result
         self.acks_received = 0
         self.unknown_received = 0
         self.inits = []            # Init frames, all of them
@@ -243,6 +256,14 @@ class Link:
         self.last_sent_t = time.monotonic()
         self.frames_sent += 1
         return packet_number, self.last_sent_t
+
+    def send_bad(self, raw):
+        """Send bytes that are not a valid frame; they must not count as a valid packet."""
+        try:
+            os.write(self.fd, raw)
+        except OSError:
+            self.closed = True
+        self.bad_frames_sent += 1
 
     def poll(self, timeout_s):
         """Read what arrives within timeout_s; returns the decoded frames."""
@@ -278,6 +299,8 @@ class Link:
             self.unknown_received += 1
         elif frame.command % 2 == 1 and 11 <= frame.command <= 87:
             self.acks_received += 1
+            if frame.data and frame.data[0] != 0:
+                self.errors_received += 1
         if frame.command in UNSOLICITED:
             self.unsolicited.append((self.connection if self.linked else -1, frame))
 
@@ -517,6 +540,42 @@ def run(fesctl):
         expect_mode(c, link, GET_STIM_MODE, 0, "GetStimulationMode: still start mode after "
                     "rejected inits")
 
+        # 4b. Too many parameters on the mode queries; transfer errors; a cut-off frame.
+        for query in (GET_STIM_MODE, GET_MOTOMED_MODE):
+            reply = link.request(query, b"\x00")
+            c.check(reply is not None and reply.command == query + 1 and
+                    reply.data == bytes((u8(PARAMETER_ERROR),)),
+                    "%s with an extra data byte -> its Ack, parameter error (-2), no mode" %
+                    ("GetStimulationMode" if query == GET_STIM_MODE else "GetMotomedMode"),
+                    "reply %s" % (reply.raw.hex(" ") if reply else "none"))
+        errors_expected += 2
+        number = link.packet_number
+        link.packet_number += 1
+        corrupted = bytearray(encode(number, INIT_CLM, init_clm()))
+        corrupted[2] ^= 0x01                                   # checksum
+        link.send_bad(bytes(corrupted))
+        reply = link.wait_for(lambda f: f.command == INIT_CLM_ACK, REPLY_TIMEOUT_S)
+        c.check(reply is not None and reply.packet_number == number and
+                reply.data == bytes((u8(TRANSFER_ERROR),)),
+                "InitChannelListMode with a wrong checksum -> transfer error (-1)",
+                "reply %s" % (reply.raw.hex(" ") if reply else "none"))
+        number = link.packet_number
+        link.packet_number += 1
+        corrupted = bytearray(encode(number, GET_STIM_MODE))
+        corrupted[4] = (len(corrupted) - 6 + 1) ^ STUFF_KEY    # length one too many
+        link.send_bad(bytes(corrupted))
+        reply = link.wait_for(lambda f: f.command == GET_STIM_MODE_ACK, REPLY_TIMEOUT_S)
+        c.check(reply is not None and reply.packet_number == number and
+                reply.data == bytes((u8(TRANSFER_ERROR),)),
+                "GetStimulationMode with a wrong length byte -> transfer error (-1)",
+                "reply %s" % (reply.raw.hex(" ") if reply else "none"))
+        errors_expected += 2
+        cut_off = encode(link.packet_number, GET_STIM_MODE)[:6]
+        assert cut_off[-1] != STUFF
+        link.send_bad(cut_off)
+        expect_mode(c, link, GET_STIM_MODE, 0, "a frame cut off by a new start byte is dropped;"
+                    " the next one is answered (start mode)")
+
         # 5. Single pulse from start mode (0x0F current is stuffed), bad channel index.
         expect_result(c, link, "SinglePulse channel index 0, 200 us, 15 mA -> 0",
                       SINGLE_PULSE, channel(0, 200, 15), OK)
@@ -634,7 +693,8 @@ def run(fesctl):
     print("info: emulator statistics " + json.dumps(stats, sort_keys=True))
     c.equal(stats.get("handshakes"), 2, "statistics: handshakes = 2 (start, after expiry)")
     c.equal(stats.get("frames_received"), sent_total, "statistics: frames_received = frames sent")
-    c.equal(stats.get("receive_errors"), 0, "statistics: receive_errors = 0")
+    c.equal(stats.get("receive_errors"), link.bad_frames_sent,
+            "statistics: receive_errors = corrupted and cut-off frames sent (3)")
     c.equal(stats.get("watchdog_expiries"), 1, "statistics: watchdog_expiries = 1 (provoked)")
     c.equal(stats.get("unknown_commands"), link.unknown_received,
             "statistics: unknown_commands = UnknownCommand received")
@@ -647,7 +707,8 @@ def run(fesctl):
             "shutdown)", "sent %r, received %d" % (stats.get("actual_values_sent"),
                                                   len(link.actual_values)))
     c.equal(stats.get("single_pulses"), single_pulses, "statistics: single_pulses")
-    c.equal(stats.get("errors_answered"), errors_expected,
+    c.equal(link.errors_received, errors_expected, "error results received = provoked")
+    c.equal(stats.get("errors_answered"), link.errors_received,
             "statistics: errors_answered = error results received")
     return c
 
