@@ -119,12 +119,27 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
 
   auto* spec = devices->add_subcommand("spec", "Parse a --devices specification");
   auto text = std::make_shared<std::string>();
-  spec->add_option("SPEC", *text, "sim | rehastim2:PORT[,opt=v] | rehastim1:PORT[,opt=v]")
+  spec->add_option("SPEC", *text,
+                   "sim | rehastim2:PORT[,opt=v] | rehastim1:PORT[,opt=v][+motomed:PORT[,opt=v]] | "
+                   "motomed:PORT[,opt=v]")
       ->required();
   spec->callback([text] {
+    using fesctl::devices::DeviceKind;
     const fesctl::devices::DeviceSpec s = fesctl::devices::parse_device_spec(*text);
-    std::cout << fmt::format("{} (watchdog {} ms, ack timeout {} ms)\n", to_string(s),
-                             s.rehastim2.watchdog_period_ms, s.rehastim2.ack_timeout_ms);
+    const auto sm2 = [](const fesctl::devices::Rehastim2Options& link) {
+      return fmt::format("watchdog {} ms, ack timeout {} ms", link.watchdog_period_ms, link.ack_timeout_ms);
+    };
+    std::string details;
+    if (s.kind == DeviceKind::rehastim1) {
+      details = fmt::format("RehaStim ack timeout {} ms", s.rehastim1.ack_timeout_ms);
+      if (s.motomed) {
+        details += fmt::format("; MOTOmed link {}, trainer {}", sm2(s.motomed->rehastim2),
+                               s.motomed->rehastim2.motomed_trainer == 1 ? "arms" : "legs");
+      }
+    } else {
+      details = sm2(s.rehastim2);
+    }
+    std::cout << fmt::format("{} ({})\n", to_string(s), details);
   });
 }};
 

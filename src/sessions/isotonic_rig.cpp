@@ -1,11 +1,13 @@
 #include "sessions/isotonic_rig.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "devices/channel_list_timing.hpp"
 #include "devices/device_spec.hpp"
 #include "plants/cyclist_parameters.hpp"
 #include "plants/virtual_cyclist.hpp"
@@ -53,6 +55,28 @@ stim::PatternSettings session_pattern(const IsotonicConfig& config,
   return p;
 }
 
+namespace {
+
+/// The channel list of the session's pattern: main period t1 = 1/f; the inter-pulse
+/// period t2 is the larger of the default and what (5.30) t2 >= 1.5 ms * max(n_chA, n_chB)
+/// asks of the RehaStim for these channels (6 channels: 4 on module A -> t2 = 6 ms); with
+/// single pulses (5.31) t1 >= t2 + 1.5 ms then holds for any t1 >= 7.5 ms. The RehaStim2
+/// does not use t2 for single pulses, the simulated stimulator not at all.
+devices::ChannelListConfig channel_list_config(const stim::PatternSettings& settings, double frequency_Hz) {
+  devices::ChannelListConfig c;
+  c.main_period_ms = 1000.0 / frequency_Hz;
+  int n_a = 0, n_b = 0;
+  for (const stim::ChannelSettings& ch : settings.channels) {
+    if (c.active[ch.channel]) continue;
+    c.active[ch.channel] = true;
+    ++(ch.channel < 4 ? n_a : n_b);
+  }
+  c.group_period_ms = std::max(c.group_period_ms, 1.5 * std::max(n_a, n_b));
+  return c;
+}
+
+}  // namespace
+
 IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device_spec,
                          const std::string& log_dir, const std::atomic<bool>* stop_flag)
     : config_(config), log_dir_(log_dir), stop_flag_(stop_flag) {
@@ -77,8 +101,24 @@ IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device
           "--devices {}: stimulation.channel entries are required with hardware (only a virtual subject brings its own pattern)",
           device_spec));
     }
-    // Everything that can be checked without hardware is checked before the port is opened.
-    (void)session_pattern(config_, nullptr);
+    // Everything that can be checked without hardware is checked before a port is opened.
+    if (!spec.has_stimulator()) {
+      throw std::invalid_argument(fmt::format(
+          "--devices {}: the isotonic session needs a stimulator; a MOTOmed link alone has none "
+          "(join it to a RehaStim: rehastim1:PORT+{})",
+          device_spec, device_spec));
+    }
+    if (!spec.has_crank()) {
+      throw std::invalid_argument(fmt::format(
+          "--devices {}: the isotonic session needs a crank sensor / trainer, and the RehaStim "
+          "(ScienceMode1) has none; add the MOTOmed of a RehaStim2 on its own port: {}+motomed:PORT",
+          device_spec, device_spec));
+    }
+    const stim::PatternSettings checked = session_pattern(config_, nullptr);
+    if (spec.kind == devices::DeviceKind::rehastim1) {
+      // (5.30)-(5.31) for the session's channels, as Rehastim1Stimulator::start() will check them
+      (void)devices::check_sm1_channel_list(channel_list_config(checked, config_.stimulation.frequency_Hz));
+    }
     if (config_.initial_cadence_rpm > devices::kMotomedMaxSpeed_rpm) {
       throw std::invalid_argument(fmt::format(
           "initial_cadence_rpm = {}: the MOTOmed's motor brings the crank up to speed, at most {} rpm",
@@ -95,16 +135,12 @@ IsotonicRig::IsotonicRig(const IsotonicConfig& config, const std::string& device
     nominal_resistance_ = config_.nominal_resistance.value_or(1.0);
   }
   stim::PatternSettings settings = session_pattern(config_, subject ? &subject->pattern : nullptr);
-  channel_config_ = devices::ChannelListConfig{};
-  channel_config_.main_period_ms = 1000.0 / config_.stimulation.frequency_Hz;
+  channel_config_ = channel_list_config(settings, config_.stimulation.frequency_Hz);
   for (const stim::ChannelSettings& c : settings.channels) {
     channel_count_ = std::max(channel_count_, c.channel + 1);
   }
   currents_mA_.assign(static_cast<std::size_t>(channel_count_), 0.0);
-  for (const stim::ChannelSettings& c : settings.channels) {
-    channel_config_.active[c.channel] = true;
-    currents_mA_[c.channel] = c.current_mA;
-  }
+  for (const stim::ChannelSettings& c : settings.channels) currents_mA_[c.channel] = c.current_mA;
   // What the link adds between the crank sample and the pulse (hardware: the sample's age
   // and the wait for the next channel-list pass) is latency the pattern rotation (4.4)
   // must compensate like the muscles' own; the simulated devices add none.

@@ -38,9 +38,12 @@ class WorldClock final : public runtime::Clock {
 class IsotonicRig {
  public:
   /// Builds the devices named by device_spec (devices/device_spec.hpp: "sim", or e.g.
-  /// "rehastim2:/dev/ttyUSB0" with its MOTOmed as the trainer) for config.subject; all
-  /// checks (device spec, unknown subject preset, pattern settings, channel limits) happen
-  /// here, before any stimulation. Throws std::invalid_argument naming the offending value
+  /// "rehastim2:/dev/ttyUSB0" with its MOTOmed as the trainer, or
+  /// "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1": a RehaStim stimulates, the MOTOmed of
+  /// a RehaStim2 on the second port is the trainer) for config.subject; all checks (device
+  /// spec, a stimulator and a crank present, unknown subject preset, pattern settings,
+  /// RehaStim channel-list timing (5.30)-(5.31), channel limits) happen here, before any
+  /// port is opened and before any stimulation. Throws std::invalid_argument naming the offending value
   /// (std::runtime_error when a port cannot be opened).
   IsotonicRig(const IsotonicConfig& config, const std::string& device_spec, const std::string& log_dir,
               const std::atomic<bool>* stop_flag = nullptr);
