@@ -85,7 +85,8 @@ static fesctl::app::CommandRegistrar isotonic_registrar{"session-isotonic-cadenc
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out_dir, "Output directory (created)")->required();
   cmd->add_option("--devices", args->devices,
-                  "Devices: sim (virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0")
+                  "Devices: sim (virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
+                  "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Overrides the file's seed (simulated noise and PRBS phase)")
       ->check(CLI::NonNegativeNumber);
