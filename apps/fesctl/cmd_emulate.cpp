@@ -1,6 +1,9 @@
 // fesctl emulate rehastim2|rehastim1 --link PATH: a byte-exact emulated stimulator (and
 // MOTOmed) on a pseudo-terminal linked at PATH, until SIGINT/SIGTERM or --duration-s.
 // Prints what the device saw (handshakes, watchdog expiries, gaps between packets).
+// rehastim1 --motomed-link PATH2 adds a RehaStim2 + MOTOmed on a second pty whose crank is
+// the one the RehaStim's pulses drive (one SharedCrankModel, one clock for both devices):
+// the rig of `--devices rehastim1:PATH+motomed:PATH2`.
 #include <fmt/format.h>
 #include <signal.h>
 
@@ -14,6 +17,7 @@
 
 #include "command_registry.hpp"
 #include "emulator/emulator_runner.hpp"
+#include "emulator/shared_crank_model.hpp"
 
 namespace {
 
@@ -21,6 +25,7 @@ using namespace fesctl::emulator;
 
 struct EmulateArgs {
   std::string link;
+  std::string motomed_link;
   bool motomed = false;
   std::string rider = "simple";
   double initial_cadence_rpm = 0.0;
@@ -72,17 +77,8 @@ nlohmann::json gaps(const fesctl::devices::GapStatistics& g) {
           {"over_1200_ms", g.over_limit}};
 }
 
-void run_rehastim2(const EmulateArgs& a) {
-  SignalWait signals;
-  Rehastim2DeviceOptions o;
-  o.motomed = a.motomed;
-  o.rider = a.rider;
-  o.initial_cadence_rpm = a.initial_cadence_rpm;
-  o.gear_resistance_Nms = a.gear_resistance_Nms;
-  o.seed = a.seed;
-  Rehastim2Emulator emu(a.link, Rehastim2Device{o});
-  run_until_done(emu, a, signals);
-  const nlohmann::json j = emu.with_device([&](Rehastim2Device& d, double t) {
+nlohmann::json rehastim2_stats(Rehastim2Emulator& emu, const EmulateArgs& a) {
+  return emu.with_device([&](Rehastim2Device& d, double t) {
     const auto& s = d.stats();
     const auto& c = d.decoder_counters();
     return nlohmann::json{{"device", "rehastim2"},
@@ -104,6 +100,19 @@ void run_rehastim2(const EmulateArgs& a) {
                           {"rx_gaps", gaps(s.rx_gaps)},
                           {"last_stop_reason", s.last_stop_reason}};
   });
+}
+
+void run_rehastim2(const EmulateArgs& a) {
+  SignalWait signals;
+  Rehastim2DeviceOptions o;
+  o.motomed = a.motomed;
+  o.rider = a.rider;
+  o.initial_cadence_rpm = a.initial_cadence_rpm;
+  o.gear_resistance_Nms = a.gear_resistance_Nms;
+  o.seed = a.seed;
+  Rehastim2Emulator emu(a.link, Rehastim2Device{o});
+  run_until_done(emu, a, signals);
+  const nlohmann::json j = rehastim2_stats(emu, a);
   if (a.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -117,11 +126,8 @@ void run_rehastim2(const EmulateArgs& a) {
   }
 }
 
-void run_rehastim1(const EmulateArgs& a) {
-  SignalWait signals;
-  Rehastim1Emulator emu(a.link, Rehastim1Device{a.rider});
-  run_until_done(emu, a, signals);
-  const nlohmann::json j = emu.with_device([&](Rehastim1Device& d, double t) {
+nlohmann::json rehastim1_stats(Rehastim1Emulator& emu) {
+  return emu.with_device([&](Rehastim1Device& d, double t) {
     const auto& s = d.stats();
     return nlohmann::json{{"device", "rehastim1"},
                           {"uptime_s", t},
@@ -130,9 +136,62 @@ void run_rehastim1(const EmulateArgs& a) {
                           {"acks", s.acks},
                           {"nacks", s.nacks},
                           {"list_passes", s.list_passes},
-                          {"single_pulses", s.single_pulses}};
+                          {"single_pulses", s.single_pulses},
+                          {"delivered_charge_uC", d.crank().total_charge_uC()}};
   });
-  std::cout << (a.json ? j.dump(2) : j.dump()) << "\n";
+}
+
+void run_rehastim1(const EmulateArgs& a) {
+  SignalWait signals;
+  std::unique_ptr<CrankModel> model =
+      make_crank_model(a.rider, {}, a.gear_resistance_Nms, a.initial_cadence_rpm, a.seed);
+  if (a.motomed_link.empty()) {
+    Rehastim1Emulator emu(a.link, Rehastim1Device{std::shared_ptr<CrankModel>(std::move(model))});
+    run_until_done(emu, a, signals);
+    const nlohmann::json j = rehastim1_stats(emu);
+    std::cout << (a.json ? j.dump(2) : j.dump()) << "\n";
+    return;
+  }
+  // One crank for both devices, one clock for both runners (advance_to ignores times not
+  // after the model's).
+  const auto crank = std::make_shared<SharedCrankModel>(std::move(model));
+  Rehastim2DeviceOptions o;
+  o.motomed = true;
+  o.crank_model = crank;
+  const auto epoch = std::chrono::steady_clock::now();
+  Rehastim1Emulator emu(a.link, Rehastim1Device{crank}, epoch);
+  Rehastim2Emulator motomed(a.motomed_link, Rehastim2Device{o}, epoch);
+  std::cerr << fmt::format("fesctl emulate: RehaStim2 + MOTOmed (crank of the RehaStim's rider) on {} (linked at {})\n",
+                           motomed.port(), a.motomed_link);
+  run_until_done(emu, a, signals);
+  nlohmann::json j = rehastim1_stats(emu);
+  EmulateArgs a2 = a;
+  a2.motomed = true;
+  j["motomed_link"] = rehastim2_stats(motomed, a2);
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    const nlohmann::json& m = j["motomed_link"];
+    std::cout << fmt::format(
+        "rehastim1 emulator: {} commands ({} NACKs, {} receive errors), {} list passes, {:.0f} uC delivered; "
+        "MOTOmed link: {} handshakes, {} watchdog expiries, {} ActualValues, {} refused commands\n",
+        j["commands"].get<std::uint64_t>(), j["nacks"].get<std::uint64_t>(), j["receive_errors"].get<std::uint64_t>(),
+        j["list_passes"].get<std::uint64_t>(), j["delivered_charge_uC"].get<double>(),
+        m["handshakes"].get<std::uint64_t>(), m["watchdog_expiries"].get<std::uint64_t>(),
+        m["actual_values_sent"].get<std::uint64_t>(), m["errors_answered"].get<std::uint64_t>());
+  }
+}
+
+void add_rider_options(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
+  cmd->add_option("--initial-cadence-rpm", a->initial_cadence_rpm,
+                  "Cyclist riders: crank speed at power-on (as if brought up to speed)")
+      ->capture_default_str();
+  cmd->add_option("--gear-resistance-Nms", a->gear_resistance_Nms,
+                  "Cyclist riders: trainer resistance per MOTOmed gear, N m s")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed,
+                  "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)")
+      ->capture_default_str();
 }
 
 void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
@@ -153,24 +212,23 @@ fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
   auto* rs2 = emulate->add_subcommand("rehastim2", "RehaStim2 (ScienceMode2), optionally with a MOTOmed");
   add_common(rs2, a2);
   rs2->add_flag("--motomed", a2->motomed, "A MOTOmed is connected (ActualValues at 50 Hz)");
-  rs2->add_option("--initial-cadence-rpm", a2->initial_cadence_rpm,
-                  "Cyclist riders: crank speed at power-on (as if brought up to speed)")
-      ->capture_default_str();
-  rs2->add_option("--gear-resistance-Nms", a2->gear_resistance_Nms,
-                  "Cyclist riders: trainer resistance per MOTOmed gear, N m s")
-      ->capture_default_str();
-  rs2->add_option("--seed", a2->seed,
-                  "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)")
-      ->capture_default_str();
+  add_rider_options(rs2, a2);
   rs2->callback([a2] {
     if (a2->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a2->duration_s));
     run_rehastim2(*a2);
   });
   auto a1 = std::make_shared<EmulateArgs>();
-  auto* rs1 = emulate->add_subcommand("rehastim1", "RehaStim (ScienceMode1)");
+  auto* rs1 = emulate->add_subcommand("rehastim1", "RehaStim (ScienceMode1), optionally with a RehaStim2 + MOTOmed as its crank");
   add_common(rs1, a1);
+  rs1->add_option("--motomed-link", a1->motomed_link,
+                  "Also emulate a RehaStim2 + MOTOmed at this path whose crank is driven by this "
+                  "RehaStim's pulses (for --devices rehastim1:LINK+motomed:MOTOMED_LINK)");
+  add_rider_options(rs1, a1);
   rs1->callback([a1] {
     if (a1->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a1->duration_s));
+    if (!a1->motomed_link.empty() && a1->motomed_link == a1->link) {
+      throw std::invalid_argument(fmt::format("--motomed-link {}: the same path as --link", a1->motomed_link));
+    }
     run_rehastim1(*a1);
   });
 }};

@@ -24,7 +24,11 @@ class EmulatorRunner {
  public:
   /// Creates the pty (symlinked at `link_path` when not empty) and starts the thread.
   EmulatorRunner(const std::string& link_path, Device device)
-      : link_(link_path), device_(std::move(device)), epoch_(std::chrono::steady_clock::now()) {
+      : EmulatorRunner(link_path, std::move(device), std::chrono::steady_clock::now()) {}
+  /// As above, with the device's time 0 at `epoch`: two runners whose devices share one
+  /// crank model (SharedCrankModel) must stamp their calls on the same clock.
+  EmulatorRunner(const std::string& link_path, Device device, std::chrono::steady_clock::time_point epoch)
+      : link_(link_path), device_(std::move(device)), epoch_(epoch) {
     thread_ = std::thread([this] {
       // The real device is a microcontroller: keep the emulated one on time as well.
       realtime_ = devices::make_current_thread_realtime(45);

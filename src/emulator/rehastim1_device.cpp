@@ -1,6 +1,7 @@
 #include "emulator/rehastim1_device.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace fesctl::emulator {
 
@@ -15,6 +16,10 @@ int count_bits(unsigned v) {
 double t1_ms(const sm1::Init& i) { return i.main_time_code * 0.5 + 1.0; }
 double t2_ms(const sm1::Init& i) { return i.group_time_code * 0.5 + 1.5; }
 }  // namespace
+
+Rehastim1Device::Rehastim1Device(std::shared_ptr<CrankModel> crank) : crank_(std::move(crank)) {
+  if (!crank_) throw std::invalid_argument("Rehastim1Device: crank model is null");
+}
 
 std::vector<std::uint8_t> Rehastim1Device::take_output() {
   std::vector<std::uint8_t> out;

@@ -31,6 +31,10 @@ class Rehastim1Device {
  public:
   explicit Rehastim1Device(const std::string& rider = "simple")
       : crank_(make_crank_model(rider)) {}
+  /// A device whose pulses drive `crank`, a model shared with another emulated device
+  /// (SharedCrankModel: the MOTOmed of a RehaStim2 that reports this crank); throws
+  /// std::invalid_argument when it is null.
+  explicit Rehastim1Device(std::shared_ptr<CrankModel> crank);
   void receive(std::span<const std::uint8_t> bytes, double t_s);
   void tick(double t_s);
   std::vector<std::uint8_t> take_output();
@@ -57,7 +61,7 @@ class Rehastim1Device {
   devices::sm1::Update update_{};
   double next_pass_s_ = 0.0;
   std::uint64_t pass_index_ = 0;
-  std::unique_ptr<CrankModel> crank_;
+  std::shared_ptr<CrankModel> crank_;
   Rehastim1DeviceStats stats_{};
 };
 

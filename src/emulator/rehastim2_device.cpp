@@ -22,8 +22,11 @@ constexpr std::int8_t kMmStart = 0, kMmPhaseInit = 1, kMmPhaseStarted = 2, kMmPh
 }  // namespace
 
 Rehastim2Device::Rehastim2Device(Rehastim2DeviceOptions options)
-    : options_(options), crank_(make_crank_model(options.rider, options.crank, options.gear_resistance_Nms,
-                              options.initial_cadence_rpm, options.seed)) {
+    : options_(options),
+      crank_(options.crank_model ? options.crank_model
+                                 : std::shared_ptr<CrankModel>(make_crank_model(
+                                       options.rider, options.crank, options.gear_resistance_Nms,
+                                       options.initial_cadence_rpm, options.seed))) {
   stats_.rx_gaps.limit_ms = options_.watchdog_timeout_ms;
 }
 

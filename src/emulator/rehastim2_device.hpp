@@ -17,6 +17,7 @@
 //    -7 "MOTOmed busy" before that, -4 when no MOTOmed is connected.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,8 +25,6 @@
 #include "devices/gap_statistics.hpp"
 #include "devices/sm2_frame.hpp"
 #include "devices/sm2_messages.hpp"
-#include <memory>
-
 #include "emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
@@ -41,6 +40,10 @@ struct Rehastim2DeviceOptions {
   double initial_cadence_rpm = 0.0;   ///< cyclist riders: cadence at power-on
   double gear_resistance_Nms = 0.05;  ///< cyclist riders: trainer resistance per gear
   std::uint64_t seed = 1;             ///< cyclist riders: torque-noise seed (as a session's `seed`)
+  /// When set, the device uses this crank instead of building one from rider: a model
+  /// shared with another emulated device (a SharedCrankModel, shared_crank_model.hpp --
+  /// e.g. the RehaStim whose pulses drive the crank this MOTOmed reports).
+  std::shared_ptr<CrankModel> crank_model;
 };
 
 struct Rehastim2DeviceStats {
@@ -123,7 +126,7 @@ class Rehastim2Device {
   double next_actual_values_s_ = 0.0;
   std::uint8_t phase_counter_ = 0;
   bool passive_phase_ = false;  ///< the running phase is passive (motor drives the crank)
-  std::unique_ptr<CrankModel> crank_;
+  std::shared_ptr<CrankModel> crank_;
   Rehastim2DeviceStats stats_{};
 };
 
