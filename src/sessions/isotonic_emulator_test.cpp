@@ -13,11 +13,7 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
-#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -25,15 +21,15 @@
 #include "emulator/emulator_runner.hpp"
 #include "sessions/isotonic_rig.hpp"
 #include "sessions/isotonic_session.hpp"
-#include "test_output_dir.hpp"
+#include "sessions/emulator_session_test_support.hpp"
 
 namespace fesctl::sessions {
 namespace {
 
-
-std::string out_dir(const std::string& name) {
-  return fesctl::test::fresh_output_dir("emulator_session_" + name).string();
-}
+using test_support::column;
+using test_support::compare_cadence;
+using test_support::num;
+using test_support::out_dir;
 
 IsotonicConfig equivalence_config() {
   IsotonicConfig c = load_isotonic_config("examples/isotonic_cadence.toml");
@@ -49,39 +45,9 @@ IsotonicConfig equivalence_config() {
   return c;
 }
 
-/// One column of a session log (CSV with a header row).
-std::vector<double> column(const std::string& csv_path, const std::string& name) {
-  std::ifstream in(csv_path);
-  std::string line;
-  std::getline(in, line);
-  std::size_t index = 0, k = 0;
-  bool found = false;
-  for (std::stringstream header(line); std::getline(header, line, ',');) {
-    if (line == name) {
-      index = k;
-      found = true;
-    }
-    ++k;
-  }
-  if (!found) throw std::runtime_error(csv_path + ": no column " + name);
-  std::vector<double> values;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (std::size_t i = 0; i <= index; ++i) std::getline(row, cell, ',');
-    values.push_back(std::stod(cell));
-  }
-  return values;
-}
-
-double num(const nlohmann::json& s, std::initializer_list<const char*> path) {
-  const nlohmann::json* j = &s;
-  for (const char* k : path) j = &j->at(k);
-  return j->get<double>();
-}
-
 TEST(IsotonicSessionOverEmulator, GivesTheResultsOfTheDirectSimulation) {
   if (std::getenv("FESCTL_SKIP_REALTIME") != nullptr) GTEST_SKIP() << "FESCTL_SKIP_REALTIME is set";
+  const test_support::RealTimeTestLock turn;  // not side by side with another real-time test
   const IsotonicConfig sim_config = equivalence_config();
   IsotonicSessionOptions sim_options;
   sim_options.out_dir = out_dir("sim");
@@ -118,19 +84,11 @@ TEST(IsotonicSessionOverEmulator, GivesTheResultsOfTheDirectSimulation) {
   const std::vector<double> ca = column(sim_options.out_dir + "/logs/prbs.csv", "cadence_rpm");
   const std::vector<double> cb = column(hw_options.out_dir + "/logs/prbs.csv", "cadence_rpm");
   ASSERT_EQ(ca.size(), cb.size());
-  double sum_a = 0.0, sum_b = 0.0, sum_d2 = 0.0;
-  const std::size_t from = 40;  // after the first 2 s
-  for (std::size_t i = from; i < ca.size(); ++i) {
-    sum_a += ca[i];
-    sum_b += cb[i];
-    sum_d2 += (ca[i] - cb[i]) * (ca[i] - cb[i]);
-  }
-  const double n = static_cast<double>(ca.size() - from);
-  const double rms_difference_rpm = std::sqrt(sum_d2 / n);
-  std::cout << "Test PRBS: mean cadence " << sum_a / n << " (direct) vs " << sum_b / n
-            << " rpm (emulator), RMS difference " << rms_difference_rpm << " rpm\n";
-  EXPECT_NEAR(sum_b / n, sum_a / n, 2.0);
-  EXPECT_LT(rms_difference_rpm, 3.0);
+  const test_support::CadenceComparison cmp = compare_cadence(ca, cb, 40);  // after the first 2 s
+  std::cout << "Test PRBS: mean cadence " << cmp.mean_a_rpm << " (direct) vs " << cmp.mean_b_rpm
+            << " rpm (emulator), RMS difference " << cmp.rms_difference_rpm << " rpm\n";
+  EXPECT_NEAR(cmp.mean_b_rpm, cmp.mean_a_rpm, 2.0);
+  EXPECT_LT(cmp.rms_difference_rpm, 3.0);
 
   // the identified model and the design made from it (not nk: from 54 s of data the
   // correlation test is inconclusive for the direct simulation too, and seeds 1..6 of it
