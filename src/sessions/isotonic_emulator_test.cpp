@@ -90,19 +90,22 @@ TEST(IsotonicSessionOverEmulator, GivesTheResultsOfTheDirectSimulation) {
   EXPECT_NEAR(cmp.mean_b_rpm, cmp.mean_a_rpm, 2.0);
   EXPECT_LT(cmp.rms_difference_rpm, 3.0);
 
-  // the identified model and the design made from it (not nk: from 54 s of data the
-  // correlation test is inconclusive for the direct simulation too, and seeds 1..6 of it
-  // choose nk from 2 to 10; DC gain and time constant are well determined)
-  EXPECT_NEAR(num(b, {"model", "dc_gain"}), num(a, {"model", "dc_gain"}), 0.2 * num(a, {"model", "dc_gain"}));
+  // The identified model and what it leads to. Identification from 54 s of data is the
+  // noisy step: nk is not compared (the correlation test is inconclusive for the direct
+  // simulation too; seeds 1..6 of it choose nk from 2 to 10), nor the gain margin, which
+  // follows nk (one run through the link gave 7.16 against 5.41 with nk 7 against 9). The
+  // tolerances below are the spread of the direct simulation over seeds 1..6 (K 0.17-0.25
+  // rpm/us, tau 2.0-3.4 s, CT rise time 1.6-3.1 s, CT RMS error 4.8-5.5 rpm, DR maximum
+  // deviation 8.3-12.6 rpm): the link must not make the session a different one.
+  EXPECT_NEAR(num(b, {"model", "dc_gain"}), num(a, {"model", "dc_gain"}), 0.25 * num(a, {"model", "dc_gain"}));
   EXPECT_NEAR(num(b, {"model", "time_constant_s"}), num(a, {"model", "time_constant_s"}),
-              0.3 * num(a, {"model", "time_constant_s"}));
-  EXPECT_NEAR(num(b, {"controller", "with_sd", "margins", "gain"}), num(a, {"controller", "with_sd", "margins", "gain"}),
-              0.3 * num(a, {"controller", "with_sd", "margins", "gain"}));
-
-  // Tests CT and DR: the same tracking, and the same pulse width for the same cadence
-  EXPECT_NEAR(num(b, {"ct", "rise_time_s"}), num(a, {"ct", "rise_time_s"}), 0.6);
+              0.5 * num(a, {"model", "time_constant_s"}));
+  EXPECT_NEAR(num(b, {"ct", "rise_time_s"}), num(a, {"ct", "rise_time_s"}), 1.0);
   EXPECT_NEAR(num(b, {"ct", "rms_error_rpm"}), num(a, {"ct", "rms_error_rpm"}), 1.0);
-  EXPECT_NEAR(num(b, {"dr", "max_deviation_rpm"}), num(a, {"dr", "max_deviation_rpm"}), 3.0);
+  EXPECT_NEAR(num(b, {"dr", "max_deviation_rpm"}), num(a, {"dr", "max_deviation_rpm"}), 4.0);
+
+  // Tests CT and DR: the pulse width the integral action settles at for the same cadence
+  // is the plant's, whatever the controller -- the link must deliver the same stimulation
   for (const char* test : {"ct", "dr"}) {
     const nlohmann::json& sa = a[test]["segments"];
     const nlohmann::json& sb = b[test]["segments"];
