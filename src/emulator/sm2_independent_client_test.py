@@ -509,6 +509,9 @@ def run(fesctl):
         out, err = emulator.communicate()
         print(err.decode(errors="replace"))
         return c
+    # The emulator's own clock (and its --duration-s) starts when the link exists; under a
+    # sanitizer on a loaded machine that can be most of a second after the launch.
+    started = time.monotonic()
     link = Link(path)
     single_pulses = 0
     errors_expected = 0
@@ -660,7 +663,7 @@ def run(fesctl):
                         "start mode")
         print("info: scripted sequence done after %.1f s" % (time.monotonic() - started))
         # 11. Keep the link until shortly before the emulator's end, then stop talking.
-        last_t = started + EMULATOR_DURATION_S - 0.6
+        last_t = started + EMULATOR_DURATION_S - 0.4
         link.idle(max(0.0, last_t - time.monotonic()), watchdog_every_s=0.3)
         c.check(not link.closed, "link still open when the scripted sequence ends",
                 "%.1f s of the %.1f s run used" % (time.monotonic() - started,
@@ -700,11 +703,12 @@ def run(fesctl):
             "statistics: unknown_commands = UnknownCommand received")
     c.equal(stats.get("acks_sent"), link.acks_received, "statistics: acks_sent = Acks received")
     c.equal(stats.get("inits_sent"), len(link.inits), "statistics: inits_sent = Inits received")
-    # The emulator may count an ActualValues frame written while it shuts the link down,
-    # which the closing pty then drops: allow that one frame, nothing else.
+    # At the end of the run the emulator snapshots its statistics while its device thread
+    # still sends ActualValues for a moment, and the closing pty may drop the last frame
+    # written: allow one frame either way at shutdown, nothing else.
     lost = (stats.get("actual_values_sent") or 0) - len(link.actual_values)
-    c.check(lost in (0, 1), "statistics: actual_values_sent = ActualValues received (+1 at "
-            "shutdown)", "sent %r, received %d" % (stats.get("actual_values_sent"),
+    c.check(lost in (-1, 0, 1), "statistics: actual_values_sent = ActualValues received (+-1 "
+            "at shutdown)", "sent %r, received %d" % (stats.get("actual_values_sent"),
                                                   len(link.actual_values)))
     c.equal(stats.get("single_pulses"), single_pulses, "statistics: single_pulses")
     c.equal(link.errors_received, errors_expected, "error results received = provoked")
