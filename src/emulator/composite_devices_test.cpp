@@ -13,6 +13,7 @@
 #include "devices/device_spec.hpp"
 #include "emulator/emulator_runner.hpp"
 #include "emulator/shared_crank_model.hpp"
+#include "emulator/wait_for_test_support.hpp"
 
 namespace fesctl::emulator {
 namespace {
@@ -20,15 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-template <class Pred>
-bool wait_for(Pred pred, std::chrono::milliseconds timeout = 3000ms) {
-  const auto end = Clock::now() + timeout;
-  while (Clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(1ms);
-  }
-  return pred();
-}
+using test_support::wait_for;
 
 TEST(CompositeDevices, RehaStimStimulatesAndTheMotomedLinkReportsTheSharedCrank) {
   const auto crank = std::make_shared<SharedCrankModel>(make_crank_model("simple"));

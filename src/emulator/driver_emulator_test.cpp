@@ -14,6 +14,7 @@
 #include "devices/rehastim1_driver.hpp"
 #include "devices/rehastim2_driver.hpp"
 #include "emulator/emulator_runner.hpp"
+#include "emulator/wait_for_test_support.hpp"
 
 namespace fesctl::emulator {
 namespace {
@@ -22,15 +23,7 @@ namespace sm2 = devices::sm2;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-template <class Pred>
-bool wait_for(Pred pred, std::chrono::milliseconds timeout = 3000ms) {
-  const auto end = Clock::now() + timeout;
-  while (Clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(1ms);
-  }
-  return pred();
-}
+using test_support::wait_for;
 
 devices::ChannelListConfig two_channels() {
   devices::ChannelListConfig c;
