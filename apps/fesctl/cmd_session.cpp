@@ -49,21 +49,15 @@ void run_isotonic(const IsotonicArgs& a) {
   } else if (a.quiet) {
     std::cout << r.report_path << '\n';
   }
-  const nlohmann::json* refusal = nullptr;
-  if (const auto c = r.summary.find("controller"); c != r.summary.end() && c->contains("with_sd")) {
-    refusal = &(*c)["with_sd"]["refusal"];
-  }
   if (g_operator_stop.load()) {
     std::cerr << "fesctl: stopped by the operator (stimulation stopped; summary and report written)\n";
     fesctl::app::set_exit_code(130);
-  } else if (refusal == nullptr) {
-    // the session ended before the design: Test PRBS was stopped
-    std::cerr << "fesctl: error: Test PRBS was stopped ("
-              << r.summary.value("stop_reasons", nlohmann::json::object()).value("prbs", std::string("?"))
-              << "), nothing to identify; see " << r.summary_path << '\n';
+  } else if (!r.prbs_completed) {
+    std::cerr << "fesctl: error: Test PRBS was stopped (" << r.prbs_stop_reason << "), nothing to identify; see "
+              << r.summary_path << '\n';
     fesctl::app::set_exit_code(3);
   } else if (!r.design_accepted) {
-    std::cerr << "fesctl: error: the controller design failed its margins: " << refusal->get<std::string>() << '\n';
+    std::cerr << "fesctl: error: the controller design failed its margins: " << r.design_refusal << '\n';
     fesctl::app::set_exit_code(2);
   } else if (!r.all_tests_completed) {
     std::cerr << "fesctl: warning: a test was stopped by the safety supervisor (see summary.json stop_reasons)\n";

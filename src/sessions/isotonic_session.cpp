@@ -180,6 +180,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
   summary["prbs"] = loop_summary(report.prbs);
   timing["prbs"] = timing_json(report.prbs);
   stop_reasons["prbs"] = summary["prbs"]["stop_reason"];
+  result.prbs_stop_reason = std::string(runtime::to_string(report.prbs.loop.stop_reason));
   log.line(fmt::format("      {} ({:.2f} s wall), mean cadence {:.1f} rpm", stop_text(report.prbs), report.prbs.wall_time_s,
                        [&] {
                          double s = 0.0;
@@ -204,6 +205,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
     log.line(fmt::format("report:  {}", result.report_path));
     return result;
   }
+  result.prbs_completed = true;
   report.identification = identify_cadence_model(report.prbs, config);
   const IdentificationResult& id = *report.identification;
   json model;
@@ -252,6 +254,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
                          c->accepted ? "accepted" : "REFUSED: " + c->refusal));
   }
   result.design_accepted = ctl.accepted;
+  result.design_refusal = ctl.refusal;
 
   bool all_completed = report.prbs.loop.completed();
   if (ctl.accepted) {

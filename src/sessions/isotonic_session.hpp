@@ -39,7 +39,10 @@ struct IsotonicSessionOptions {
 struct IsotonicSessionResult {
   nlohmann::json summary;
   std::string summary_path, report_path, log_path;
+  bool prbs_completed = false;   ///< false: the session ended before identification
+  std::string prbs_stop_reason;  ///< how Test PRBS ended ("end_of_test" when completed)
   bool design_accepted = false;
+  std::string design_refusal;    ///< why the design with S_d failed its margins
   bool all_tests_completed = false;
 };
 
