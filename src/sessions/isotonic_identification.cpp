@@ -10,11 +10,23 @@
 #include "ident/dataset.hpp"
 #include "ident/delay.hpp"
 #include "ident/order_selection.hpp"
+#include "ident/prbs.hpp"
 #include "ident/preprocess.hpp"
 #include "ident/validation.hpp"
 #include "sessions/isotonic_metrics.hpp"
 
 namespace fesctl::sessions {
+
+std::vector<double> prbs_pulse_widths_us(const IsotonicConfig& config) {
+  ident::PrbsOptions po;
+  po.samples = static_cast<int>(std::lround(config.prbs.duration_s / config.Ts_s())) + 1;
+  po.hold_samples = config.prbs.bit_samples;
+  po.mean = config.prbs.mean_us;
+  po.amplitude = config.prbs.amplitude_us;
+  po.period_samples = ((1 << config.prbs.register_bits) - 1) * config.prbs.bit_samples;
+  po.seed = static_cast<std::uint32_t>(config.seed % ((1u << config.prbs.register_bits) - 1u)) + 1u;
+  return ident::prbs(po);
+}
 
 IdentificationResult identify_cadence_model(const TestRecord& prbs, const IsotonicConfig& config) {
   const double Ts = config.Ts_s();

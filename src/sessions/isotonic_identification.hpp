@@ -57,6 +57,11 @@ struct IdentificationResult {
   std::vector<double> u_us, y_rpm;
 };
 
+/// Test PRBS's pulse-width sequence (seed 000 §4.1), one value per sample: a maximal-length
+/// sequence of config.prbs.register_bits bits held bit_samples each, mean +- amplitude, its
+/// phase from config.seed.
+std::vector<double> prbs_pulse_widths_us(const IsotonicConfig& config);
+
 /// Throws std::runtime_error when no model can be identified (e.g. the PRBS test stopped
 /// early), naming the reason.
 IdentificationResult identify_cadence_model(const TestRecord& prbs, const IsotonicConfig& config);

@@ -23,9 +23,9 @@
 #include "devices/sm1_codec.hpp"
 #include "emulator/emulator_runner.hpp"
 #include "emulator/shared_crank_model.hpp"
-#include "ident/prbs.hpp"
 #include "sessions/emulator_session_test_support.hpp"
 #include "sessions/isotonic_config.hpp"
+#include "sessions/isotonic_identification.hpp"
 #include "sessions/isotonic_rig.hpp"
 
 namespace fesctl::sessions {
@@ -43,17 +43,9 @@ IsotonicConfig sm1_config() {
   return c;
 }
 
-/// Test PRBS's pulse-width sequence, as run_isotonic_session builds it.
+/// Test PRBS's pulse-width sequence, as run_isotonic_session runs it.
 runtime::SequenceCommand prbs_command(const IsotonicConfig& config) {
-  const double Ts = config.Ts_s();
-  ident::PrbsOptions po;
-  po.samples = static_cast<int>(std::lround(config.prbs.duration_s / Ts)) + 1;
-  po.hold_samples = config.prbs.bit_samples;
-  po.mean = config.prbs.mean_us;
-  po.amplitude = config.prbs.amplitude_us;
-  po.period_samples = ((1 << config.prbs.register_bits) - 1) * config.prbs.bit_samples;
-  po.seed = static_cast<std::uint32_t>(config.seed % ((1u << config.prbs.register_bits) - 1u)) + 1u;
-  return runtime::SequenceCommand(ident::prbs(po), Ts);
+  return runtime::SequenceCommand(prbs_pulse_widths_us(config), config.Ts_s());
 }
 
 std::string construction_error(const std::string& devices, const char* expected_kind) {

@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include "control/rst.hpp"
-#include "ident/prbs.hpp"
 #include "runtime/loop_interfaces.hpp"
 #include "runtime/rst_command.hpp"
 #include "sessions/isotonic_design.hpp"
@@ -163,18 +162,10 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, const Isotonic
   report.config = &config;
 
   // 1. Test PRBS
-  const int N = static_cast<int>(std::lround(config.prbs.duration_s / Ts)) + 1;
-  ident::PrbsOptions po;
-  po.samples = N;
-  po.hold_samples = config.prbs.bit_samples;
-  po.mean = config.prbs.mean_us;
-  po.amplitude = config.prbs.amplitude_us;
-  po.period_samples = ((1 << config.prbs.register_bits) - 1) * config.prbs.bit_samples;
-  po.seed = static_cast<std::uint32_t>(config.seed % ((1u << config.prbs.register_bits) - 1u)) + 1u;
   log.line(fmt::format("[1/6] Test PRBS: {:.0f} s open loop, {:.0f} +- {:.0f} us, {} samples per bit, resistance {}",
                        config.prbs.duration_s, config.prbs.mean_us, config.prbs.amplitude_us, config.prbs.bit_samples,
                        config.prbs.resistance));
-  runtime::SequenceCommand prbs_command(ident::prbs(po), Ts);
+  runtime::SequenceCommand prbs_command(prbs_pulse_widths_us(config), Ts);
   report.prbs = rig.run_test("prbs", prbs_command, runtime::StepSchedule(0.0), runtime::StepSchedule(config.prbs.resistance),
                              config.prbs.duration_s);
   summary["prbs"] = loop_summary(report.prbs);
