@@ -13,6 +13,8 @@ option(FESCTL_WERROR "Treat warnings as errors" OFF)
 option(FESCTL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FESCTL_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(FESCTL_BUILD_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
+option(FESCTL_BUILD_TESTS "Build the unit and integration tests (needs GoogleTest)" ON)
+option(FESCTL_TSAN "Build with ThreadSanitizer (for the tests labelled 'threaded')" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -27,15 +29,19 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(Threads REQUIRED)
-find_package(GTest REQUIRED)
+if(FESCTL_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
 
 include(cmake/FesctlModule.cmake)
-add_subdirectory(tests)
-enable_testing()
+if(FESCTL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
 
 # Modules in dependency order (architecture.md); a module folder is picked up as soon as it
 # has a CMakeLists.txt, so work on one module never edits this file.
-set(FESCTL_MODULES config poly model ident design control ilc estimation stim devices plants simulation
+set(FESCTL_MODULES base config poly model ident design control ilc estimation stim devices plants simulation
     runtime report emulator sessions)
 foreach(module IN LISTS FESCTL_MODULES)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt")
@@ -44,6 +50,7 @@ foreach(module IN LISTS FESCTL_MODULES)
 endforeach()
 
 add_subdirectory(apps/fesctl)
+include(cmake/FesctlPackage.cmake)
 if(FESCTL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

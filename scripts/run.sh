@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh build
+FESCTL_TARGETS=fesctl scripts/build.sh build  # only what the main job needs
 out=${1:-runs/isotonic}
 build/apps/fesctl/fesctl session isotonic-cadence examples/isotonic_cadence.toml --out "$out"
 echo

@@ -1,1 +1,1 @@
-fesctl_module(NAME devices DEPS Threads::Threads fmt::fmt)
+fesctl_module(NAME devices DEPS fesctl::base Threads::Threads fmt::fmt TEST_LABELS unit threaded)

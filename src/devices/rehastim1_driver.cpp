@@ -1,4 +1,4 @@
-#include "devices/rehastim1_driver.hpp"
+#include "fesctl/devices/rehastim1_driver.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -11,8 +11,8 @@
 
 #include <fmt/format.h>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/realtime_thread.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/base/realtime_thread.hpp"
 
 namespace fesctl::devices {
 namespace {
@@ -49,7 +49,7 @@ Rehastim1Stimulator::Rehastim1Stimulator(const std::string& port, Rehastim1Optio
   if (wake_fd_ < 0) throw std::runtime_error("Rehastim1Stimulator: eventfd failed");
   diag_.low_latency = port_->low_latency_enabled();
   thread_ = std::thread([this] {
-    const bool rt = make_current_thread_realtime(options_.realtime_priority);
+    const bool rt = base::make_current_thread_realtime(options_.realtime_priority);
     {
       std::lock_guard lock(mutex_);
       diag_.realtime = rt;

@@ -1,4 +1,4 @@
-#include "devices/rehastim2_driver.hpp"
+#include "fesctl/devices/rehastim2_driver.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/realtime_thread.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/base/realtime_thread.hpp"
 
 namespace fesctl::devices {
 namespace {
@@ -83,7 +83,7 @@ Rehastim2Driver::Rehastim2Driver(const std::string& port, Rehastim2Options optio
   diag_.tx_gaps.limit_ms = options_.watchdog_period_ms;
   opened_at_ = Clock::now();
   thread_ = std::thread([this] {
-    const bool rt = make_current_thread_realtime(options_.realtime_priority);
+    const bool rt = base::make_current_thread_realtime(options_.realtime_priority);
     {
       std::lock_guard lock(mutex_);
       diag_.realtime = rt;

@@ -11,11 +11,11 @@
 #include <string>
 #include <thread>
 
-#include "devices/pi_mutex.hpp"
-#include "devices/realtime_thread.hpp"
-#include "emulator/pty_link.hpp"
-#include "emulator/rehastim1_device.hpp"
-#include "emulator/rehastim2_device.hpp"
+#include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/base/realtime_thread.hpp"
+#include "fesctl/emulator/pty_link.hpp"
+#include "fesctl/emulator/rehastim1_device.hpp"
+#include "fesctl/emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {
 
@@ -31,7 +31,7 @@ class EmulatorRunner {
       : link_(link_path), device_(std::move(device)), epoch_(epoch) {
     thread_ = std::thread([this] {
       // The real device is a microcontroller: keep the emulated one on time as well.
-      realtime_ = devices::make_current_thread_realtime(45);
+      realtime_ = base::make_current_thread_realtime(45);
       run();
     });
   }
@@ -80,7 +80,7 @@ class EmulatorRunner {
   PtyLink link_;
   Device device_;
   std::chrono::steady_clock::time_point epoch_;
-  devices::PiMutex mutex_;
+  base::PiMutex mutex_;
   std::atomic<bool> quit_{false};
   std::atomic<bool> realtime_{false};
   std::thread thread_;

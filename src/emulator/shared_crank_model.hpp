@@ -11,8 +11,8 @@
 // acts from the model's time -- an error of at most one runner iteration (~1 ms).
 #include <memory>
 
-#include "devices/pi_mutex.hpp"
-#include "emulator/crank_model.hpp"
+#include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 
@@ -31,7 +31,7 @@ class SharedCrankModel final : public CrankModel {
 
  private:
   std::unique_ptr<CrankModel> model_;
-  mutable devices::PiMutex mutex_;
+  mutable base::PiMutex mutex_;
 };
 
 }  // namespace fesctl::emulator

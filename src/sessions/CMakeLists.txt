@@ -1,14 +1,9 @@
-# Experiment procedures (the top of the module table): they may use every module below.
-file(GLOB session_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-if(session_sources)
-  set(session_deps PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt)
-  foreach(module IN LISTS FESCTL_MODULES)
-    if(module STREQUAL "sessions")
-      break()
-    endif()
-    if(TARGET fesctl_${module})
-      list(APPEND session_deps fesctl_${module})
-    endif()
-  endforeach()
-  fesctl_module(NAME sessions DEPS ${session_deps})
-endif()
+# Experiment procedures (the top of the module table). The library does not link the
+# emulator; only the tests that run a session through the emulated devices do.
+fesctl_module(NAME sessions
+              DEPS fesctl::config fesctl::model fesctl::ident fesctl::design fesctl::control
+                   fesctl::ilc fesctl::stim fesctl::devices fesctl::plants fesctl::simulation
+                   fesctl::runtime fesctl::report
+                   PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt
+              TEST_DEPS fesctl::emulator
+              TEST_LABELS integration)

@@ -8,7 +8,7 @@
 // std::condition_variable_any). lock()/unlock() allocate nothing.
 #include <pthread.h>
 
-namespace fesctl::devices {
+namespace fesctl::base {
 
 class PiMutex {
  public:
@@ -30,4 +30,4 @@ class PiMutex {
   pthread_mutex_t m_;
 };
 
-}  // namespace fesctl::devices
+}  // namespace fesctl::base

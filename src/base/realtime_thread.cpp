@@ -1,9 +1,9 @@
-#include "devices/realtime_thread.hpp"
+#include "fesctl/base/realtime_thread.hpp"
 
 #include <pthread.h>
 #include <sched.h>
 
-namespace fesctl::devices {
+namespace fesctl::base {
 
 bool make_current_thread_realtime(int priority) noexcept {
   if (priority <= 0) return false;
@@ -13,4 +13,4 @@ bool make_current_thread_realtime(int priority) noexcept {
   return pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
 }
 
-}  // namespace fesctl::devices
+}  // namespace fesctl::base
