@@ -27,3 +27,9 @@ foreach(case IN LISTS fesctl_layering_cases)
     set_tests_properties(layering.${module}.${header_name} PROPERTIES LABELS "unit;layering")
   endif()
 endforeach()
+
+# The module table of docs/architecture.md states the dependencies the build declares.
+add_test(NAME layering.architecture_doc_matches_build
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/module-deps.py --check
+                 ${PROJECT_SOURCE_DIR}/docs/architecture.md)
+set_tests_properties(layering.architecture_doc_matches_build PROPERTIES LABELS "unit;layering")
