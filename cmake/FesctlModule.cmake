@@ -1,8 +1,10 @@
-# fesctl_module(NAME <name> [DEPS <targets...>])
+# fesctl_module(NAME <name> [RECURSE] [DEPS <targets...>])
 #
 # Builds src/<name>/*.cpp (without *_test.cpp) into the library fesctl_<name>
 # (alias fesctl::<name>) and src/<name>/*_test.cpp into the test program
 # fesctl_<name>_tests, registered with CTest (one CTest case per GoogleTest case).
+# RECURSE: the sources of sub-folders (src/<name>/<part>/*.cpp, e.g. one folder per
+# device kind) go into the same library and test program.
 # Headers are included as "<name>/<file>.hpp" from src/.
 function(fesctl_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -21,9 +23,13 @@ function(fesctl_sanitize target)
 endfunction()
 
 function(fesctl_module)
-  cmake_parse_arguments(ARG "" "NAME" "DEPS" ${ARGN})
-  file(GLOB all_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-  file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+  cmake_parse_arguments(ARG "RECURSE" "NAME" "DEPS" ${ARGN})
+  set(glob GLOB)
+  if(ARG_RECURSE)
+    set(glob GLOB_RECURSE)
+  endif()
+  file(${glob} all_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+  file(${glob} test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
   set(lib_sources ${all_sources})
   if(test_sources)
     list(REMOVE_ITEM lib_sources ${test_sources})

@@ -1,9 +1,9 @@
 # libFuzzer harnesses, one per protocol decoder. Needs clang (scripts/fuzz.sh configures a
 # separate clang build). The codec sources are compiled straight into each harness so that
 # they carry the fuzzer's coverage instrumentation.
-set(codec_sources ${PROJECT_SOURCE_DIR}/src/devices/sm2_frame.cpp
-                  ${PROJECT_SOURCE_DIR}/src/devices/sm2_messages.cpp
-                  ${PROJECT_SOURCE_DIR}/src/devices/sm1_codec.cpp
+set(codec_sources ${PROJECT_SOURCE_DIR}/src/devices/rehastim2/sm2_frame.cpp
+                  ${PROJECT_SOURCE_DIR}/src/devices/rehastim2/sm2_messages.cpp
+                  ${PROJECT_SOURCE_DIR}/src/devices/rehastim1/sm1_codec.cpp
                   ${PROJECT_SOURCE_DIR}/src/devices/stimulator.cpp)
 foreach(harness sm2_stream sm2_message sm1_stream)
   add_executable(fuzz_${harness} ${harness}_fuzz.cpp ${codec_sources})

@@ -1,1 +1,1 @@
-fesctl_module(NAME devices DEPS Threads::Threads fmt::fmt)
+fesctl_module(NAME devices RECURSE DEPS fesctl::stim Threads::Threads fmt::fmt)

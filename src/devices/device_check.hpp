@@ -10,18 +10,37 @@
 #include <string>
 #include <vector>
 
+//
+// Every `--devices` spec a session accepts is accepted here (the same registry parses it);
+// each part with hardware behind it is tested on its own (a MOTOmed link: the
+// ScienceMode2 test on its port).
 #include "devices/gap_statistics.hpp"
-#include "devices/sm2_frame.hpp"
+#include "devices/rehastim2/sm2_frame.hpp"
 
 namespace fesctl::devices {
 
-struct DeviceCheckOptions {
-  std::string port;
-  int protocol = 2;      ///< 1 or 2
+struct DeviceSpec;
+
+/// How the self-test runs, whatever the device.
+struct DeviceCheckSettings {
   double idle_s = 0.0;   ///< after the handshake, stay idle (watchdogs only) this long
   double soak_s = 0.0;   ///< keep the zero-current list running this long
   int channel = 1;       ///< 1..8
   void validate() const;
+};
+
+/// The older form: one port and its protocol (`devices check --port P --protocol sm2`),
+/// the same as the spec "rehastim2:P" (sm1: "rehastim1:P").
+struct DeviceCheckOptions {
+  std::string port;
+  int protocol = 2;      ///< 1 or 2
+  double idle_s = 0.0;
+  double soak_s = 0.0;
+  int channel = 1;
+  void validate() const;
+  /// The equivalent --devices spec text; throws std::invalid_argument like validate().
+  std::string spec_text() const;
+  DeviceCheckSettings settings() const { return {idle_s, soak_s, channel}; }
 };
 
 struct DeviceCheckStep {
@@ -32,6 +51,9 @@ struct DeviceCheckStep {
 };
 
 struct DeviceCheckReport {
+  std::string part;              ///< the spec part tested (canonical text)
+  std::string port;              ///< its serial port (empty when it has none)
+  std::string protocol;          ///< "sm2", "sm1", or "none" (nothing to test)
   bool passed = false;
   std::vector<DeviceCheckStep> steps;
   int protocol_version = -1;     ///< SM2 Init data byte
@@ -51,5 +73,12 @@ struct DeviceCheckReport {
 /// Runs the self-test; never throws for device problems (they are reported as failed
 /// steps); throws std::invalid_argument for bad options.
 DeviceCheckReport run_device_check(const DeviceCheckOptions& options);
+
+/// The self-test of every part of a spec, in order (one report per part). Never throws for
+/// device problems; throws std::invalid_argument for bad settings.
+std::vector<DeviceCheckReport> run_device_check(const DeviceSpec& spec, const DeviceCheckSettings& settings);
+
+/// Sets r.passed from the steps and the fault (the kinds' self-tests end with it).
+void finish_report(DeviceCheckReport& r);
 
 }  // namespace fesctl::devices

@@ -1,5 +1,7 @@
 #include "devices/device_spec.hpp"
 
+#include "devices/rehastim2/sm2_link_options.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -26,10 +28,13 @@ TEST(DeviceSpec, ParsesTheThreeKindsAndOptions) {
   const DeviceSpec b = parse_device_spec("rehastim1:/tmp/pty,ack_timeout_ms=150");
   EXPECT_EQ(b.kind, DeviceKind::rehastim1);
   EXPECT_EQ(b.port, "/tmp/pty");
-  EXPECT_DOUBLE_EQ(b.rehastim1.ack_timeout_ms, 150.0);
+  EXPECT_DOUBLE_EQ(b.parts.at(0).number("ack_timeout_ms"), 150.0);
   const DeviceSpec c = parse_device_spec("rehastim2:/dev/ttyUSB1,watchdog_ms=150,trainer=arms");
-  EXPECT_DOUBLE_EQ(c.rehastim2.watchdog_period_ms, 150.0);
-  EXPECT_EQ(c.rehastim2.motomed_trainer, 1);
+  const Rehastim2Options link = sm2_link_settings(c.parts.at(0));
+  EXPECT_DOUBLE_EQ(link.watchdog_period_ms, 150.0);
+  EXPECT_EQ(link.motomed_trainer, 1);
+  // unset options read as the drivers' defaults
+  EXPECT_DOUBLE_EQ(link.ack_timeout_ms, Rehastim2Options{}.ack_timeout_ms);
 }
 
 TEST(DeviceSpec, ErrorsNameTheOffendingPart) {
@@ -48,8 +53,9 @@ TEST(DeviceSpec, JoinsARehaStimAndAMotomedWithPlus) {
   const DeviceSpec s = parse_device_spec("rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1");
   EXPECT_EQ(s.kind, DeviceKind::rehastim1);
   EXPECT_EQ(s.port, "/dev/ttyUSB0");
-  ASSERT_TRUE(s.motomed.has_value());
-  EXPECT_EQ(s.motomed->port, "/dev/ttyUSB1");
+  ASSERT_EQ(s.parts.size(), 2u);
+  EXPECT_EQ(s.parts[1].kind->name, DeviceKind::motomed);
+  EXPECT_EQ(s.parts[1].port, "/dev/ttyUSB1");
   EXPECT_TRUE(s.has_stimulator());
   EXPECT_TRUE(s.has_crank());
   EXPECT_EQ(to_string(s), "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1");
@@ -57,12 +63,13 @@ TEST(DeviceSpec, JoinsARehaStimAndAMotomedWithPlus) {
   // per-device options stay with their device
   const DeviceSpec o = parse_device_spec(
       "rehastim1:/dev/ttyUSB0,ack_timeout_ms=150+motomed:/dev/ttyUSB1,trainer=arms,watchdog_ms=120,ack_timeout_ms=80");
-  EXPECT_DOUBLE_EQ(o.rehastim1.ack_timeout_ms, 150.0);
-  ASSERT_TRUE(o.motomed.has_value());
-  EXPECT_EQ(o.motomed->rehastim2.motomed_trainer, 1);
-  EXPECT_DOUBLE_EQ(o.motomed->rehastim2.watchdog_period_ms, 120.0);
-  EXPECT_DOUBLE_EQ(o.motomed->rehastim2.ack_timeout_ms, 80.0);
-  EXPECT_DOUBLE_EQ(o.rehastim2.ack_timeout_ms, Rehastim2Options{}.ack_timeout_ms);  // not leaked across '+'
+  EXPECT_DOUBLE_EQ(o.parts.at(0).number("ack_timeout_ms"), 150.0);
+  ASSERT_EQ(o.parts.size(), 2u);
+  const Rehastim2Options link = sm2_link_settings(o.parts[1]);
+  EXPECT_EQ(link.motomed_trainer, 1);
+  EXPECT_DOUBLE_EQ(link.watchdog_period_ms, 120.0);
+  EXPECT_DOUBLE_EQ(link.ack_timeout_ms, 80.0);
+  EXPECT_EQ(o.parts[0].options.size(), 1u);  // not leaked across '+'
 
   // the plain kinds: which has what
   EXPECT_FALSE(parse_device_spec("rehastim1:/dev/x").has_crank());
@@ -71,14 +78,14 @@ TEST(DeviceSpec, JoinsARehaStimAndAMotomedWithPlus) {
   EXPECT_EQ(m.kind, DeviceKind::motomed);
   EXPECT_FALSE(m.has_stimulator());
   EXPECT_TRUE(m.has_crank());
-  EXPECT_EQ(m.rehastim2.motomed_trainer, 1);
+  EXPECT_EQ(sm2_link_settings(m.parts.at(0)).motomed_trainer, 1);
 }
 
 TEST(DeviceSpec, APlusInsideAPortPathStaysInThePath) {
   const DeviceSpec s = parse_device_spec("rehastim1:/dev/serial/by-id/usb-a+b_1+motomed:/dev/c+d");
   EXPECT_EQ(s.port, "/dev/serial/by-id/usb-a+b_1");
-  ASSERT_TRUE(s.motomed.has_value());
-  EXPECT_EQ(s.motomed->port, "/dev/c+d");
+  ASSERT_EQ(s.parts.size(), 2u);
+  EXPECT_EQ(s.parts[1].port, "/dev/c+d");
 }
 
 TEST(DeviceSpec, ToStringRoundTrips) {
@@ -92,15 +99,11 @@ TEST(DeviceSpec, ToStringRoundTrips) {
     EXPECT_EQ(to_string(b), to_string(a)) << t;
     EXPECT_EQ(b.kind, a.kind) << t;
     EXPECT_EQ(b.port, a.port) << t;
-    EXPECT_EQ(b.rehastim1.ack_timeout_ms, a.rehastim1.ack_timeout_ms) << t;
-    EXPECT_EQ(b.rehastim2.watchdog_period_ms, a.rehastim2.watchdog_period_ms) << t;
-    EXPECT_EQ(b.rehastim2.ack_timeout_ms, a.rehastim2.ack_timeout_ms) << t;
-    EXPECT_EQ(b.rehastim2.motomed_trainer, a.rehastim2.motomed_trainer) << t;
-    ASSERT_EQ(b.motomed.has_value(), a.motomed.has_value()) << t;
-    if (a.motomed) {
-      EXPECT_EQ(b.motomed->port, a.motomed->port) << t;
-      EXPECT_EQ(b.motomed->rehastim2.watchdog_period_ms, a.motomed->rehastim2.watchdog_period_ms) << t;
-      EXPECT_EQ(b.motomed->rehastim2.motomed_trainer, a.motomed->rehastim2.motomed_trainer) << t;
+    ASSERT_EQ(b.parts.size(), a.parts.size()) << t;
+    for (std::size_t i = 0; i < a.parts.size(); ++i) {
+      EXPECT_EQ(b.parts[i].kind, a.parts[i].kind) << t;
+      EXPECT_EQ(b.parts[i].port, a.parts[i].port) << t;
+      EXPECT_EQ(b.parts[i].options, a.parts[i].options) << t;
     }
   }
   // the written-out form of a non-default option (hand: 150 ms, arms)
@@ -112,16 +115,17 @@ TEST(DeviceSpec, CompositeErrorsNameTheOffendingPart) {
   const std::string own = error_of("rehastim2:/dev/a+motomed:/dev/b");
   EXPECT_NE(own.find("'rehastim2:/dev/a' brings its own MOTOmed"), std::string::npos) << own;
   const std::string second = error_of("rehastim1:/dev/a+rehastim1:/dev/b");
-  EXPECT_NE(second.find("must be the crank device motomed:PORT, not 'rehastim1:/dev/b'"), std::string::npos)
+  EXPECT_NE(second.find("'rehastim1:/dev/a' and 'rehastim1:/dev/b' are both stimulators"), std::string::npos)
       << second;
   const std::string order = error_of("motomed:/dev/b+rehastim1:/dev/a");
-  EXPECT_NE(order.find("must be the crank device"), std::string::npos) << order;
+  EXPECT_NE(order.find("'motomed:/dev/b' is not a stimulator; write the stimulator first"), std::string::npos)
+      << order;
   const std::string twice = error_of("motomed:/dev/b+motomed:/dev/c");
-  EXPECT_NE(twice.find("'motomed:/dev/b' is not a stimulator"), std::string::npos) << twice;
+  EXPECT_NE(twice.find("'motomed:/dev/b' is a crank device already"), std::string::npos) << twice;
   const std::string sim = error_of("sim+motomed:/dev/b");
   EXPECT_NE(sim.find("'sim' simulates its own crank"), std::string::npos) << sim;
   const std::string three = error_of("rehastim1:/a+motomed:/b+motomed:/c");
-  EXPECT_NE(three.find("3 parts"), std::string::npos) << three;
+  EXPECT_NE(three.find("drop '+motomed:/c'"), std::string::npos) << three;
   const std::string same = error_of("rehastim1:/dev/a+motomed:/dev/a");
   EXPECT_NE(same.find("both parts name the port '/dev/a'"), std::string::npos) << same;
   const std::string missing = error_of("rehastim1:/dev/a+motomed:");
@@ -134,6 +138,10 @@ TEST(DeviceSpec, CompositeErrorsNameTheOffendingPart) {
   EXPECT_NE(range.find("motomed:/dev/b,watchdog_ms=5000: Rehastim2Options: watchdog_period_ms = 5000"),
             std::string::npos)
       << range;
+  const std::string choice = error_of("motomed:/dev/b,trainer=feet");
+  EXPECT_NE(choice.find("trainer=feet (legs or arms)"), std::string::npos) << choice;
+  const std::string port = error_of("sim:/dev/x");
+  EXPECT_NE(port.find("'sim' takes no port"), std::string::npos) << port;
 }
 
 TEST(DeviceSpec, OpeningTheCompositeNamesTheMissingPort) {

@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "allocation_counter.hpp"
-#include "devices/rehastim1_driver.hpp"
-#include "devices/rehastim2_driver.hpp"
+#include "devices/rehastim1/rehastim1_driver.hpp"
+#include "devices/rehastim2/rehastim2_driver.hpp"
 #include "emulator/emulator_runner.hpp"
 #include "emulator/wait_for_test_support.hpp"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "devices/sm1_codec.hpp"
+#include "devices/rehastim1/sm1_codec.hpp"
 #include "emulator/crank_model.hpp"
 
 namespace fesctl::emulator {

@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "devices/gap_statistics.hpp"
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
+#include "devices/rehastim2/sm2_frame.hpp"
+#include "devices/rehastim2/sm2_messages.hpp"
 #include "emulator/crank_model.hpp"
 
 namespace fesctl::emulator {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
+#include "devices/rehastim2/sm2_frame.hpp"
+#include "devices/rehastim2/sm2_messages.hpp"
 #include "emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "devices/sm1_codec.hpp"
+#include "devices/rehastim1/sm1_codec.hpp"
 #include "emulator/emulator_runner.hpp"
 #include "emulator/rehastim1_device.hpp"
 #include "emulator/rehastim2_device.hpp"

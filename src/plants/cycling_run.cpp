@@ -91,7 +91,7 @@ CyclingRecord simulate_cycling(const VirtualSubject& subject, const CyclingRunOp
                   &r.resistance_Nms, &r.active_torque_Nm, &r.trainer_power_W}) {
     v->reserve(n);
   }
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
   std::size_t next_step = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * o.sample_period_s;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "stim/crank_angle.hpp"
+#include "stim/pulse.hpp"
 
 namespace fesctl::plants {
 namespace {
@@ -27,7 +28,7 @@ void fraction(const std::string& where, const char* field, double v) {
 
 void MuscleParameters::validate() const {
   const std::string where = "muscle '" + name + "'";
-  if (channel < 0 || channel >= devices::kMaxStimChannels) {
+  if (channel < 0 || channel >= stim::kMaxStimChannels) {
     fail(where, "channel", channel, "in 0..7");
   }
   non_negative(where, "max_torque_Nm", max_torque_Nm);
@@ -86,7 +87,7 @@ void CyclistParameters::validate() const {
   if (sensor_period_s < integration_step_s) {
     fail(where, "sensor_period_s", sensor_period_s, ">= integration_step_s");
   }
-  if (muscles.size() > static_cast<std::size_t>(devices::kMaxStimChannels)) {
+  if (muscles.size() > static_cast<std::size_t>(stim::kMaxStimChannels)) {
     fail(where, "muscles (count)", static_cast<double>(muscles.size()), "at most 8");
   }
   for (const MuscleParameters& m : muscles) m.validate();

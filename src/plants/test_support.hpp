@@ -26,7 +26,7 @@ inline Trace run_open_loop(const VirtualSubject& subject, int n, const std::func
   VirtualCyclist cyclist(subject.cyclist, seed);
   stim::StimulationPattern pattern(subject.pattern);
   cyclist.start(0.0, start_rpm);
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
   Trace tr;
   for (int k = 0; k < n; ++k) {
     if (hook) hook(k, cyclist);

@@ -44,16 +44,16 @@
 #include <string>
 #include <vector>
 
-#include "devices/stimulator.hpp"
 #include "plants/crank_encoder.hpp"
 #include "plants/cyclist_parameters.hpp"
 #include "plants/leg_dynamics_table.hpp"
 #include "plants/seeded_random.hpp"
+#include "stim/pulse.hpp"
 
 namespace fesctl::plants {
 
-using devices::ChannelPulse;
-using devices::kMaxStimChannels;
+using stim::ChannelPulse;
+using stim::kMaxStimChannels;
 
 struct CyclistState {
   double time_s = 0.0;

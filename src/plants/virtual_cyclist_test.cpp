@@ -117,7 +117,7 @@ TEST(VirtualCyclist, PropertyNoPulseAboveItsLimitIsEverApplied) {
   // Random commands, NaN and infinity included; the cyclist records what it received.
   VirtualCyclist cyclist(s.cyclist, 2);
   stim::StimulationPattern pattern(s.pattern);
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
   cyclist.start(0.0, 40.0);
   for (int k = 0; k < 4000; ++k) {
     double w = command(rng);
@@ -144,12 +144,12 @@ TEST(VirtualCyclist, ActivationFollowsDelayAndFirstOrderRise) {
   m.activation_time_constant_s = 0.08;
   m.fatigue_time_constant_s = 1e9;
   VirtualCyclist c(p, 1);
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
   pulses[0] = {100.0, 500.0};  // 50000 nC > saturation
   std::vector<double> a;
   for (int k = 0; k < 40; ++k) {  // 5 ms steps, a pulse every 10th
-    c.advance(0.005, k % 10 == 0 ? std::span<const devices::ChannelPulse>(pulses)
-                                 : std::span<const devices::ChannelPulse>());
+    c.advance(0.005, k % 10 == 0 ? std::span<const stim::ChannelPulse>(pulses)
+                                 : std::span<const stim::ChannelPulse>());
     a.push_back(c.activation(0));
   }
   EXPECT_EQ(a[10], 0.0);  // t = 55 ms < 60 ms
@@ -166,7 +166,7 @@ TEST(VirtualCyclist, RecruitmentHasThresholdAndSaturation) {
   const double thr = p.muscles[0].threshold_charge_nC, sat = p.muscles[0].saturation_charge_nC;
   auto activation_after = [&](double current_mA, double width_us) {
     VirtualCyclist c(p, 1);
-    std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+    std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
     pulses[0] = {current_mA, width_us};
     c.advance(0.02, pulses);
     return c.activation(0);
@@ -231,7 +231,7 @@ TEST(VirtualCyclist, AdvanceAllocatesNothing) {
   const VirtualSubject s = subject_preset("S1");
   VirtualCyclist c(s.cyclist, 1);
   stim::StimulationPattern pattern(s.pattern);
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
   c.start(0.0, 50.0);
   fesctl::testing::AllocationCounter counter;
   for (int k = 0; k < 200; ++k) {

@@ -18,10 +18,10 @@ TEST(ChannelLimits, ClampRemovesInvalidAndExcessiveValues) {
   EXPECT_EQ(clamp_pulse({nan, nan}, limits).pulse_width_us, 0.0);
   EXPECT_EQ(clamp_pulse({-5.0, -1.0}, limits).pulse_width_us, 0.0);
   EXPECT_EQ(clamp_pulse({50.0, std::numeric_limits<double>::infinity()}, limits).pulse_width_us, 400.0);
-  const ChannelPulse inside = clamp_pulse({50.0, 250.0, devices::PulseMode::doublet}, limits);
+  const ChannelPulse inside = clamp_pulse({50.0, 250.0, PulseMode::doublet}, limits);
   EXPECT_EQ(inside.current_mA, 50.0);
   EXPECT_EQ(inside.pulse_width_us, 250.0);
-  EXPECT_EQ(inside.mode, devices::PulseMode::doublet);
+  EXPECT_EQ(inside.mode, PulseMode::doublet);
 }
 
 TEST(ChannelLimits, PropertyClampedPulsesAreAlwaysWithinLimits) {

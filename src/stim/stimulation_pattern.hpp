@@ -34,13 +34,10 @@
 #include <string>
 #include <vector>
 
-#include "devices/stimulator.hpp"
 #include "stim/channel_limits.hpp"
+#include "stim/pulse.hpp"
 
 namespace fesctl::stim {
-
-using devices::kMaxStimChannels;
-using devices::PulseMode;
 
 enum class MuscleGroup : std::uint8_t { quadriceps = 0, hamstrings = 1, gluteus = 2, other = 3 };
 enum class Side : std::uint8_t { right = 0, left = 1 };

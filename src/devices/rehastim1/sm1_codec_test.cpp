@@ -11,7 +11,7 @@
 
 #include "allocation_counter.hpp"
 #include "devices/channel_list_timing.hpp"
-#include "devices/sm1_codec.hpp"
+#include "devices/rehastim1/sm1_codec.hpp"
 
 namespace fesctl::devices::sm1 {
 namespace {

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <variant>
 
-#include "devices/sm2_frame.hpp"
+#include "devices/rehastim2/sm2_frame.hpp"
 #include "devices/stimulator.hpp"
 
 namespace fesctl::devices::sm2 {

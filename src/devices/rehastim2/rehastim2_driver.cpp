@@ -1,4 +1,4 @@
-#include "devices/rehastim2_driver.hpp"
+#include "devices/rehastim2/rehastim2_driver.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>

@@ -31,8 +31,8 @@
 #include "devices/gap_statistics.hpp"
 #include "devices/pi_mutex.hpp"
 #include "devices/serial_port.hpp"
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
+#include "devices/rehastim2/sm2_frame.hpp"
+#include "devices/rehastim2/sm2_messages.hpp"
 #include "devices/stimulator.hpp"
 
 namespace fesctl::devices {

@@ -1,4 +1,4 @@
-#include "devices/rehastim1_driver.hpp"
+#include "devices/rehastim1/rehastim1_driver.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>

@@ -23,7 +23,7 @@
 #include "devices/gap_statistics.hpp"
 #include "devices/pi_mutex.hpp"
 #include "devices/serial_port.hpp"
-#include "devices/sm1_codec.hpp"
+#include "devices/rehastim1/sm1_codec.hpp"
 #include "devices/stimulator.hpp"
 
 namespace fesctl::devices {
