@@ -1,6 +1,9 @@
 // fesctl devices check: the safe self-test of a ScienceMode stimulator (no current is ever
-// delivered): handshake, mode queries, a zero-current channel list init/update/stop.
+// delivered): handshake, mode queries, a zero-current channel list init/update/stop, for
+// every part of a --devices spec (the same grammar as the sessions'; --port/--protocol
+// is the older spelling of rehastim2:PORT / rehastim1:PORT).
 // fesctl devices spec: parses a --devices specification (what a session would open).
+// fesctl devices kinds: the registered device kinds and their options.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -10,6 +13,7 @@
 
 #include "command_registry.hpp"
 #include "devices/device_check.hpp"
+#include "devices/device_registry.hpp"
 #include "devices/device_spec.hpp"
 
 namespace {
@@ -27,14 +31,15 @@ nlohmann::json gaps_json(const GapStatistics& g) {
           {"over_limit", g.over_limit}};
 }
 
-nlohmann::json report_json(const DeviceCheckOptions& o, const DeviceCheckReport& r) {
+nlohmann::json report_json(const DeviceCheckReport& r) {
   nlohmann::json steps = nlohmann::json::array();
   for (const auto& s : r.steps) {
     steps.push_back({{"step", s.name}, {"ok", s.ok}, {"detail", s.detail}, {"elapsed_ms", s.elapsed_ms}});
   }
   const auto& d = r.decoder;
-  return {{"port", o.port},
-          {"protocol", fmt::format("sm{}", o.protocol)},
+  return {{"part", r.part},
+          {"port", r.port},
+          {"protocol", r.protocol},
           {"passed", r.passed},
           {"steps", steps},
           {"protocol_version", r.protocol_version},
@@ -60,9 +65,8 @@ nlohmann::json report_json(const DeviceCheckOptions& o, const DeviceCheckReport&
           {"fault", r.fault}};
 }
 
-void print_text(const DeviceCheckOptions& o, const DeviceCheckReport& r) {
-  std::cout << fmt::format("devices check {} (sm{}): {}\n", o.port, o.protocol,
-                           r.passed ? "PASSED" : "FAILED");
+void print_text(const DeviceCheckReport& r) {
+  std::cout << fmt::format("devices check {} ({}): {}\n", r.part, r.protocol, r.passed ? "PASSED" : "FAILED");
   for (const auto& s : r.steps) {
     std::cout << fmt::format("  [{}] {:<44} {:8.1f} ms  {}\n", s.ok ? " ok " : "FAIL", s.name,
                              s.elapsed_ms, s.detail);
@@ -80,6 +84,25 @@ void print_text(const DeviceCheckOptions& o, const DeviceCheckReport& r) {
   if (!r.fault.empty()) std::cout << "  fault: " << r.fault << "\n";
 }
 
+nlohmann::json kinds_json() {
+  nlohmann::json kinds = nlohmann::json::array();
+  for (const auto& k : fesctl::devices::device_registry().kinds()) {
+    nlohmann::json options = nlohmann::json::array();
+    for (const auto& o : k->options) {
+      options.push_back({{"key", o.key}, {"help", o.help}, {"default", o.default_value}, {"choices", o.choices}});
+    }
+    kinds.push_back({{"name", k->name},
+                     {"summary", k->summary},
+                     {"example", k->example},
+                     {"takes_port", k->takes_port},
+                     {"stimulator", k->brings_stimulator},
+                     {"crank", k->brings_crank},
+                     {"self_test", static_cast<bool>(k->self_test)},
+                     {"options", options}});
+  }
+  return kinds;
+}
+
 fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   auto* devices = root.add_subcommand("devices", "ScienceMode stimulators and the MOTOmed");
   devices->require_subcommand(1);
@@ -87,11 +110,16 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   auto* check = devices->add_subcommand(
       "check", "Safe self-test: handshake, mode query, zero-current channel list init/update/stop");
   auto o = std::make_shared<DeviceCheckOptions>();
+  auto spec_text = std::make_shared<std::string>();
   auto protocol = std::make_shared<std::string>("sm2");
   auto json = std::make_shared<bool>(false);
-  check->add_option("--port", o->port, "Serial port (e.g. /dev/ttyUSB0 or an emulator link)")
-      ->required();
-  check->add_option("--protocol", *protocol, "sm2 (RehaStim2) or sm1 (RehaStim)")
+  auto* devices_opt = check->add_option("--devices", *spec_text,
+                                        "What to test, as a session's --devices (fesctl devices kinds)");
+  auto* port_opt = check->add_option("--port", o->port,
+                                     "Serial port (e.g. /dev/ttyUSB0 or an emulator link): --devices "
+                                     "rehastim2:PORT, or rehastim1:PORT with --protocol sm1");
+  port_opt->excludes(devices_opt);
+  check->add_option("--protocol", *protocol, "With --port: sm2 (RehaStim2) or sm1 (RehaStim)")
       ->capture_default_str();
   check->add_option("--channel", o->channel, "Channel used for the zero-current list (1..8)")
       ->capture_default_str();
@@ -100,46 +128,70 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   check->add_option("--soak-s", o->soak_s, "Keep the zero-current list running, s")
       ->capture_default_str();
   check->add_flag("--json", *json, "Machine-readable report");
-  check->callback([o, protocol, json] {
-    if (*protocol == "sm2") {
-      o->protocol = 2;
-    } else if (*protocol == "sm1") {
-      o->protocol = 1;
-    } else {
-      throw std::invalid_argument("--protocol " + *protocol + ": expected sm1 or sm2");
+  check->callback([o, spec_text, protocol, json] {
+    if (spec_text->empty()) {
+      if (o->port.empty()) throw std::invalid_argument("devices check: give --devices SPEC (or --port PORT)");
+      if (*protocol == "sm2") {
+        o->protocol = 2;
+      } else if (*protocol == "sm1") {
+        o->protocol = 1;
+      } else {
+        throw std::invalid_argument("--protocol " + *protocol + ": expected sm1 or sm2");
+      }
+      *spec_text = o->spec_text();
     }
-    const DeviceCheckReport r = fesctl::devices::run_device_check(*o);
+    const fesctl::devices::DeviceSpec spec = fesctl::devices::parse_device_spec(*spec_text);
+    const std::vector<DeviceCheckReport> reports = fesctl::devices::run_device_check(spec, o->settings());
+    bool passed = !reports.empty();
+    for (const DeviceCheckReport& r : reports) passed = passed && r.passed;
     if (*json) {
-      std::cout << report_json(*o, r).dump(2) << "\n";
+      // one part: the report itself (the layout of the --port form); more: one per part
+      nlohmann::json j;
+      if (reports.size() == 1) {
+        j = report_json(reports.front());
+      } else {
+        j = {{"passed", passed}, {"parts", nlohmann::json::array()}};
+        for (const DeviceCheckReport& r : reports) j["parts"].push_back(report_json(r));
+      }
+      j["devices"] = to_string(spec);
+      std::cout << j.dump(2) << "\n";
     } else {
-      print_text(*o, r);
+      for (const DeviceCheckReport& r : reports) print_text(r);
     }
-    fesctl::app::set_exit_code(r.passed ? 0 : 2);
+    fesctl::app::set_exit_code(passed ? 0 : 2);
   });
 
   auto* spec = devices->add_subcommand("spec", "Parse a --devices specification");
   auto text = std::make_shared<std::string>();
   spec->add_option("SPEC", *text,
                    "sim | rehastim2:PORT[,opt=v] | rehastim1:PORT[,opt=v][+motomed:PORT[,opt=v]] | "
-                   "motomed:PORT[,opt=v]")
+                   "motomed:PORT[,opt=v] (all kinds: fesctl devices kinds)")
       ->required();
   spec->callback([text] {
-    using fesctl::devices::DeviceKind;
     const fesctl::devices::DeviceSpec s = fesctl::devices::parse_device_spec(*text);
-    const auto sm2 = [](const fesctl::devices::Rehastim2Options& link) {
-      return fmt::format("watchdog {} ms, ack timeout {} ms", link.watchdog_period_ms, link.ack_timeout_ms);
-    };
     std::string details;
-    if (s.kind == DeviceKind::rehastim1) {
-      details = fmt::format("RehaStim ack timeout {} ms", s.rehastim1.ack_timeout_ms);
-      if (s.motomed) {
-        details += fmt::format("; MOTOmed link {}, trainer {}", sm2(s.motomed->rehastim2),
-                               s.motomed->rehastim2.motomed_trainer == 1 ? "arms" : "legs");
-      }
-    } else {
-      details = sm2(s.rehastim2);
+    for (const auto& part : s.parts) {
+      if (!details.empty()) details += "; ";
+      details += part.kind->describe ? part.kind->describe(part) : part.kind->summary;
     }
     std::cout << fmt::format("{} ({})\n", to_string(s), details);
+  });
+
+  auto* kinds = devices->add_subcommand("kinds", "The device kinds --devices accepts, with their options");
+  auto kinds_as_json = std::make_shared<bool>(false);
+  kinds->add_flag("--json", *kinds_as_json, "Machine-readable list");
+  kinds->callback([kinds_as_json] {
+    if (*kinds_as_json) {
+      std::cout << kinds_json().dump(2) << "\n";
+      return;
+    }
+    for (const auto& k : fesctl::devices::device_registry().kinds()) {
+      std::cout << fmt::format("{:<20} {}\n", k->takes_port ? k->name + ":PORT" : k->name, k->summary);
+      for (const auto& opt : k->options) {
+        std::cout << fmt::format("    ,{}=  {} (default {})\n", opt.key, opt.help, opt.default_value);
+      }
+      std::cout << fmt::format("    e.g. {}\n", k->example);
+    }
   });
 }};
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "emulator/emulated_device_kinds.hpp"
 #include "emulator/emulator_runner.hpp"
 #include "emulator/shared_crank_model.hpp"
 
@@ -204,6 +205,13 @@ void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
                   "preset (S1, S2)")
       ->capture_default_str();
 }
+
+// The emulated kinds of --devices (emulated-rehastim2, emulated-rehastim1) for every
+// command of the program; this file is compiled into the program, so the object is kept.
+[[maybe_unused]] const bool emulated_device_kinds_added = [] {
+  fesctl::emulator::add_emulated_device_kinds(fesctl::devices::device_registry());
+  return true;
+}();
 
 fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
   auto* emulate = root.add_subcommand("emulate", "Byte-exact emulated devices on a pseudo-terminal");

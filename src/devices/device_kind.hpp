@@ -50,10 +50,21 @@ struct HardwareDevices {
   /// The RehaStim2 driver when a part runs one: stimulator + MOTOmed (rehastim2), or the
   /// MOTOmed link only (motomed, rehastim1+motomed), whose stimulator nobody starts.
   std::shared_ptr<Rehastim2Driver> rehastim2;
-  /// Whatever the devices need alive as long as they are used (an emulated device the
-  /// drivers talk to); released after the devices above.
-  std::vector<std::shared_ptr<void>> keep_alive;
 };
+
+/// `device`, also keeping `needed` alive until the device is gone (an emulated device the
+/// driver talks to): callers keep only the interface pointers they use, so what a device
+/// needs must travel with each of them. `needed` is released after `device`.
+template <class T>
+std::shared_ptr<T> keeping_alive(std::shared_ptr<T> device, std::shared_ptr<void> needed) {
+  struct Both {
+    std::shared_ptr<void> needed;  // declared first: destroyed last
+    std::shared_ptr<T> device;
+  };
+  auto both = std::make_shared<Both>(Both{std::move(needed), std::move(device)});
+  T* raw = both->device.get();
+  return std::shared_ptr<T>(std::move(both), raw);
+}
 
 struct DeviceKindInfo {
   std::string name;     ///< the word before ':' ("rehastim2") or the whole part ("sim")
