@@ -16,9 +16,9 @@
 #include <string>
 
 #include "command_registry.hpp"
-#include "emulator/emulated_device_kinds.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
+#include "fesctl/emulator/emulated_device_kinds.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <thread>
 
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices::check_steps {
 

@@ -1,11 +1,11 @@
-#include "devices/device_check.hpp"
+#include "fesctl/devices/device_check.hpp"
 
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "devices/device_kind.hpp"
-#include "devices/device_spec.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/device_spec.hpp"
 
 namespace fesctl::devices {
 namespace {

@@ -14,8 +14,8 @@
 // Every `--devices` spec a session accepts is accepted here (the same registry parses it);
 // each part with hardware behind it is tested on its own (a MOTOmed link: the
 // ScienceMode2 test on its port).
-#include "devices/gap_statistics.hpp"
-#include "devices/rehastim2/sm2_frame.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
 
 namespace fesctl::devices {
 

@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "devices/device_check.hpp"
-#include "devices/ergometer.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/device_check.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
 

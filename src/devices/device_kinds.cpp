@@ -2,7 +2,7 @@
 // is its folder plus one line in each list below (CONTRIBUTING.md, "Adding a device kind").
 // An explicit list, not static registrars: the linker would drop an unreferenced kind's
 // object file from the static library, registrar and all.
-#include "devices/device_registry.hpp"
+#include "fesctl/devices/device_registry.hpp"
 
 namespace fesctl::devices {
 

@@ -1,4 +1,4 @@
-#include "devices/device_registry.hpp"
+#include "fesctl/devices/device_registry.hpp"
 
 #include <cctype>
 #include <stdexcept>

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "devices/device_kind.hpp"
-#include "devices/device_spec.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/device_spec.hpp"
 
 namespace fesctl::devices {
 

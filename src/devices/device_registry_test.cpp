@@ -1,4 +1,4 @@
-#include "devices/device_registry.hpp"
+#include "fesctl/devices/device_registry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "devices/device_check.hpp"
+#include "fesctl/devices/device_check.hpp"
 
 namespace fesctl::devices {
 namespace {

@@ -1,10 +1,10 @@
-#include "devices/device_spec.hpp"
+#include "fesctl/devices/device_spec.hpp"
 
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "devices/device_registry.hpp"
+#include "fesctl/devices/device_registry.hpp"
 
 namespace fesctl::devices {
 

@@ -28,13 +28,13 @@
 #include <string_view>
 #include <vector>
 
-#include "devices/device_kind.hpp"
-#include "devices/ergometer.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/ergometer.hpp"
 // The drivers' types stay visible to the callers of open_devices (HardwareDevices::rehastim2,
 // kMotomedMaxSpeed_rpm).
-#include "devices/rehastim1/rehastim1_driver.hpp"
-#include "devices/rehastim2/rehastim2_driver.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/rehastim1/rehastim1_driver.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_driver.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
 

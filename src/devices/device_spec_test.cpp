@@ -1,6 +1,6 @@
-#include "devices/device_spec.hpp"
+#include "fesctl/devices/device_spec.hpp"
 
-#include "devices/rehastim2/sm2_link_options.hpp"
+#include "fesctl/devices/rehastim2/sm2_link_options.hpp"
 
 #include <gtest/gtest.h>
 

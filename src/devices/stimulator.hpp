@@ -10,7 +10,7 @@
 #include <span>
 #include <string_view>
 
-#include "stim/pulse.hpp"
+#include "fesctl/stim/pulse.hpp"
 
 namespace fesctl::devices {
 

@@ -1,4 +1,4 @@
-#include "emulator/emulated_device_kinds.hpp"
+#include "fesctl/emulator/emulated_device_kinds.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -8,12 +8,12 @@
 
 #include <fmt/format.h>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/motomed/motomed_link_ergometer.hpp"
-#include "devices/rehastim1/rehastim1_check.hpp"
-#include "devices/rehastim2/rehastim2_check.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/devices/motomed/motomed_link_ergometer.hpp"
+#include "fesctl/devices/rehastim1/rehastim1_check.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_check.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
 
 namespace fesctl::emulator {
 namespace {

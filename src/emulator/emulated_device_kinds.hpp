@@ -11,7 +11,7 @@
 //
 // Registered by the program (apps/fesctl/cmd_emulate.cpp) and by tests: call
 // add_emulated_device_kinds() once, before specs are parsed.
-#include "devices/device_registry.hpp"
+#include "fesctl/devices/device_registry.hpp"
 
 namespace fesctl::emulator {
 

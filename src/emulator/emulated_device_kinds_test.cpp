@@ -1,16 +1,16 @@
 // The emulated kinds of `--devices` end to end: the registry parses and opens them like
 // hardware specs, the real drivers talk to the in-process emulators, and `devices check`
 // passes on them without delivering current.
-#include "emulator/emulated_device_kinds.hpp"
+#include "fesctl/emulator/emulated_device_kinds.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "devices/device_check.hpp"
-#include "devices/device_spec.hpp"
-#include "emulator/wait_for_test_support.hpp"
+#include "fesctl/devices/device_check.hpp"
+#include "fesctl/devices/device_spec.hpp"
+#include "fesctl/emulator/wait_for_test_support.hpp"
 
 namespace fesctl::emulator {
 namespace {

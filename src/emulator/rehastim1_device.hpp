@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "devices/rehastim1/sm1_codec.hpp"
-#include "emulator/crank_model.hpp"
+#include "fesctl/devices/rehastim1/sm1_codec.hpp"
+#include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "devices/rehastim2/sm2_frame.hpp"
-#include "devices/rehastim2/sm2_messages.hpp"
-#include "emulator/rehastim2_device.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
+#include "fesctl/devices/rehastim2/sm2_messages.hpp"
+#include "fesctl/emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {
 namespace {

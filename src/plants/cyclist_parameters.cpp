@@ -1,11 +1,11 @@
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "stim/crank_angle.hpp"
-#include "stim/pulse.hpp"
+#include "fesctl/stim/crank_angle.hpp"
+#include "fesctl/stim/pulse.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -34,8 +34,8 @@
 #include <string>
 #include <vector>
 
-#include "stim/channel_limits.hpp"
-#include "stim/pulse.hpp"
+#include "fesctl/stim/channel_limits.hpp"
+#include "fesctl/stim/pulse.hpp"
 
 namespace fesctl::stim {
 

@@ -3,10 +3,10 @@
 // stimulator); joined to a RehaStim it is the session's crank.
 #include <memory>
 
-#include "devices/device_kind.hpp"
-#include "devices/motomed/motomed_link_ergometer.hpp"
-#include "devices/rehastim2/rehastim2_check.hpp"
-#include "devices/rehastim2/sm2_link_options.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/motomed/motomed_link_ergometer.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_check.hpp"
+#include "fesctl/devices/rehastim2/sm2_link_options.hpp"
 
 namespace fesctl::devices {
 

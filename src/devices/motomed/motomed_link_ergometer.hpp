@@ -4,8 +4,8 @@
 // UnknownCommand) must stop the session, since nobody looks at that stimulator's status.
 #include <memory>
 
-#include "devices/ergometer.hpp"
-#include "devices/rehastim2/rehastim2_driver.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_driver.hpp"
 
 namespace fesctl::devices {
 

@@ -3,8 +3,8 @@
 // channel-list init, zero-current updates, stop, each acknowledged.
 #include <string>
 
-#include "devices/device_check.hpp"
-#include "devices/rehastim1/rehastim1_driver.hpp"
+#include "fesctl/devices/device_check.hpp"
+#include "fesctl/devices/rehastim1/rehastim1_driver.hpp"
 
 namespace fesctl::devices {
 

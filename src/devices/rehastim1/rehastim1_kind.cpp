@@ -4,10 +4,10 @@
 
 #include <fmt/format.h>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/device_kind.hpp"
-#include "devices/rehastim1/rehastim1_check.hpp"
-#include "devices/rehastim1/rehastim1_driver.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/rehastim1/rehastim1_check.hpp"
+#include "fesctl/devices/rehastim1/rehastim1_driver.hpp"
 
 namespace fesctl::devices {
 namespace {

@@ -1,4 +1,4 @@
-#include "devices/rehastim1/sm1_codec.hpp"
+#include "fesctl/devices/rehastim1/sm1_codec.hpp"
 
 namespace fesctl::devices::sm1 {
 namespace {

@@ -1,4 +1,4 @@
-#include "devices/rehastim2/rehastim2_check.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_check.hpp"
 
 #include <chrono>
 #include <memory>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "devices/check_steps.hpp"
+#include "fesctl/devices/check_steps.hpp"
 
 namespace fesctl::devices {
 namespace {

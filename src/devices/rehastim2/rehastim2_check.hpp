@@ -4,8 +4,8 @@
 // test of a MOTOmed link: it is the same RehaStim2 link.
 #include <string>
 
-#include "devices/device_check.hpp"
-#include "devices/rehastim2/rehastim2_driver.hpp"
+#include "fesctl/devices/device_check.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_driver.hpp"
 
 namespace fesctl::devices {
 

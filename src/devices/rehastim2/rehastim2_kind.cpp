@@ -1,11 +1,11 @@
 // The rehastim2 kind: a RehaStim2 (ScienceMode2) and the MOTOmed on the same link.
 #include <memory>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/device_kind.hpp"
-#include "devices/rehastim2/rehastim2_check.hpp"
-#include "devices/rehastim2/rehastim2_driver.hpp"
-#include "devices/rehastim2/sm2_link_options.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_check.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_driver.hpp"
+#include "fesctl/devices/rehastim2/sm2_link_options.hpp"
 
 namespace fesctl::devices {
 

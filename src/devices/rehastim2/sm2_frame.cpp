@@ -1,4 +1,4 @@
-#include "devices/rehastim2/sm2_frame.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
 
 namespace fesctl::devices::sm2 {
 namespace {

@@ -1,4 +1,4 @@
-#include "devices/rehastim2/sm2_link_options.hpp"
+#include "fesctl/devices/rehastim2/sm2_link_options.hpp"
 
 #include <fmt/format.h>
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "devices/device_kind.hpp"
-#include "devices/rehastim2/rehastim2_driver.hpp"
+#include "fesctl/devices/device_kind.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_driver.hpp"
 
 namespace fesctl::devices {
 

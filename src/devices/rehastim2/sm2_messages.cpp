@@ -1,4 +1,4 @@
-#include "devices/rehastim2/sm2_messages.hpp"
+#include "fesctl/devices/rehastim2/sm2_messages.hpp"
 
 namespace fesctl::devices::sm2 {
 namespace {

@@ -2,7 +2,7 @@
 // live in simulation/ (above devices/), so the caller builds them (the session rig, from
 // its subject and seed); the registry knows the word, what it brings, and that it has no
 // hardware to test.
-#include "devices/device_kind.hpp"
+#include "fesctl/devices/device_kind.hpp"
 
 namespace fesctl::devices {
 
