@@ -1,1 +1,1 @@
-fesctl_module(NAME devices DEPS fesctl::base Threads::Threads fmt::fmt TEST_LABELS unit threaded)
+fesctl_module(NAME devices RECURSE DEPS fesctl::base fesctl::stim Threads::Threads fmt::fmt TEST_LABELS unit threaded)

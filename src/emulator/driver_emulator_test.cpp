@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "allocation_counter.hpp"
-#include "fesctl/devices/rehastim1_driver.hpp"
-#include "fesctl/devices/rehastim2_driver.hpp"
+#include "fesctl/devices/rehastim1/rehastim1_driver.hpp"
+#include "fesctl/devices/rehastim2/rehastim2_driver.hpp"
 #include "fesctl/emulator/emulator_runner.hpp"
 #include "fesctl/emulator/wait_for_test_support.hpp"
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/devices/rehastim1/sm1_codec.hpp"
 #include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {

@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "fesctl/devices/gap_statistics.hpp"
-#include "fesctl/devices/sm2_frame.hpp"
-#include "fesctl/devices/sm2_messages.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
+#include "fesctl/devices/rehastim2/sm2_messages.hpp"
 #include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fesctl/devices/sm2_frame.hpp"
-#include "fesctl/devices/sm2_messages.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
+#include "fesctl/devices/rehastim2/sm2_messages.hpp"
 #include "fesctl/emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {

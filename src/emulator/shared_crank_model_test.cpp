@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/devices/rehastim1/sm1_codec.hpp"
 #include "fesctl/emulator/emulator_runner.hpp"
 #include "fesctl/emulator/rehastim1_device.hpp"
 #include "fesctl/emulator/rehastim2_device.hpp"

@@ -44,16 +44,16 @@
 #include <string>
 #include <vector>
 
-#include "fesctl/devices/stimulator.hpp"
 #include "fesctl/plants/crank_encoder.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
 #include "fesctl/plants/leg_dynamics_table.hpp"
 #include "fesctl/plants/seeded_random.hpp"
+#include "fesctl/stim/pulse.hpp"
 
 namespace fesctl::plants {
 
-using devices::ChannelPulse;
-using devices::kMaxStimChannels;
+using stim::ChannelPulse;
+using stim::kMaxStimChannels;
 
 struct CyclistState {
   double time_s = 0.0;

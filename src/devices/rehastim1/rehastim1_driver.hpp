@@ -23,7 +23,7 @@
 #include "fesctl/devices/gap_statistics.hpp"
 #include "fesctl/base/pi_mutex.hpp"
 #include "fesctl/devices/serial_port.hpp"
-#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/devices/rehastim1/sm1_codec.hpp"
 #include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {

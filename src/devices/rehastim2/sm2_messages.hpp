@@ -15,7 +15,7 @@
 #include <string_view>
 #include <variant>
 
-#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
 #include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices::sm2 {

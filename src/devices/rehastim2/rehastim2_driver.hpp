@@ -31,8 +31,8 @@
 #include "fesctl/devices/gap_statistics.hpp"
 #include "fesctl/base/pi_mutex.hpp"
 #include "fesctl/devices/serial_port.hpp"
-#include "fesctl/devices/sm2_frame.hpp"
-#include "fesctl/devices/sm2_messages.hpp"
+#include "fesctl/devices/rehastim2/sm2_frame.hpp"
+#include "fesctl/devices/rehastim2/sm2_messages.hpp"
 #include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
