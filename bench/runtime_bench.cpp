@@ -79,7 +79,7 @@ void BM_CadenceLoopTick(benchmark::State& state) {
   control::Rst rst(cadence_like_rst());
   runtime::RstCommand cmd(rst);
   const runtime::StepSchedule ref(50.0, {{1e6, 60.0}}), res(1.0);
-  runtime::TestProgram test{cmd, ref, res, 1e12};
+  runtime::TrialProgram test{cmd, ref, res, 1e12};
   runtime::SafetySupervisor sup{runtime::SafetyLimits{}};
   runtime::RecorderOptions ro;
   ro.csv_path = (std::filesystem::temp_directory_path() / "fesctl_bench_loop.csv").string();

@@ -1,7 +1,9 @@
-// fesctl session isotonic-cadence: the isotonic cadence-control session (seed 000 §3-4,
-// thesis §6.3) on simulated or real devices.
+// fesctl session <name> FILE --out DIR [--devices SPEC] [--seed K] [--json] [--quiet]
+// [--no-plots]: every registered session (src/sessions/session_registry.cpp) with the
+// shared options and exit codes, and `fesctl session list [--json]`.
 #include <atomic>
 #include <csignal>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,19 +12,20 @@
 
 #include "command_registry.hpp"
 #include "session_command.hpp"
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_session.hpp"
+#include "sessions/common/session_definition.hpp"
 
 namespace {
 
-// Ctrl-C / SIGTERM: stop stimulation at the next loop tick, start no further test, still
+using fesctl::sessions::SessionDefinition;
+
+// Ctrl-C / SIGTERM: stop stimulation at the next loop tick, start no further trial, still
 // write summary and report. A signal handler can reach nothing but a global lock-free
 // atomic, hence the one global of the program.
 std::atomic<bool> g_operator_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void on_stop_signal(int) { g_operator_stop.store(true); }
 
-struct IsotonicArgs {
+struct SharedArgs {
   std::string config_path;
   std::string out_dir;
   std::string devices = "sim";
@@ -32,60 +35,69 @@ struct IsotonicArgs {
   bool no_plots = false;
 };
 
-void run_isotonic(const IsotonicArgs& a) {
-  fesctl::sessions::IsotonicConfig config = fesctl::sessions::load_isotonic_config(a.config_path);
-  fesctl::sessions::IsotonicSessionOptions o;
-  o.out_dir = a.out_dir;
-  o.devices = a.devices;
-  if (a.seed >= 0) o.seed = static_cast<std::uint64_t>(a.seed);
-  o.progress = (a.quiet || a.json) ? nullptr : &std::cout;
-  o.plots = !a.no_plots;
-  o.stop_flag = &g_operator_stop;
+void run_session(const SessionDefinition& session, const SharedArgs& a) {
+  fesctl::sessions::SessionRequest request;
+  request.config_path = a.config_path;
+  request.out_dir = a.out_dir;
+  request.devices = a.devices;
+  if (a.seed >= 0) request.seed = static_cast<std::uint64_t>(a.seed);
+  request.progress = (a.quiet || a.json) ? nullptr : &std::cout;
+  request.plots = !a.no_plots;
+  request.stop_flag = &g_operator_stop;
+  request.command = "session " + session.name;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  const fesctl::sessions::IsotonicSessionResult r = fesctl::sessions::run_isotonic_session(config, o);
+  const fesctl::sessions::SessionOutcome out = session.run(request);
   if (a.json) {
-    std::cout << r.summary.dump(2) << '\n';
+    std::cout << out.document.dump(2) << '\n';  // the text of summary.json
   } else if (a.quiet) {
-    std::cout << r.report_path << '\n';
+    std::cout << (out.report_path.empty() ? out.summary_path : out.report_path) << '\n';
   }
-  if (g_operator_stop.load()) {
-    std::cerr << "fesctl: stopped by the operator (stimulation stopped; summary and report written)\n";
-    fesctl::app::set_exit_code(130);
-  } else if (!r.prbs_completed) {
-    std::cerr << "fesctl: error: Test PRBS was stopped (" << r.prbs_stop_reason << "), nothing to identify; see "
-              << r.summary_path << '\n';
-    fesctl::app::set_exit_code(3);
-  } else if (!r.design_accepted) {
-    std::cerr << "fesctl: error: the controller design failed its margins: " << r.design_refusal << '\n';
-    fesctl::app::set_exit_code(2);
-  } else if (!r.all_tests_completed) {
-    std::cerr << "fesctl: warning: a test was stopped by the safety supervisor (see summary.json stop_reasons)\n";
-    fesctl::app::set_exit_code(3);
-  }
+  if (!out.message.empty()) std::cerr << "fesctl: " << out.message << '\n';
+  fesctl::app::set_exit_code(static_cast<int>(out.exit));
 }
 
-}  // namespace
-
-static fesctl::app::CommandRegistrar isotonic_registrar{"session-isotonic-cadence", [](CLI::App& root) {
-  CLI::App& session = fesctl::app::session_command(root);
-  auto args = std::make_shared<IsotonicArgs>();
-  CLI::App* cmd = session.add_subcommand(
-      "isotonic-cadence",
-      "Cadence control on an isotonic trainer: Test PRBS, identification, LQG design with S_d, Tests CT and DR "
-      "(and the same without S_d); writes summary.json, logs and report.html");
-  cmd->add_option("config", args->config_path, "Session file (TOML), e.g. examples/isotonic_cadence.toml")
+void add_session(CLI::App& parent, const SessionDefinition& session) {
+  auto args = std::make_shared<SharedArgs>();
+  CLI::App* cmd = parent.add_subcommand(session.name, session.description);
+  cmd->add_option("config", args->config_path, "Session file (TOML), e.g. examples/*.toml")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out_dir, "Output directory (created)")->required();
   cmd->add_option("--devices", args->devices,
-                  "Devices: sim (virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
+                  "Devices: sim (the virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
                   "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Overrides the file's seed (simulated noise and PRBS phase)")
+  cmd->add_option("--seed", args->seed, "Overrides the file's seed (simulated noise, test signals)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", args->json, "Print summary.json on stdout instead of progress");
-  cmd->add_flag("--quiet", args->quiet, "No progress; print only the report path");
+  cmd->add_flag("--quiet", args->quiet, "No progress; print only the report (or summary) path");
   cmd->add_flag("--no-plots", args->no_plots, "Skip the gnuplot figures");
-  cmd->callback([args] { run_isotonic(*args); });
+  if (session.add_options) session.add_options(*cmd);
+  cmd->callback([&session, args] { run_session(session, *args); });
+}
+
+void add_list(CLI::App& parent) {
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = parent.add_subcommand("list", "The sessions fesctl can run");
+  cmd->add_flag("--json", *json, R"(Print {"sessions": [{"name", "description"}, ...]})");
+  cmd->callback([json] {
+    nlohmann::json list = nlohmann::json::array();
+    for (const SessionDefinition& s : fesctl::sessions::session_registry()) {
+      if (*json) {
+        list.push_back({{"name", s.name}, {"description", s.description}});
+      } else {
+        std::cout << s.name << "  " << s.description << '\n';
+      }
+    }
+    if (*json) std::cout << nlohmann::json{{"sessions", list}}.dump(2) << '\n';
+  });
+}
+
+}  // namespace
+
+static fesctl::app::CommandRegistrar sessions_registrar{"session", [](CLI::App& root) {
+  CLI::App& parent = fesctl::app::session_command(root);
+  add_list(parent);
+  for (const SessionDefinition& s : fesctl::sessions::session_registry()) add_session(parent, s);
 }};

@@ -61,12 +61,13 @@ void CadenceLoop::begin(double t0_s, TimingStatistics& timing) noexcept {
   t0_s_ = t0_s;
   k_ = 0;
   w_us_ = 0.0;
+  revolutions_ = 0;
   timing_ = &timing;
   resistance_set_ = false;
   operator_stop_.store(false);
 }
 
-bool CadenceLoop::tick(TestProgram& test, SafetySupervisor& supervisor,
+bool CadenceLoop::tick(TrialProgram& test, SafetySupervisor& supervisor,
                        SignalRecorder* recorder) noexcept {
   const double deadline_s = t0_s_ + static_cast<double>(k_) * options_.stim_period_s;
   clock_.sleep_until(deadline_s);
@@ -84,13 +85,24 @@ bool CadenceLoop::tick(TestProgram& test, SafetySupervisor& supervisor,
   const bool finished = t >= test.duration_s - 1e-9;
   if (finished) supervisor.request_stop(StopReason::end_of_test, t);
 
-  // 4. controller rate
+  // 4. controller rate: a multiple of the base tick, or once per crank revolution (the
+  // angle wraps forward: it drops by more than half a turn from one tick to the next)
   const double r = test.reference_rpm.value_at(t);
-  if (k_ % options_.controller_every == 0) {
+  const bool revolution = k_ > 0 && sample.valid && last_angle_rad_ - sample.angle_rad > M_PI;
+  if (revolution) ++revolutions_;
+  if (sample.valid) last_angle_rad_ = sample.angle_rad;
+  const bool controller_due = options_.controller_trigger == ControllerTrigger::each_revolution
+                                  ? (k_ == 0 || revolution)
+                                  : k_ % options_.controller_every == 0;
+  if (controller_due) {
     CommandInputs in;
     in.t_s = t;
     in.reference_rpm = r;
     in.cadence_rpm = sample.cadence_rpm;
+    in.angle_rad = sample.angle_rad;
+    in.torque_Nm = sample.torque_Nm;
+    in.power_W = sample.power_W;
+    in.revolutions = revolutions_;
     in.dial = devices_.dial != nullptr ? devices_.dial->intensity() : 0.0;
     const double wanted_us = test.command.pulse_width_us(in);
     w_us_ = supervisor.limit_command(wanted_us, t);
@@ -139,7 +151,7 @@ bool CadenceLoop::tick(TestProgram& test, SafetySupervisor& supervisor,
   return !supervisor.stopped();
 }
 
-LoopResult CadenceLoop::run(TestProgram& test, SafetySupervisor& supervisor,
+LoopResult CadenceLoop::run(TrialProgram& test, SafetySupervisor& supervisor,
                             const devices::ChannelListConfig& config,
                             std::span<const double> currents_mA, SignalRecorder* recorder) {
   if (!(test.duration_s > 0.0) || !std::isfinite(test.duration_s)) {

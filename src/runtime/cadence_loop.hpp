@@ -7,9 +7,12 @@
 //   2. sense: read the crank sample;
 //   3. supervise (every tick): sample staleness/NaN/cadence range, device faults,
 //      operator stop;
-//   4. every controller_every-th tick (controller period, 50 ms for cadence control):
-//      w(k) from the intensity command with the reference r(k); the supervisor limits it
-//      and the command learns the applied value (anti-windup);
+//   4. the controller, at one of two kinds of rates: every controller_every-th tick (an
+//      integer multiple of the base tick T_stim: 50 ms for cadence control on the
+//      trike, 5 ms base ticks on an ergometer), or once per crank revolution (an event,
+//      e.g. the work-rate controller of thesis §6.4; and at the first tick): w from the
+//      intensity command with the reference and the crank sample; the supervisor limits
+//      it and the command learns the applied value (anti-windup);
 //   5. pattern decision at the stimulation rate: per-channel pulses from crank angle,
 //      cadence and w; the supervisor's final limits; update() -- or stop() once latched;
 //   6. the trainer resistance from the test's schedule;
@@ -32,13 +35,20 @@
 
 namespace fesctl::runtime {
 
+/// When the loop calls the intensity command.
+enum class ControllerTrigger {
+  every_n_ticks,   ///< every controller_every-th base tick
+  each_revolution  ///< at the first tick and at every tick where the crank completed a revolution
+};
+
 struct LoopOptions {
-  double stim_period_s = 0.05;  ///< sensing and pattern decisions (20 Hz)
+  double stim_period_s = 0.05;  ///< the base tick: sensing and pattern decisions (20 Hz)
   int controller_every = 1;     ///< controller period = controller_every * stim_period_s
   int channel_count = 6;        ///< channels driven (QL, QR, HL, HR, GL, GR)
   /// Optional operator stop flag owned by the caller (e.g. set by a SIGINT handler);
   /// checked every tick like request_operator_stop().
   const std::atomic<bool>* stop_flag = nullptr;
+  ControllerTrigger controller_trigger = ControllerTrigger::every_n_ticks;
   void validate() const;        ///< throws std::invalid_argument naming the field
 };
 
@@ -48,8 +58,8 @@ struct LoopDevices {
   const devices::IntensityDial* dial = nullptr;
 };
 
-/// One test: what drives w, the reference and resistance schedules, its duration.
-struct TestProgram {
+/// One trial: what drives w, the reference and resistance schedules, its duration.
+struct TrialProgram {
   IntensityCommand& command;
   const StepSchedule& reference_rpm;
   const StepSchedule& resistance;
@@ -79,7 +89,7 @@ class CadenceLoop {
   /// supervisor (throws std::invalid_argument before any stimulation), starts the
   /// stimulator, ticks until the duration has elapsed or the supervisor stops, stops the
   /// stimulator. Every tick is recorded when recorder != nullptr.
-  LoopResult run(TestProgram& test, SafetySupervisor& supervisor,
+  LoopResult run(TrialProgram& test, SafetySupervisor& supervisor,
                  const devices::ChannelListConfig& config, std::span<const double> currents_mA,
                  SignalRecorder* recorder);
 
@@ -90,7 +100,7 @@ class CadenceLoop {
   /// test can step ticks one by one).
   void begin(double t0_s, TimingStatistics& timing) noexcept;
   /// One stimulation period; false once the supervisor has stopped or the test is over.
-  bool tick(TestProgram& test, SafetySupervisor& supervisor, SignalRecorder* recorder) noexcept;
+  bool tick(TrialProgram& test, SafetySupervisor& supervisor, SignalRecorder* recorder) noexcept;
 
  private:
   LoopDevices devices_;
@@ -104,6 +114,8 @@ class CadenceLoop {
   double t0_s_ = 0.0;
   std::int64_t k_ = 0;
   double w_us_ = 0.0;
+  double last_angle_rad_ = 0.0;
+  long revolutions_ = 0;
   double last_resistance_ = 0.0;
   bool resistance_set_ = false;
 };

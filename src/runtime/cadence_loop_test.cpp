@@ -70,7 +70,7 @@ TEST(CadenceLoop, RunsTheTestForItsDurationAtTwoRates) {
   CountingCommand cmd(250.0);
   const StepSchedule ref(40.0, {{0.5, 60.0}});
   const StepSchedule res(1.0, {{0.3, 2.0}});
-  TestProgram test{cmd, ref, res, 1.0};
+  TrialProgram test{cmd, ref, res, 1.0};
   SafetySupervisor sup{SafetyLimits{}};
   const std::vector<double> currents = {80.0, 80.0};
   const LoopResult r = loop.run(test, sup, config_2ch(), currents, nullptr);
@@ -96,7 +96,7 @@ TEST(CadenceLoop, SupervisorStopReachesTheStimulatorAndIsRecorded) {
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
   CountingCommand cmd(250.0);
   const StepSchedule ref(50.0), res(1.0);
-  TestProgram test{cmd, ref, res, 5.0};
+  TrialProgram test{cmd, ref, res, 5.0};
   SafetySupervisor sup{SafetyLimits{}};
   const std::vector<double> currents = {80.0, 80.0};
   rig.erg.advance_sequence = false;  // the sensor freezes from the first sample on
@@ -122,7 +122,7 @@ TEST(CadenceLoop, OperatorStopLatchesAtTheNextTick) {
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
   CountingCommand cmd(100.0);
   const StepSchedule ref(50.0), res(1.0);
-  TestProgram test{cmd, ref, res, 10.0};
+  TrialProgram test{cmd, ref, res, 10.0};
   SafetySupervisor sup{SafetyLimits{}};
   TimingStatistics timing;
   loop.begin(0.0, timing);
@@ -141,7 +141,7 @@ TEST(CadenceLoop, AnExternalStopFlagActsAsOperatorStop) {
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
   CountingCommand cmd(100.0);
   const StepSchedule ref(50.0), res(1.0);
-  TestProgram test{cmd, ref, res, 10.0};
+  TrialProgram test{cmd, ref, res, 10.0};
   SafetySupervisor sup{SafetyLimits{}};
   TimingStatistics timing;
   loop.begin(0.0, timing);
@@ -156,7 +156,7 @@ TEST(CadenceLoop, DeviceFaultStopsStimulation) {
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
   CountingCommand cmd(100.0);
   const StepSchedule ref(50.0), res(1.0);
-  TestProgram test{cmd, ref, res, 10.0};
+  TrialProgram test{cmd, ref, res, 10.0};
   SafetySupervisor sup{SafetyLimits{}};
   TimingStatistics timing;
   loop.begin(0.0, timing);
@@ -169,12 +169,41 @@ TEST(CadenceLoop, DeviceFaultStopsStimulation) {
   EXPECT_DOUBLE_EQ(rig.stim.last[0].pulse_width_us + rig.stim.last[1].pulse_width_us, 100.0);
 }
 
+TEST(CadenceLoop, AnEventTriggeredControllerRunsOncePerCrankRevolution) {
+  // The crank advances 0.3 rad a tick (a revolution every 2 pi / 0.3 = 20.9 ticks): in
+  // 100 ticks it completes floor(99 * 0.3 / 2 pi) = 4 revolutions (by hand), so the
+  // command runs at tick 0 and at the 4 ticks where the angle wrapped -- 5 calls -- and
+  // sees the whole crank sample.
+  Rig rig;
+  rig.options.controller_trigger = ControllerTrigger::each_revolution;
+  CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
+  CountingCommand cmd(120.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TrialProgram test{cmd, ref, res, 100.0};
+  SafetySupervisor sup{SafetyLimits{}};
+  TimingStatistics timing;
+  loop.begin(0.0, timing);
+  rig.erg.next.torque_Nm = 3.5;
+  rig.erg.next.power_W = 18.0;
+  for (int k = 0; k < 100; ++k) {
+    rig.erg.next.t_s = k * rig.options.stim_period_s;
+    rig.erg.next.angle_rad = std::fmod(0.3 * k, 2.0 * M_PI);
+    ASSERT_TRUE(loop.tick(test, sup, nullptr)) << k;
+  }
+  EXPECT_EQ(cmd.calls, 5);
+  EXPECT_EQ(cmd.last.revolutions, 4);
+  EXPECT_EQ(cmd.last.torque_Nm, 3.5);
+  EXPECT_EQ(cmd.last.power_W, 18.0);
+  // the revolution that ended at tick k: 0.3 k wrapped past 2 pi * 4 -> k = ceil(8 pi / 0.3) = 84
+  EXPECT_NEAR(cmd.last.angle_rad, std::fmod(0.3 * 84, 2.0 * M_PI), 1e-12);
+}
+
 TEST(CadenceLoop, BadConfigurationIsRejectedBeforeAnyStimulation) {
   Rig rig;
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
   CountingCommand cmd(100.0);
   const StepSchedule ref(50.0), res(1.0);
-  TestProgram test{cmd, ref, res, 1.0};
+  TrialProgram test{cmd, ref, res, 1.0};
   SafetySupervisor sup{SafetyLimits{}};
   const std::vector<double> too_high = {80.0, 200.0};
   EXPECT_THROW(loop.run(test, sup, config_2ch(), too_high, nullptr), std::invalid_argument);
@@ -192,7 +221,7 @@ TEST(CadenceLoop, ATickAllocatesNothing) {
   CadenceLoop loop({rig.stim, rig.erg}, rig.clock, rig.pattern, rig.options);
   CountingCommand cmd(100.0);
   const StepSchedule ref(50.0, {{1.0, 60.0}}), res(1.0, {{0.5, 2.0}});
-  TestProgram test{cmd, ref, res, 100.0};
+  TrialProgram test{cmd, ref, res, 100.0};
   SafetySupervisor sup{SafetyLimits{}};
   RecorderOptions ro;
   ro.csv_path = (fesctl::test::fresh_output_dir("loop_alloc") / "loop.csv").string();

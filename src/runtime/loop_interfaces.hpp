@@ -11,11 +11,18 @@
 
 namespace fesctl::runtime {
 
+/// What a command sees at its call: the reference and the whole crank sample, so that a
+/// controller of cadence, torque or power (e.g. the work-rate controller of thesis §6.4)
+/// needs nothing else from the loop.
 struct CommandInputs {
-  double t_s = 0.0;            ///< time since the start of the test
-  double reference_rpm = 0.0;  ///< r(k)
+  double t_s = 0.0;            ///< time since the start of the trial
+  double reference_rpm = 0.0;  ///< r(k) (the reference of the controlled variable)
   double cadence_rpm = 0.0;    ///< v(k), measured
+  double angle_rad = 0.0;      ///< crank angle, measured
+  double torque_Nm = 0.0;      ///< crank torque, measured (0 if the device has none)
+  double power_W = 0.0;        ///< mechanical power, measured (0 if the device has none)
   double dial = 0.0;           ///< manual intensity 0..1 (0 without a dial)
+  long revolutions = 0;        ///< crank revolutions completed since the trial started
 };
 
 class IntensityCommand {

@@ -1,0 +1,234 @@
+#include "sessions/drop_foot/drop_foot_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "ident/arx.hpp"
+#include "ident/pem.hpp"
+#include "ident/dataset.hpp"
+#include "ilc/convergence.hpp"
+#include "ilc/learner.hpp"
+#include "ilc/learning_matrices.hpp"
+#include "ilc/lifted_model.hpp"
+#include "ilc/q_filter.hpp"
+#include "plants/foot_model.hpp"
+
+namespace fesctl::sessions {
+
+int DropFootResult::first_full_stride() const {
+  for (const DropFootStride& s : strides)
+    if (s.pass_length == full_pass_length) return s.stride;
+  return 0;
+}
+
+namespace {
+
+int samples_of(double seconds, double Ts_s) {
+  return static_cast<int>(std::lround(seconds / Ts_s));
+}
+
+// Trapezoid over the profile window (§3, first profile).
+std::vector<double> trapezoid(const TrapezoidProfile& p, int n, double Ts_s) {
+  const int rise = std::max(samples_of(p.rise_s, Ts_s), 1);
+  const int fall = std::max(samples_of(p.fall_s, Ts_s), 1);
+  std::vector<double> u(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double up = std::min(1.0, static_cast<double>(i + 1) / rise);
+    const double down = std::min(1.0, static_cast<double>(n - i) / fall);
+    u[static_cast<std::size_t>(i)] = p.level * std::min(up, down);
+  }
+  return u;
+}
+
+struct Recorder {
+  std::vector<double> u, y;
+  double step(plants::VirtualFoot& foot, double value) {
+    const double measured = foot.step(value);
+    u.push_back(value);
+    y.push_back(measured);
+    return measured;
+  }
+};
+
+DropFootIdentified identify(plants::VirtualFoot& foot, const DropFootConfig& c, std::mt19937_64& rng) {
+  const double Ts = c.foot.Ts_s;
+  const int n = c.swing.pass_length;
+  const auto& id = c.identification;
+  std::uniform_real_distribution<double> step(-id.excitation, id.excitation);
+  std::uniform_real_distribution<double> jitter(-c.swing.stance_jitter_s, c.swing.stance_jitter_s);
+  Recorder rec;
+  for (int k = 0; k < samples_of(1.0, Ts); ++k) rec.step(foot, 0.0);  // at rest
+  for (int p = 0; p < id.profiles; ++p) {
+    const double level =
+        id.profiles == 1 ? id.level_min
+                         : id.level_min + (id.level_max - id.level_min) * p / (id.profiles - 1.0);
+    TrapezoidProfile shape;  // typical profile: 0.2 s rise, 0.1 s fall
+    shape.level = level;
+    shape.rise_s = 0.2;
+    shape.fall_s = 0.1;
+    std::vector<double> u = trapezoid(shape, n, Ts);
+    double offset = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (i % 3 == 0) offset = step(rng);
+      double& value = u[static_cast<std::size_t>(i)];
+      value = std::clamp(value + (value > 0.0 ? offset : 0.0), 0.0, 1.0);
+    }
+    foot.begin_stride();
+    for (double value : u) rec.step(foot, value);
+    const int stance = samples_of(c.swing.stance_s + jitter(rng), Ts) + n / 2;
+    for (int k = 0; k < stance; ++k) rec.step(foot, 0.0);
+  }
+  const ident::Dataset data(rec.u, rec.y, Ts, {"pulse_width", "normalised"},
+                            {"pitch", "normalised"});
+  DropFootIdentified best;
+  double best_loss = std::numeric_limits<double>::infinity();
+  for (int nk = id.nk_min; nk <= id.nk_max; ++nk) {
+    ident::ModelOrders orders;
+    orders.nb = id.nb;
+    orders.nk = nk;
+    ident::Estimate e;
+    if (id.method == "arx") {
+      orders.na = id.na;
+      e = ident::arx(data, orders);
+    } else {
+      orders.nf = id.na;
+      e = ident::oe(data, orders);
+    }
+    if (e.loss < best_loss) {
+      best_loss = e.loss;
+      best.num = e.model.B.coeffs();
+      best.den = id.method == "arx" ? e.model.A.coeffs() : e.model.F.coeffs();
+      best.nk = nk;
+      best.fit_percent = e.fit_percent;
+    }
+  }
+  best.samples = static_cast<int>(data.size());
+  return best;
+}
+
+}  // namespace
+
+DropFootResult run_drop_foot_session(const DropFootConfig& config) {
+  config.validate();
+  const DropFootConfig& c = config;
+  const double Ts = c.foot.Ts_s;
+  const int n = c.swing.pass_length;
+  std::mt19937_64 rng(c.seed * 7919u + 17u);
+  plants::FootParameters foot_parameters = c.foot;
+  foot_parameters.seed = static_cast<unsigned>(c.seed);
+  plants::VirtualFoot foot(foot_parameters);
+
+  DropFootResult result;
+  result.full_pass_length = n;
+  result.reference = c.reference.samples(n);
+  result.toe_contact_curve = c.geometry.toe_contact_curve(n);
+
+  // 1. identification from typical profiles (§4)
+  result.model = identify(foot, c, rng);
+  const model::TransferFunction G(poly::Polynomial(result.model.num),
+                                  poly::Polynomial(result.model.den), result.model.nk, Ts);
+
+  // 2. design
+  DropFootDesign& d = result.design;
+  d.phase_lead = c.learning.phase_lead >= 0 ? c.learning.phase_lead : ilc::relative_degree(G);
+  const Eigen::MatrixXd P = ilc::lifted_matrix(G, n, d.phase_lead);
+  const ilc::DiagonalGainDesign diag = ilc::design_diagonal_gain(P);
+  d.best_lambda = diag.best_lambda;
+  d.best_gamma = diag.best_gamma;
+  d.monotone_lambda_max = diag.monotone_lambda_max;
+  d.learning_matrix = c.learning.learning_matrix;
+  Eigen::MatrixXd L;
+  if (d.learning_matrix == "diagonal") {
+    d.lambda = c.learning.lambda;
+    L = ilc::diagonal_learning_matrix(n, d.lambda);
+  } else if (d.learning_matrix == "inversion") {
+    d.l1 = c.learning.l1;
+    d.l2 = c.learning.l2;
+    if (d.l1 == 0.0 && d.l2 == 0.0) {
+      std::vector<double> l1s, l2s;
+      for (int i = 0; i <= 100; ++i) l1s.push_back(0.5 + 0.01 * i);
+      for (int i = 0; i <= 120; ++i) l2s.push_back(-0.04 + 0.0005 * i);
+      const ilc::InversionGainDesign inv = ilc::design_inversion_gain(P, l1s, l2s);
+      d.l1 = inv.l1;
+      d.l2 = inv.l2;
+    }
+    L = ilc::inversion_learning_matrix(n, d.l1, d.l2);
+  } else {
+    L = ilc::model_inverse(P);
+  }
+  d.gamma = ilc::convergence_gamma(P, L);
+  d.gamma_2norm = ilc::convergence_gamma_2norm(P, L);
+  Eigen::MatrixXd Q;
+  if (c.learning.q_filter == "identity") {
+    Q = ilc::identity_q_filter(n);
+  } else {
+    ilc::QFilterOptions q;
+    q.order = c.learning.q_order;
+    q.cutoff_hz = c.learning.q_cutoff_hz;
+    q.sample_rate_hz = 1.0 / Ts;
+    q.edge = c.learning.q_edge == "row_normalised" ? ilc::QEdge::row_normalised
+                                                    : ilc::QEdge::truncated;
+    Q = ilc::zero_phase_q_filter(n, q);
+  }
+
+  // 3. learning strides from the trapezoid first profile (§3, §5)
+  const std::vector<double> first = trapezoid(c.first_profile, n, Ts);
+  ilc::LearnerOptions options;
+  options.high_angle_weight = c.learning.high_angle_weight;
+  ilc::VariablePassLengthLearner learner(
+      L, Q, Eigen::Map<const Eigen::VectorXd>(result.reference.data(), n),
+      Eigen::Map<const Eigen::VectorXd>(first.data(), n), options);
+  std::uniform_real_distribution<double> jitter(-c.swing.stance_jitter_s, c.swing.stance_jitter_s);
+  const int phi = d.phase_lead;
+  std::vector<double> measured;
+  measured.reserve(static_cast<std::size_t>(n));
+  for (int j = 1; j <= c.strides; ++j) {
+    DropFootStride s;
+    s.stride = j;
+    const Eigen::VectorXd& u = learner.profile();
+    s.profile.assign(u.data(), u.data() + n);
+    // u_j(i + 1) = u(i + 1 - phi). The window ends phi samples before the swing does; the
+    // last value is held until heel strike, since the real delay may be shorter than phi.
+    const auto profile_at = [&](int i) { return i < n ? u(i) : u(n - 1); };
+    foot.begin_stride();
+    const int stance = std::max(samples_of(c.swing.stance_s + jitter(rng), Ts), phi);
+    for (int k = 0; k < stance - phi; ++k) foot.step(0.0);
+    plants::VirtualFoot mpl_foot = foot;  // same state and noise: the uncut swing
+    for (int i = 0; i < phi; ++i) {
+      foot.step(profile_at(i));
+      mpl_foot.step(profile_at(i));
+    }
+    measured.clear();
+    bool touched = false;
+    for (int k = 1; k <= n; ++k) {
+      const int i = phi + k - 1;
+      s.angle_mpl.push_back(mpl_foot.step(profile_at(i)));
+      if (touched) {
+        foot.step(0.0);  // foot on the ground: stimulation off
+        continue;
+      }
+      const double y = foot.step(profile_at(i));
+      measured.push_back(y);
+      if (y < result.toe_contact_curve[static_cast<std::size_t>(k - 1)]) touched = true;
+    }
+    s.pass_length = static_cast<int>(measured.size());
+    s.angle_measured = measured;
+    for (int k = 0; k < n; ++k) {
+      const double e = result.reference[static_cast<std::size_t>(k)] - s.angle_mpl[static_cast<std::size_t>(k)];
+      s.error_l1_mpl += std::abs(e);
+    }
+    learner.learn(measured);
+    s.error_l1_measured = learner.last_error_l1();
+    s.fatigue = foot.fatigue();
+    result.strides.push_back(std::move(s));
+  }
+  return result;
+}
+
+}  // namespace fesctl::sessions

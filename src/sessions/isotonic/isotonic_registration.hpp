@@ -1,0 +1,9 @@
+#pragma once
+// `fesctl session isotonic-cadence`: the registration of the isotonic session.
+#include "sessions/common/session_definition.hpp"
+
+namespace fesctl::sessions {
+
+SessionDefinition isotonic_cadence_session();
+
+}  // namespace fesctl::sessions

@@ -1,0 +1,16 @@
+// The sessions `fesctl session` knows: one line per session folder.
+#include "sessions/common/session_definition.hpp"
+#include "sessions/drop_foot/drop_foot_registration.hpp"
+#include "sessions/isotonic/isotonic_registration.hpp"
+
+namespace fesctl::sessions {
+
+const std::vector<SessionDefinition>& session_registry() {
+  static const std::vector<SessionDefinition> sessions = {
+      isotonic_cadence_session(),
+      drop_foot_ilc_session(),
+  };
+  return sessions;
+}
+
+}  // namespace fesctl::sessions

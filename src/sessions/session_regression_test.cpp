@@ -1,0 +1,147 @@
+// The isotonic and drop-foot sessions give the numbers they gave before the sessions were
+// restructured into sessions/common + one folder per session. Every expected value below
+// was recorded from the pre-refactor implementation at commit 04ed8c0, same seed (the
+// examples' seed 1, as README.md and docs/ilc.md run them): `fesctl session
+// isotonic-cadence examples/isotonic_cadence.toml --out DIR --no-plots` (and
+// isotonic_cadence_s2.toml), `fesctl session drop-foot-ilc examples/drop_foot.toml --out
+// DIR`, read from their summary.json. The runs are deterministic (same seed, same
+// arithmetic), so the tolerance is 1e-9 relative: only a change of the computation moves
+// them.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sessions/drop_foot/drop_foot_config.hpp"
+#include "sessions/drop_foot/drop_foot_session.hpp"
+#include "sessions/isotonic/isotonic_config.hpp"
+#include "sessions/isotonic/isotonic_session.hpp"
+#include "test_output_dir.hpp"
+
+namespace fesctl::sessions {
+namespace {
+
+void expect_same(double got, double recorded, const char* what) {
+  EXPECT_NEAR(got, recorded, 1e-9 * std::max(1.0, std::abs(recorded))) << what;
+}
+
+void expect_same(const std::vector<double>& got, const std::vector<double>& recorded, const char* what) {
+  ASSERT_EQ(got.size(), recorded.size()) << what;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_NEAR(got[i], recorded[i], 1e-9 * std::max(1.0, std::abs(recorded[i]))) << what << " [" << i << "]";
+  }
+}
+
+IsotonicSessionResult run_isotonic(const IsotonicConfig& config, const std::string& name) {
+  SessionDevices devices = open_isotonic_devices(config, "sim");
+  IsotonicSessionOptions options;
+  options.out_dir = fesctl::test::fresh_output_dir("session_regression_" + name).string();
+  options.plots = false;
+  return run_isotonic_session(config, devices, options);
+}
+
+TEST(SessionRegression, IsotonicS1ExampleGivesThePreRefactorNumbers) {
+  const IsotonicConfig config = load_isotonic_config("examples/isotonic_cadence.toml");  // seed 1, as the README runs it
+  const IsotonicSessionResult r = run_isotonic(config, "isotonics1example");
+  const IsotonicSummary& s = r.summary;
+  ASSERT_TRUE(s.model && s.with_sd && s.without_sd && s.ct && s.dr && s.ct_without_sd && s.dr_without_sd);
+  ASSERT_TRUE(s.ripple_with_sd && s.ripple_without_sd && s.simulation);
+  EXPECT_TRUE(s.all_trials_completed);
+  EXPECT_EQ(s.model->nk, 4);
+  EXPECT_EQ(s.model->nk_method, "correlation");
+  expect_same(s.model->dc_gain_rpm_per_us, 0.2530202508080509, "dc_gain");
+  expect_same(s.model->time_constant_s, 3.3916003857508197, "time_constant_s");
+  expect_same(s.model->rise_time_s, 7.452118049709254, "model rise_time_s");
+  expect_same(s.model->plant.B().coeffs(), {0.0037027406390491057}, "B");
+  expect_same(s.model->plant.A().coeffs(), {1.0, -0.9853658328642709}, "F");
+  std::vector<double> fits;
+  for (const CandidateModel& cand : s.model->candidates) fits.push_back(cand.fit_validation_percent);
+  expect_same(fits, {68.94873682256079, 69.09502358284205, 69.28232809437318}, "candidate fits");
+  expect_same(s.with_sd->margins.gain, 8.2091844395675, "gain margin with S_d");
+  expect_same(s.with_sd->margins.phase_deg, 58.439284128559876, "phase margin with S_d");
+  expect_same(s.with_sd->margins.max_sensitivity, 1.3258707269028474, "max|S| with S_d");
+  expect_same(s.without_sd->margins.gain, 2.7091100544083413, "gain margin without S_d");
+  expect_same(s.without_sd->W_at_omega_d, 20.183743945649308, "|W(w_d)| without S_d");
+  EXPECT_LT(s.with_sd->W_at_omega_d, 1e-9);  // recorded 1.567926715568979e-13: rounding-level zero
+  expect_same(s.ct->rise_times_s, {2.337130797118247, 2.248642309505847, 1.934515876514233, 2.785290839813044}, "CT rise times");
+  expect_same(s.ct->rms_error_rpm, 3.492523390431407, "CT RMS error");
+  expect_same(s.ct->steady_state_error_rpm, 0.6492072780993202, "CT steady-state error");
+  expect_same(s.ct_without_sd->rise_time_s, 2.217962962118026, "CT rise time without S_d");
+  expect_same(s.dr->max_deviation_rpm, 6.558660510088302, "DR max deviation");
+  expect_same(s.dr->rms_error_rpm, 2.1848008256754463, "DR RMS error");
+  expect_same(s.dr->last_pulse_width_at_initial_resistance_us - s.dr->first_pulse_width_at_initial_resistance_us, 8.123902291251056, "DR pulse-width rise");
+  expect_same(s.dr_without_sd->max_deviation_rpm, 3.816189480853609, "DR max deviation without S_d");
+  expect_same(s.ripple_with_sd->cadence_rpm, 0.2948378042638569, "cadence ripple with S_d");
+  expect_same(s.ripple_with_sd->pulse_width_us, 0.21463984868274436, "pulse-width ripple with S_d");
+  expect_same(s.ripple_without_sd->cadence_rpm, 0.4091356957248242, "cadence ripple without S_d");
+  expect_same(s.ripple_without_sd->pulse_width_us, 6.636238242009131, "pulse-width ripple without S_d");
+  expect_same(s.simulation->mean_muscle_fitness_at_end, 0.8967827909614355, "muscle fitness");
+  EXPECT_EQ(s.prbs.ticks, 4801);
+}
+
+TEST(SessionRegression, IsotonicS2ExampleGivesThePreRefactorNumbers) {
+  const IsotonicConfig config = load_isotonic_config("examples/isotonic_cadence_s2.toml");  // seed 1, as the README runs it
+  const IsotonicSessionResult r = run_isotonic(config, "isotonics2example");
+  const IsotonicSummary& s = r.summary;
+  ASSERT_TRUE(s.model && s.with_sd && s.without_sd && s.ct && s.dr && s.ct_without_sd && s.dr_without_sd);
+  ASSERT_TRUE(s.ripple_with_sd && s.ripple_without_sd && s.simulation);
+  EXPECT_TRUE(s.all_trials_completed);
+  EXPECT_EQ(s.model->nk, 3);
+  EXPECT_EQ(s.model->nk_method, "correlation");
+  expect_same(s.model->dc_gain_rpm_per_us, 0.21322221844868014, "dc_gain");
+  expect_same(s.model->time_constant_s, 2.129809528013699, "time_constant_s");
+  expect_same(s.model->rise_time_s, 4.679567192301564, "model rise_time_s");
+  expect_same(s.model->plant.B().coeffs(), {0.004947363953940844}, "B");
+  expect_same(s.model->plant.A().coeffs(), {1.0, -0.9767971462358103}, "F");
+  std::vector<double> fits;
+  for (const CandidateModel& cand : s.model->candidates) fits.push_back(cand.fit_validation_percent);
+  expect_same(fits, {69.40743604010888, 69.71007551649619, 69.89952869919043}, "candidate fits");
+  expect_same(s.with_sd->margins.gain, 9.913009459927745, "gain margin with S_d");
+  expect_same(s.with_sd->margins.phase_deg, 63.6564701353702, "phase margin with S_d");
+  expect_same(s.with_sd->margins.max_sensitivity, 1.2889885678895014, "max|S| with S_d");
+  expect_same(s.without_sd->margins.gain, 3.103697674551773, "gain margin without S_d");
+  expect_same(s.without_sd->W_at_omega_d, 16.831352516139045, "|W(w_d)| without S_d");
+  EXPECT_LT(s.with_sd->W_at_omega_d, 1e-9);  // recorded 2.7924421866521336e-12: rounding-level zero
+  expect_same(s.ct->rise_times_s, {1.5825430770628124, 1.9760506654520213, 1.531547937062122, 2.787276781808984}, "CT rise times");
+  expect_same(s.ct->rms_error_rpm, 3.3633523937232614, "CT RMS error");
+  expect_same(s.ct->steady_state_error_rpm, 0.38756684864911706, "CT steady-state error");
+  expect_same(s.ct_without_sd->rise_time_s, 1.9785861949166228, "CT rise time without S_d");
+  expect_same(s.dr->max_deviation_rpm, 7.09088240061881, "DR max deviation");
+  expect_same(s.dr->rms_error_rpm, 2.31685117455292, "DR RMS error");
+  expect_same(s.dr->last_pulse_width_at_initial_resistance_us - s.dr->first_pulse_width_at_initial_resistance_us, 9.831303663291408, "DR pulse-width rise");
+  expect_same(s.dr_without_sd->max_deviation_rpm, 4.041993671632532, "DR max deviation without S_d");
+  expect_same(s.ripple_with_sd->cadence_rpm, 0.16613398675571941, "cadence ripple with S_d");
+  expect_same(s.ripple_with_sd->pulse_width_us, 0.29107030912816323, "pulse-width ripple with S_d");
+  expect_same(s.ripple_without_sd->cadence_rpm, 0.22608388875312904, "cadence ripple without S_d");
+  expect_same(s.ripple_without_sd->pulse_width_us, 2.9032441714649844, "pulse-width ripple without S_d");
+  expect_same(s.simulation->mean_muscle_fitness_at_end, 0.8441429321848789, "muscle fitness");
+  EXPECT_EQ(s.prbs.ticks, 4801);
+}
+
+TEST(SessionRegression, DropFootExampleGivesThePreRefactorNumbers) {
+  DropFootConfig config = load_drop_foot_config("examples/drop_foot.toml");  // seed 1, as docs/ilc.md runs it
+  const DropFootResult r = run_drop_foot_session(config);
+  EXPECT_EQ(r.model.nk, 10);
+  expect_same(r.model.num, {1.007142360000927, -0.981073970700271}, "num");
+  expect_same(r.model.den, {1.0, -0.9850823480288615}, "den");
+  expect_same(r.model.fit_percent, 88.10327778024337, "fit");
+  EXPECT_EQ(r.design.phase_lead, 10);
+  expect_same(r.design.gamma, 0.592740671487333, "gamma");
+  expect_same(r.design.best_lambda, 0.9929082915054472, "best lambda");
+  expect_same(r.design.monotone_lambda_max, 1.497544955654889, "monotone lambda max");
+  EXPECT_EQ(r.first_full_stride(), 4);
+  std::vector<double> pass_lengths, mpl, measured;
+  for (const DropFootStride& st : r.strides) {
+    pass_lengths.push_back(st.pass_length);
+    mpl.push_back(st.error_l1_mpl);
+    measured.push_back(st.error_l1_measured);
+  }
+  expect_same(pass_lengths, {32.0, 36.0, 39.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0}, "pass lengths");
+  expect_same(mpl, {15.336086892316827, 6.26575434932623, 2.293464532012351, 1.552490080080776, 0.5415822122568893, 1.4552626436566074, 3.4651180994503523, 1.4662289631310053, 0.538800148894175, 1.4821138018605569, 0.7474665110231186, 0.8953270739935415}, "MPL error 1-norms");
+  expect_same(measured, {11.815734455248599, 4.814809497924613, 2.018893833748213, 1.552490080080776, 0.5415822122568893, 1.4552626436566074, 3.4651180994503523, 1.4662289631310053, 0.538800148894175, 1.4821138018605569, 0.7474665110231186, 0.8953270739935415}, "measured error 1-norms");
+}
+
+}  // namespace
+}  // namespace fesctl::sessions
+
