@@ -8,11 +8,13 @@
 // arithmetic), so the tolerance is 1e-9 relative: only a change of the computation moves
 // them.
 #include <cmath>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "sessions/common/session_definition.hpp"
 #include "sessions/drop_foot/drop_foot_config.hpp"
 #include "sessions/drop_foot/drop_foot_session.hpp"
 #include "sessions/isotonic/isotonic_config.hpp"
@@ -77,6 +79,11 @@ TEST(SessionRegression, IsotonicS1ExampleGivesThePreRefactorNumbers) {
   expect_same(s.ripple_without_sd->cadence_rpm, 0.4091356957248242, "cadence ripple without S_d");
   expect_same(s.ripple_without_sd->pulse_width_us, 6.636238242009131, "pulse-width ripple without S_d");
   expect_same(s.simulation->mean_muscle_fitness_at_end, 0.8967827909614355, "muscle fitness");
+  // the document: written once, what --json prints, with the header
+  std::ifstream file(r.summary_path);
+  EXPECT_EQ(nlohmann::json::parse(file).dump(), r.document.dump());
+  EXPECT_EQ(r.document["command"], "session isotonic-cadence");
+  EXPECT_EQ(r.document["fesctl_version"], fesctl_version());
   EXPECT_EQ(s.prbs.ticks, 4801);
 }
 
@@ -140,6 +147,16 @@ TEST(SessionRegression, DropFootExampleGivesThePreRefactorNumbers) {
   expect_same(pass_lengths, {32.0, 36.0, 39.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 40.0}, "pass lengths");
   expect_same(mpl, {15.336086892316827, 6.26575434932623, 2.293464532012351, 1.552490080080776, 0.5415822122568893, 1.4552626436566074, 3.4651180994503523, 1.4662289631310053, 0.538800148894175, 1.4821138018605569, 0.7474665110231186, 0.8953270739935415}, "MPL error 1-norms");
   expect_same(measured, {11.815734455248599, 4.814809497924613, 2.018893833748213, 1.552490080080776, 0.5415822122568893, 1.4552626436566074, 3.4651180994503523, 1.4662289631310053, 0.538800148894175, 1.4821138018605569, 0.7474665110231186, 0.8953270739935415}, "measured error 1-norms");
+}
+
+TEST(SessionRegistry, ListsEachSessionOnceWithADescription) {
+  std::vector<std::string> names;
+  for (const SessionDefinition& d : session_registry()) {
+    names.push_back(d.name);
+    EXPECT_FALSE(d.description.empty()) << d.name;
+    EXPECT_TRUE(static_cast<bool>(d.run)) << d.name;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc"}));
 }
 
 }  // namespace
