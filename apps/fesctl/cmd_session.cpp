@@ -12,7 +12,7 @@
 
 #include "command_registry.hpp"
 #include "session_command.hpp"
-#include "sessions/common/session_definition.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
 
 namespace {
 

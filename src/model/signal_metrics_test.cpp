@@ -1,4 +1,4 @@
-#include "model/signal_metrics.hpp"
+#include "fesctl/model/signal_metrics.hpp"
 
 #include <cmath>
 #include <random>

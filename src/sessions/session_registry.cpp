@@ -1,7 +1,7 @@
 // The sessions `fesctl session` knows: one line per session folder.
-#include "sessions/common/session_definition.hpp"
-#include "sessions/drop_foot/drop_foot_registration.hpp"
-#include "sessions/isotonic/isotonic_registration.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_registration.hpp"
+#include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 
 namespace fesctl::sessions {
 

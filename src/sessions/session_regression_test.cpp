@@ -14,11 +14,11 @@
 
 #include <gtest/gtest.h>
 
-#include "sessions/common/session_definition.hpp"
-#include "sessions/drop_foot/drop_foot_config.hpp"
-#include "sessions/drop_foot/drop_foot_session.hpp"
-#include "sessions/isotonic/isotonic_config.hpp"
-#include "sessions/isotonic/isotonic_session.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_config.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_session.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic/isotonic_session.hpp"
 #include "test_output_dir.hpp"
 
 namespace fesctl::sessions {

@@ -1,4 +1,4 @@
-#include "sessions/common/cycling_rig.hpp"
+#include "fesctl/sessions/common/cycling_rig.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "runtime/signal_recorder.hpp"
+#include "fesctl/runtime/signal_recorder.hpp"
 
 namespace fesctl::sessions {
 

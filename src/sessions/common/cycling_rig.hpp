@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "devices/stimulator.hpp"
-#include "runtime/cadence_loop.hpp"
-#include "runtime/safety_supervisor.hpp"
-#include "runtime/stim_pattern_adapter.hpp"
-#include "sessions/common/session_devices.hpp"
-#include "sessions/common/trial_record.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/runtime/cadence_loop.hpp"
+#include "fesctl/runtime/safety_supervisor.hpp"
+#include "fesctl/runtime/stim_pattern_adapter.hpp"
+#include "fesctl/sessions/common/session_devices.hpp"
+#include "fesctl/sessions/common/trial_record.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,11 +1,11 @@
-#include "sessions/common/session_devices.hpp"
+#include "fesctl/sessions/common/session_devices.hpp"
 
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "plants/virtual_cyclist.hpp"
-#include "simulation/simulated_devices.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
+#include "fesctl/simulation/simulated_devices.hpp"
 
 namespace fesctl::sessions {
 

@@ -12,12 +12,12 @@
 #include <optional>
 #include <string>
 
-#include "devices/device_spec.hpp"
-#include "devices/ergometer.hpp"
-#include "devices/stimulator.hpp"
-#include "plants/cyclist_parameters.hpp"
-#include "runtime/clock.hpp"
-#include "simulation/simulated_world.hpp"
+#include "fesctl/devices/device_spec.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/runtime/clock.hpp"
+#include "fesctl/simulation/simulated_world.hpp"
 
 namespace fesctl::sessions {
 

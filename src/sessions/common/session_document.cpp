@@ -1,4 +1,4 @@
-#include "sessions/common/session_document.hpp"
+#include "fesctl/sessions/common/session_document.hpp"
 
 #include <fstream>
 #include <stdexcept>

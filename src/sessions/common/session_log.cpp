@@ -1,4 +1,4 @@
-#include "sessions/common/session_log.hpp"
+#include "fesctl/sessions/common/session_log.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "sessions/drop_foot/drop_foot_registration.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_registration.hpp"
 
 #include <filesystem>
 #include <memory>
@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "sessions/common/session_log.hpp"
-#include "sessions/drop_foot/drop_foot_config.hpp"
-#include "sessions/drop_foot/drop_foot_session.hpp"
+#include "fesctl/sessions/common/session_log.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_config.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_session.hpp"
 
 namespace fesctl::sessions {
 

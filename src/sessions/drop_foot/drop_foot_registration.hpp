@@ -1,6 +1,6 @@
 #pragma once
 // `fesctl session drop-foot-ilc`: the registration of the drop-foot ILC session.
-#include "sessions/common/session_definition.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
 
 namespace fesctl::sessions {
 

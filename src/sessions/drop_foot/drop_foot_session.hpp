@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sessions/common/session_document.hpp"
-#include "sessions/drop_foot/drop_foot_config.hpp"
+#include "fesctl/sessions/common/session_document.hpp"
+#include "fesctl/sessions/drop_foot/drop_foot_config.hpp"
 
 namespace fesctl::sessions {
 

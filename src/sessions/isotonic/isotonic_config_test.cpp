@@ -1,4 +1,4 @@
-#include "sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -17,9 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "design/design.hpp"
-#include "model/transfer_function.hpp"
-#include "sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,10 +1,10 @@
-#include "sessions/isotonic/isotonic_evaluation.hpp"
+#include "fesctl/sessions/isotonic/isotonic_evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "model/signal_metrics.hpp"
+#include "fesctl/model/signal_metrics.hpp"
 
 namespace fesctl::sessions {
 

@@ -9,8 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sessions/common/trial_record.hpp"
-#include "sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/common/trial_record.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic/isotonic_evaluation.hpp"
+#include "fesctl/sessions/isotonic/isotonic_evaluation.hpp"
 
 #include <cmath>
 

@@ -28,9 +28,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/transfer_function.hpp"
-#include "sessions/isotonic/isotonic_config.hpp"
-#include "sessions/common/trial_record.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/common/trial_record.hpp"
 
 namespace fesctl::sessions {
 

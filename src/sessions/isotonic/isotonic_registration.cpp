@@ -1,7 +1,7 @@
-#include "sessions/isotonic/isotonic_registration.hpp"
+#include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 
-#include "sessions/isotonic/isotonic_config.hpp"
-#include "sessions/isotonic/isotonic_session.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic/isotonic_session.hpp"
 
 namespace fesctl::sessions {
 

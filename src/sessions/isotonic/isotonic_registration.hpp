@@ -1,6 +1,6 @@
 #pragma once
 // `fesctl session isotonic-cadence`: the registration of the isotonic session.
-#include "sessions/common/session_definition.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
 
 namespace fesctl::sessions {
 

@@ -20,14 +20,14 @@
 
 #include <gtest/gtest.h>
 
-#include "devices/sm1_codec.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
-#include "sessions/isotonic/emulator_session_test_support.hpp"
-#include "sessions/isotonic/isotonic_config.hpp"
-#include "sessions/isotonic/isotonic_identification.hpp"
-#include "sessions/common/cycling_rig.hpp"
-#include "sessions/isotonic/isotonic_session.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
+#include "fesctl/sessions/isotonic/emulator_session_test_support.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic/isotonic_identification.hpp"
+#include "fesctl/sessions/common/cycling_rig.hpp"
+#include "fesctl/sessions/isotonic/isotonic_session.hpp"
 
 namespace fesctl::sessions {
 namespace {

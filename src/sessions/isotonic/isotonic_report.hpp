@@ -3,8 +3,8 @@
 // Bild 9-12, thesis Fig. 6.2-6.5) and the session's typed results in tables.
 #include <string>
 
-#include "sessions/isotonic/isotonic_config.hpp"
-#include "sessions/isotonic/isotonic_session.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic/isotonic_session.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic/isotonic_session.hpp"
+#include "fesctl/sessions/isotonic/isotonic_session.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,16 +7,16 @@
 
 #include <fmt/format.h>
 
-#include "control/rst.hpp"
-#include "devices/channel_list_timing.hpp"
-#include "devices/device_spec.hpp"
-#include "runtime/loop_interfaces.hpp"
-#include "runtime/rst_command.hpp"
-#include "sessions/common/cycling_rig.hpp"
-#include "sessions/common/session_log.hpp"
-#include "sessions/isotonic/isotonic_report.hpp"
-#include "stim/crank_angle.hpp"
-#include "stim/pattern_file.hpp"
+#include "fesctl/control/rst.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/devices/device_spec.hpp"
+#include "fesctl/runtime/loop_interfaces.hpp"
+#include "fesctl/runtime/rst_command.hpp"
+#include "fesctl/sessions/common/cycling_rig.hpp"
+#include "fesctl/sessions/common/session_log.hpp"
+#include "fesctl/sessions/isotonic/isotonic_report.hpp"
+#include "fesctl/stim/crank_angle.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 namespace fesctl::sessions {
 

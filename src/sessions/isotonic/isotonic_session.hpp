@@ -23,14 +23,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sessions/common/cycling_rig.hpp"
-#include "sessions/common/session_devices.hpp"
-#include "sessions/common/session_document.hpp"
-#include "sessions/common/trial_record.hpp"
-#include "sessions/isotonic/isotonic_config.hpp"
-#include "sessions/isotonic/isotonic_design.hpp"
-#include "sessions/isotonic/isotonic_evaluation.hpp"
-#include "sessions/isotonic/isotonic_identification.hpp"
+#include "fesctl/sessions/common/cycling_rig.hpp"
+#include "fesctl/sessions/common/session_devices.hpp"
+#include "fesctl/sessions/common/session_document.hpp"
+#include "fesctl/sessions/common/trial_record.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic/isotonic_design.hpp"
+#include "fesctl/sessions/isotonic/isotonic_evaluation.hpp"
+#include "fesctl/sessions/isotonic/isotonic_identification.hpp"
 
 namespace fesctl::sessions {
 
