@@ -1,0 +1,1 @@
+fesctl_module(NAME estimation DEPS Eigen3::Eigen)
