@@ -61,6 +61,10 @@ void VirtualCyclist::set_resistance(double resistance_Nms) noexcept {
   if (std::isfinite(resistance_Nms) && resistance_Nms >= 0.0) resistance_Nms_ = resistance_Nms;
 }
 
+void VirtualCyclist::set_external_torque_Nm(double torque_Nm) noexcept {
+  if (std::isfinite(torque_Nm)) external_torque_Nm_ = torque_Nm;
+}
+
 double VirtualCyclist::cadence_rpm() const noexcept { return stim::rad_s_to_rpm(encoder_.cadence_rad_s()); }
 double VirtualCyclist::true_crank_angle_rad() const noexcept { return stim::wrap_angle(theta_); }
 double VirtualCyclist::true_cadence_rpm() const noexcept { return stim::rad_s_to_rpm(omega_); }
@@ -119,7 +123,8 @@ double VirtualCyclist::acceleration(double theta, double omega, double& active_t
   const double inertia = p_.crank_inertia_kgm2 + legs.inertia_kgm2;
   const double friction = p_.static_friction_Nm * omega / (std::abs(omega) + p_.static_friction_smoothing_rad_s) +
                           (p_.viscous_friction_Nms + resistance_Nms_) * omega;
-  return (tau_muscles - 0.5 * legs.dinertia_kgm2 * omega * omega - legs.dpotential_Nm - friction + noise_Nm_) /
+  return (tau_muscles - 0.5 * legs.dinertia_kgm2 * omega * omega - legs.dpotential_Nm - friction + noise_Nm_ +
+          external_torque_Nm_) /
          inertia;
 }
 

@@ -4,7 +4,7 @@
 // theta (the five-bar linkage, thesis (4.1)-(4.3), fixes the legs), Lagrange's equation
 //
 //   M(theta) theta'' + 1/2 M'(theta) theta'^2 =
-//       sum_i tau_i - V'(theta) - tau_c w/(|w| + eps) - (b + R) w + n(t),   w = theta'
+//       sum_i tau_i - V'(theta) - tau_c w/(|w| + eps) - (b + R) w + n(t) + tau_e,   w = theta'
 //
 //   M      = J_crank + M_leg(theta) + M_leg(theta + pi)   inertia referred to the crank
 //   V      = V_leg(theta) + V_leg(theta + pi)              gravity of the legs: ripple at
@@ -12,6 +12,7 @@
 //   tau_c, eps, b   static (smoothed Coulomb) and viscous friction
 //   R      trainer resistance (brake torque per rad/s), settable in steps
 //   n      Ornstein-Uhlenbeck torque noise (seeded)
+//   tau_e  external torque (a motor), held over advance()
 //
 // Muscle group i, stimulated on channel c_i, acts through its joint's moment arm
 // (crank torque = joint torque * d joint angle / d crank angle, virtual work):
@@ -81,6 +82,11 @@ class VirtualCyclist {
 
   void set_resistance(double resistance_Nms) noexcept;
   double resistance() const noexcept { return resistance_Nms_; }
+  /// A torque applied at the crank by another machine (the ergometer's motor and a
+  /// calibration weight, plants/motorised_ergometer.hpp), held until changed; N m,
+  /// positive in the cycling direction. Non-finite values are ignored.
+  void set_external_torque_Nm(double torque_Nm) noexcept;
+  double external_torque_Nm() const noexcept { return external_torque_Nm_; }
 
   double time_s() const noexcept { return time_s_; }
   /// Encoder reading (10-bit quantised) in [0, 2 pi), at the last sensor sample.
@@ -152,6 +158,7 @@ class VirtualCyclist {
   double noise_Nm_ = 0.0;
   double next_sensor_time_s_ = 0.0;
   double active_torque_Nm_ = 0.0;
+  double external_torque_Nm_ = 0.0;
   double factors_step_s_ = -1.0;
 };
 
