@@ -65,16 +65,16 @@ struct ErgometerParameters {
   double armature_resistance_ohm = 0.17;
   double armature_inductance_H = 0.0005;
   double motor_constant_Nm_per_A = 2.0;       ///< k_m = k_v (SI)
-  double resistance_estimate_ohm = 0.05;      ///< R^ of (5.4)
+  double resistance_estimate_ohm = 0.10;      ///< R^ of (5.4)
   double velocity_constant_estimate_Vs = 2.1;  ///< k^_v of (5.4)
   double max_moment_Nm = 15.0;
   double crank_inertia_kgm2 = 0.3;            ///< motor, gear and cranks without legs
-  double friction_smoothing_rad_s = 0.05;     ///< sign(w) ~ w / (|w| + this)
+  double friction_smoothing_rad_s = 0.01;     ///< sign(w) ~ w / (|w| + this)
   // Built-in controller.
   double control_step_s = 0.001;
   double current_loop_time_constant_s = 0.004;
-  double speed_gain_Nm_per_rpm = 0.8;
-  double speed_integral_time_s = 0.3;
+  double speed_gain_Nm_per_rpm = 2.0;
+  double speed_integral_time_s = 0.25;
   double moi_inertia_kgm2 = 10.0;             ///< J_e = this / moi (moi = 50: 0.2 kg m^2)
   double moi_derivative_time_constant_s = 0.02;
   double sensed_signal_time_constant_s = 0.01;  ///< the device's smoothing of omega_T, m_M

@@ -21,11 +21,17 @@ TEST(MotorisedErgometer, DutyCycleSteadyStateFollowsTheDcMotorEquations) {
   e.set_mode(DriveMode::duty_cycle);
   e.set_duty_cycle(40);
   e.advance(10.0);
+  // sign(w) is smoothed as w / (|w| + eps) in the model, so the hand solution iterates
+  // w <- (gamma U - R i(w)) / k_v with i(w) = -(M_s w / (|w| + eps) + k_f w) / k_m.
   const double km = p.motor_constant_Nm_per_A, R = p.armature_resistance_ohm;
-  const double w = (0.4 * p.supply_V + R * p.truth.static_friction_Nm / km) / (km - R * p.truth.damping_Nms / km);
+  auto current = [&](double w) {
+    return -(p.truth.static_friction_Nm * w / (std::abs(w) + p.friction_smoothing_rad_s) + p.truth.damping_Nms * w) / km;
+  };
+  double w = 0.4 * p.supply_V / km;
+  for (int k = 0; k < 50; ++k) w = (0.4 * p.supply_V - R * current(w)) / km;
   EXPECT_NEAR(e.true_cadence_rpm(), w * kRpmPerRadS, 0.05);
   // (5.4): omega_T = (u_a - i R^) / k^_v with the steady current.
-  const double i = -(p.truth.static_friction_Nm + p.truth.damping_Nms * w) / km;
+  const double i = current(w);
   const double omega_T = (0.4 * p.supply_V - i * p.resistance_estimate_ohm) / p.velocity_constant_estimate_Vs;
   EXPECT_NEAR(e.sensed_cadence_rpm(), omega_T * kRpmPerRadS, 0.05);
   EXPECT_NEAR(e.motor_moment_Nm(), km * i, 0.01);
@@ -47,7 +53,8 @@ TEST(MotorisedErgometer, BuiltInSpeedLoopHoldsTheSensedCadenceNotTheTrueOne) {
   const double w = (p.velocity_constant_estimate_Vs * 39.75 / kRpmPerRadS -
                     i * (p.armature_resistance_ohm - p.resistance_estimate_ohm)) / km;
   EXPECT_NEAR(e.true_cadence_rpm(), w * kRpmPerRadS, 0.05);
-  EXPECT_NEAR(e.motor_moment_Nm(), -p.truth.static_friction_Nm - p.truth.damping_Nms * w, 0.02);
+  EXPECT_NEAR(e.motor_moment_Nm(),
+              -p.truth.static_friction_Nm * w / (w + p.friction_smoothing_rad_s) - p.truth.damping_Nms * w, 0.02);
 }
 
 TEST(MotorisedErgometer, SetPointConversionsAreThoseOfTheDevice) {
@@ -94,7 +101,7 @@ TEST(MotorisedErgometer, SectorEventsAreReportedAtTheBordersWithinOnePoll) {
   SectorEvent ev;
   while (e.pop_sector_event(ev)) {}
   int events = 0;
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < 400; ++k) {
     e.advance(0.01);
     while (e.pop_sector_event(ev)) {
       ++events;
@@ -105,7 +112,7 @@ TEST(MotorisedErgometer, SectorEventsAreReportedAtTheBordersWithinOnePoll) {
       EXPECT_LE(nearest, 2.8);
     }
   }
-  EXPECT_GE(events, 6 * 2);  // more than two turns in 2 s at ~40 rpm
+  EXPECT_GE(events, 15);  // 4 s at ~40 rpm: 2.67 turns, 16 borders
   e.set_mode(DriveMode::duty_cycle);  // firmware bug of §5.3: no events in PWM mode
   e.set_duty_cycle(40);
   e.advance(2.0);

@@ -28,6 +28,13 @@ estimation::SectorDiskParameters disk_of(const plants::ErgometerParameters& p) {
   return d;
 }
 
+estimation::CrankEkfParameters ekf_parameters(const CrankEstimationOptions& o, bool sector_disk) {
+  estimation::CrankEkfParameters p = sector_disk ? estimation::CrankEkfParameters::configuration1()
+                                                 : estimation::CrankEkfParameters::configuration2();
+  if (o.k_omega_random_walk_variance >= 0.0) p.Rw(2, 2) = o.k_omega_random_walk_variance;
+  return p;
+}
+
 /// The virtual ergometer with its rider, the stimulation pattern and the estimator chain
 /// of Fig. 5.12 / 5.13, stepped at t_k.
 struct Rig {
@@ -35,8 +42,7 @@ struct Rig {
       : subject(plants::subject_preset(o.subject)),
         ergometer(plants::ErgometerParameters{}, plants::VirtualCyclist(subject.cyclist, o.seed)),
         pattern(subject.pattern),
-        ekf(sector_disk_ ? estimation::CrankEkfParameters::configuration1()
-                         : estimation::CrankEkfParameters::configuration2()),
+        ekf(ekf_parameters(o, sector_disk_)),
         decoder(disk_of(ergometer.parameters())),
         sector_disk(sector_disk_) {
     const plants::ErgometerTruth& t = ergometer.parameters().truth;
@@ -78,8 +84,10 @@ struct Rig {
       while (ergometer.pop_sector_event(ev)) {
         const estimation::SectorAngle a = decoder.on_sector_change(ev.t_s, ev.white, direction);
         if (a.valid) {
+          // The border was crossed on average half a poll period before the event: add the
+          // angle travelled meanwhile (the estimated cadence, 6 deg/s per rpm).
           y.has_angle = true;
-          y.angle_deg = a.angle_deg;
+          y.angle_deg = a.angle_deg + 6.0 * ekf.cadence_rpm() * 0.5 * ergometer.parameters().sector_poll_period_s;
         }
       }
     } else {
@@ -143,8 +151,10 @@ CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& o, c
         rig.ergometer.set_cadence_reference(0);
         rig.ergometer.set_static_compensation(cal.static_compensation_setting(3.0));  // scm = 9
       }
-      const double base = rig.subject.nominal_pulse_width_us;
-      pw = t < 16.0 ? base : t < 26.0 ? 1.5 * base : 0.8 * base;
+      const auto& w = o.test_b_pulse_widths_us;
+      // A cyclist changes speed gradually: 3 s ramps between the levels.
+      auto ramp = [](double t0, double x) { return std::clamp((x - t0) / 3.0, 0.0, 1.0); };
+      pw = w[0] + (w[1] - w[0]) * ramp(16.0, t) + (w[2] - w[1]) * ramp(26.0, t);
     }
     (void)truth;
     rig.step(pw);
@@ -177,12 +187,15 @@ CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& o, c
   double e2 = 0.0, c2 = 0.0;
   r.cadence_true_rpm_min = 1e9;
   r.cadence_true_rpm_max = -1e9;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (samples[i].t_s < 8.0) continue;  // after the start-up (and Test B's assisted start)
+    r.cadence_true_rpm_min = std::min(r.cadence_true_rpm_min, samples[i].true_cadence_rpm);
+    r.cadence_true_rpm_max = std::max(r.cadence_true_rpm_max, samples[i].true_cadence_rpm);
+  }
   for (std::size_t i = first; i < samples.size(); ++i) {
     r.angle_error_deg_max_after_convergence = std::max(r.angle_error_deg_max_after_convergence, std::abs(samples[i].error_deg));
     e2 += samples[i].error_deg * samples[i].error_deg;
     c2 += samples[i].cadence_error_rpm * samples[i].cadence_error_rpm;
-    r.cadence_true_rpm_min = std::min(r.cadence_true_rpm_min, samples[i].true_cadence_rpm);
-    r.cadence_true_rpm_max = std::max(r.cadence_true_rpm_max, samples[i].true_cadence_rpm);
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, samples.size() - first));
   r.angle_error_deg_rms_after_convergence = std::sqrt(e2 / n);
@@ -214,13 +227,34 @@ ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& 
   }
   const estimation::PassiveTorqueTable lut = estimation::PassiveTorqueTable::from_passive_trial(phi, moment, o.lut_bins);
   const int active_steps = static_cast<int>(std::lround(o.active_duration_s / kEkfStep_s));
-  std::vector<double> est, tru;
+  std::vector<double> est, tru, cycle_est, cycle_tru;
+  double revolution_start_deg = rig.ergometer.rider()->revolutions();
+  double ce = 0.0, ct = 0.0;
+  int cn = 0;
   for (int l = 0; l < active_steps; ++l) {
     rig.step(rig.subject.nominal_pulse_width_us);
     if (l * kEkfStep_s >= 5.0) {
       est.push_back(lut.active_torque_Nm(rig.ekf.motor_moment_Nm(), rig.ekf.angle_deg()));
       tru.push_back(rig.ergometer.rider_active_torque_Nm());
+      ce += est.back();
+      ct += tru.back();
+      ++cn;
+      // Cycle means (what the work-rate controller of §6.4 uses), per true revolution.
+      if (rig.ergometer.rider()->revolutions() - revolution_start_deg >= 1.0) {
+        cycle_est.push_back(ce / cn);
+        cycle_tru.push_back(ct / cn);
+        ce = ct = 0.0;
+        cn = 0;
+        revolution_start_deg += 1.0;
+      }
+    } else {
+      revolution_start_deg = rig.ergometer.rider()->revolutions();
     }
+  }
+  double cycle_e2 = 0.0, cycle_t = 0.0;
+  for (std::size_t i = 0; i < cycle_est.size(); ++i) {
+    cycle_e2 += (cycle_est[i] - cycle_tru[i]) * (cycle_est[i] - cycle_tru[i]);
+    cycle_t += cycle_tru[i];
   }
   ActiveTorqueEstimate r;
   r.lut_bins = lut.bins();
@@ -239,6 +273,11 @@ ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& 
   r.rms_error_Nm = std::sqrt(e2 / n);
   r.rms_true_Nm = std::sqrt(t2 / n);
   r.correlation = see > 0.0 && stt > 0.0 ? set / std::sqrt(see * stt) : 0.0;
+  r.cycles = static_cast<int>(cycle_est.size());
+  if (r.cycles > 0) {
+    r.cycle_mean_error_Nm_rms = std::sqrt(cycle_e2 / r.cycles);
+    r.cycle_mean_true_Nm = cycle_t / r.cycles;
+  }
   return r;
 }
 
@@ -278,6 +317,9 @@ nlohmann::json to_json(const CrankEstimationResult& r) {
            {{"rms_error_Nm", a.rms_error_Nm},
             {"rms_true_Nm", a.rms_true_Nm},
             {"correlation", a.correlation},
+            {"cycles", a.cycles},
+            {"cycle_mean_error_Nm_rms", a.cycle_mean_error_Nm_rms},
+            {"cycle_mean_true_Nm", a.cycle_mean_true_Nm},
             {"lut_bins", a.lut_bins},
             {"passive_torque_min_Nm", a.passive_torque_min_Nm},
             {"passive_torque_max_Nm", a.passive_torque_max_Nm}}}};

@@ -5,7 +5,8 @@
 //           stimulated with the subject's pattern from 15 s to 32 s and works against it;
 //   Test B  the motor only resists slightly (lb_m = 0: m_lower = -1.37 N m, the nearest the
 //           device gets to the thesis's -1 N m; ub_m = 0, cad_r = 0, scm = 9: M^_s = 2.92 N m
-//           of the thesis's 3 N m), the rider cycles at changing speeds (pulse-width steps);
+//           of the thesis's 3 N m), the rider cycles at changing speeds (pulse-width steps,
+//           test_b_pulse_widths_us);
 //           the first 6 s are motor-assisted at 40 rpm, as the thesis starts the sector
 //           detection (§5.4.3, §5.6.2);
 // each with the sector disk (configuration 1) and with the 8-bit absolute sensor
@@ -18,6 +19,7 @@
 // calibration procedure recovers, ergometer_calibration.hpp).
 //
 // Design/evaluation code: allocates; the EKF and the decoder inside run allocation-free.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,8 +34,16 @@ struct CrankEstimationOptions {
   double test_duration_s = 40.0;
   double angle_threshold_deg = 5.0;  ///< "converged": the error stays below this
   int lut_bins = 36;
+  /// R_w's k_omega entry (per 5 ms step); negative: the thesis's 0.001. With 0.001 k^
+  /// wanders by about +-0.05 between the six sector borders of the virtual device and the
+  /// sector-disk angle error comes within 0.4 deg of the 5 deg bound (docs/ergometer.md);
+  /// 1e-4 keeps the tracking of the load-dependent k_omega and a margin.
+  double k_omega_random_walk_variance = 1e-4;
   double passive_duration_s = 60.0;  ///< Test P
   double active_duration_s = 30.0;   ///< stimulated cycling after Test P
+  /// Test B's pulse widths from 6 s, 19 s and 29 s (3 s ramps between them): the virtual
+  /// S1 then cycles at about 47, 30 and 40 rpm against the slight resistance.
+  std::array<double, 3> test_b_pulse_widths_us{280.0, 270.0, 276.0};
 };
 
 struct CrankEstimationTest {
@@ -58,6 +68,9 @@ struct ActiveTorqueEstimate {
   double rms_error_Nm = 0.0;   ///< m^_A (5.29) vs the rider's muscle torque
   double rms_true_Nm = 0.0;    ///< rms of the true muscle torque (scale of the error)
   double correlation = 0.0;
+  int cycles = 0;                       ///< complete revolutions evaluated
+  double cycle_mean_error_Nm_rms = 0.0; ///< per-revolution means, estimated vs true
+  double cycle_mean_true_Nm = 0.0;
   int lut_bins = 0;
   double passive_torque_min_Nm = 0.0, passive_torque_max_Nm = 0.0;
 };
