@@ -96,8 +96,15 @@ ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationO
   result.truth = o.device.truth;
   devices::ErgometerCalibration cal;  // starts from the device's nominal values (thesis numbers)
 
-  // 1. Motor moment (5.6)-(5.9): rows [raw, 1, sign(w), w] theta = -m_L(phi).
-  std::vector<std::array<double, 5>> rows;
+  // 1. Motor moment (5.6)-(5.9). Per serial sample: [raw, 1, sign(w), w, -dw/dt] theta
+  //    = -m_L(phi). (5.8) assumes dw/dt = 0; under the built-in controller the weight makes
+  //    the speed ripple, so (5.7)'s J_c dw/dt is kept as a nuisance regressor (central
+  //    difference of the EKF cadence over the neighbouring samples). The fit without it,
+  //    as printed in (5.8), is reported as motor_moment_constant_speed.
+  struct Row {
+    double raw, w_rad_s, phi;
+  };
+  std::vector<double> raw, w, phi, accel;
   for (const double cadence : o.cadences_rpm) {
     Bench b(o.device);
     b.ergometer.set_calibration_weight_kg(o.weight_kg);
@@ -105,33 +112,46 @@ ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationO
     b.ergometer.set_upper_limit(150);
     b.ergometer.set_cadence_reference(static_cast<int>(std::lround(cadence / 0.75)));
     b.run(o.settle_s, cal);
+    std::vector<Row> run;
     for (int l = 0; l < static_cast<int>(std::lround(o.record_s / kStep_s)); ++l) {
       if (!b.step(cal)) continue;
-      const double w = b.ekf.cadence_rpm() * kRadSPerRpm;
-      const double phi = b.ekf.angle_rad();
-      const double m_L = -o.weight_kg * 9.81 * o.device.crank_arm_length_m * std::cos(phi);  // (5.9)
-      rows.push_back({static_cast<double>(b.ergometer.last_serial_sample().moment_raw), 1.0, w > 0.0 ? 1.0 : -1.0, w, -m_L});
+      run.push_back({static_cast<double>(b.ergometer.last_serial_sample().moment_raw),
+                     b.ekf.cadence_rpm() * kRadSPerRpm, b.ekf.angle_rad()});
+    }
+    const double dt = o.device.serial_period_s;
+    for (std::size_t i = 1; i + 1 < run.size(); ++i) {
+      raw.push_back(run[i].raw);
+      w.push_back(run[i].w_rad_s);
+      phi.push_back(run[i].phi);
+      accel.push_back((run[i + 1].w_rad_s - run[i - 1].w_rad_s) / (2.0 * dt));
     }
   }
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), 4);
-  Eigen::VectorXd y(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (int j = 0; j < 4; ++j) A(static_cast<Eigen::Index>(i), j) = rows[i][static_cast<std::size_t>(j)];
-    y(static_cast<Eigen::Index>(i)) = rows[i][4];
+  const auto n_rows = static_cast<Eigen::Index>(raw.size());
+  Eigen::MatrixXd A(n_rows, 5);
+  Eigen::VectorXd y(n_rows);
+  for (Eigen::Index i = 0; i < n_rows; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    A.row(i) << raw[k], 1.0, w[k] > 0.0 ? 1.0 : -1.0, w[k], -accel[k];
+    y(i) = o.weight_kg * 9.81 * o.device.crank_arm_length_m * std::cos(phi[k]);  // -m_L (5.9)
   }
-  // (5.8): k_ma raw + k_mb + M_s sign(w) + k_f w + m_L = 0.
+  auto fill = [&](const LeastSquares& ls, MotorMomentCalibration& m) {
+    m.k_ma = ls.theta(0);
+    m.k_mb = ls.theta(1);
+    m.M_s = ls.theta(2);
+    m.k_f = ls.theta(3);
+    m.k_ma_std = ls.std(0);
+    m.k_mb_std = ls.std(1);
+    m.M_s_std = ls.std(2);
+    m.k_f_std = ls.std(3);
+    m.residual_std_Nm = ls.residual_std;
+    m.samples = static_cast<int>(n_rows);
+  };
   const LeastSquares mm = least_squares(A, y, "motor moment");
   MotorMomentCalibration& m = result.motor_moment;
-  m.k_ma = mm.theta(0);
-  m.k_mb = mm.theta(1);
-  m.M_s = mm.theta(2);
-  m.k_f = mm.theta(3);
-  m.k_ma_std = mm.std(0);
-  m.k_mb_std = mm.std(1);
-  m.M_s_std = mm.std(2);
-  m.k_f_std = mm.std(3);
-  m.residual_std_Nm = mm.residual_std;
-  m.samples = static_cast<int>(rows.size());
+  fill(mm, m);
+  m.inertia_kgm2 = mm.theta(4);
+  m.inertia_std_kgm2 = mm.std(4);
+  fill(least_squares(A.leftCols(4), y, "motor moment at constant speed"), result.motor_moment_constant_speed);
   cal.k_ma_Nm = m.k_ma;
   cal.k_mb_Nm = m.k_mb;
 
@@ -207,12 +227,12 @@ ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationO
     c.cad_r = cal.cadence_reference_setting(c.cadence_rpm, c.k_omega);
     b.ergometer.set_cadence_reference(c.cad_r);
     b.run(5.0, cal);
-    double w = 0.0;
+    double cadence_sum = 0.0;
     for (int l = 0; l < 1000; ++l) {
       b.step(cal);
-      w += b.ergometer.true_cadence_rpm();
+      cadence_sum += b.ergometer.true_cadence_rpm();
     }
-    c.achieved_cadence_rpm = w / 1000.0;
+    c.achieved_cadence_rpm = cadence_sum / 1000.0;
   }
   return result;
 }
@@ -221,10 +241,15 @@ nlohmann::json to_json(const ErgometerCalibrationResult& r) {
   const MotorMomentCalibration& m = r.motor_moment;
   const MomentLimitCalibration& l = r.moment_limits;
   const plants::ErgometerTruth& t = r.truth;
-  return {{"motor_moment",
-           {{"k_ma", m.k_ma}, {"k_mb", m.k_mb}, {"M_s", m.M_s}, {"k_f", m.k_f},
-            {"k_ma_std", m.k_ma_std}, {"k_mb_std", m.k_mb_std}, {"M_s_std", m.M_s_std}, {"k_f_std", m.k_f_std},
-            {"residual_std_Nm", m.residual_std_Nm}, {"samples", m.samples}}},
+  auto moment = [](const MotorMomentCalibration& c) {
+    return nlohmann::json{{"k_ma", c.k_ma}, {"k_mb", c.k_mb}, {"M_s", c.M_s}, {"k_f", c.k_f},
+                          {"k_ma_std", c.k_ma_std}, {"k_mb_std", c.k_mb_std}, {"M_s_std", c.M_s_std},
+                          {"k_f_std", c.k_f_std}, {"inertia_kgm2", c.inertia_kgm2},
+                          {"inertia_std_kgm2", c.inertia_std_kgm2}, {"residual_std_Nm", c.residual_std_Nm},
+                          {"samples", c.samples}};
+  };
+  return {{"motor_moment", moment(m)},
+          {"motor_moment_constant_speed", moment(r.motor_moment_constant_speed)},
           {"moment_limits",
            {{"k_lower_a", l.k_lower_a}, {"k_lower_b", l.k_lower_b}, {"k_upper_a", l.k_upper_a},
             {"k_lower_a_std", l.k_lower_a_std}, {"k_lower_b_std", l.k_lower_b_std}, {"k_upper_a_std", l.k_upper_a_std}}},

@@ -3,8 +3,12 @@
 // rider:
 //   motor moment  a 4 kg weight on one crank arm, m_L = -4 kg 9.81 m/s^2 0.11 m cos(phi)
 //                 (5.9), the built-in controller at -50, -30, 30, 50 rpm; least squares on
-//                 (5.8) (in the form of (5.6)) for k_ma, k_mb, M_s, k_f; the angle and
-//                 cadence come from the crank EKF with the absolute sensor (configuration 2);
+//                 (5.7)-(5.8) (in the form of (5.6)) for k_ma, k_mb, M_s, k_f; the angle and
+//                 cadence come from the crank EKF with the absolute sensor (configuration 2).
+//                 The built-in controller does not hold the speed constant under the
+//                 weight, so the fit keeps J_c dw/dt of (5.7) as a nuisance regressor; the
+//                 constant-speed fit of (5.8) is reported too (it shows the few-per-cent bias
+//                 of the thesis's built-in-controller column of Table 5.4);
 //   static compensation  scm = floor((M^_s - k_mb) / k_ma) (5.11) for M^_s = -M_s;
 //   moment limits  an investigator pedalling at 30 rpm; cad_r = 0, ub_m = 0 and a lb_m
 //                 staircase: mean(m_M^C*) - M^_s = m_lower = k_lower_a lb_m + k_lower_b
@@ -40,6 +44,7 @@ struct ErgometerCalibrationOptions {
 struct MotorMomentCalibration {
   double k_ma = 0.0, k_mb = 0.0, M_s = 0.0, k_f = 0.0;
   double k_ma_std = 0.0, k_mb_std = 0.0, M_s_std = 0.0, k_f_std = 0.0;
+  double inertia_kgm2 = 0.0, inertia_std_kgm2 = 0.0;  ///< J_c (nuisance; 0 when not fitted)
   double residual_std_Nm = 0.0;
   int samples = 0;
 };
@@ -62,7 +67,8 @@ struct CadenceReferenceSetting {
 };
 
 struct ErgometerCalibrationResult {
-  MotorMomentCalibration motor_moment;
+  MotorMomentCalibration motor_moment;                ///< (5.7) with J_c dw/dt kept
+  MotorMomentCalibration motor_moment_constant_speed;  ///< (5.8) as printed (dw/dt = 0)
   MomentLimitCalibration moment_limits;
   StaticCompensationSetting static_compensation;
   CadenceReferenceSetting cadence_reference;
