@@ -33,6 +33,7 @@ enum class ErgometerMode : std::uint8_t {
   isotonic = 0,    ///< resistance set, cadence free
   isokinetic = 1,  ///< motor holds the cadence (speed-controlled)
   passive = 2,     ///< motor drives the legs, no stimulation work needed
+  duty_cycle = 3,  ///< motor controller off, PWM duty cycle set directly (thesis §5.3)
 };
 
 class Ergometer : public CrankSensor {
@@ -44,6 +45,16 @@ class Ergometer : public CrankSensor {
   /// Motor speed set-point for isokinetic/passive modes.
   virtual void set_motor_cadence_rpm(double cadence_rpm) noexcept = 0;
   virtual bool faulted() const noexcept = 0;
+
+  // Motorised ergometer set-points of thesis Table 5.2 / Fig. 5.4, in physical units (the
+  // device converts with its calibration, devices/ergometer_calibration.hpp). A device
+  // without the feature ignores the call and returns false.
+  /// PWM duty cycle in percent (-100..100), used in ErgometerMode::duty_cycle.
+  virtual bool set_duty_cycle_percent(double) noexcept { return false; }
+  /// Limits [m_lower, m_upper] of the speed controller's moment (N m).
+  virtual bool set_moment_limits_Nm(double /*lower*/, double /*upper*/) noexcept { return false; }
+  /// Static-friction compensation moment M^_s (N m).
+  virtual bool set_static_compensation_Nm(double) noexcept { return false; }
 };
 
 /// The clinician's manual intensity dial (thesis §5.5), 0..1.

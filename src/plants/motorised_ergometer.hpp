@@ -15,9 +15,12 @@
 // Because R^ != R the sensed cadence carries the load-dependent bias
 //   omega_T = (k_v omega + i (R - R^) + L di/dt) / k^_v,
 // which is why the EKF estimates k_omega = omega / omega_T (5.5).
-// PWM mode: the cascade is off and gamma is the (delayed) duty-cycle command; with the
-// default constants the linear core from duty cycle (%) to cadence (rpm) at 20 ms is close
-// to (5.34) 0.3217 q^-3 / (1 - 0.4576 q^-1) (see docs/ergometer.md).
+// PWM mode: the cascade is off and gamma is the duty-cycle command, applied after
+// duty_cycle_latency_s (the serial link's share of (5.34)'s three-sample delay). Around an
+// operating point the linear core is first order: static gain U / (100 k_v) rad/s per %
+// (defaults: 0.120 rad/s = 1.146 rpm per %, (5.34): 1.16) and time constant
+// J R / (k_m k_v) with J the crank's and the legs' inertia ((5.34): 25.6 ms, J = 0.60 kg m^2
+// with the defaults); not yet checked by identification.
 //
 // Crank: J dw/dt = m_M + m_L + M_s sign(w) + k_f w (+ the rider's leg dynamics and muscle
 // torques when a rider sits on it), (5.7); M_s < 0 and k_f <= 0 oppose motion, and m_L is
