@@ -2,8 +2,8 @@
 // decoder's event. Results: docs/ergometer.md (2-core x86_64 sandbox).
 #include <benchmark/benchmark.h>
 
-#include "estimation/crank_ekf.hpp"
-#include "estimation/sector_disk.hpp"
+#include "fesctl/estimation/crank_ekf.hpp"
+#include "fesctl/estimation/sector_disk.hpp"
 
 namespace {
 

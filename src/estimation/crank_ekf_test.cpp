@@ -1,4 +1,4 @@
-#include "estimation/crank_ekf.hpp"
+#include "fesctl/estimation/crank_ekf.hpp"
 
 #include <gtest/gtest.h>
 

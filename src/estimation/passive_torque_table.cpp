@@ -1,11 +1,11 @@
-#include "estimation/passive_torque_table.hpp"
+#include "fesctl/estimation/passive_torque_table.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "estimation/crank_ekf.hpp"
+#include "fesctl/estimation/crank_ekf.hpp"
 
 namespace fesctl::estimation {
 

@@ -1,4 +1,4 @@
-#include "estimation/passive_torque_table.hpp"
+#include "fesctl/estimation/passive_torque_table.hpp"
 
 #include <gtest/gtest.h>
 

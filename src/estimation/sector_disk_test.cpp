@@ -1,4 +1,4 @@
-#include "estimation/sector_disk.hpp"
+#include "fesctl/estimation/sector_disk.hpp"
 
 #include <gtest/gtest.h>
 

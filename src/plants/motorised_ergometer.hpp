@@ -44,7 +44,7 @@
 #include <optional>
 #include <span>
 
-#include "plants/virtual_cyclist.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
 
 namespace fesctl::plants {
 

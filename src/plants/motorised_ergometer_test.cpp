@@ -1,4 +1,4 @@
-#include "plants/motorised_ergometer.hpp"
+#include "fesctl/plants/motorised_ergometer.hpp"
 
 #include <gtest/gtest.h>
 

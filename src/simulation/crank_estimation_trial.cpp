@@ -1,17 +1,17 @@
-#include "simulation/crank_estimation_trial.hpp"
+#include "fesctl/simulation/crank_estimation_trial.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
-#include "devices/ergometer_calibration.hpp"
-#include "estimation/crank_ekf.hpp"
-#include "estimation/passive_torque_table.hpp"
-#include "estimation/sector_disk.hpp"
-#include "plants/cyclist_parameters.hpp"
-#include "plants/motorised_ergometer.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/devices/ergometer_calibration.hpp"
+#include "fesctl/estimation/crank_ekf.hpp"
+#include "fesctl/estimation/passive_torque_table.hpp"
+#include "fesctl/estimation/sector_disk.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/plants/motorised_ergometer.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::simulation {
 

@@ -1,4 +1,4 @@
-#include "simulation/crank_estimation_trial.hpp"
+#include "fesctl/simulation/crank_estimation_trial.hpp"
 
 #include <gtest/gtest.h>
 

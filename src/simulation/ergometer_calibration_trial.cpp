@@ -1,4 +1,4 @@
-#include "simulation/ergometer_calibration_trial.hpp"
+#include "fesctl/simulation/ergometer_calibration_trial.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -7,8 +7,8 @@
 
 #include <Eigen/Dense>
 
-#include "devices/ergometer_calibration.hpp"
-#include "estimation/crank_ekf.hpp"
+#include "fesctl/devices/ergometer_calibration.hpp"
+#include "fesctl/estimation/crank_ekf.hpp"
 
 namespace fesctl::simulation {
 

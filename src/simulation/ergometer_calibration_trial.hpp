@@ -23,7 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "plants/motorised_ergometer.hpp"
+#include "fesctl/plants/motorised_ergometer.hpp"
 
 namespace fesctl::simulation {
 

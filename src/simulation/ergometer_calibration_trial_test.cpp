@@ -1,11 +1,11 @@
-#include "simulation/ergometer_calibration_trial.hpp"
+#include "fesctl/simulation/ergometer_calibration_trial.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 
-#include "devices/ergometer_calibration.hpp"
+#include "fesctl/devices/ergometer_calibration.hpp"
 
 namespace fesctl::simulation {
 namespace {

@@ -8,9 +8,9 @@
 // is marked invalid for the angle (angle_rad = NaN).
 //
 // read() and the set_* calls allocate and throw nothing.
-#include "devices/ergometer.hpp"
-#include "devices/ergometer_calibration.hpp"
-#include "plants/motorised_ergometer.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/ergometer_calibration.hpp"
+#include "fesctl/plants/motorised_ergometer.hpp"
 
 namespace fesctl::simulation {
 

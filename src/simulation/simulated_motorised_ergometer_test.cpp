@@ -1,4 +1,4 @@
-#include "simulation/simulated_motorised_ergometer.hpp"
+#include "fesctl/simulation/simulated_motorised_ergometer.hpp"
 
 #include <gtest/gtest.h>
 
