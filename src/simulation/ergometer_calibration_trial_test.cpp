@@ -1,0 +1,94 @@
+#include "fesctl/simulation/ergometer_calibration_trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "fesctl/devices/ergometer_calibration.hpp"
+
+namespace fesctl::simulation {
+namespace {
+
+const ErgometerCalibrationResult& result() {
+  static const ErgometerCalibrationResult r = [] {
+    ErgometerCalibrationResult x = run_ergometer_calibration(ErgometerCalibrationOptions{});
+    std::cout << to_json(x).dump(2) << "\n";  // docs/ergometer.md quotes these numbers
+    return x;
+  }();
+  return r;
+}
+
+TEST(ErgometerCalibrationTrial, MotorMomentFitUnderTheBuiltInControllerIsBiasedLikeTheThesisColumn) {
+  // The truth is the virtual device's constants (thesis Table 5.4, customised controller).
+  // Under the built-in speed loop the weight makes the speed ripple; (5.8) drops J_c dw/dt
+  // and the fitted k_ma comes out low, as the thesis's built-in-controller column does
+  // (0.3226 vs 0.3389 N m: -4.8 %). The bias is far beyond the least-squares sigma: the
+  // truth is only recovered at constant speed (the customised controller, not built yet).
+  const MotorMomentCalibration& c = result().motor_moment_constant_speed;
+  const plants::ErgometerTruth& t = result().truth;
+  const double k_ma_bias = c.k_ma / t.k_ma_Nm - 1.0;
+  EXPECT_LT(k_ma_bias, -0.01);
+  EXPECT_GT(k_ma_bias, -0.07);
+  EXPECT_GT(std::abs(c.k_ma - t.k_ma_Nm), 3.0 * c.k_ma_std);  // a bias, not noise
+  EXPECT_NEAR(c.k_mb, t.k_mb_Nm, 0.02);
+  EXPECT_NEAR(c.M_s, t.static_friction_Nm, 0.1 * std::abs(t.static_friction_Nm));
+  EXPECT_GT(c.samples, 3000);
+  EXPECT_LT(c.residual_std_Nm, 0.6);  // the thesis's fit: 0.505 / 0.607 N m
+  // Keeping the inertia term (with the EKF's cadence) does not remove the bias either.
+  const MotorMomentCalibration& m = result().motor_moment;
+  EXPECT_LE(std::abs(m.k_ma - t.k_ma_Nm), std::abs(c.k_ma - t.k_ma_Nm) + 1e-9);
+}
+
+TEST(ErgometerCalibrationTrial, MomentLimitsAreRecoveredInTheUnitsOfTheMomentCalibration) {
+  // The staircases measure the limits with the calibrated moment (5.6), so they carry its
+  // scale k_ma^ / k_ma; rescaled, they match the device's limits within 3 sigma.
+  const MomentLimitCalibration& l = result().moment_limits;
+  const plants::ErgometerTruth& t = result().truth;
+  const double scale = t.k_ma_Nm / result().motor_moment.k_ma;
+  EXPECT_NEAR(l.k_lower_a * scale, t.k_lower_a_Nm, 3.0 * l.k_lower_a_std * scale);
+  EXPECT_NEAR(l.k_lower_b, t.k_lower_b_Nm, 3.0 * l.k_lower_b_std);
+  EXPECT_NEAR(l.k_upper_a * scale, t.k_upper_a_Nm, 3.0 * l.k_upper_a_std * scale);
+}
+
+TEST(ErgometerCalibrationTrial, StaticCompensationAndCadenceReferenceFollowTheirFormulas) {
+  const ErgometerCalibrationResult& r = result();
+  // (5.11) by hand from the estimates: floor((-M_s - k_mb) / k_ma).
+  EXPECT_EQ(r.static_compensation.scm,
+            static_cast<int>(std::floor((-r.motor_moment.M_s - r.motor_moment.k_mb) / r.motor_moment.k_ma)));
+  EXPECT_LE(r.static_compensation.moment_Nm, -r.motor_moment.M_s);
+  // (5.17): floor(40 / k_omega / 0.75); the cadence reached is within one count below 40 rpm.
+  const CadenceReferenceSetting& c = r.cadence_reference;
+  EXPECT_EQ(c.cad_r, static_cast<int>(std::floor(40.0 / c.k_omega / 0.75)));
+  EXPECT_LE(c.achieved_cadence_rpm, 40.0 + 0.3);
+  EXPECT_GE(c.achieved_cadence_rpm, 40.0 - 0.75 * c.k_omega - 0.3);
+}
+
+TEST(ErgometerCalibration, SettingsInvertTheCalibrationsAsTheThesisWritesThem) {
+  // Hand values with the thesis constants: scm for 3 N m: floor(3.135 / 0.3389) = 9;
+  // lb_m for -13.37 N m: floor(-12 / -0.12) = 100 (the float quotient is 99.999...: the
+  // floor of (5.14) is taken literally, so 99 or 100); ub_m for 6 N m: floor(40) = 40.
+  const devices::ErgometerCalibration c;
+  EXPECT_EQ(c.static_compensation_setting(3.0), 9);
+  EXPECT_NEAR(c.lower_limit_setting(-13.37), 100, 1);
+  EXPECT_EQ(c.lower_limit_setting(-1.0), 0);  // -1 N m is beyond the device's reach
+  EXPECT_EQ(c.upper_limit_setting(6.01), 40);
+  EXPECT_EQ(c.cadence_reference_setting(40.0, 1.1), 48);  // floor(48.48)
+  EXPECT_DOUBLE_EQ(c.motor_moment_Nm(10), 3.389 - 0.135);
+}
+
+TEST(ErgometerCalibrationTrial, RejectsOptionsNamingTheValue) {
+  ErgometerCalibrationOptions o;
+  o.cadences_rpm = {30.0, 50.0};
+  EXPECT_THROW(run_ergometer_calibration(o), std::invalid_argument);
+  o.cadences_rpm = {-70.0, 30.0};
+  try {
+    run_ergometer_calibration(o);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("-70"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fesctl::simulation
