@@ -30,6 +30,11 @@ find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 
 include(cmake/FesctlModule.cmake)
+# The version is written once, in project() above; code reads it from the generated
+# "fesctl/version.hpp" (target fesctl_version): `fesctl --version` and every JSON document.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fesctl/version.hpp @ONLY)
+add_library(fesctl_version INTERFACE)
+target_include_directories(fesctl_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
 add_subdirectory(tests)
 enable_testing()
 

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "design_json.hpp"
+#include "json_document.hpp"
 #include "design/design.hpp"
 #include "design/design_spec_toml.hpp"
 #include "design/polynomial_tools.hpp"
@@ -58,7 +61,7 @@ void write_bode(const design::Design& d, const std::string& path) {
 
 nlohmann::json to_json(const design::DesignProblem& prob, const design::Design& d, const DesignArgs& a) {
   const design::Analysis& an = *d.analysis;
-  nlohmann::json j;
+  nlohmann::json j = fesctl::app::json_document("design");
   if (!prob.description.empty()) j["description"] = prob.description;
   j["method"] = design::to_string(d.spec.method);
   j["Ts_s"] = d.plant.Ts_s();
@@ -87,14 +90,7 @@ nlohmann::json to_json(const design::DesignProblem& prob, const design::Design& 
   }
   j["reference_model"] = {{"num", coeffs(d.H_r_num)}, {"den", coeffs(d.H_r_den)}};
   j["prefilter"] = {{"B_t", coeffs(d.B_t)}, {"A_t", coeffs(d.A_t)}};
-  const design::Margins& m = an.margins;
-  j["margins"] = {{"gain", finite_or_null(m.gain)},
-                  {"w_phase_crossover_rad_s", m.w_phase_crossover_rad_s},
-                  {"phase_deg", finite_or_null(m.phase_deg)},
-                  {"w_gain_crossover_rad_s", m.w_gain_crossover_rad_s},
-                  {"delay_s", finite_or_null(m.delay_s)},
-                  {"max_sensitivity", m.max_sensitivity},
-                  {"w_max_sensitivity_rad_s", m.w_max_sensitivity_rad_s}};
+  j["margins"] = fesctl::app::to_json(an.margins);
   j["reference_step"] = {{"rise_time_s", finite_or_null(an.reference_step.rise_time_s)},
                          {"overshoot_pct", finite_or_null(an.reference_step.overshoot_pct)},
                          {"settling_time_s", finite_or_null(an.reference_step.settling_time_s)}};
@@ -169,7 +165,7 @@ void run(const DesignArgs& a) {
   const design::DesignProblem prob = design::load_design_problem(a.spec_path);
   for (double w : a.at_w) {
     if (!(w >= 0.0) || !std::isfinite(w) || w > std::numbers::pi / prob.plant.Ts_s()) {
-      throw std::invalid_argument(fmt::format("--at {}: frequency must lie in [0, pi/Ts = {:.6g}] rad/s", w,
+      throw std::invalid_argument(fmt::format("--at-rad-s {}: frequency must lie in [0, pi/Ts = {:.6g}] rad/s", w,
                                               std::numbers::pi / prob.plant.Ts_s()));
     }
   }
@@ -191,9 +187,10 @@ const fesctl::app::CommandRegistrar registrar{"design", [](CLI::App& root) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json, "print the design and its analysis as JSON");
-  cmd->add_option("--at", args->at_w, "report |S|, |T|, |W|, |Sv|, |Wv| at these frequencies (rad/s)");
+  fesctl::app::add_number(cmd, "--at-rad-s,--at", args->at_w,
+                          "report |S|, |T|, |W|, |Sv|, |Wv| at these frequencies (rad/s)");
   cmd->add_option("--bode", args->bode_path, "write frequency responses (CSV) to this file");
-  cmd->add_option("--plant-gain", args->plant_gains,
+  fesctl::app::add_number(cmd, "--plant-gain", args->plant_gains,
                   "also check closed-loop stability with the plant gain multiplied by these factors");
   cmd->callback([args] { run(*args); });
 }};

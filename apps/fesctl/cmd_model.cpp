@@ -2,6 +2,8 @@
 // dc gain, MATLAB-stepinfo step metrics, dominant time constant, poles and zeros.
 // fesctl model step: the step response samples (CSV or JSON).
 // fesctl model bode: magnitude and unwrapped phase on a log grid up to the Nyquist frequency.
+// fesctl model margins: gain, phase and delay margins and max |S| of the loop q^-nk B/A under
+// unity negative feedback (thesis (2.16)-(2.20); the design module's analysis).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -13,7 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "design/closed_loop.hpp"
+#include "design_json.hpp"
+#include "json_document.hpp"
 #include "model/frequency_response.hpp"
 #include "model/step_info.hpp"
 #include "model/transfer_function.hpp"
@@ -21,6 +27,8 @@
 
 namespace {
 
+using fesctl::app::add_number;
+using fesctl::app::json_document;
 using fesctl::model::TransferFunction;
 using fesctl::poly::Complex;
 using fesctl::poly::Polynomial;
@@ -46,7 +54,7 @@ Polynomial parse_option(const std::string& option, const std::string& text) {
 
 TransferFunction make_model(const ModelArgs& a) {
   if (!std::isfinite(a.Ts_s) || !(a.Ts_s > 0.0)) {
-    throw std::invalid_argument(fmt::format("--Ts = {} must be a positive sample time in s", a.Ts_s));
+    throw std::invalid_argument(fmt::format("--Ts-s = {} must be a positive sample time in s", a.Ts_s));
   }
   if (a.nk < 0) throw std::invalid_argument(fmt::format("--nk = {} must be >= 0", a.nk));
   const Polynomial B = parse_option("--num", a.num);
@@ -83,7 +91,7 @@ void run_info(const ModelArgs& a) {
     note = "model is not stable: no step-response metrics";
   }
   if (a.json) {
-    nlohmann::json out;
+    nlohmann::json out = json_document("model info");
     out["num"] = G.B().coeffs();
     out["den"] = G.A().coeffs();
     out["nk"] = G.nk();
@@ -145,7 +153,7 @@ void run_step(const ModelArgs& a) {
   }
   const std::vector<double> y = G.step_response(n);
   if (a.json) {
-    nlohmann::json out;
+    nlohmann::json out = json_document("model step");
     out["Ts_s"] = G.Ts_s();
     out["y"] = y;
     std::cout << out.dump() << '\n';
@@ -162,15 +170,18 @@ void run_bode(const ModelArgs& a) {
   const double nyquist = 3.141592653589793 / G.Ts_s();
   if (!(a.omega_min_rad_s > 0.0) || !(a.omega_min_rad_s < nyquist)) {
     throw std::invalid_argument(
-        fmt::format("--omega-min = {} rad/s must lie in (0, pi/Ts = {:.6g})", a.omega_min_rad_s, nyquist));
+        fmt::format("--omega-min-rad-s = {} must lie in (0, pi/Ts = {:.6g}) rad/s", a.omega_min_rad_s, nyquist));
   }
   const std::vector<fesctl::model::FrequencyPoint> f =
       fesctl::model::frequency_response(G, fesctl::model::log_frequency_grid(a.omega_min_rad_s, nyquist, a.points));
   if (a.json) {
-    nlohmann::json out = nlohmann::json::array();
+    nlohmann::json points = nlohmann::json::array();
     for (const auto& p : f)
-      out.push_back({{"omega_rad_s", p.omega_rad_s}, {"magnitude", p.magnitude}, {"magnitude_db", p.magnitude_db},
-                     {"phase_deg", p.phase_deg}});
+      points.push_back({{"omega_rad_s", p.omega_rad_s}, {"magnitude", p.magnitude}, {"magnitude_db", p.magnitude_db},
+                        {"phase_deg", p.phase_deg}});
+    nlohmann::json out = json_document("model bode");
+    out["Ts_s"] = G.Ts_s();
+    out["points"] = points;
     std::cout << out.dump(2) << '\n';
     return;
   }
@@ -178,12 +189,37 @@ void run_bode(const ModelArgs& a) {
   for (const auto& p : f) std::cout << fmt::format("{:.6g},{:.6g},{:.6g}\n", p.omega_rad_s, p.magnitude_db, p.phase_deg);
 }
 
+void run_margins(const ModelArgs& a) {
+  const TransferFunction L = make_model(a);
+  const fesctl::design::Margins m = fesctl::design::unity_feedback_margins(L);
+  if (a.json) {
+    nlohmann::json out = json_document("model margins");
+    out["num"] = L.B().coeffs();
+    out["den"] = L.A().coeffs();
+    out["nk"] = L.nk();
+    out["Ts_s"] = L.Ts_s();
+    out.update(fesctl::app::to_json(m));
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+  auto margin = [](double v, const char* unit, double w) {
+    return std::isfinite(v) ? fmt::format("{:.6g}{} at {:.6g} rad/s", v, unit, w) : std::string("none (no crossover)");
+  };
+  std::cout << fmt::format("loop            q^-{} ({}) / ({}), Ts = {} s, unity negative feedback\n", L.nk(),
+                           L.B().to_string(), L.A().to_string(), L.Ts_s());
+  std::cout << fmt::format("gain margin     {}\n", margin(m.gain, "", m.w_phase_crossover_rad_s));
+  std::cout << fmt::format("phase margin    {}\n", margin(m.phase_deg, " deg", m.w_gain_crossover_rad_s));
+  std::cout << fmt::format("delay margin    {}\n",
+                           std::isfinite(m.delay_s) ? fmt::format("{:.6g} s", m.delay_s) : std::string("none"));
+  std::cout << fmt::format("max |S|         {:.6g} at {:.6g} rad/s\n", m.max_sensitivity, m.w_max_sensitivity_rad_s);
+}
+
 void add_model_options(CLI::App* cmd, ModelArgs& args) {
   cmd->add_option("--num", args.num, "numerator B(q^-1), lowest power of q^-1 first, e.g. \"0.0035\"")->required();
   cmd->add_option("--den", args.den, "denominator A(q^-1), lowest power first, e.g. \"1 -0.985\"")
       ->capture_default_str();
-  cmd->add_option("--nk", args.nk, "input delay in samples (q^-nk)")->capture_default_str();
-  cmd->add_option("--Ts", args.Ts_s, "sample time in s")->capture_default_str();
+  add_number(cmd, "--nk", args.nk, "input delay in samples (q^-nk)")->capture_default_str();
+  add_number(cmd, "--Ts-s,--Ts", args.Ts_s, "sample time in s")->capture_default_str();
   cmd->add_flag("--json", args.json, "print JSON");
 }
 
@@ -199,15 +235,22 @@ const fesctl::app::CommandRegistrar registrar{"model", [](CLI::App& root) {
   auto step_args = std::make_shared<ModelArgs>();
   CLI::App* step = model->add_subcommand("step", "unit step response samples (CSV t_s,y or JSON)");
   add_model_options(step, *step_args);
-  step->add_option("--samples", step_args->samples, "number of samples (default: until settled)");
+  add_number(step, "--samples", step_args->samples, "number of samples (default: until settled)");
   step->callback([step_args] { run_step(*step_args); });
 
   auto bode_args = std::make_shared<ModelArgs>();
   CLI::App* bode = model->add_subcommand("bode", "frequency response (dB, unwrapped phase) up to pi/Ts (CSV or JSON)");
   add_model_options(bode, *bode_args);
-  bode->add_option("--points", bode_args->points, "number of log-spaced frequencies")->capture_default_str();
-  bode->add_option("--omega-min", bode_args->omega_min_rad_s, "lowest frequency in rad/s")->capture_default_str();
+  add_number(bode, "--points", bode_args->points, "number of log-spaced frequencies")->capture_default_str();
+  add_number(bode, "--omega-min-rad-s,--omega-min", bode_args->omega_min_rad_s, "lowest frequency in rad/s")
+      ->capture_default_str();
   bode->callback([bode_args] { run_bode(*bode_args); });
+
+  auto margins_args = std::make_shared<ModelArgs>();
+  CLI::App* margins = model->add_subcommand(
+      "margins", "gain, phase and delay margins and max |S| of the loop L = q^-nk B/A under unity negative feedback");
+  add_model_options(margins, *margins_args);
+  margins->callback([margins_args] { run_margins(*margins_args); });
 }};
 
 }  // namespace

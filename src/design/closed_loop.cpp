@@ -171,4 +171,13 @@ StepMetrics ClosedLoop::reference_step(int max_samples) const {
   return m;
 }
 
+Margins unity_feedback_margins(const model::TransferFunction& loop, int grid_points) {
+  RstPolynomials unity;
+  unity.R = poly::Polynomial{1.0};
+  unity.S = poly::Polynomial{1.0};
+  unity.T = poly::Polynomial{1.0};
+  unity.Ts_s = loop.Ts_s();
+  return ClosedLoop(loop, unity).margins(grid_points);
+}
+
 }  // namespace fesctl::design

@@ -72,4 +72,8 @@ class ClosedLoop {
   poly::Polynomial A_, Bd_, R_, S_, T_, P_;
 };
 
+/// Margins (2.16)-(2.20) of the loop L = q^-nk B/A closed by unity negative feedback
+/// (R = S = T = 1): ClosedLoop::margins of that loop, for `fesctl model margins`.
+Margins unity_feedback_margins(const model::TransferFunction& loop, int grid_points = 2000);
+
 }  // namespace fesctl::design

@@ -63,5 +63,46 @@ TEST(ClosedLoop, IntegratorLoopMarginsByHand) {
   EXPECT_NEAR(m.gain, 4.0, 1e-9);
 }
 
+// Golden values for unity_feedback_margins: margins_golden_scipy.py beside this file (scipy
+// 1.10), a second method — L(e^jwTs) on a uniform grid of 2,000,001 frequencies in (0, pi/Ts]
+// (not the log grid of margins()), crossings refined by brentq, the peak of |S| by
+// minimize_scalar.
+TEST(UnityFeedbackMargins, FirstOrderLoopWithDelayMatchesScipy) {
+  // L = 0.2 q^-3/(1 - 0.9 q^-1), Ts = 0.05 s (dc gain 2: both crossovers exist).
+  const model::TransferFunction L(poly::Polynomial{0.2}, poly::Polynomial{1.0, -0.9}, 3, 0.05);
+  const Margins m = unity_feedback_margins(L);
+  EXPECT_NEAR(m.gain, 3.23292805, 1e-6);
+  EXPECT_NEAR(m.w_phase_crossover_rad_s, 13.73556397, 1e-6);
+  EXPECT_NEAR(m.phase_deg, 93.67369067, 1e-6);
+  EXPECT_NEAR(m.w_gain_crossover_rad_s, 3.656574335, 1e-6);
+  EXPECT_NEAR(m.delay_s, 0.4471163923, 1e-7);
+  EXPECT_NEAR(m.max_sensitivity, 1.51290168, 1e-7);
+  EXPECT_NEAR(m.w_max_sensitivity_rad_s, 11.26742947, 1e-4);  // flat peak: w is less sharp than |S|
+}
+
+TEST(UnityFeedbackMargins, ModelM1HasNoGainCrossover) {
+  // M1 (at 2002 Tabelle 2): 0.0035 q^-3/(1 - 0.985 q^-1), |L| <= 0.233 < 1 everywhere, so the
+  // phase and delay margins do not exist (+inf). Golden values: scipy as above.
+  const model::TransferFunction L(poly::Polynomial{0.0035}, poly::Polynomial{1.0, -0.985}, 3, 0.05);
+  const Margins m = unity_feedback_margins(L);
+  EXPECT_NEAR(m.gain, 177.7714491, 1e-5);
+  EXPECT_NEAR(m.w_phase_crossover_rad_s, 12.74953636, 1e-6);
+  EXPECT_TRUE(std::isinf(m.phase_deg));
+  EXPECT_TRUE(std::isinf(m.delay_s));
+  EXPECT_NEAR(m.max_sensitivity, 1.007610972, 1e-8);
+  EXPECT_NEAR(m.w_max_sensitivity_rad_s, 5.82863821, 1e-3);
+}
+
+TEST(UnityFeedbackMargins, AgreesWithTheRstLoopItStandsFor) {
+  // Property: unity feedback is the RST loop R = S = T = 1 (ProportionalLoopByHand's loop,
+  // whose L(pi) = -1/3 gives the gain margin 3 at the Nyquist frequency by hand, max|S| = 1.5).
+  const model::TransferFunction plant(poly::Polynomial{0.5}, poly::Polynomial{1.0, -0.5}, 1, 1.0);
+  const Margins m = unity_feedback_margins(plant);
+  EXPECT_NEAR(m.gain, 3.0, 1e-9);
+  EXPECT_NEAR(m.w_phase_crossover_rad_s, std::numbers::pi, 1e-9);
+  EXPECT_TRUE(std::isinf(m.phase_deg));
+  EXPECT_NEAR(m.max_sensitivity, 1.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace fesctl::design
