@@ -5,7 +5,7 @@ file(GLOB command_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.c
 add_executable(fesctl main.cpp command_registry.cpp ${command_sources})
 target_include_directories(fesctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fesctl PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
-                      PkgConfig::TOMLPP Threads::Threads)
+                      PkgConfig::TOMLPP Threads::Threads fesctl_version)
 # Link every module that exists; the CLI is the top of the dependency table.
 foreach(module IN LISTS FESCTL_MODULES)
   if(TARGET fesctl_${module})
@@ -19,5 +19,18 @@ fesctl_sanitize(fesctl)
 foreach(cli_case IN ITEMS prbs_stopped unknown_key bad_devices hardware_needs_channels motomed_spin_up_limit)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:fesctl> ${cli_case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
+
+# One CTest case per row of tests/cli_cases.txt (cli.table.<row>): help, a good call, bad flags
+# and values, exit codes and the JSON shape of every subcommand (tests/cli_table_test.py).
+set(cli_table ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_cases.txt)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cli_table})
+file(STRINGS ${cli_table} cli_rows REGEX "^[a-z0-9_]+ +\\|")
+foreach(cli_row IN LISTS cli_rows)
+  string(REGEX MATCH "^[a-z0-9_]+" cli_row_name "${cli_row}")
+  add_test(NAME cli.table.${cli_row_name}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_table_test.py $<TARGET_FILE:fesctl>
+                   ${PROJECT_VERSION} ${cli_table} ${cli_row_name}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()

@@ -11,6 +11,7 @@
 #include "command_registry.hpp"
 #include "devices/device_check.hpp"
 #include "devices/device_spec.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -110,7 +111,7 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
     }
     const DeviceCheckReport r = fesctl::devices::run_device_check(*o);
     if (*json) {
-      std::cout << report_json(*o, r).dump(2) << "\n";
+      std::cout << fesctl::app::json_document("devices check", report_json(*o, r)).dump(2) << "\n";
     } else {
       print_text(*o, r);
     }

@@ -15,9 +15,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "emulator/emulator_runner.hpp"
 #include "emulator/shared_crank_model.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -114,7 +116,7 @@ void run_rehastim2(const EmulateArgs& a) {
   run_until_done(emu, a, signals);
   const nlohmann::json j = rehastim2_stats(emu, a);
   if (a.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << fesctl::app::json_document("emulate rehastim2", j).dump(2) << "\n";
   } else {
     std::cout << fmt::format(
         "rehastim2 emulator: {} handshakes, {} watchdog expiries, {} frames ({} receive errors), "
@@ -148,7 +150,7 @@ void run_rehastim1(const EmulateArgs& a) {
   if (a.motomed_link.empty()) {
     Rehastim1Emulator emu(a.link, Rehastim1Device{std::shared_ptr<CrankModel>(std::move(model))});
     run_until_done(emu, a, signals);
-    const nlohmann::json j = rehastim1_stats(emu);
+    const nlohmann::json j = fesctl::app::json_document("emulate rehastim1", rehastim1_stats(emu));
     std::cout << (a.json ? j.dump(2) : j.dump()) << "\n";
     return;
   }
@@ -169,7 +171,7 @@ void run_rehastim1(const EmulateArgs& a) {
   a2.motomed = true;
   j["motomed_link"] = rehastim2_stats(motomed, a2);
   if (a.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << fesctl::app::json_document("emulate rehastim1", j).dump(2) << "\n";
   } else {
     const nlohmann::json& m = j["motomed_link"];
     std::cout << fmt::format(
@@ -183,20 +185,20 @@ void run_rehastim1(const EmulateArgs& a) {
 }
 
 void add_rider_options(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
-  cmd->add_option("--initial-cadence-rpm", a->initial_cadence_rpm,
+  fesctl::app::add_number(cmd, "--initial-cadence-rpm", a->initial_cadence_rpm,
                   "Cyclist riders: crank speed at power-on (as if brought up to speed)")
       ->capture_default_str();
-  cmd->add_option("--gear-resistance-Nms", a->gear_resistance_Nms,
+  fesctl::app::add_number(cmd, "--gear-resistance-Nms", a->gear_resistance_Nms,
                   "Cyclist riders: trainer resistance per MOTOmed gear, N m s")
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed,
+  fesctl::app::add_number(cmd, "--seed", a->seed,
                   "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)")
       ->capture_default_str();
 }
 
 void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
   cmd->add_option("--link", a->link, "Path of the symlink to the emulated serial port")->required();
-  cmd->add_option("--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+  fesctl::app::add_number(cmd, "--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the device's statistics as JSON on exit");
   cmd->add_option("--rider", a->rider,

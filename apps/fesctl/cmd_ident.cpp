@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "ident/dataset_csv.hpp"
 #include "ident/dataset_mat.hpp"
@@ -22,10 +23,13 @@
 #include "ident/preprocess.hpp"
 #include "ident/prbs.hpp"
 #include "ident/validation.hpp"
+#include "json_document.hpp"
 
 namespace {
 
 using namespace fesctl;
+using fesctl::app::add_number;
+using fesctl::app::json_document;
 using nlohmann::json;
 
 const char* const kOrderHelp =
@@ -46,7 +50,7 @@ struct PrbsArgs {
 
 void run_prbs(const PrbsArgs& a) {
   if (!(a.Ts_s > 0.0) || !std::isfinite(a.Ts_s)) {
-    throw std::invalid_argument(fmt::format("--Ts must be a positive number of seconds, got {}", a.Ts_s));
+    throw std::invalid_argument(fmt::format("--Ts-s must be a positive number of seconds, got {}", a.Ts_s));
   }
   const std::vector<double> u = ident::prbs(a.options);
   std::ofstream f(a.out, std::ios::trunc);
@@ -58,14 +62,14 @@ void run_prbs(const PrbsArgs& a) {
                                                        std::min<int>(512, static_cast<int>(u.size())));
   const int period = a.options.period_samples == 0 ? a.options.samples : a.options.period_samples;
   if (a.json) {
-    json j{{"file", a.out},
+    json j = json_document("prbs", {{"file", a.out},
            {"samples", u.size()},
            {"Ts_s", a.Ts_s},
            {"hold_samples", a.options.hold_samples},
            {"period_samples", period},
            {"levels", {a.options.mean - a.options.amplitude, a.options.mean + a.options.amplitude}},
            {"bandwidth_3dB_rad_s", s.theoretical_bandwidth_rad_s},
-           {"measured_bandwidth_rad_s", s.measured_bandwidth_rad_s}};
+           {"measured_bandwidth_rad_s", s.measured_bandwidth_rad_s}});
     if (a.bandwidth_rad_s > 0.0) j["covers_required_bandwidth"] = s.passed;
     std::cout << j.dump(2) << "\n";
     return;
@@ -77,7 +81,7 @@ void run_prbs(const PrbsArgs& a) {
                            s.theoretical_bandwidth_rad_s, s.measured_bandwidth_rad_s);
   if (a.bandwidth_rad_s > 0.0) {
     std::cout << fmt::format("required bandwidth {:.3g} rad/s: {}\n", a.bandwidth_rad_s,
-                             s.passed ? "covered" : "NOT covered (shorten --hold)");
+                             s.passed ? "covered" : "NOT covered (shorten --hold-samples)");
   }
 }
 
@@ -224,9 +228,11 @@ void run_identify(const IdentifyArgs& a) {
                         {"whiteness_p", r.validation.tests.whiteness.p_value},
                         {"input_correlation_p", r.validation.tests.input_correlation.p_value}});
       }
-      std::cout << json{{"structure", ident::to_string(structure)}, {"nk", nk},
-                        {"validation_fraction", validate_fraction}, {"prediction_horizon", a.horizon},
-                        {"candidates", rows}}
+      std::cout << json_document("identify", {{"structure", ident::to_string(structure)},
+                                              {"nk", nk},
+                                              {"validation_fraction", validate_fraction},
+                                              {"prediction_horizon", a.horizon},
+                                              {"candidates", rows}})
                        .dump(2)
                 << "\n";
       return;
@@ -257,7 +263,8 @@ void run_identify(const IdentifyArgs& a) {
   const ident::PolynomialModel& m = e.model;
   if (a.json) {
     json std_dev{{"A", e.std_dev.A}, {"B", e.std_dev.B}, {"C", e.std_dev.C}, {"D", e.std_dev.D}, {"F", e.std_dev.F}};
-    json j{{"structure", ident::to_string(structure)},
+    json j = json_document("identify");
+    j.update(json{{"structure", ident::to_string(structure)},
            {"orders", {{"na", orders.na}, {"nb", orders.nb}, {"nc", orders.nc}, {"nd", orders.nd}, {"nf", orders.nf}}},
            {"nk", nk},
            {"Ts_s", m.Ts_s},
@@ -295,7 +302,7 @@ void run_identify(const IdentifyArgs& a) {
                         {"output_slope_per_sample", result.output_trend.slope_per_sample}}},
            {"optimizer", {{"start", e.start}, {"iterations", e.iterations}, {"converged", e.converged}, {"loss", e.loss}}},
            {"residual_tests", {{"whiteness", test_json(rep.tests.whiteness)},
-                               {"input_correlation", test_json(rep.tests.input_correlation)}}}};
+                               {"input_correlation", test_json(rep.tests.input_correlation)}}}});
     if (delay) j["delay_correlation"] = {{"correlation", delay->correlation}, {"bound", delay->bound}};
     try {
       j["dc_gain"] = finite_or_null(m.plant().dc_gain());
@@ -328,19 +335,21 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   CLI::App* prbs = root.add_subcommand(
       "prbs", "Design a pseudo-random binary test signal (Schauer thesis §5.7.2: --samples 2000 --hold 50 "
               "--mean 40 --amplitude 10) and write it as CSV (t_s,<name>)");
-  prbs->add_option("--samples", pa->options.samples, "number of samples")->required();
-  prbs->add_option("--hold", pa->options.hold_samples, "minimum hold time after each transition (samples)")
+  add_number(prbs, "--samples", pa->options.samples, "number of samples")->required();
+  add_number(prbs, "--hold-samples,--hold", pa->options.hold_samples,
+             "minimum hold time after each transition (samples)")
       ->required();
-  prbs->add_option("--mean", pa->options.mean, "mean level (the signal switches between mean +- amplitude)")
+  add_number(prbs, "--mean", pa->options.mean, "mean level (the signal switches between mean +- amplitude)")
       ->required();
-  prbs->add_option("--amplitude", pa->options.amplitude, "amplitude (deviation from the mean)")->required();
-  prbs->add_option("--Ts", pa->Ts_s, "sample time (s)")->required();
+  add_number(prbs, "--amplitude", pa->options.amplitude, "amplitude (deviation from the mean)")->required();
+  add_number(prbs, "--Ts-s,--Ts", pa->Ts_s, "sample time (s)")->required();
   prbs->add_option("--out", pa->out, "output CSV file")->required();
-  prbs->add_option("--period", pa->options.period_samples, "period in samples (default: --samples)");
-  prbs->add_option("--seed", pa->options.seed, "shift-register start state (nonzero)");
+  add_number(prbs, "--period-samples,--period", pa->options.period_samples, "period in samples (default: --samples)");
+  add_number(prbs, "--seed", pa->options.seed, "shift-register start state (nonzero)");
   prbs->add_option("--name", pa->name, "column name of the signal")->capture_default_str();
   prbs->add_option("--unit", pa->unit, "unit written into the header, e.g. us");
-  prbs->add_option("--bandwidth", pa->bandwidth_rad_s, "check that the PRBS excites up to this frequency (rad/s)");
+  add_number(prbs, "--bandwidth-rad-s,--bandwidth", pa->bandwidth_rad_s,
+             "check that the PRBS excites up to this frequency (rad/s)");
   prbs->add_flag("--json", pa->json, "print the summary as JSON");
   prbs->callback([pa] { run_prbs(*pa); });
 
@@ -352,26 +361,29 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   id->add_option("--input", a->input, "input column / variable")->capture_default_str();
   id->add_option("--output", a->output, "output column / variable")->capture_default_str();
   id->add_option("--time", a->time, "time column in seconds (checked to be uniform)")->capture_default_str();
-  id->add_option("--Ts", a->Ts_s, "sample time (s); needed when the file has no time column");
+  add_number(id, "--Ts-s,--Ts", a->Ts_s, "sample time (s); needed when the file has no time column");
   id->add_option("--structure", a->structure, "arx | armax | oe | bj")->capture_default_str();
-  a->opt_na = id->add_option("--na", a->na, "deg A (arx, armax)")->capture_default_str();
-  id->add_option("--nb", a->nb, "deg B (0 = single coefficient b0)")->capture_default_str();
-  a->opt_nc = id->add_option("--nc", a->nc, "deg C (armax, bj)")->capture_default_str();
-  a->opt_nd = id->add_option("--nd", a->nd, "deg D (bj; taken from --fixed-D when given)")->capture_default_str();
-  a->opt_nf = id->add_option("--nf", a->nf, "deg F (oe, bj)")->capture_default_str();
+  a->opt_na = add_number(id, "--na", a->na, "deg A (arx, armax)")->capture_default_str();
+  add_number(id, "--nb", a->nb, "deg B (0 = single coefficient b0)")->capture_default_str();
+  a->opt_nc = add_number(id, "--nc", a->nc, "deg C (armax, bj)")->capture_default_str();
+  a->opt_nd = add_number(id, "--nd", a->nd, "deg D (bj; taken from --fixed-D when given)")->capture_default_str();
+  a->opt_nf = add_number(id, "--nf", a->nf, "deg F (oe, bj)")->capture_default_str();
   id->add_option("--nk", a->nk, "input delay in samples, or 'auto' (correlation analysis)")->capture_default_str();
-  id->add_option("--max-delay", a->max_delay, "largest delay tried by --nk auto")->capture_default_str();
+  add_number(id, "--max-delay-samples,--max-delay", a->max_delay, "largest delay tried by --nk auto (samples)")
+      ->capture_default_str();
   id->add_option("--detrend", a->detrend, "none | mean | linear (applied to input and output)")->capture_default_str();
-  id->add_option("--cut", a->cut_s, "drop this start-up transient first (s; the thesis drops 1 s)");
-  id->add_option("--validate", a->validate, "validate on this last fraction of the record (e.g. 0.3)");
-  id->add_option("--horizon", a->horizon, "k of the k-step prediction fit (samples)")->capture_default_str();
+  add_number(id, "--cut-s,--cut", a->cut_s, "drop this start-up transient first (s; the thesis drops 1 s)");
+  add_number(id, "--validate", a->validate, "validate on this last fraction of the record (e.g. 0.3)");
+  add_number(id, "--horizon-samples,--horizon", a->horizon, "k of the k-step prediction fit (samples)")
+      ->capture_default_str();
   id->add_option("--fixed-D", a->fixed_D,
                  "known disturbance polynomial D, lowest power first, e.g. \"1 -2.93 2.93 -1\" for "
                  "(1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2) (Schauer et al. 2002 (2))");
   id->add_flag("--compare", a->compare,
                "rank candidate orders: dynamic degree 1..--max-order, nb 0..--max-nb (validation 0.3 by default)");
-  id->add_option("--max-order", a->max_order, "largest na (arx, armax) or nf (oe, bj) for --compare")->capture_default_str();
-  id->add_option("--max-nb", a->max_nb, "largest nb for --compare")->capture_default_str();
+  add_number(id, "--max-order", a->max_order, "largest na (arx, armax) or nf (oe, bj) for --compare")
+      ->capture_default_str();
+  add_number(id, "--max-nb", a->max_nb, "largest nb for --compare")->capture_default_str();
   id->add_flag("--json", a->json, "print the result as JSON");
   id->callback([a] { run_identify(*a); });
 }};

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "ilc/convergence.hpp"
 #include "ilc/learning_matrices.hpp"
 #include "ilc/lifted_model.hpp"
+#include "json_document.hpp"
 #include "model/transfer_function.hpp"
 #include "poly/polynomial.hpp"
 
@@ -37,8 +39,14 @@ void run_analyze(const AnalyzeArgs& a) {
   using namespace fesctl;
   if (a.l1.has_value() != a.l2.has_value())
     throw std::invalid_argument("--l1 and --l2 must be given together");
-  const model::TransferFunction G(poly::Polynomial::parse(a.num), poly::Polynomial::parse(a.den),
-                                  a.nk, a.Ts_s);
+  auto parse = [](const char* option, const std::string& text) {
+    try {
+      return poly::Polynomial::parse(text);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(option) + ": " + e.what());
+    }
+  };
+  const model::TransferFunction G(parse("--num", a.num), parse("--den", a.den), a.nk, a.Ts_s);
   const int phi = a.phase_lead.value_or(ilc::relative_degree(G));
   const Eigen::MatrixXd P = ilc::lifted_matrix(G, a.pass_length, phi);
   const ilc::LambdaSweep sweep =
@@ -51,7 +59,7 @@ void run_analyze(const AnalyzeArgs& a) {
     gamma_inv_2norm = ilc::convergence_gamma_2norm(P, L);
   }
   if (a.json) {
-    nlohmann::json out;
+    nlohmann::json out = fesctl::app::json_document("ilc analyze");
     out["pass_length"] = a.pass_length;
     out["phase_lead"] = phi;
     out["relative_degree"] = ilc::relative_degree(G);
@@ -95,16 +103,19 @@ const fesctl::app::CommandRegistrar registrar{"ilc", [](CLI::App& root) {
   analyze->add_option("--num", args->num, "numerator B(q^-1), lowest power first, e.g. \"1.0494 -1.0174\"")
       ->required();
   analyze->add_option("--den", args->den, "denominator A(q^-1), lowest power first")->capture_default_str();
-  analyze->add_option("--nk", args->nk, "input delay in samples (q^-nk)")->capture_default_str();
-  analyze->add_option("--Ts", args->Ts_s, "sample time in s")->capture_default_str();
-  analyze->add_option("--phase-lead", args->phase_lead, "phase lead phi (default: relative degree)");
-  analyze->add_option("--pass-length", args->pass_length, "maximum pass length n_bar in samples")
+  using fesctl::app::add_number;
+  add_number(analyze, "--nk", args->nk, "input delay in samples (q^-nk)")->capture_default_str();
+  add_number(analyze, "--Ts-s,--Ts", args->Ts_s, "sample time in s")->capture_default_str();
+  add_number(analyze, "--phase-lead-samples,--phase-lead", args->phase_lead,
+             "phase lead phi in samples (default: relative degree)");
+  add_number(analyze, "--pass-length-samples,--pass-length", args->pass_length,
+             "maximum pass length n_bar in samples")
       ->capture_default_str();
-  analyze->add_option("--lambda-min", args->lambda_min, "first lambda of the grid")->capture_default_str();
-  analyze->add_option("--lambda-max", args->lambda_max, "last lambda of the grid")->capture_default_str();
-  analyze->add_option("--lambda-step", args->lambda_step, "lambda grid step")->capture_default_str();
-  analyze->add_option("--l1", args->l1, "L_inv diagonal l1");
-  analyze->add_option("--l2", args->l2, "L_inv subdiagonal l2");
+  add_number(analyze, "--lambda-min", args->lambda_min, "first lambda of the grid")->capture_default_str();
+  add_number(analyze, "--lambda-max", args->lambda_max, "last lambda of the grid")->capture_default_str();
+  add_number(analyze, "--lambda-step", args->lambda_step, "lambda grid step")->capture_default_str();
+  add_number(analyze, "--l1", args->l1, "L_inv diagonal l1");
+  add_number(analyze, "--l2", args->l2, "L_inv subdiagonal l2");
   analyze->add_flag("--json", args->json, "print JSON");
   analyze->callback([args] { run_analyze(*args); });
 }};

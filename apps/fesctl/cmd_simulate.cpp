@@ -16,9 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "ident/prbs.hpp"
 #include "plants/cycling_run.hpp"
+#include "json_document.hpp"
 #include "plants/subject_file.hpp"
 
 namespace {
@@ -41,17 +43,18 @@ struct CyclingArgs {
 };
 
 void run_cycling(const CyclingArgs& a) {
+  if (!(a.duration_s > 0.0)) throw std::invalid_argument("--duration-s must be > 0, got " + std::to_string(a.duration_s));
   const plants::VirtualSubject subject = plants::load_subject(a.subject);
   plants::CyclingRunOptions options;
   options.duration_s = a.duration_s;
   options.seed = a.seed;
   options.start_cadence_rpm = a.start_cadence_rpm;
   if (a.resistance && !a.resistance_schedule.empty()) {
-    throw std::invalid_argument("--resistance and --resistance-schedule exclude each other");
+    throw std::invalid_argument("--resistance-Nms and --resistance-schedule exclude each other");
   }
   if (a.resistance) {
     if (!std::isfinite(*a.resistance) || *a.resistance < 0.0) {
-      throw std::invalid_argument("--resistance must be >= 0, got " + std::to_string(*a.resistance));
+      throw std::invalid_argument("--resistance-Nms must be >= 0, got " + std::to_string(*a.resistance));
     }
     options.resistance = {{0.0, *a.resistance}};
   } else if (!a.resistance_schedule.empty()) {
@@ -67,7 +70,9 @@ void run_cycling(const CyclingArgs& a) {
     if (!a.prbs_mean_us || !a.prbs_amplitude_us) {
       throw std::invalid_argument("--prbs-mean-us and --prbs-amplitude-us go together");
     }
-    if (a.prbs_hold < 1) throw std::invalid_argument("--prbs-hold must be >= 1, got " + std::to_string(a.prbs_hold));
+    if (a.prbs_hold < 1) {
+      throw std::invalid_argument("--prbs-hold-samples must be >= 1, got " + std::to_string(a.prbs_hold));
+    }
     if (*a.prbs_amplitude_us < 0.0 || *a.prbs_mean_us - *a.prbs_amplitude_us < 0.0) {
       throw std::invalid_argument("--prbs-mean-us minus --prbs-amplitude-us must be >= 0");
     }
@@ -98,7 +103,7 @@ void run_cycling(const CyclingArgs& a) {
   for (double c : record.true_cadence_rpm) mean += c;
   mean /= static_cast<double>(std::max<std::size_t>(record.size(), 1));
   if (a.json) {
-    nlohmann::json j{{"subject", subject.cyclist.name},
+    const nlohmann::json j = fesctl::app::json_document("simulate cycling", {{"subject", subject.cyclist.name},
                      {"samples", record.size()},
                      {"sample_period_s", options.sample_period_s},
                      {"duration_s", a.duration_s},
@@ -106,7 +111,7 @@ void run_cycling(const CyclingArgs& a) {
                      {"mean_cadence_rpm", mean},
                      {"final_cadence_rpm", record.size() ? record.cadence_rpm.back() : 0.0},
                      {"out", a.out},
-                     {"wall_time_s", wall_s}};
+                     {"wall_time_s", wall_s}});
     std::cout << j.dump(2) << "\n";
   } else if (!a.out.empty()) {
     std::cout << "wrote " << record.size() << " samples (" << a.duration_s << " s, mean cadence " << mean
@@ -133,18 +138,21 @@ const fesctl::app::CommandRegistrar registrar{"simulate", [](CLI::App& root) {
       "CSV at 50 ms: t_s, crank_angle_rad, cadence_rpm, true_cadence_rpm, pulse_width_us, resistance, "
       "active_torque_Nm, trainer_power_W");
   cycling->add_option("--subject", a->subject, "preset S1 or S2, or a subject TOML file")->capture_default_str();
-  cycling->add_option("--duration-s", a->duration_s, "simulated time in s")->capture_default_str();
-  cycling->add_option("--seed", a->seed, "seed of the subject's noise")->capture_default_str();
+  using fesctl::app::add_number;
+  add_number(cycling, "--duration-s", a->duration_s, "simulated time in s")->capture_default_str();
+  add_number(cycling, "--seed", a->seed, "seed of the subject's noise (>= 0)")->capture_default_str();
   cycling->add_option("--out", a->out, "CSV file (default: standard output)");
-  cycling->add_option("--pulse-width-us", a->pulse_width_us, "constant common pulse width in us");
-  cycling->add_option("--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us");
-  cycling->add_option("--prbs-amplitude-us", a->prbs_amplitude_us, "PRBS amplitude A in us (levels M-A, M+A)");
-  cycling->add_option("--prbs-hold", a->prbs_hold, "each PRBS level is held a multiple of H samples (50 ms)")
+  add_number(cycling, "--pulse-width-us", a->pulse_width_us, "constant common pulse width in us");
+  add_number(cycling, "--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us");
+  add_number(cycling, "--prbs-amplitude-us", a->prbs_amplitude_us, "PRBS amplitude A in us (levels M-A, M+A)");
+  add_number(cycling, "--prbs-hold-samples,--prbs-hold", a->prbs_hold,
+             "each PRBS level is held a multiple of H samples (50 ms)")
       ->capture_default_str();
-  cycling->add_option("--resistance", a->resistance, "trainer resistance in N m s/rad (default: the subject's)");
+  add_number(cycling, "--resistance-Nms,--resistance", a->resistance,
+             "trainer resistance in N m s/rad (default: the subject's)");
   cycling->add_option("--resistance-schedule", a->resistance_schedule,
                       "resistance steps 't0:R0,t1:R1,...' (t in s, R in N m s/rad)");
-  cycling->add_option("--start-cadence-rpm", a->start_cadence_rpm, "cadence at t = 0 (after a push-off)")
+  add_number(cycling, "--start-cadence-rpm", a->start_cadence_rpm, "cadence at t = 0 (after a push-off)")
       ->capture_default_str();
   cycling->add_flag("--json", a->json, "print a JSON summary (and write the CSV only with --out)");
   cycling->callback([a] { run_cycling(*a); });

@@ -2,13 +2,15 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "command_registry.hpp"
+#include "fesctl/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"fesctl: model-based control of functional electrical stimulation"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "fesctl 0.1.0");
+  app.set_version_flag("--version", "fesctl " + std::string(fesctl::kVersion));
   auto& registry = fesctl::app::command_registry();
   std::sort(registry.begin(), registry.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
@@ -16,7 +18,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every command-line error (unknown flag, missing or bad
+    // value) exits 1 like any other bad input (README "Exit codes"), not CLI11's 100-114.
+    return app.exit(e) == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "fesctl: error: " << e.what() << '\n';
     return 1;
