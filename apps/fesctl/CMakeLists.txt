@@ -26,9 +26,11 @@ endforeach()
 # and values, exit codes and the JSON shape of every subcommand (tests/cli_table_test.py).
 set(cli_table ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_cases.txt)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cli_table})
-file(STRINGS ${cli_table} cli_rows REGEX "^[a-z0-9_]+ +\\|")
+# Only the row names are taken out of the file (its checks hold ';' and '[', which CMake lists mangle).
+file(READ ${cli_table} cli_table_text)
+string(REGEX MATCHALL "\n[a-z0-9_]+ +\\|" cli_rows "\n${cli_table_text}")
 foreach(cli_row IN LISTS cli_rows)
-  string(REGEX MATCH "^[a-z0-9_]+" cli_row_name "${cli_row}")
+  string(REGEX MATCH "[a-z0-9_]+" cli_row_name "${cli_row}")
   add_test(NAME cli.table.${cli_row_name}
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_table_test.py $<TARGET_FILE:fesctl>
                    ${PROJECT_VERSION} ${cli_table} ${cli_row_name}

@@ -7,6 +7,31 @@
 #include "command_registry.hpp"
 #include "fesctl/version.hpp"
 
+namespace {
+
+// CLI11 reports an unknown subcommand as "A subcommand is required"; name the word instead.
+// Walks the words that select subcommands; returns "" when every one of them exists.
+std::string unknown_subcommand(CLI::App& root, int argc, char** argv) {
+  CLI::App* app = &root;
+  std::string path = "fesctl";
+  for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
+    const std::string word = argv[i];
+    if (app->get_require_subcommand_min() == 0) return {};  // positional arguments from here on
+    CLI::App* next = nullptr;
+    std::string known;
+    for (CLI::App* sub : app->get_subcommands([](CLI::App*) { return true; })) {
+      if (sub->check_name(word)) next = sub;
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (next == nullptr) return "'" + word + "' is not a command of '" + path + "' (commands: " + known + ")";
+    app = next;
+    path += " " + word;
+  }
+  return {};
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"fesctl: model-based control of functional electrical stimulation"};
   app.require_subcommand(1);
@@ -15,6 +40,10 @@ int main(int argc, char** argv) {
   std::sort(registry.begin(), registry.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   for (auto& registration : registry) registration.install(app);
+  if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
+    std::cerr << "fesctl: error: " << unknown << "\n";
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
