@@ -17,8 +17,8 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
 #include "json_document.hpp"
 
 namespace {

@@ -11,12 +11,12 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "ilc/convergence.hpp"
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_model.hpp"
+#include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
 #include "json_document.hpp"
-#include "model/transfer_function.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace {
 

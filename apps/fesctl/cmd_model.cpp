@@ -17,13 +17,13 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "design/closed_loop.hpp"
+#include "fesctl/design/closed_loop.hpp"
 #include "design_json.hpp"
 #include "json_document.hpp"
-#include "model/frequency_response.hpp"
-#include "model/step_info.hpp"
-#include "model/transfer_function.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/model/frequency_response.hpp"
+#include "fesctl/model/step_info.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace {
 

@@ -18,10 +18,10 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "ident/prbs.hpp"
-#include "plants/cycling_run.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/plants/cycling_run.hpp"
 #include "json_document.hpp"
-#include "plants/subject_file.hpp"
+#include "fesctl/plants/subject_file.hpp"
 
 namespace {
 

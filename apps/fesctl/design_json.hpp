@@ -8,7 +8,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "design/closed_loop.hpp"
+#include "fesctl/design/closed_loop.hpp"
 
 namespace fesctl::app {
 
