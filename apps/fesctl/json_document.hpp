@@ -1,5 +1,5 @@
 #pragma once
-// Every JSON document fesctl prints or writes starts here, so that a reader can always tell
+// Every JSON document fesctl prints or writes is started here, so that a reader can always tell
 // which program version and which command produced it:
 //
 //   nlohmann::json j = fesctl::app::json_document("model info");
