@@ -34,6 +34,17 @@ if(FESCTL_BUILD_TESTS)
 endif()
 
 include(cmake/FesctlModule.cmake)
+# The version is written once, in project() above; code reads it from the generated
+# "fesctl/version.hpp" (target fesctl_version): `fesctl --version` and every JSON document.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fesctl/version.hpp @ONLY)
+add_library(fesctl_version INTERFACE)
+add_library(fesctl::version ALIAS fesctl_version)
+set_target_properties(fesctl_version PROPERTIES EXPORT_NAME version)
+target_include_directories(fesctl_version INTERFACE $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                           $<INSTALL_INTERFACE:include>)
+install(TARGETS fesctl_version EXPORT fesctlTargets)
+install(FILES ${PROJECT_BINARY_DIR}/generated/fesctl/version.hpp DESTINATION include/fesctl)
+set_property(GLOBAL APPEND PROPERTY FESCTL_LIBRARY_TARGETS fesctl_version)
 if(FESCTL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

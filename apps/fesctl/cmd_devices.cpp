@@ -15,6 +15,7 @@
 #include "fesctl/devices/device_check.hpp"
 #include "fesctl/devices/device_registry.hpp"
 #include "fesctl/devices/device_spec.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -154,7 +155,7 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
         for (const DeviceCheckReport& r : reports) j["parts"].push_back(report_json(r));
       }
       j["devices"] = to_string(spec);
-      std::cout << j.dump(2) << "\n";
+      std::cout << fesctl::app::json_document("devices check", j).dump(2) << "\n";
     } else {
       for (const DeviceCheckReport& r : reports) print_text(r);
     }
@@ -182,7 +183,7 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   kinds->add_flag("--json", *kinds_as_json, "Machine-readable list");
   kinds->callback([kinds_as_json] {
     if (*kinds_as_json) {
-      std::cout << kinds_json().dump(2) << "\n";
+      std::cout << fesctl::app::json_document("devices kinds", kinds_json()).dump(2) << "\n";
       return;
     }
     for (const auto& k : fesctl::devices::device_registry().kinds()) {

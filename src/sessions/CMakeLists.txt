@@ -7,8 +7,6 @@ fesctl_module(NAME sessions RECURSE
               DEPS fesctl::config fesctl::model fesctl::ident fesctl::design fesctl::control
                    fesctl::ilc fesctl::stim fesctl::devices fesctl::plants fesctl::simulation
                    fesctl::runtime fesctl::report
-                   PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11
+                   fesctl::version PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11
               TEST_DEPS fesctl::emulator
               TEST_LABELS integration)
-# summary.json's fesctl_version (sessions/common/session_document.cpp)
-target_compile_definitions(fesctl_sessions PRIVATE FESCTL_VERSION_STRING="${PROJECT_VERSION}")

@@ -3,13 +3,11 @@
 #include <fstream>
 #include <stdexcept>
 
-#ifndef FESCTL_VERSION_STRING
-#error "FESCTL_VERSION_STRING is defined by src/sessions/CMakeLists.txt from the CMake project version"
-#endif
+#include "fesctl/version.hpp"
 
 namespace fesctl::sessions {
 
-const char* fesctl_version() { return FESCTL_VERSION_STRING; }
+const char* fesctl_version() { return fesctl::kVersion.data(); }  // NUL-terminated literal
 
 void SessionHeader::add_to(nlohmann::json& document) const {
   document["session"] = session;
