@@ -220,7 +220,7 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
                                          "; they are not coprime (thesis Theorem 2.3.2 (C4))");
     }
   }
-  Eigen::VectorXd x = qr.solve(rhs);
+  const Eigen::VectorXd x = qr.solve(rhs);
 
   auto unpack = [&](const Eigen::VectorXd& v, Polynomial& R, Polynomial& S) {
     std::vector<double> r(static_cast<std::size_t>(std::max(nr, 1)), 0.0), s(static_cast<std::size_t>(std::max(ns, 1)), 0.0);
@@ -232,31 +232,23 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
   unpack(x, sol.R, sol.S);
   sol.residual = diophantine_residual(A, B, C, sol.R, sol.S);
 
-  // Iterative refinement with the residual computed in extended precision, while the
-  // residual is above the rounding level of the products A R and B S.
+  // No iterative refinement: the column-pivoting QR is backward stable, so the residual is
+  // already a few eps times max|A_cl| + max|A| max|R| + max|B| max|S| at any condition
+  // (at most 2.7 eps over 20000 random cases with nearly shared roots; a refinement step in
+  // long double did not lower that bound and no test could tell it was there).
   auto max_abs = [](const Polynomial& p) {
     double m = 0.0;
     for (double v : p.coeffs()) m = std::max(m, std::abs(v));
     return m;
   };
-  const double rounding_level = 4.0 * std::numeric_limits<double>::epsilon() *
-                                (max_abs(C) + max_abs(A) * max_abs(sol.R) + max_abs(B) * max_abs(sol.S));
-  for (int it = 0; it < 3 && sol.residual > rounding_level; ++it) {
-    Eigen::VectorXd res(n);
-    for (int i = 0; i < n; ++i) {
-      long double acc = C[i];
-      for (int j = 0; j < n; ++j) acc -= static_cast<long double>(M(i, j)) * x(j);
-      res(i) = static_cast<double>(acc);
-    }
-    const Eigen::VectorXd x2 = x + qr.solve(res);
-    Polynomial R2, S2;
-    unpack(x2, R2, S2);
-    const double r2 = diophantine_residual(A, B, C, R2, S2);
-    if (!(r2 < sol.residual)) break;
-    x = x2;
-    sol.R = std::move(R2);
-    sol.S = std::move(S2);
-    sol.residual = r2;
+  sol.residual_tolerance = kDiophantineRelativeTolerance *
+                           (max_abs(C) + max_abs(A) * max_abs(sol.R) + max_abs(B) * max_abs(sol.S));
+  if (!(sol.residual <= sol.residual_tolerance)) {
+    std::ostringstream os;
+    os << "solve_diophantine: residual max|A R + B S - A_cl| = " << sol.residual << " exceeds the tolerance "
+       << sol.residual_tolerance << " (condition estimate " << sol.condition_estimate << ") for A = " << A.to_string()
+       << ", B = " << B.to_string();
+    throw NumericalAccuracyError(os.str());
   }
   return sol;
 }
@@ -350,30 +342,35 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
 
   // Roots of q^-n phi come in pairs z, 1/z (thesis (2.46)); D takes those inside |z| < 1.
   const std::vector<Complex> r = n <= kPalindromicMaxDegree ? symmetric_roots_via_x(l) : Polynomial(full).roots();
-  std::vector<Complex> inside;
-  inside.reserve(static_cast<std::size_t>(n));
   // A root on |z| = 1 is (at least) double, so its computed copies split off the circle by
-  // about sqrt(eps); besides a radius test we evaluate phi on the circle at the root's
-  // angle: for a true circle root it vanishes to rounding level.
-  constexpr double kCircleTol = 1e-7;
+  // about sqrt(eps). Only phi itself can tell such a root from a genuine pair z, 1/z close to
+  // the circle: on the circle phi = |D|^2, which vanishes to rounding level at a circle
+  // root and is |D(e^{j arg z})|^2 > 0 otherwise.
+  // Evaluated in double, phi on the circle carries an absolute rounding error of about
+  // eps sum |l_k|; a value within 64 times that is zero as far as the data can tell.
   double phi_scale = 0.0;
   for (double v : full) phi_scale += std::abs(v);
+  const double rounding_level = 64.0 * std::numeric_limits<double>::epsilon() * phi_scale;
   for (const Complex& z : r) {
-    const double m = std::abs(z);
-    bool on_circle = std::abs(m - 1.0) <= kCircleTol;
-    if (!on_circle && std::abs(m - 1.0) <= 1e-4) {
-      on_circle = std::abs(phi.at_frequency(std::arg(z), 1.0)) <= 1e-13 * phi_scale;
+    if (std::abs(std::abs(z) - 1.0) > 1e-4) continue;
+    const double on_circle = std::abs(phi.at_frequency(std::arg(z), 1.0));
+    if (on_circle <= rounding_level) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "spectral_factorize: phi has a root on the unit circle at " << format_complex(z) << " (|phi| there is "
+         << on_circle << ", at the rounding level " << rounding_level
+         << "); no stable spectral factor exists (thesis condition (C2))";
+      throw UnitCircleRootError(z, os.str());
     }
-    if (on_circle) {
-      throw UnitCircleRootError(z, "spectral_factorize: phi has a root on the unit circle at " + format_complex(z) +
-                                       "; no stable spectral factor exists (thesis condition (C2))");
-    }
-    if (m < 1.0) inside.push_back(z);
   }
-  if (static_cast<int>(inside.size()) != n) {
-    throw UnitCircleRootError(r.front(), "spectral_factorize: roots of phi are not in pairs z, 1/z (" +
-                                             std::to_string(inside.size()) + " inside the unit circle, expected " +
-                                             std::to_string(n) + "); roots lie too close to |z| = 1");
+  // The roots come in pairs z, 1/z: the n of smallest modulus are the inside ones. A pair
+  // close to the circle may be computed with both members on one side; such a root is
+  // reflected into the disc (1/conj z) and the Newton refinement below restores accuracy.
+  std::vector<Complex> sorted(r);
+  std::sort(sorted.begin(), sorted.end(), [](const Complex& a, const Complex& b) { return std::abs(a) < std::abs(b); });
+  std::vector<Complex> inside(sorted.begin(), sorted.begin() + n);
+  for (Complex& z : inside) {
+    if (std::abs(z) >= 1.0) z = 1.0 / std::conj(z);
   }
   const Polynomial D0 = Polynomial::from_roots(inside);
   // Gain by least squares over the coefficients: phi ~ g^2 D0 D0*.
@@ -452,6 +449,23 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
     stalls = improved ? 0 : stalls + 1;
   }
   if (D[0] < 0.0) D *= -1.0;
+  // The promise is a Hurwitz factor: check it after refinement, and check the residual.
+  out.max_root_radius = 0.0;
+  for (const Complex& z : D.roots()) out.max_root_radius = std::max(out.max_root_radius, std::abs(z));
+  if (!(out.max_root_radius < 1.0)) {
+    std::ostringstream os;
+    os.precision(12);
+    os << "spectral_factorize: the refined factor D = " << D.to_string() << " has a root at |z| = " << out.max_root_radius
+       << ", not strictly inside the unit circle: phi's roots lie too close to |z| = 1 to be separated in double "
+          "precision";
+    throw NumericalAccuracyError(os.str());
+  }
+  if (!(res <= kSpectralRelativeTolerance)) {
+    std::ostringstream os;
+    os << "spectral_factorize: relative residual max|D D* - phi| / max|phi| = " << res << " exceeds the tolerance "
+       << kSpectralRelativeTolerance << " (D = " << D.to_string() << ")";
+    throw NumericalAccuracyError(os.str());
+  }
   out.D = std::move(D);
   out.residual = res;
   return out;

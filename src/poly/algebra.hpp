@@ -45,11 +45,25 @@ class NotCoprimeError : public std::invalid_argument {
 /// (2.40)-(2.41); otherwise deg S = deg A - 1 (2.34) and deg R = deg A_cl - deg A (2.36).
 /// B carries the plant delay (leading zeros). Solved through the Sylvester matrix (2.32)
 /// with a column-pivoting QR; residual is max |A R + B S - A_cl| coefficient-wise.
+/// After refinement the residual is checked: residual <= residual_tolerance, with
+/// residual_tolerance = kDiophantineRelativeTolerance (max|A_cl| + max|A| max|R| + max|B| max|S|)
+/// (a backward-stable solve gives a few eps times that scale at any condition); otherwise
+/// NumericalAccuracyError names both numbers.
 struct DiophantineSolution {
   Polynomial R;
   Polynomial S;
   double residual = 0.0;
+  double residual_tolerance = 0.0;
   double condition_estimate = 0.0;  ///< of the Sylvester matrix
+};
+inline constexpr double kDiophantineRelativeTolerance = 1e-10;
+
+/// A computed result that fails its own accuracy or stability check (a residual above its
+/// tolerance, a "stable" factor with a root on or outside the unit circle). Not a property
+/// of the data: the numbers could not be computed to the stated accuracy.
+class NumericalAccuracyError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 DiophantineSolution solve_diophantine(const Polynomial& A, const Polynomial& B,
                                       const Polynomial& A_cl);
@@ -57,7 +71,11 @@ DiophantineSolution solve_diophantine(const Polynomial& A, const Polynomial& B,
 /// Stable spectral factor D of a symmetric Laurent polynomial phi(q) = phi(q^-1) > 0 on
 /// the unit circle: D(q^-1) D(q) = phi, all roots of D strictly inside |z| < 1, d_0 > 0
 /// (thesis (2.46)). Throws std::invalid_argument when phi is not symmetric, and
-/// UnitCircleRootError when phi has roots on |z| = 1 (condition (C2)).
+/// UnitCircleRootError when phi has roots on |z| = 1 (phi vanishes on the circle to rounding
+/// level at the root's angle). The refined factor is checked: relative residual
+/// <= kSpectralRelativeTolerance and every root strictly inside |z| < 1, else
+/// NumericalAccuracyError (a factor whose roots are so close to the circle that they cannot
+/// be computed, which is not the same as a root on it).
 class UnitCircleRootError : public std::invalid_argument {
  public:
   UnitCircleRootError(Complex root, const std::string& message);
@@ -69,7 +87,9 @@ class UnitCircleRootError : public std::invalid_argument {
 struct SpectralFactor {
   Polynomial D;
   double residual = 0.0;  ///< max |D D* - phi| coefficient-wise, relative to max |phi|
+  double max_root_radius = 0.0;  ///< of D, checked < 1
 };
+inline constexpr double kSpectralRelativeTolerance = 1e-9;
 SpectralFactor spectral_factorize(const LaurentPolynomial& phi);
 
 }  // namespace fesctl::poly

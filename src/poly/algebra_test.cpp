@@ -423,3 +423,106 @@ TEST(Spectral, DegreeEighty) {
 
 }  // namespace
 }  // namespace fesctl::poly
+
+namespace fesctl::poly {
+namespace {
+
+// Property over 3000 random cases, half of them ill conditioned (A and B with a nearly
+// shared root, distance 1e-2..1e-5, condition estimates up to ~1e12): the residual is
+// checked inside solve_diophantine against its stated tolerance; here it must be at the
+// rounding level of the products, 16 eps (max|A_cl| + max|A| max|R| + max|B| max|S|): the
+// pivoted QR is backward stable at any condition (a bound, not a measured value).
+TEST(Diophantine, ResidualAtRoundingLevelWellAndIllConditioned) {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  int ill_cases = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const bool ill = trial % 2 == 1;
+    const int na = 2 + trial % 4, nb = 1 + trial % 3;
+    std::vector<Complex> ra, rb;
+    for (int i = 0; i < na; ++i) ra.emplace_back(-0.95 + 1.9 * uni(gen), 0.0);
+    for (int i = 0; i < nb; ++i) rb.emplace_back(-0.95 + 1.9 * uni(gen), 0.0);
+    if (ill) rb[0] = ra[0] + Complex(std::pow(10.0, -2.0 - 3.0 * uni(gen)), 0.0);
+    const Polynomial A = Polynomial::from_roots(ra);
+    const Polynomial B = Polynomial::from_roots(rb, 0.5 + uni(gen)).shifted(1 + trial % 2);
+    std::vector<Complex> rc;
+    for (int i = 0; i < A.degree() + B.degree() - 1; ++i) rc.emplace_back(-0.8 + 1.6 * uni(gen), 0.0);
+    const Polynomial Acl = Polynomial::from_roots(rc);
+    DiophantineSolution s;
+    try {
+      s = solve_diophantine(A, B, Acl);
+    } catch (const NotCoprimeError&) {
+      continue;  // closer than the coprimeness tolerance: refused, not solved
+    }
+    ill_cases += ill && s.condition_estimate > 1e6 ? 1 : 0;
+    const double scale = max_abs(Acl) + max_abs(A) * max_abs(s.R) + max_abs(B) * max_abs(s.S);
+    EXPECT_LE(s.residual, 16.0 * std::numeric_limits<double>::epsilon() * scale)
+        << "trial " << trial << " condition " << s.condition_estimate;
+    EXPECT_LE(s.residual, s.residual_tolerance);
+  }
+  EXPECT_GT(ill_cases, 500);  // the ill-conditioned half is really ill conditioned
+}
+
+// A genuine factor with roots at 0.99999 (real, and a complex pair) is factorised, not
+// rejected as a unit-circle root: phi on the circle is |D|^2 ~ 1e-10 there, far above rounding.
+TEST(Spectral, GenuineFactorWithRootsAt0_99999) {
+  const Polynomial D1 = Polynomial::from_roots({{0.99999, 0.0}, {0.5, 0.0}}) * 2.0;
+  const SpectralFactor f1 = spectral_factorize(LaurentPolynomial::para_product(D1));
+  EXPECT_TRUE(approx_equal(f1.D, D1, 1e-7)) << f1.D.to_string();
+  EXPECT_LT(f1.max_root_radius, 1.0);
+  EXPECT_LT(f1.residual, kSpectralRelativeTolerance);
+  const Polynomial D2 =
+      Polynomial::from_roots({std::polar(0.99999, 0.7), std::polar(0.99999, -0.7), {-0.3, 0.0}}) * 0.7;
+  const SpectralFactor f2 = spectral_factorize(LaurentPolynomial::para_product(D2));
+  EXPECT_TRUE(approx_equal(f2.D, D2, 1e-7)) << f2.D.to_string();
+  EXPECT_LT(f2.max_root_radius, 1.0);
+  EXPECT_NEAR(f2.max_root_radius, 0.99999, 1e-9);
+}
+
+// Property: 2000 random stable factors, degree 1..10, half with a root within 1e-3..1e-5 of
+// the circle. Each is either recovered (strictly stable, residual below the tolerance) or —
+// only when the true |D(e^{jw})|^2 at that root's angle is within 64 eps sum|phi_k| of zero,
+// i.e. phi cannot be told from one with a circle root in double precision — refused as a
+// unit-circle root. Nearly all must be recovered.
+TEST(Spectral, RandomNearCircleProperty) {
+  std::mt19937 gen(99);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  int recovered = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = 1 + trial % 10;
+    std::vector<Complex> r;
+    while (static_cast<int>(r.size()) < n) {
+      const double mag = 0.05 + 0.9 * uni(gen);
+      if (static_cast<int>(r.size()) + 2 <= n && uni(gen) < 0.5) {
+        const Complex w = std::polar(mag, 0.1 + 3.0 * uni(gen));
+        r.push_back(w);
+        r.push_back(std::conj(w));
+      } else {
+        r.emplace_back(uni(gen) < 0.5 ? -mag : mag, 0.0);
+      }
+    }
+    if (trial % 2 == 1) r[0] = r[0] / std::abs(r[0]) * (1.0 - std::pow(10.0, -3.0 - 2.0 * uni(gen)));
+    if (r[0].imag() != 0.0) r[1] = std::conj(r[0]);
+    const Polynomial D = Polynomial::from_roots(r) * (0.3 + 2.0 * uni(gen));
+    const LaurentPolynomial phi = LaurentPolynomial::para_product(D);
+    try {
+      const SpectralFactor f = spectral_factorize(phi);
+      ++recovered;
+      EXPECT_LT(f.max_root_radius, 1.0) << "trial " << trial;
+      EXPECT_LE(f.residual, kSpectralRelativeTolerance) << "trial " << trial;
+      // Forward error: the factor's sensitivity grows as a root nears the circle (clusters
+      // of near-circle roots amplify the 1e-9 backward error to ~1e-5).
+      EXPECT_TRUE(approx_equal(f.D, D, (trial % 2 == 1 ? 1e-4 : 1e-7) * max_abs(D)))
+          << "trial " << trial << ": " << f.D.to_string() << " vs " << D.to_string();
+    } catch (const UnitCircleRootError&) {
+      double scale = 0.0;
+      for (int k = -n; k <= n; ++k) scale += std::abs(phi[k]);
+      const double on_circle = std::norm(D.at_frequency(std::arg(r[0]), 1.0));
+      EXPECT_LE(on_circle, 1e3 * std::numeric_limits<double>::epsilon() * scale) << "trial " << trial;
+    }
+  }
+  EXPECT_GE(recovered, 1950);
+}
+
+}  // namespace
+}  // namespace fesctl::poly

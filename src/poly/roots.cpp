@@ -100,6 +100,26 @@ void balance(Eigen::MatrixXd& m) {
   }
 }
 
+// Roots of the monic quadratic w^2 + b w + c (c != 0): the cancellation-free formula
+// q = -(h + sign(h) sqrt(h^2 - c)), h = b/2, roots q and c/q (Numerical Recipes §5.6). The
+// naive (-b +- sqrt(b^2 - 4c))/2 loses the small root to cancellation when |b| >> |c|. The
+// discriminant is formed as |h| sqrt(1 - (c/h)/h) when |h| > 1 so that h^2 cannot overflow.
+void quadratic_roots(double b, double c, std::vector<Complex>& out) {
+  const double h = 0.5 * b;
+  const double ah = std::abs(h);
+  const double d = ah > 1.0 ? 1.0 - (c / h) / h : h * h - c;  // sign of h^2 - c
+  if (d >= 0.0) {
+    const double sq = ah > 1.0 ? ah * std::sqrt(d) : std::sqrt(d);
+    const double q = -(h + std::copysign(sq, h));
+    out.emplace_back(q, 0.0);
+    out.emplace_back(c / q, 0.0);
+  } else {
+    const double im = ah > 1.0 ? ah * std::sqrt(-d) : std::sqrt(-d);
+    out.emplace_back(-h, im);
+    out.emplace_back(-h, -im);
+  }
+}
+
 }  // namespace
 
 std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in) {
@@ -111,31 +131,36 @@ std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in
   }
   const std::size_t m = c_in.size() - 1;
   if (m == 0) return {};
-  std::vector<double> c(c_in);
-  const double lead = c[0];
-  for (double& v : c) v /= lead;
   std::vector<Complex> out;
   out.reserve(m);
   // Roots at z = 0 (trailing zeros) are exact.
   std::size_t zeros = 0;
-  while (zeros < m && c[m - zeros] == 0.0) ++zeros;
+  while (zeros < m && c_in[m - zeros] == 0.0) ++zeros;
   const std::size_t mm = m - zeros;
-  std::vector<double> cr(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(mm + 1));
+  // Scale z = 2^k w with 2^(k mm) ~ |c_mm / c_0| (exact: powers of two), then make it monic:
+  // cr_i = c_i 2^(-k i) / c_0. Leading and trailing coefficient then have the same size, so
+  // coefficients spanning the double range (1e-160 z^2 + z - 1: roots -1e160 and 1) neither
+  // overflow in c_i / c_0 nor in the eigenvalue problem. ldexp avoids forming c_i / c_0.
+  int k = 0;
+  std::vector<double> cr(mm + 1);
+  if (mm > 0) {
+    const int e0 = std::ilogb(c_in[0]);
+    k = static_cast<int>(std::lround(static_cast<double>(std::ilogb(c_in[mm]) - e0) / static_cast<double>(mm)));
+    const double lead = std::ldexp(c_in[0], -e0);  // in [1, 2)
+    for (std::size_t i = 0; i <= mm; ++i) {
+      cr[i] = std::ldexp(c_in[i], -k * static_cast<int>(i) - e0) / lead;
+      if (!std::isfinite(cr[i])) {
+        std::ostringstream os;
+        os << "polynomial roots: coefficients span more than the double range (c_" << i << " = " << c_in[i]
+           << " against c_0 = " << c_in[0] << ")";
+        throw std::range_error(os.str());
+      }
+    }
+  }
   if (mm == 1) {
     out.emplace_back(-cr[1], 0.0);
   } else if (mm == 2) {
-    // z^2 + b z + c: the cancellation-free quadratic formula.
-    const double b = cr[1], c2 = cr[2];
-    const double disc = b * b - 4.0 * c2;
-    if (disc >= 0.0) {
-      const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-      out.emplace_back(q, 0.0);
-      out.emplace_back(c2 / q, 0.0);
-    } else {
-      const Complex z(-0.5 * b, 0.5 * std::sqrt(-disc));
-      out.push_back(z);
-      out.push_back(std::conj(z));
-    }
+    quadratic_roots(cr[1], cr[2], out);
   } else if (mm > 2) {
     // Companion matrix in upper Hessenberg form: first row -c_1..-c_m, ones below.
     Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(mm), static_cast<Eigen::Index>(mm));
@@ -164,6 +189,17 @@ std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in
         out.push_back(p);
         out.push_back(std::conj(p));
       }
+    }
+  }
+  // Undo the scaling z = 2^k w; a root beyond the double range is reported, not returned.
+  for (Complex& z : out) {
+    z = Complex(std::ldexp(z.real(), k), std::ldexp(z.imag(), k));
+    if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "polynomial roots: a root is not finite (" << z.real() << " + " << z.imag()
+         << "j) for coefficients starting " << c_in[0] << ", " << c_in[1];
+      throw std::range_error(os.str());
     }
   }
   for (std::size_t i = 0; i < zeros; ++i) out.emplace_back(0.0, 0.0);
