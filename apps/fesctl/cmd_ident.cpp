@@ -293,7 +293,12 @@ void run_identify(const IdentifyArgs& a) {
                         {"input_slope_per_sample", result.input_trend.slope_per_sample},
                         {"output_offset", result.output_trend.offset},
                         {"output_slope_per_sample", result.output_trend.slope_per_sample}}},
-           {"optimizer", {{"start", e.start}, {"iterations", e.iterations}, {"converged", e.converged}, {"loss", e.loss}}},
+           {"optimizer", {{"start", e.start},
+                          {"iterations", e.iterations},
+                          {"converged", e.converged},
+                          {"termination", ident::to_string(e.termination)},
+                          {"termination_detail", e.termination_detail},
+                          {"loss", e.loss}}},
            {"residual_tests", {{"whiteness", test_json(rep.tests.whiteness)},
                                {"input_correlation", test_json(rep.tests.input_correlation)}}}};
     if (delay) j["delay_correlation"] = {{"correlation", delay->correlation}, {"bound", delay->bound}};
@@ -315,6 +320,9 @@ void run_identify(const IdentifyArgs& a) {
   if (orders.nf > 0) std::cout << poly_text("F", m.F.coeffs(), e.std_dev.F);
   std::cout << fmt::format("noise variance {:.4g}; {} iterations from the {} start\n", m.noise_variance, e.iterations,
                            e.start);
+  if (!e.converged) {
+    std::cout << fmt::format("NOT CONVERGED ({}): {}\n", ident::to_string(e.termination), e.termination_detail);
+  }
   std::cout << fmt::format("fit on {} data: simulation {:.2f} %, {}-step prediction {:.2f} %\n",
                            split ? "validation" : "estimation", rep.fit_percent, rep.prediction_horizon,
                            rep.prediction_fit_percent);

@@ -299,6 +299,29 @@ TEST(Rst, RejectsNonFiniteInputsAndHoldsTheOutput) {
   EXPECT_EQ(c.rejected_input_count(), 2u);
 }
 
+// A rejected sample leaves no trace: from the next sample on the controller behaves exactly
+// like one that never saw it (second controller, same finite sequence without the bad
+// sample). Without the input guard a NaN would enter the histories and hold the output for
+// deg S + 1 samples.
+TEST(Rst, ARejectedSampleLeavesNoTraceInTheHistories) {
+  const design::Design d = design::design_controller(m1(), m1_spec());
+  Rst with_bad(d.rst), reference(d.rst);
+  for (int k = 0; k < 20; ++k) {
+    const double y = 10.0 + 0.5 * k;
+    EXPECT_EQ(with_bad.step(50.0, y), reference.step(50.0, y));
+  }
+  const double held = with_bad.step(50.0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(with_bad.step(std::numeric_limits<double>::infinity(), 20.0), held);
+  for (int k = 20; k < 60; ++k) {
+    const double y = 10.0 + 0.5 * k;
+    const double u_ref = reference.step(50.0, y);
+    EXPECT_EQ(with_bad.step(50.0, y), u_ref) << "sample " << k;
+    EXPECT_TRUE(std::isfinite(u_ref));
+  }
+  EXPECT_EQ(with_bad.rejected_input_count(), 2u);
+  EXPECT_EQ(reference.rejected_input_count(), 0u);
+}
+
 TEST(Rst, SetParametersRefusesWhatItCannotHold) {
   const design::Design d = design::design_controller(m1(), m1_spec());
   Rst c(d.rst);  // capacity = longest polynomial of this design (8)

@@ -141,6 +141,11 @@ LqgSolution solve_lqg(const LqgProblem& p, bool force_coupled) {
     sol.coupled = true;
   }
   sol.residual = relative_residual(ARd * sol.R_bar + Bbar * sol.S_bar, sol.A_cl);
+  if (!(sol.residual <= kLqgRelativeTolerance)) {
+    throw poly::NumericalAccuracyError("LQG: residual of (2.47) max|A R_d R̄ + q^-nk B S_d S̄ - D_c C| / max|A_cl| = " +
+                                       std::to_string(sol.residual) + " exceeds the tolerance " +
+                                       std::to_string(kLqgRelativeTolerance));
+  }
   return sol;
 }
 

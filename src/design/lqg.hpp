@@ -58,9 +58,13 @@ struct LqgSolution {
   double spectral_residual = 0.0;
   double residual = 0.0;    ///< max |A R_d R̄ + q^-nk B S_d S̄ - D_c C|, relative to max |A_cl|
 };
+/// solve_lqg checks residual <= this and throws poly::NumericalAccuracyError otherwise (the
+/// spectral factor and Diophantine solution carry their own checks, poly/algebra.hpp).
+inline constexpr double kLqgRelativeTolerance = 1e-8;
 
 /// Spectral factor D_c of (2.46). Throws LqgConditionError("C1") when the density has a
-/// root on the unit circle (A R_d and B S_d share it).
+/// root on the unit circle (A R_d and B S_d share it); poly::NumericalAccuracyError (not a
+/// condition failure) when a factor exists but cannot be computed to its tolerance.
 poly::Polynomial lqg_spectral_factor(const poly::Polynomial& A, const poly::Polynomial& B_delayed,
                                      const poly::Polynomial& Rd, const poly::Polynomial& Sd,
                                      double rho, double* residual = nullptr);

@@ -164,6 +164,28 @@ TEST(Sm1RealTime, EncodeAllocatesNothing) {
   EXPECT_EQ(total, 100u * (13u + 4u));
 }
 
+// The driver decodes acknowledges and the emulated device decodes commands on their real-time
+// threads: both allocate nothing.
+TEST(Sm1RealTime, DecodeAllocatesNothing) {
+  std::array<std::uint8_t, kMaxCommandBytes> buf{};
+  Update u;
+  u.count = 4;
+  CommandDecoder dec;
+  dec.set_update_channels(4);
+  std::size_t commands = 0, acks = 0;
+  fesctl::testing::AllocationCounter counter;
+  for (int k = 0; k < 100; ++k) {
+    u.channels[k % 4].pulse_width_us = static_cast<std::uint16_t>(k * 5);
+    const std::size_t n = encode(u, buf);
+    for (std::size_t i = 0; i < n; ++i) commands += dec.push(buf[i]) ? 1 : 0;
+    Ack a;
+    acks += decode_ack(encode_ack(Ack{Ident::update, true}), a) && a.ok ? 1 : 0;
+  }
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(commands, 100u);
+  EXPECT_EQ(acks, 100u);
+}
+
 ChannelListConfig config(std::initializer_list<int> channels, double t1, double t2,
                          PulseMode n_pg = PulseMode::single) {
   ChannelListConfig c;

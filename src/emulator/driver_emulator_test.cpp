@@ -4,8 +4,11 @@
 // watchdog 1200 ms), never tight wall-clock thresholds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <vector>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -45,6 +48,26 @@ std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses(double mA, d
   return p;
 }
 
+// Kernel ids of this process's threads (/proc/self/task): the threads a constructor starts
+// are the ones that appear across it.
+std::vector<pid_t> thread_ids() {
+  std::vector<pid_t> ids;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    ids.push_back(static_cast<pid_t>(std::stol(e.path().filename().string())));
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+std::vector<pid_t> new_threads(const std::vector<pid_t>& before, const std::vector<pid_t>& after) {
+  std::vector<pid_t> out;
+  std::set_difference(after.begin(), after.end(), before.begin(), before.end(), std::back_inserter(out));
+  return out;
+}
+std::size_t allocations_of(const std::vector<pid_t>& threads) {
+  std::size_t n = 0;
+  for (pid_t t : threads) n += fesctl::testing::AllocationCounter::allocations_of_thread(t);
+  return n;
+}
 
 TEST(Rehastim2OverPty, HandshakeStartUpdateQueryStop) {
   Rehastim2Emulator emu("", Rehastim2Device{});
@@ -82,23 +105,37 @@ TEST(Rehastim2OverPty, HandshakeStartUpdateQueryStop) {
 
 TEST(Rehastim2OverPty, UpdatesAreRateLimitedToTheMainPeriodAndAllocateNothing) {
   Rehastim2Emulator emu("", Rehastim2Device{});
+  const std::vector<pid_t> before_driver = thread_ids();
   devices::Rehastim2Driver drv(emu.port());
+  const std::vector<pid_t> port_threads = new_threads(before_driver, thread_ids());
+  ASSERT_FALSE(port_threads.empty());
   ASSERT_TRUE(drv.wait_connected(3000ms));
   drv.start(two_channels());
   auto p = pulses(20.0, 100.0);
+  for (int k = 0; k < 10; ++k) {  // reach the steady state: list mode running, acks flowing
+    drv.update(p);
+    std::this_thread::sleep_for(5ms);
+  }
   const auto t0 = Clock::now();
   std::size_t allocations = 0;
+  // The emulated device runs in this process too and may allocate: the caller's update()
+  // is counted on the calling thread, the port thread by its own id.
+  const std::size_t port_before = allocations_of(port_threads);
   for (int k = 0; k < 100; ++k) {  // 100 updates in ~0.5 s, t1 = 50 ms
     p[0].pulse_width_us = 100.0 + k;
     {
       fesctl::testing::AllocationCounter counter;
       drv.update(p);
-      allocations += counter.count();
+      allocations += counter.count_this_thread();
     }
     std::this_thread::sleep_for(5ms);
   }
+  const std::size_t port_allocations = allocations_of(port_threads) - port_before;
   const double elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  std::printf("[ allocs   ] update(): %zu, port thread in steady state: %zu (over %.0f ms)\n", allocations,
+              port_allocations, elapsed_ms);
   EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(port_allocations, 0u);
   const std::uint32_t sent = drv.status().updates_sent;
   std::printf("[ rate     ] %u StartChannelListMode in %.0f ms for 100 update() calls\n", sent,
               elapsed_ms);
@@ -321,6 +358,40 @@ TEST(Rehastim1OverPty, InitUpdateStopAndTimingRefusedBeforeSending) {
   EXPECT_EQ(stim.status().fault, devices::StimulatorFault::none);
   EXPECT_EQ(emu.with_device([](Rehastim1Device& d, double) { return d.stats().nacks; }), 0u);
   EXPECT_GT(emu.with_device([](Rehastim1Device& d, double) { return d.stats().list_passes; }), 3u);
+}
+
+TEST(Rehastim1OverPty, UpdateAndThePortThreadAllocateNothingInSteadyState) {
+  Rehastim1Emulator emu("", Rehastim1Device{});
+  const std::vector<pid_t> before_driver = thread_ids();
+  devices::Rehastim1Stimulator stim(emu.port());
+  const std::vector<pid_t> port_threads = new_threads(before_driver, thread_ids());
+  ASSERT_FALSE(port_threads.empty());
+  devices::ChannelListConfig c;
+  c.active[0] = c.active[1] = true;
+  c.main_period_ms = 50.0;
+  c.group_period_ms = 8.0;
+  stim.start(c);
+  auto p = pulses(20.0, 200.0);
+  for (int k = 0; k < 10; ++k) {
+    stim.update(p);
+    std::this_thread::sleep_for(5ms);
+  }
+  std::size_t allocations = 0;
+  const std::size_t port_before = allocations_of(port_threads);
+  for (int k = 0; k < 100; ++k) {
+    p[1].pulse_width_us = 200.0 + k;
+    {
+      fesctl::testing::AllocationCounter counter;
+      stim.update(p);
+      allocations += counter.count_this_thread();
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  const std::size_t port_allocations = allocations_of(port_threads) - port_before;
+  std::printf("[ allocs   ] update(): %zu, port thread in steady state: %zu\n", allocations, port_allocations);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(port_allocations, 0u);
+  stim.stop();
 }
 
 TEST(Rehastim1OverPty, PulledLinkLatchesLinkLost) {

@@ -17,6 +17,21 @@ struct CoefficientStd {
   std::vector<double> A, B, C, D, F;
 };
 
+/// How an estimator stopped. Only `converged` (an iterative minimum) and `closed_form` (least
+/// squares, instrumental variables: no iteration) are results to build on.
+enum class Termination {
+  closed_form,      ///< a linear estimate, no iteration
+  converged,        ///< Gauss-Newton promises (or an accepted step achieves) a relative
+                    ///< decrease of the loss below the tolerance at an interior point
+  stalled,          ///< no step decreases the loss although the local model says one should
+  at_bound,         ///< a root of F (or of an estimated C, D) is held at the stability bound:
+                    ///< the unconstrained minimum lies outside the model set
+  iteration_limit,  ///< max_iterations used up while the loss was still decreasing
+  unidentifiable,   ///< every coefficient of B lies within two standard deviations of 0:
+                    ///< the data, as the criterion weights them, do not determine the plant
+};
+std::string to_string(Termination t);
+
 struct Estimate {
   PolynomialModel model;
   CoefficientStd std_dev;
@@ -32,7 +47,12 @@ struct Estimate {
   /// Simulation fit on the estimation data, percent (see validation.hpp).
   double fit_percent = 0.0;
   int iterations = 0;
+  /// True exactly when termination is converged or closed_form; a caller that must refuse a
+  /// failed fit tests this and names `termination_detail`.
   bool converged = true;
+  Termination termination = Termination::closed_form;
+  /// One sentence on why it stopped (the root at the bound, the last step size, ...).
+  std::string termination_detail;
   /// Which starting point produced the result ("arx", "iv", "hannan-rissanen", ...).
   std::string start;
   /// Akaike's criterion N log(loss) + 2 p, for order comparison on the same data.

@@ -103,8 +103,38 @@ bool project(const Problem& pr, PolynomialModel& m) {
   return detail::max_root_radius(m.F.coeffs()) <= pr.radius;
 }
 
+struct Stop {
+  Termination reason = Termination::iteration_limit;
+  std::string detail;
+};
+
+// A root held at the stability bound (projection keeps F, C, D inside |z| <= radius): the
+// loss wants it further out, so the point is a constrained one, not a minimum. The margin is
+// a small fraction of the distance from the bound to the unit circle.
+std::optional<std::string> root_at_bound(const Problem& pr, const PolynomialModel& m) {
+  const double near = pr.radius - 0.01 * (1.0 - pr.radius);
+  auto check = [&](const Polynomial& p, const char* name) -> std::optional<std::string> {
+    if (p.size() < 2) return std::nullopt;
+    const double r = detail::max_root_radius(p.coeffs());
+    if (r >= near) {
+      return fmt::format("a root of {} has |z| = {:.6f}, at the stability bound {} (the data ask for a "
+                         "root on or outside the unit circle, e.g. an integrating plant)",
+                         name, r, pr.radius);
+    }
+    return std::nullopt;
+  };
+  if (pr.par.orders.nf > 0) {
+    if (auto s = check(m.F, "F")) return s;
+  }
+  if (pr.par.orders.nc > 0) {
+    if (auto s = check(m.C, "C")) return s;
+  }
+  if (pr.par.nd_free() > 0) return check(m.D, "D");
+  return std::nullopt;
+}
+
 Estimate finish(const Problem& pr, const PolynomialModel& m, const Evaluation& ev, int iterations,
-                bool converged, const std::string& start) {
+                Stop stop, const std::string& start) {
   const Eigen::MatrixXd J = jacobian(pr, m, ev);
   const Eigen::MatrixXd H = J.transpose() * J;
   const auto p = static_cast<double>(pr.par.size());
@@ -125,7 +155,23 @@ Estimate finish(const Problem& pr, const PolynomialModel& m, const Evaluation& e
   est.samples_used = static_cast<std::size_t>(n_used);
   est.fit_percent = fit_percent(pr.data->y(), m.simulate(pr.data->u()));
   est.iterations = iterations;
-  est.converged = converged;
+  // Whatever stopped the iteration, a root at the bound means the minimum was not reached.
+  if (auto bound = root_at_bound(pr, m)) stop = {Termination::at_bound, *bound};
+  // A plant whose every B coefficient is within 2 sigma of zero is no plant model at all.
+  bool b_significant = false;
+  for (int i = 0; i < m.B.size(); ++i) {
+    const double sd = i < static_cast<int>(est.std_dev.B.size()) ? est.std_dev.B[static_cast<std::size_t>(i)] : 0.0;
+    if (!(std::abs(m.B[i]) < 2.0 * sd)) b_significant = b_significant || m.B[i] != 0.0;
+  }
+  if (!b_significant) {
+    stop = {Termination::unidentifiable,
+            fmt::format("B = {} is within two standard deviations of zero: the data, weighted by the "
+                        "criterion, do not determine the plant",
+                        m.B.to_string())};
+  }
+  est.termination = stop.reason;
+  est.termination_detail = std::move(stop.detail);
+  est.converged = stop.reason == Termination::converged;
   est.start = start;
   return est;
 }
@@ -138,27 +184,35 @@ Estimate levenberg_marquardt(const Problem& pr, PolynomialModel m, const std::st
   Eigen::VectorXd theta = pr.par.from_model(m);
   Evaluation ev = evaluate(pr, m);
   double mu = 1e-3;
-  bool converged = false;
+  std::optional<Stop> stop;
   int it = 0;
-  for (; it < opt.max_iterations && !converged; ++it) {
+  for (; it < opt.max_iterations && !stop; ++it) {
     const Eigen::MatrixXd J = jacobian(pr, m, ev);
     const Eigen::VectorXd g = J.transpose() * Eigen::Map<const Eigen::VectorXd>(
                                                   ev.eps.data() + pr.n0, J.rows());
     const Eigen::MatrixXd H = J.transpose() * J;
     const Eigen::VectorXd scale = H.diagonal().cwiseMax(1e-12 * std::max(H.diagonal().maxCoeff(), 1e-300));
     const double sum_sq = ev.V * static_cast<double>(J.rows());
-    bool accepted = false;
-    while (!accepted) {
+    // Decrease of the sum of squares that the undamped (Gauss-Newton) local model promises.
+    // Only this one says "minimum reached": a damped step promises little merely because mu
+    // is large, which is what happens when every step runs into the stability bound.
+    auto promised_by = [&](const Eigen::VectorXd& delta) { return -g.dot(delta) - 0.5 * delta.dot(H * delta); };
+    {
+      Eigen::MatrixXd Hg = H;
+      Hg.diagonal() += 1e-10 * scale;
+      const Eigen::VectorXd gn = -Hg.ldlt().solve(g);
+      const double promised = promised_by(gn);
+      if (gn.allFinite() && promised < opt.relative_tolerance * sum_sq) {
+        stop = Stop{Termination::converged,
+                    fmt::format("Gauss-Newton promises a relative decrease of {:.2g} (tolerance {:.2g})",
+                                promised / sum_sq, opt.relative_tolerance)};
+        break;
+      }
+    }
+    while (true) {
       Eigen::MatrixXd Hm = H;
       Hm.diagonal() += mu * scale;
       const Eigen::VectorXd delta = -Hm.ldlt().solve(g);
-      // Decrease of the sum of squares that the local quadratic model promises; when even
-      // that is negligible the minimum is reached (saves the rejected trial steps).
-      const double promised = -g.dot(delta) - 0.5 * delta.dot(H * delta);
-      if (delta.allFinite() && promised < opt.relative_tolerance * sum_sq) {
-        converged = true;
-        break;
-      }
       PolynomialModel cand = pr.par.to_model(theta + delta, m.Ts_s);
       if (delta.allFinite() && project(pr, cand)) {
         Evaluation ev_c = evaluate(pr, cand);
@@ -168,19 +222,30 @@ Estimate levenberg_marquardt(const Problem& pr, PolynomialModel m, const std::st
           theta = pr.par.from_model(m);
           ev = std::move(ev_c);
           mu = std::max(mu * 0.1, 1e-12);
-          accepted = true;
-          if (decrease < opt.relative_tolerance) converged = true;
+          if (decrease < opt.relative_tolerance) {
+            stop = Stop{Termination::converged,
+                        fmt::format("an accepted step decreased the loss by a relative {:.2g} (tolerance {:.2g})",
+                                    decrease, opt.relative_tolerance)};
+          }
           break;
         }
       }
       mu *= 10.0;
       if (mu > 1e12) {
-        converged = true;  // no descent direction left: a (local) minimum
+        stop = Stop{Termination::stalled,
+                    fmt::format("no step decreases the loss although Gauss-Newton promises a relative "
+                                "decrease of {:.2g} (damping exhausted at iteration {})",
+                                promised_by(-(H + 1e-10 * Eigen::MatrixXd(scale.asDiagonal())).ldlt().solve(g)) / sum_sq,
+                                it + 1)};
         break;
       }
     }
   }
-  return finish(pr, m, ev, it, converged, start);
+  if (!stop) {
+    stop = Stop{Termination::iteration_limit,
+                fmt::format("max_iterations = {} used up while the loss was still decreasing", opt.max_iterations)};
+  }
+  return finish(pr, m, ev, it, *stop, start);
 }
 
 // Linear least squares for starting points: normal equations (fast; a start needs no
@@ -449,7 +514,36 @@ Estimate bj(const Dataset& data, const ModelOrders& orders, const PemOptions& op
     PolynomialModel m = plant_only.model;
     runs.push_back(levenberg_marquardt(pr, with_noise(m), "oe", opt));
   }
-  return best_of(runs);
+  Estimate joint = best_of(runs);
+  if (pr.par.fixed_D.empty()) return joint;
+  // With a known D the joint criterion is an output-error fit prefiltered by D/C: D's
+  // integrator and notch make it a high-pass weighting that puts the plant fit where a slow
+  // plant has no gain and the cyclist's ripple harmonics and sensor noise dominate. On data
+  // whose remaining disturbance is not D-shaped (drift removed, ripple not a pure sinusoid)
+  // its minimum can be B ~ 0. Seed 000 §3.2 estimates H_p = B/F from the detrended data
+  // without that prefilter and takes D as design knowledge; so does this second candidate:
+  // B/F by output error on the unfiltered data, then C from its residuals (D r = C e,
+  // Hannan-Rissanen). The joint fit is kept unless it simulates clearly worse.
+  PemOptions oe_opt = opt;
+  oe_opt.fixed_D.reset();
+  const Estimate plant = oe(data, ModelOrders{0, o.nb, 0, 0, o.nf, o.nk}, oe_opt);
+  PolynomialModel two_stage = with_noise(plant.model);
+  two_stage.C = Polynomial(detail::reflect_into_disc(two_stage.C.coeffs(), pr.radius));
+  const Evaluation ev = evaluate(pr, two_stage);
+  Stop stop{plant.termination,
+            fmt::format("plant by output error on the unfiltered data ({}), C from its residuals with the "
+                        "fixed D (seed 000 §3.2)",
+                        plant.termination_detail)};
+  Estimate staged = finish(pr, two_stage, ev, plant.iterations, stop, "oe-then-noise");
+  constexpr double kFitMarginPercent = 5.0;
+  if (joint.fit_percent >= staged.fit_percent - kFitMarginPercent &&
+      joint.termination != Termination::unidentifiable) {
+    return joint;
+  }
+  staged.termination_detail += fmt::format(
+      "; the joint fit prefiltered by D/C simulates at {:.1f} % (B = {}), the staged one at {:.1f} %",
+      joint.fit_percent, joint.model.B.to_string(), staged.fit_percent);
+  return staged;
 }
 
 Estimate refine(const Dataset& data, const PolynomialModel& start, const PemOptions& opt) {

@@ -104,6 +104,44 @@ TEST(OutputError, RecoversPlantUnderColouredNoise) {
   const Eigen::VectorXd z = z_scores(est, true_theta(truth, o, false));
   for (Eigen::Index i = 0; i < z.size(); ++i) EXPECT_LT(std::abs(z(i)), 3.0);
   EXPECT_NEAR(est.model.plant().dc_gain(), 0.3217 / (1 - 0.4576), 0.02);
+  EXPECT_TRUE(est.converged) << est.termination_detail;
+  EXPECT_EQ(est.termination, Termination::converged);
+}
+
+TEST(OutputError, IntegratingPlantIsReportedAtTheStabilityBoundNotConverged) {
+  // y = 0.05 q^-1 / (1 - q^-1) u: the true F root is z = 1, outside the model set
+  // |z| <= 0.999 that the projection enforces. The optimiser can only hold the pole at the
+  // bound; that is a constrained stop, not a minimum, and must not be called converged.
+  PolynomialModel truth;
+  truth.structure = ModelStructure::oe;
+  truth.B = Polynomial{0.05};
+  truth.F = Polynomial{1.0, -1.0};
+  truth.nk = 1;
+  truth.Ts_s = 0.05;
+  const Dataset d = simulate_model(truth, test_prbs(2000, 20, 0.0, 1.0, 7), 0.2, 8);
+  const Estimate est = oe(detrend(d, Detrend::linear).data, ModelOrders{0, 0, 0, 0, 1, 1});
+  EXPECT_FALSE(est.converged);
+  EXPECT_EQ(est.termination, Termination::at_bound) << est.termination_detail;
+  EXPECT_THAT(est.termination_detail, ::testing::HasSubstr("root of F"));
+}
+
+TEST(OutputError, IterationLimitIsNotConvergence) {
+  PolynomialModel truth;
+  truth.structure = ModelStructure::oe;
+  truth.B = Polynomial{0.3217};
+  truth.F = Polynomial{1.0, -0.4576};
+  truth.nk = 3;
+  truth.Ts_s = 0.02;
+  const Dataset d = simulate_model(truth, test_prbs(3000, 2, 0.0, 10.0, 5), 0.3, 6);
+  PolynomialModel start = truth;
+  start.B = Polynomial{0.05};
+  start.F = Polynomial{1.0, 0.3};
+  PemOptions opt;
+  opt.max_iterations = 1;
+  const Estimate est = refine(d, start, opt);
+  EXPECT_FALSE(est.converged);
+  EXPECT_EQ(est.termination, Termination::iteration_limit) << est.termination_detail;
+  EXPECT_EQ(est.iterations, 1);
 }
 
 TEST(BoxJenkins, FixedRippleAndDriftPolynomialAsInSchauer2002) {
