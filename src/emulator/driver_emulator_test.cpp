@@ -132,8 +132,9 @@ TEST(Rehastim2OverPty, UpdatesAreRateLimitedToTheMainPeriodAndAllocateNothing) {
   }
   const std::size_t port_allocations = allocations_of(port_threads) - port_before;
   const double elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  std::printf("[ allocs   ] update(): %zu, port thread in steady state: %zu (over %.0f ms)\n", allocations,
-              port_allocations, elapsed_ms);
+  std::printf("[ allocs   ] update(): %zu, port thread in steady state: %zu (over %.0f ms; %zu while "
+              "connecting and starting)\n",
+              allocations, port_allocations, elapsed_ms, port_before);
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(port_allocations, 0u);
   const std::uint32_t sent = drv.status().updates_sent;
@@ -388,7 +389,8 @@ TEST(Rehastim1OverPty, UpdateAndThePortThreadAllocateNothingInSteadyState) {
     std::this_thread::sleep_for(5ms);
   }
   const std::size_t port_allocations = allocations_of(port_threads) - port_before;
-  std::printf("[ allocs   ] update(): %zu, port thread in steady state: %zu\n", allocations, port_allocations);
+  std::printf("[ allocs   ] update(): %zu, port thread in steady state: %zu (%zu while starting)\n", allocations,
+              port_allocations, port_before);
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(port_allocations, 0u);
   stim.stop();

@@ -426,10 +426,16 @@ Problem make_problem(const Dataset& data, ModelStructure s, const ModelOrders& o
   return pr;
 }
 
+// Lowest loss among the runs that converged; among all runs when none did (then the
+// result says why it stopped).
 Estimate best_of(const std::vector<Estimate>& runs) {
   std::size_t best = 0;
+  auto better = [&](const Estimate& a, const Estimate& b) {
+    if (a.converged != b.converged) return a.converged;
+    return a.loss < b.loss;
+  };
   for (std::size_t i = 1; i < runs.size(); ++i) {
-    if (runs[i].loss < runs[best].loss) best = i;
+    if (better(runs[i], runs[best])) best = i;
   }
   return runs[best];
 }
@@ -513,37 +519,17 @@ Estimate bj(const Dataset& data, const ModelOrders& orders, const PemOptions& op
     const Estimate plant_only = oe(work, ModelOrders{0, o.nb, 0, 0, o.nf, o.nk}, oe_opt);
     PolynomialModel m = plant_only.model;
     runs.push_back(levenberg_marquardt(pr, with_noise(m), "oe", opt));
+    if (!pr.par.fixed_D.empty()) {
+      // The starts above come from D-filtered data, which show the plant only through D's
+      // high-pass (integrator and notch): a slow plant is nearly invisible there, and on the
+      // virtual cyclist all three runs end in a local minimum with B ~ 0 (S1: B = -1.4e-4,
+      // fit -0.0 %). Seed 000 §3.2 estimates H_p = B/F on the detrended, unfiltered data;
+      // that plant with C from its residuals starts the joint fit next to the right minimum.
+      const Estimate plant = oe(data, ModelOrders{0, o.nb, 0, 0, o.nf, o.nk}, oe_opt);
+      runs.push_back(levenberg_marquardt(pr, with_noise(plant.model), "oe-unfiltered", opt));
+    }
   }
-  Estimate joint = best_of(runs);
-  if (pr.par.fixed_D.empty()) return joint;
-  // With a known D the joint criterion is an output-error fit prefiltered by D/C: D's
-  // integrator and notch make it a high-pass weighting that puts the plant fit where a slow
-  // plant has no gain and the cyclist's ripple harmonics and sensor noise dominate. On data
-  // whose remaining disturbance is not D-shaped (drift removed, ripple not a pure sinusoid)
-  // its minimum can be B ~ 0. Seed 000 §3.2 estimates H_p = B/F from the detrended data
-  // without that prefilter and takes D as design knowledge; so does this second candidate:
-  // B/F by output error on the unfiltered data, then C from its residuals (D r = C e,
-  // Hannan-Rissanen). The joint fit is kept unless it simulates clearly worse.
-  PemOptions oe_opt = opt;
-  oe_opt.fixed_D.reset();
-  const Estimate plant = oe(data, ModelOrders{0, o.nb, 0, 0, o.nf, o.nk}, oe_opt);
-  PolynomialModel two_stage = with_noise(plant.model);
-  two_stage.C = Polynomial(detail::reflect_into_disc(two_stage.C.coeffs(), pr.radius));
-  const Evaluation ev = evaluate(pr, two_stage);
-  Stop stop{plant.termination,
-            fmt::format("plant by output error on the unfiltered data ({}), C from its residuals with the "
-                        "fixed D (seed 000 §3.2)",
-                        plant.termination_detail)};
-  Estimate staged = finish(pr, two_stage, ev, plant.iterations, stop, "oe-then-noise");
-  constexpr double kFitMarginPercent = 5.0;
-  if (joint.fit_percent >= staged.fit_percent - kFitMarginPercent &&
-      joint.termination != Termination::unidentifiable) {
-    return joint;
-  }
-  staged.termination_detail += fmt::format(
-      "; the joint fit prefiltered by D/C simulates at {:.1f} % (B = {}), the staged one at {:.1f} %",
-      joint.fit_percent, joint.model.B.to_string(), staged.fit_percent);
-  return staged;
+  return best_of(runs);
 }
 
 Estimate refine(const Dataset& data, const PolynomialModel& start, const PemOptions& opt) {
