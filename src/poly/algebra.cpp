@@ -234,8 +234,8 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
 
   // No iterative refinement: the column-pivoting QR is backward stable, so the residual is
   // already a few eps times max|A_cl| + max|A| max|R| + max|B| max|S| at any condition
-  // (at most 2.7 eps over 20000 random cases with nearly shared roots; a refinement step in
-  // long double did not lower that bound and no test could tell it was there).
+  // (test ResidualAtRoundingLevelWellAndIllConditioned prints the worst case; a refinement
+  // step in long double did not lower it and no test could tell it was there).
   auto max_abs = [](const Polynomial& p) {
     double m = 0.0;
     for (double v : p.coeffs()) m = std::max(m, std::abs(v));

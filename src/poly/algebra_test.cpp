@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -436,6 +438,7 @@ TEST(Diophantine, ResidualAtRoundingLevelWellAndIllConditioned) {
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   int ill_cases = 0;
+  double worst_in_eps = 0.0;
   for (int trial = 0; trial < 3000; ++trial) {
     const bool ill = trial % 2 == 1;
     const int na = 2 + trial % 4, nb = 1 + trial % 3;
@@ -459,7 +462,10 @@ TEST(Diophantine, ResidualAtRoundingLevelWellAndIllConditioned) {
     EXPECT_LE(s.residual, 16.0 * std::numeric_limits<double>::epsilon() * scale)
         << "trial " << trial << " condition " << s.condition_estimate;
     EXPECT_LE(s.residual, s.residual_tolerance);
+    worst_in_eps = std::max(worst_in_eps, s.residual / (std::numeric_limits<double>::epsilon() * scale));
   }
+  std::printf("[ residual ] worst residual / (eps scale) = %.2f over 3000 cases, %d with condition > 1e6\n",
+              worst_in_eps, ill_cases);
   EXPECT_GT(ill_cases, 500);  // the ill-conditioned half is really ill conditioned
 }
 
