@@ -11,10 +11,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ident/identify.hpp"
-#include "ident/prbs.hpp"
-#include "plants/cycling_run.hpp"
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/ident/identify.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/plants/cycling_run.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -1,7 +1,7 @@
 // Roots of badly scaled and ill-conditioned polynomials. Golden values are by hand (Vieta:
 // the product and sum of the roots of a quadratic), and the property test checks the
 // backward error of thousands of random cases against a rounding-level bound.
-#include "poly/roots.hpp"
+#include "fesctl/poly/roots.hpp"
 
 #include <gtest/gtest.h>
 
