@@ -83,7 +83,7 @@ Rehastim2Driver::Rehastim2Driver(const std::string& port, Rehastim2Options optio
   diag_.tx_gaps.limit_ms = options_.watchdog_period_ms;
   opened_at_ = Clock::now();
   thread_ = std::thread([this] {
-    const bool rt = make_current_thread_realtime(options_.realtime_priority);
+    const bool rt = base::make_current_thread_realtime(options_.realtime_priority);
     {
       std::lock_guard lock(mutex_);
       diag_.realtime = rt;

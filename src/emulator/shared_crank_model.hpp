@@ -31,7 +31,7 @@ class SharedCrankModel final : public CrankModel {
 
  private:
   std::unique_ptr<CrankModel> model_;
-  mutable devices::PiMutex mutex_;
+  mutable base::PiMutex mutex_;
 };
 
 }  // namespace fesctl::emulator
