@@ -1,6 +1,7 @@
 #include "config/toml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -57,6 +58,11 @@ toml::table parse_toml_text(const std::string& toml_text, const std::string& sou
 }
 
 toml::table parse_toml_file(const std::string& path) {
+  // A directory or /dev/null opens and reads as empty text, i.e. a file of defaults.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument(fmt::format("cannot read TOML file '{}': not a regular file", path));
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("cannot read TOML file '{}'", path));
   std::ostringstream text;

@@ -30,7 +30,8 @@ namespace fesctl::config {
 /// Parses TOML text; source_name names it in messages. A syntax error throws
 /// std::invalid_argument "<source>:<line>:<column>: TOML syntax error: <why>".
 toml::table parse_toml_text(const std::string& toml_text, const std::string& source_name);
-/// Reads and parses a file; an unreadable file throws std::invalid_argument naming the path.
+/// Reads and parses a file; an unreadable file, a directory or a device (/dev/null) throws
+/// std::invalid_argument naming the path.
 toml::table parse_toml_file(const std::string& path);
 
 /// Throws std::invalid_argument "<source>:<line>: <full_key> = <value>: <why>" for a value
@@ -97,6 +98,8 @@ class TomlReader {
   [[noreturn]] void fail(const std::string& key, const std::string& why) const;
   /// Throws std::invalid_argument naming the first key that was never read, with the known ones.
   void finish() const;
+  /// Throws "<source>: <full key> is missing (<what> is required)" when key is absent.
+  void require(const std::string& key, const char* what);
 
  private:
   template <typename Int>
@@ -115,8 +118,6 @@ class TomlReader {
 
   const toml::node* node(const std::string& key);
   std::int64_t integer_in(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi);
-  /// Throws "<source>: <full key> is missing (<what> is required)" when key is absent.
-  void require(const std::string& key, const char* what);
 
   const toml::table* table_;
   std::string path_;

@@ -1,0 +1,120 @@
+#pragma once
+// Reads a struct's declared options (option.hpp) from a TOML table through TomlReader:
+// unknown keys rejected, wrong types, nan/inf, integers outside their type and values
+// outside an option's bounds refused with "<file>:<line>: <full.key> = <value>: <why>".
+// An absent key leaves the field at its default (or its default_from() value).
+#include <cstddef>
+#include <string>
+#include <utility>
+
+#include "config/option.hpp"
+#include "config/toml_reader.hpp"
+
+namespace fesctl::config {
+
+class TomlReadArchive {
+ public:
+  explicit TomlReadArchive(TomlReader& reader, std::size_t array_index = 0)
+      : reader_(reader), array_index_(array_index) {}
+
+  /// Index of the element being read when the table is one of an array of tables.
+  std::size_t array_index() const { return array_index_; }
+
+  template <typename T>
+  void Visit(Option<T> o);
+
+  /// Keys grouped in a sub-table of the file that is no struct of its own ([legs]).
+  template <typename Body>
+  void Table(const char* name, const char* /*description*/, Body&& body) {
+    TomlReader sub = reader_.table(name);
+    TomlReadArchive a(sub);
+    body(a);
+    sub.finish();
+  }
+
+ private:
+  template <typename T>
+  void check(const Option<T>& o, double x) {
+    const std::string why = o.bounds.violation(x);
+    if (!why.empty()) reader_.fail(o.name, why);
+  }
+
+  TomlReader& reader_;
+  std::size_t array_index_;
+};
+
+/// Reads every declared option of s from the table under reader, then rejects unknown keys.
+template <typename T>
+void read_options(TomlReader& reader, T& s) {
+  TomlReadArchive a(reader);
+  s.Serialize(&a);
+  reader.finish();
+}
+
+template <typename T>
+void TomlReadArchive::Visit(Option<T> o) {
+  const std::string key = o.name;
+  if (!reader_.has(key)) {
+    if (o.is_required) {
+      if constexpr (std::is_same_v<T, double>) reader_.require(key, "a number");
+      else if constexpr (is_integer_option<T>) reader_.require(key, "an integer");
+      else if constexpr (std::is_same_v<T, std::string>) reader_.require(key, "a string");
+      else reader_.require(key, "a value");
+    }
+    if (o.fallback) *o.value = o.fallback();
+    return;
+  }
+  if constexpr (std::is_same_v<T, double>) {
+    const double x = reader_.number(key, 0.0);
+    check(o, x);
+    *o.value = o.scale == 1.0 ? x : x / o.scale;
+  } else if constexpr (is_integer_option<T>) {
+    const T x = reader_.integer<T>(key, T{});
+    check(o, static_cast<double>(x));
+    *o.value = x;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    *o.value = reader_.boolean(key, false);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    *o.value = reader_.string(key, "");
+  } else if constexpr (std::is_enum_v<T>) {
+    const std::string name = reader_.string(key, "");
+    std::string list;
+    for (const auto& [n, e] : o.choices) {
+      if (name == n) {
+        *o.value = e;
+        return;
+      }
+      list += std::string(list.empty() ? "\"" : ", \"") + n + "\"";
+    }
+    reader_.fail(key, "must be one of " + list);
+  } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    *o.value = *reader_.numbers(key);
+    for (double x : *o.value) check(o, x);
+  } else if constexpr (is_optional<T>::value) {
+    using S = typename T::value_type;
+    S s = o.value->value_or(S{});
+    TomlReader sub = reader_.table(key);
+    read_options(sub, s);
+    *o.value = std::move(s);
+  } else if constexpr (is_vector<T>::value) {
+    using S = typename T::value_type;
+    std::vector<TomlReader> subs = reader_.tables(key);
+    T out;
+    out.reserve(subs.size());
+    for (std::size_t i = 0; i < subs.size(); ++i) {
+      S s{};
+      TomlReadArchive a(subs[i], i);
+      s.Serialize(&a);
+      subs[i].finish();
+      out.push_back(std::move(s));
+    }
+    *o.value = std::move(out);
+  } else if constexpr (SerializableWith<T, TomlReadArchive>) {
+    TomlReader sub = reader_.table(key);
+    read_options(sub, *o.value);
+  } else {
+    ValueCodec<T>::read(reader_, key, *o.value);
+  }
+}
+
+}  // namespace fesctl::config
