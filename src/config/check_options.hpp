@@ -19,7 +19,9 @@ class CheckArchive {
   template <typename T>
   void Visit(Option<T> o) {
     const std::string key = prefix_ + o.name;
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (HasValueCodec<T>) {
+      // custom shapes check themselves
+    } else if constexpr (std::is_same_v<T, double>) {
       check_number(key, o, *o.value);
     } else if constexpr (is_integer_option<T>) {
       const std::string why = o.bounds.violation(static_cast<double>(*o.value));

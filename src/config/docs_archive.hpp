@@ -4,6 +4,7 @@
 // from the same Serialize that reads and writes the file, so the docs cannot drift.
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,10 @@ class DocsArchive {
   template <typename T>
   void Visit(Option<T> o) {
     OptionRow row{prefix_ + o.name, "", o.unit, "", o.bounds.text(), o.description};
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (HasValueCodec<T>) {
+      row.type = ValueCodec<T>::type_name();
+      row.default_text = ValueCodec<T>::toml_text(*o.value);
+    } else if constexpr (std::is_same_v<T, double>) {
       row.type = "number";
       row.default_text = std::isinf(*o.value) && o.infinite_means_absent
                              ? "unlimited"
@@ -104,5 +108,16 @@ std::vector<OptionRow> option_rows(S s = S{}) {
 
 /// A markdown table: | key | type | unit | default | allowed | description |.
 std::string markdown_table(const std::vector<OptionRow>& rows);
+
+/// The text between "<!-- generated: name -->\n" and "<!-- end generated: name -->" of a
+/// markdown document (std::nullopt without the markers), and the document with that text
+/// replaced: how a test checks, and regenerates, a generated table in docs/*.md.
+std::optional<std::string> generated_block(const std::string& markdown, const std::string& name);
+std::string with_generated_block(const std::string& markdown, const std::string& name, const std::string& content);
+
+/// Checks that the generated block `name` of the markdown file at path equals content;
+/// with the environment variable FESCTL_UPDATE_DOCS=1 it rewrites the block instead.
+/// Returns "" when they agree (or after rewriting), else what differs.
+std::string check_generated_docs(const std::string& path, const std::string& name, const std::string& content);
 
 }  // namespace fesctl::config

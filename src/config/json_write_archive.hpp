@@ -19,7 +19,9 @@ class JsonWriteArchive {
 
   template <typename T>
   void Visit(Option<T> o) {
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (HasValueCodec<T>) {
+      json_[o.name] = ValueCodec<T>::to_json(*o.value);
+    } else if constexpr (std::is_same_v<T, double>) {
       if (std::isinf(*o.value) && o.infinite_means_absent) return;
       json_[o.name] = number(*o.value, o.scale);
     } else if constexpr (is_integer_option<T> || std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {

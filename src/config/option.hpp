@@ -139,6 +139,9 @@ template <typename T>
 struct ValueCodec;
 
 template <typename T>
+concept HasValueCodec = requires { ValueCodec<T>::type_name(); };
+
+template <typename T>
 struct is_optional : std::false_type {};
 template <typename T>
 struct is_optional<std::optional<T>> : std::true_type {};

@@ -39,6 +39,13 @@ class TomlReadArchive {
     if (!why.empty()) reader_.fail(o.name, why);
   }
 
+  template <typename T>
+  static std::string choices_text(const Option<T>& o) {
+    std::string list;
+    for (const auto& [n, e] : o.choices) list += std::string(list.empty() ? "\"" : ", \"") + n + "\"";
+    return list;
+  }
+
   TomlReader& reader_;
   std::size_t array_index_;
 };
@@ -59,12 +66,17 @@ void TomlReadArchive::Visit(Option<T> o) {
       if constexpr (std::is_same_v<T, double>) reader_.require(key, "a number");
       else if constexpr (is_integer_option<T>) reader_.require(key, "an integer");
       else if constexpr (std::is_same_v<T, std::string>) reader_.require(key, "a string");
+      else if constexpr (std::is_enum_v<T>) reader_.require(key, ("one of " + choices_text(o)).c_str());
+      else if constexpr (SerializableWith<T, TomlReadArchive>)
+        reader_.require(key, ("a table [" + reader_.full_key(key) + "]").c_str());
       else reader_.require(key, "a value");
     }
     if (o.fallback) *o.value = o.fallback();
     return;
   }
-  if constexpr (std::is_same_v<T, double>) {
+  if constexpr (HasValueCodec<T>) {
+    ValueCodec<T>::read(reader_, key, *o.value);
+  } else if constexpr (std::is_same_v<T, double>) {
     const double x = reader_.number(key, 0.0);
     check(o, x);
     *o.value = o.scale == 1.0 ? x : x / o.scale;
@@ -78,15 +90,13 @@ void TomlReadArchive::Visit(Option<T> o) {
     *o.value = reader_.string(key, "");
   } else if constexpr (std::is_enum_v<T>) {
     const std::string name = reader_.string(key, "");
-    std::string list;
     for (const auto& [n, e] : o.choices) {
       if (name == n) {
         *o.value = e;
         return;
       }
-      list += std::string(list.empty() ? "\"" : ", \"") + n + "\"";
     }
-    reader_.fail(key, "must be one of " + list);
+    reader_.fail(key, "must be one of " + choices_text(o));
   } else if constexpr (std::is_same_v<T, std::vector<double>>) {
     *o.value = *reader_.numbers(key);
     for (double x : *o.value) check(o, x);

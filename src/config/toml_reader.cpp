@@ -57,7 +57,7 @@ toml::table parse_toml_text(const std::string& toml_text, const std::string& sou
   }
 }
 
-toml::table parse_toml_file(const std::string& path) {
+std::string toml_file_text(const std::string& path) {
   // A directory or /dev/null opens and reads as empty text, i.e. a file of defaults.
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
@@ -67,8 +67,10 @@ toml::table parse_toml_file(const std::string& path) {
   if (!in) throw std::invalid_argument(fmt::format("cannot read TOML file '{}'", path));
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_toml_text(text.str(), path);
+  return text.str();
 }
+
+toml::table parse_toml_file(const std::string& path) { return parse_toml_text(toml_file_text(path), path); }
 
 void fail_value(const std::string& source, const toml::node& value, const std::string& full_key,
                 const std::string& why) {

@@ -33,6 +33,8 @@ toml::table parse_toml_text(const std::string& toml_text, const std::string& sou
 /// Reads and parses a file; an unreadable file, a directory or a device (/dev/null) throws
 /// std::invalid_argument naming the path.
 toml::table parse_toml_file(const std::string& path);
+/// The text of a file, refused as parse_toml_file() refuses it.
+std::string toml_file_text(const std::string& path);
 
 /// Throws std::invalid_argument "<source>:<line>: <full_key> = <value>: <why>" for a value
 /// that is not read through a TomlReader getter (e.g. one element of a mixed array).

@@ -50,7 +50,9 @@ class TomlWriteArchive {
 
   template <typename T>
   void Visit(Option<T> o) {
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (HasValueCodec<T>) {
+      line(o.name, ValueCodec<T>::toml_text(*o.value));
+    } else if constexpr (std::is_same_v<T, double>) {
       const double v = *o.value;
       if (std::isinf(v) && o.infinite_means_absent) return;
       line(o.name, o.scale == 1.0 ? toml_float_text(v) : toml_float_text(v * o.scale, 12));

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "config/option.hpp"
+#include "design/weighting_factor_codec.hpp"
 #include "design/weighting_factors.hpp"
 
 namespace fesctl::design {
@@ -38,7 +40,21 @@ struct RepetitiveSpec {
   /// Zeros of B_p with |z| < this and damping >= min_damping form B_p+ (2.60).
   double cancel_max_radius = 0.9;
   double cancel_min_damping = 0.3;
+  /// Throws fesctl::InputError naming the field, its value and its bound.
   void validate() const;
+
+  /// The [repetitive] table of a design file (config/option.hpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(period_samples).required().at_least(2).in_unit("samples").doc(
+        "period N of the disturbance, e.g. floor(1/(cadence_rev_s Ts)) (5.33)"));
+    a->Visit(FESCTL_NVP(gain).above(0).below(2).doc("learning gain k_r (2.61)"));
+    a->Visit(FESCTL_NVP(q_filter)
+                 .one_of({{"unity", QFilter::unity}, {"fir3", QFilter::fir3}})
+                 .doc("robustness filter Q (2.66): 1 or (q + 2 + q^-1)/4"));
+    a->Visit(FESCTL_NVP(cancel_max_radius).above(0).below(1).doc("zeros of B_p inside this radius ..."));
+    a->Visit(FESCTL_NVP(cancel_min_damping).at_least(0).at_most(1).doc("... and this damping form B_p+ (2.60)"));
+  }
 };
 
 struct DesignSpec {
@@ -74,8 +90,47 @@ struct DesignSpec {
   std::optional<std::vector<WeightingFactor>> disturbance;
   std::optional<RepetitiveSpec> repetitive;
 
-  /// Throws std::invalid_argument whose message names the field and its value.
+  /// Throws fesctl::InputError (a std::invalid_argument) whose message names the field,
+  /// its value and the bound it breaks.
   void validate(double Ts_s) const;
+
+  /// The [controller] table of a design file (config/option.hpp); disturbance and
+  /// repetitive live in [plant] and [repetitive] (design_spec_toml.cpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(method)
+                 .required()
+                 .one_of({{"lqg", Method::lqg}, {"pole_placement", Method::pole_placement}})
+                 .doc("LQG (2.42)-(2.48) or pole placement (2.29)-(2.41)"));
+    a->Visit(FESCTL_NVP(rho).above(0).doc("LQG weight of the control effort (2.42)"));
+    a->Visit(FESCTL_NVP(Rd).doc("R̄_d: internal model in the controller's denominator (Table 2.2)"));
+    a->Visit(FESCTL_NVP(Sd).doc("S̄_d: weighting factor of the numerator (empty = 1)"));
+    a->Visit(FESCTL_NVP(observer_rise_time_s).at_least(0).in_unit("s").doc(
+        "rise time of C (LQG) or A_o (pole placement); 0 = dead beat (2.55)-(2.56)"));
+    a->Visit(FESCTL_NVP(observer_order).at_least(1).at_most(2).doc("order of that polynomial"));
+    a->Visit(FESCTL_NVP(reference_rise_time_s).at_least(0).in_unit("s").doc("rise time of A_r (2.51)"));
+    a->Visit(FESCTL_NVP(reference_order).at_least(1).at_most(2).doc("order of A_r"));
+    a->Visit(FESCTL_NVP(closed_loop_rise_time_s).at_least(0).in_unit("s").doc(
+        "rise time of Ā_cl (pole placement, complete separation)"));
+    a->Visit(FESCTL_NVP(closed_loop_order).at_least(1).at_most(2).doc("order of Ā_cl"));
+    a->Visit(FESCTL_NVP(separation)
+                 .one_of({{"complete", Separation::complete}, {"incomplete", Separation::incomplete}})
+                 .doc("complete: reference poles cancelled (2.53); incomplete: Ā_cl = A_r A_o (2.54)"));
+    a->Visit(FESCTL_NVP(cancel)
+                 .one_of({{"none", Cancellation::none},
+                          {"poles", Cancellation::poles},
+                          {"zeros", Cancellation::zeros},
+                          {"well_damped", Cancellation::well_damped}})
+                 .doc("stable plant factors the controller cancels (§2.3.3)"));
+    a->Visit(FESCTL_NVP(cancel_max_radius).above(0).below(1).doc("well_damped: radius below which ..."));
+    a->Visit(FESCTL_NVP(cancel_min_damping).at_least(0).at_most(1).doc("... and damping above which factors cancel"));
+    a->Visit(FESCTL_NVP(anti_windup)
+                 .one_of({{"observer", AntiWindup::observer}, {"deadbeat", AntiWindup::deadbeat}})
+                 .doc("windup observer A_aw (2.76)"));
+    a->Visit(FESCTL_NVP(u_min).unlimited_when_absent().doc("lower limit of the control signal (absent: none)"));
+    a->Visit(FESCTL_NVP(u_max).unlimited_when_absent().doc("upper limit of the control signal (absent: none)"));
+    a->Visit(FESCTL_NVP(gain_scale).above(0).doc("k_p multiplying S and T (Schauer et al., IFAC 2000)"));
+  }
 };
 
 std::string to_string(Method m);

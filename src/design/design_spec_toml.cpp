@@ -1,86 +1,58 @@
 #include "design/design_spec_toml.hpp"
 
-#include <fmt/format.h>
-
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
+#include <optional>
 #include <utility>
+#include <vector>
 
-#include "config/toml_reader.hpp"
+#include <nlohmann/json.hpp>
+
+#include "config/docs_archive.hpp"
+#include "config/json_write_archive.hpp"
+#include "config/toml_read_archive.hpp"
+#include "config/toml_write_archive.hpp"
 
 namespace fesctl::design {
 
 namespace {
 
-bool all_numbers(const toml::array& a) {
-  for (const auto& e : a)
-    if (!e.is_number()) return false;
-  return true;
-}
+// The layout of a design file: [plant] with the model and the disturbance, [controller]
+// with the DesignSpec, the optional [repetitive] plug-in.
+struct DesignFile {
+  std::string description;
+  std::vector<double> num;
+  std::vector<double> den;
+  int nk = 0;
+  double Ts_s = 0.0;
+  std::vector<WeightingFactor> disturbance;  ///< empty: none given (D = 1)
+  DesignSpec controller;
+  std::optional<RepetitiveSpec> repetitive;
 
-// One weighting factor, or (when allow_list) a list of them; full_key names it in errors.
-void parse_factor(const toml::node& n, const std::string& source, const std::string& full_key,
-                  std::vector<WeightingFactor>& out, bool allow_list) {
-  if (const auto* s = n.as_string()) {
-    const std::string name = s->get();
-    if (name == "integrator") out.push_back(WeightingFactor::integrator());
-    else if (name == "nyquist") out.push_back(WeightingFactor::nyquist());
-    else if (name == "none") {
-    } else {
-      config::fail_value(source, n, full_key,
-                         "unknown factor (use \"integrator\", \"nyquist\", \"none\", { sinusoid_rad_s = W }, "
-                         "{ period_samples = N } or coefficients)");
-    }
-    return;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(description).doc("free text"));
+    a->Table("plant", "q^-nk B / A", [&](auto& t) {
+      t.Visit(FESCTL_NVP(num).required().doc("B, lowest power of q^-1 first"));
+      t.Visit(FESCTL_NVP(den).required().doc("A, lowest power of q^-1 first (normalised to a_0 = 1)"));
+      t.Visit(FESCTL_NVP(nk).required().at_least(0).in_unit("samples").doc("dead time"));
+      t.Visit(FESCTL_NVP(Ts_s).required().above(0).in_unit("s").doc("sample time"));
+      t.Visit(FESCTL_NVP(disturbance).doc("disturbance denominator D of (2.4), to check (C2)"));
+    });
+    a->Visit(FESCTL_NVP(controller).required().doc("the design spec"));
+    a->Visit(FESCTL_NVP(repetitive).doc("plug-in repetitive controller (2.57)-(2.66)"));
   }
-  if (const auto* t = n.as_table()) {
-    config::TomlReader f(*t, full_key, source);
-    const bool sinusoid = f.has("sinusoid_rad_s");
-    const bool period = f.has("period_samples");
-    f.finish();
-    if (sinusoid == period) {
-      config::fail_value(source, n, full_key, "a factor table holds exactly one of sinusoid_rad_s, period_samples");
-    }
-    if (sinusoid) out.push_back(WeightingFactor::sinusoid(f.required_number("sinusoid_rad_s")));
-    else out.push_back(WeightingFactor::period(f.required_integer<int>("period_samples")));
-    return;
-  }
-  if (const auto* a = n.as_array()) {
-    if (a->empty()) return;  // = 1
-    if (all_numbers(*a)) {
-      std::vector<double> c;
-      for (std::size_t i = 0; i < a->size(); ++i) c.push_back(*a->get(i)->value<double>());
-      out.push_back(WeightingFactor::given(std::move(c)));
-      return;
-    }
-    if (!allow_list) config::fail_value(source, n, full_key, "nested factor lists are not allowed");
-    for (std::size_t i = 0; i < a->size(); ++i)
-      parse_factor(*a->get(i), source, fmt::format("{}[{}]", full_key, i), out, false);
-    return;
-  }
-  config::fail_value(source, n, full_key, "must be a factor name, a factor table, coefficients, or a list of these");
-}
+};
 
-std::vector<WeightingFactor> factors(config::TomlReader& r, const std::string& key, std::vector<WeightingFactor> fallback) {
-  const toml::node* n = r.value(key);
-  if (n == nullptr) return fallback;
-  std::vector<WeightingFactor> out;
-  parse_factor(*n, r.source(), r.full_key(key), out, true);
-  return out;
-}
-
-template <typename Enum>
-Enum choice(config::TomlReader& r, const std::string& key, Enum fallback,
-            std::initializer_list<std::pair<const char*, Enum>> options) {
-  if (!r.has(key)) return fallback;
-  const std::string v = r.string(key, "");
-  std::string list;
-  for (const auto& [name, e] : options) {
-    if (v == name) return e;
-    list += (list.empty() ? "\"" : ", \"") + std::string(name) + "\"";
-  }
-  r.fail(key, "must be one of " + list);
+DesignFile to_file(const DesignProblem& p) {
+  DesignFile f;
+  f.description = p.description;
+  f.num = p.plant.B().coeffs();
+  f.den = p.plant.A().coeffs();
+  f.nk = p.plant.nk();
+  f.Ts_s = p.plant.Ts_s();
+  f.disturbance = p.spec.disturbance.value_or(std::vector<WeightingFactor>{});
+  f.controller = p.spec;
+  f.repetitive = p.spec.repetitive;
+  return f;
 }
 
 }  // namespace
@@ -88,71 +60,27 @@ Enum choice(config::TomlReader& r, const std::string& key, Enum fallback,
 DesignProblem parse_design_problem(const std::string& text, const std::string& source) {
   const toml::table root = config::parse_toml_text(text, source);
   config::TomlReader r(root, "", source);
-
-  config::TomlReader p = r.required_table("plant");
-  std::vector<double> num = p.required_numbers("num");
-  std::vector<double> den = p.required_numbers("den");
-  const int nk = p.required_integer<int>("nk");
-  const double Ts = p.required_number("Ts_s");
-  DesignProblem prob{model::TransferFunction(poly::Polynomial(std::move(num)), poly::Polynomial(std::move(den)), nk, Ts),
-                     DesignSpec{}, ""};
-  DesignSpec& s = prob.spec;
-  prob.description = r.string("description", prob.description);
-  if (p.has("disturbance")) s.disturbance = factors(p, "disturbance", {});
-  p.finish();
-
-  config::TomlReader c = r.required_table("controller");
-  if (!c.has("method")) {
-    throw std::invalid_argument(fmt::format("{}: controller.method is missing (\"lqg\" or \"pole_placement\" is required)", source));
-  }
-  s.method = choice<Method>(c, "method", s.method, {{"lqg", Method::lqg}, {"pole_placement", Method::pole_placement}});
-  s.rho = c.number("rho", s.rho);
-  s.observer_rise_time_s = c.number("observer_rise_time_s", s.observer_rise_time_s);
-  s.reference_rise_time_s = c.number("reference_rise_time_s", s.reference_rise_time_s);
-  s.closed_loop_rise_time_s = c.number("closed_loop_rise_time_s", s.closed_loop_rise_time_s);
-  s.u_min = c.number("u_min", s.u_min);
-  s.u_max = c.number("u_max", s.u_max);
-  s.gain_scale = c.number("gain_scale", s.gain_scale);
-  s.cancel_max_radius = c.number("cancel_max_radius", s.cancel_max_radius);
-  s.cancel_min_damping = c.number("cancel_min_damping", s.cancel_min_damping);
-  s.observer_order = c.integer("observer_order", s.observer_order);
-  s.reference_order = c.integer("reference_order", s.reference_order);
-  s.closed_loop_order = c.integer("closed_loop_order", s.closed_loop_order);
-  s.Rd = factors(c, "Rd", s.Rd);
-  s.Sd = factors(c, "Sd", s.Sd);
-  s.separation = choice<Separation>(c, "separation", s.separation,
-                                    {{"complete", Separation::complete}, {"incomplete", Separation::incomplete}});
-  s.cancel = choice<Cancellation>(c, "cancel", s.cancel,
-                                  {{"none", Cancellation::none},
-                                   {"poles", Cancellation::poles},
-                                   {"zeros", Cancellation::zeros},
-                                   {"well_damped", Cancellation::well_damped}});
-  s.anti_windup = choice<AntiWindup>(c, "anti_windup", s.anti_windup,
-                                     {{"observer", AntiWindup::observer}, {"deadbeat", AntiWindup::deadbeat}});
-  c.finish();
-
-  if (r.has("repetitive")) {
-    config::TomlReader t = r.table("repetitive");
-    RepetitiveSpec rs;
-    rs.period_samples = t.required_integer<int>("period_samples");
-    rs.gain = t.number("gain", rs.gain);
-    rs.q_filter = choice<QFilter>(t, "q_filter", rs.q_filter, {{"unity", QFilter::unity}, {"fir3", QFilter::fir3}});
-    rs.cancel_max_radius = t.number("cancel_max_radius", rs.cancel_max_radius);
-    rs.cancel_min_damping = t.number("cancel_min_damping", rs.cancel_min_damping);
-    t.finish();
-    s.repetitive = rs;
-  }
-  r.finish();
-  s.validate(Ts);
+  DesignFile f;
+  config::read_options(r, f);
+  DesignProblem prob{model::TransferFunction(poly::Polynomial(std::move(f.num)), poly::Polynomial(std::move(f.den)),
+                                             f.nk, f.Ts_s),
+                     std::move(f.controller), std::move(f.description)};
+  if (!f.disturbance.empty()) prob.spec.disturbance = std::move(f.disturbance);
+  prob.spec.repetitive = f.repetitive;
+  prob.spec.validate(f.Ts_s);
   return prob;
 }
 
 DesignProblem load_design_problem(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open design spec '" + path + "'");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return parse_design_problem(os.str(), path);
+  return parse_design_problem(config::toml_file_text(path), path);
 }
+
+std::string format_design_problem(const DesignProblem& problem) { return config::write_toml(to_file(problem)); }
+
+nlohmann::json design_problem_to_json(const DesignProblem& problem) {
+  return config::options_to_json(to_file(problem));
+}
+
+std::string design_file_keys_markdown() { return config::markdown_table(config::option_rows<DesignFile>()); }
 
 }  // namespace fesctl::design

@@ -28,9 +28,13 @@
 //
 // A factor is "integrator" (1 - q^-1), "nyquist" (1 + q^-1), { sinusoid_rad_s = W },
 // { period_samples = N }, a coefficient array [1, -1.9, 1], "none", or a list of these.
+// The keys are declared once, in DesignSpec::Serialize / RepetitiveSpec::Serialize and the
+// file layout in design_spec_toml.cpp (docs/design.md holds the generated table).
 // Unknown keys and wrong types are rejected with std::invalid_argument naming file, line,
 // full key and value (config::TomlReader: "t.toml:9: controller.rho = 'big': must be a number").
 #include <string>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "design/design_spec.hpp"
 #include "model/transfer_function.hpp"
@@ -46,5 +50,11 @@ struct DesignProblem {
 /// Parses TOML text; source names the file in error messages.
 DesignProblem parse_design_problem(const std::string& toml_text, const std::string& source = "spec");
 DesignProblem load_design_problem(const std::string& path);
+/// TOML text that parse_design_problem() reads back into the same problem.
+std::string format_design_problem(const DesignProblem& problem);
+/// The same keys as a JSON object (the effective design spec of a summary).
+nlohmann::json design_problem_to_json(const DesignProblem& problem);
+/// Markdown table of every key of a design file: type, unit, default, allowed values.
+std::string design_file_keys_markdown();
 
 }  // namespace fesctl::design

@@ -4,6 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "config/checks.hpp"
+#include "config/docs_archive.hpp"
 
 #include "design/design.hpp"
 #include "design/design_test_support.hpp"
@@ -104,6 +110,78 @@ TEST(DesignSpecToml, ExamplesReproduceThePublishedDesigns) {
   const DesignProblem c2 = load_design_problem("examples/design/knee_c2.toml");
   EXPECT_TRUE(poly::approx_equal(synthesize(c2.plant, c2.spec).rst.S,
                                  synthesize(testing::knee_plant(), testing::knee_spec(2)).rst.S, 1e-9));
+}
+
+}  // namespace
+}  // namespace fesctl::design
+
+namespace fesctl::design {
+namespace {
+
+// Property over every example: read -> write -> read gives the same problem (compared
+// through the JSON of every declared key, doubles exactly) and the same text again.
+TEST(DesignSpecToml, RoundTripOverTheExamples) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("examples/design")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++n;
+    const DesignProblem first = load_design_problem(entry.path().string());
+    const std::string text = format_design_problem(first);
+    const DesignProblem second = parse_design_problem(text, "written.toml");
+    EXPECT_EQ(design_problem_to_json(second), design_problem_to_json(first)) << entry.path() << "\n" << text;
+    EXPECT_EQ(format_design_problem(second), text) << entry.path();
+    EXPECT_EQ(second.spec.repetitive.has_value(), first.spec.repetitive.has_value());
+    EXPECT_EQ(second.spec.disturbance.has_value(), first.spec.disturbance.has_value());
+  }
+  EXPECT_GE(n, 5);
+}
+
+TEST(DesignSpecToml, BoundViolationsNameKeyValueAndBound) {
+  expect_error_naming(with("rho = -1"), "t.toml:9: controller.rho = -1: must be greater than 0 (allowed > 0)");
+  expect_error_naming(with("observer_order = 3"),
+                      "t.toml:9: controller.observer_order = 3: above the largest allowed value 2 (allowed [1, 2])");
+  expect_error_naming(with("[repetitive]\nperiod_samples = 1"),
+                      "t.toml:10: repetitive.period_samples = 1: below the smallest allowed value 2 (allowed >= 2)");
+  expect_error_naming(with("[repetitive]\nperiod_samples = 75\ngain = 2"),
+                      "t.toml:11: repetitive.gain = 2: must be less than 2 (allowed (0, 2))");
+}
+
+TEST(DesignSpecToml, NanInfAndOverflowAreRefused) {
+  expect_error_naming(with("rho = nan"), "t.toml:9: controller.rho = nan: must be finite");
+  expect_error_naming(with("u_max = inf"), "t.toml:9: controller.u_max = inf: must be finite");
+  expect_error_naming(with("Rd = [1, inf]"), "t.toml:9: controller.Rd[1] = inf: must be finite");
+  // 2^31 does not fit an int: refused, not wrapped to -2^31.
+  expect_error_naming(with("observer_order = 2147483648"),
+                      "t.toml:9: controller.observer_order = 2147483648: must be an integer in [-2147483648, 2147483647]");
+  expect_error_naming(with("[repetitive]\nperiod_samples = 99999999999"), "repetitive.period_samples = 99999999999");
+}
+
+TEST(DesignSpecToml, CodeBuiltSpecsAreCheckedAgainstTheSameBounds) {
+  DesignSpec s;
+  s.gain_scale = 0.0;
+  try {
+    s.validate(0.05);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "design spec: gain_scale = 0: must be greater than 0 (allowed > 0)");
+  }
+  s.gain_scale = 1.0;
+  s.u_min = std::nan("");
+  EXPECT_THROW(s.validate(0.05), std::invalid_argument);
+}
+
+TEST(DesignSpecToml, JsonEchoesTheEffectiveSpec) {
+  const nlohmann::json j = design_problem_to_json(parse_design_problem(with("Rd = [\"integrator\", { sinusoid_rad_s = 5.24 }]")));
+  EXPECT_EQ(j.at("controller").at("method"), "lqg");
+  EXPECT_EQ(j.at("controller").at("rho").get<double>(), 0.1);  // the default of DesignSpec
+  EXPECT_EQ(j.at("controller").at("Rd").dump(), R"(["integrator",{"sinusoid_rad_s":5.24}])");
+  EXPECT_EQ(j.at("plant").at("nk"), 3);
+  EXPECT_FALSE(j.at("controller").contains("u_max"));  // unlimited
+  EXPECT_FALSE(j.contains("repetitive"));
+}
+
+TEST(DesignSpecToml, DocsTableIsGeneratedFromTheDeclarations) {
+  EXPECT_EQ(config::check_generated_docs("docs/design.md", "design-file-keys", design_file_keys_markdown()), "");
 }
 
 }  // namespace
