@@ -71,7 +71,13 @@ void TomlReadArchive::Visit(Option<T> o) {
         reader_.require(key, ("a table [" + reader_.full_key(key) + "]").c_str());
       else reader_.require(key, "a value");
     }
-    if (o.fallback) *o.value = o.fallback();
+    if (o.fallback) {
+      try {
+        *o.value = o.fallback();
+      } catch (const InputError& e) {
+        reader_.fail(key, std::string("not given, and ") + e.what());
+      }
+    }
     return;
   }
   if constexpr (HasValueCodec<T>) {

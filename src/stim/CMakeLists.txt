@@ -1,1 +1,1 @@
-fesctl_module(NAME stim DEPS fesctl::config)
+fesctl_module(NAME stim DEPS fesctl::config nlohmann_json::nlohmann_json)

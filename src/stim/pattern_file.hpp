@@ -8,18 +8,22 @@
 //   [[channel]]
 //   name = "right_quadriceps"        # muscle and side are taken from the name unless given
 //   channel = 0
-//   start_deg = 55
+//   start_deg = 55                   # in [0, 360], start != stop
 //   stop_deg = 155
 //   current_mA = 90
 //   latency_ms = 150
 //   max_pulse_width_us = 500         # optional limits: max_current_mA, max_frequency_Hz
 //
-// A subject file holds the same keys in its [pattern] table.
+// The keys are declared once, in PatternSettings::Serialize and ChannelSettings::Serialize
+// (stimulation_pattern.hpp); docs/cycling-model.md holds the generated table. A subject
+// file holds the same keys in its [pattern] table.
 #include <initializer_list>
 #include <string>
 
-#include "stim/stimulation_pattern.hpp"
+#include <nlohmann/json_fwd.hpp>
+
 #include "config/toml_reader.hpp"
+#include "stim/stimulation_pattern.hpp"
 
 namespace fesctl::stim {
 
@@ -30,9 +34,13 @@ PatternSettings read_pattern(config::TomlReader& reader);
 PatternSettings parse_pattern(const std::string& toml_text, const std::string& source);
 /// Loads and validates a pattern file; errors name the file and key.
 PatternSettings load_pattern_file(const std::string& path);
-/// TOML text that read_pattern() turns back into the same settings (degrees rounded to
-/// 1e-9), without a table header: usable as a file or below a [pattern] header.
-std::string format_pattern(const PatternSettings& settings, const std::string& table_prefix = "");
+/// TOML text that parse_pattern() turns back into the same settings (degrees and ms to 12
+/// significant digits). table_path "pattern" writes it as the [pattern] table of a file.
+std::string format_pattern(const PatternSettings& settings, const std::string& table_path = "");
+/// The same keys as a JSON object.
+nlohmann::json pattern_to_json(const PatternSettings& settings);
+/// Markdown table of every key of a pattern file.
+std::string pattern_file_keys_markdown();
 
 /// The names parse_muscle_group() and parse_side() accept, for TomlReader::choice().
 inline constexpr std::initializer_list<const char*> kMuscleGroupNames = {"quadriceps", "hamstrings", "gluteus", "other"};

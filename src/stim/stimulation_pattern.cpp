@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/checks.hpp"
 #include "stim/crank_angle.hpp"
 
 namespace fesctl::stim {
@@ -48,10 +49,26 @@ Side parse_side(const std::string& text) {
   fail("unknown side '" + text + "' (right, left)");
 }
 
+MuscleGroup muscle_group_named(const std::string& name) {
+  if (name.find("quadriceps") != std::string::npos) return MuscleGroup::quadriceps;
+  if (name.find("hamstring") != std::string::npos) return MuscleGroup::hamstrings;
+  if (name.find("gluteus") != std::string::npos) return MuscleGroup::gluteus;
+  input_error("name", name, "names no muscle group (quadriceps, hamstrings, gluteus); give the group");
+}
+
+Side side_named(const std::string& name) {
+  if (name.find("right") != std::string::npos) return Side::right;
+  if (name.find("left") != std::string::npos) return Side::left;
+  input_error("name", name, "names no side (right, left); give the side");
+}
+
 double PatternSettings::stimulation_period_s() const {
   return decision_period_s * stimulation_period_decisions;
 }
 
+// The declared bounds of Serialize (start_deg in [0, 360], ...) are those of a file; a
+// pattern built in code may hold any finite angle (390 deg = 30 deg), so validate() checks
+// the run-time conditions by hand.
 void PatternSettings::validate() const {
   if (!std::isfinite(decision_period_s) || decision_period_s <= 0.0) {
     fail("pattern decision_period_s must be finite and > 0, got " +
@@ -84,6 +101,14 @@ void PatternSettings::validate() const {
       fail(channel_field(c, "channel") + " " + std::to_string(c.channel) + " is used twice");
     }
     used[static_cast<std::size_t>(c.channel)] = true;
+    if (c.start_rad == c.stop_rad) fail(channel_field(c, "stop_deg") + " equals start_deg (an empty interval)");
+    for (const ChannelSettings& other : channels) {
+      if (&other == &c) break;
+      if (c.muscle != MuscleGroup::other && other.muscle == c.muscle && other.side == c.side) {
+        fail(channel_field(c, "muscle") + " " + to_string(c.side) + " " + to_string(c.muscle) +
+             " is already stimulated by channel '" + other.name + "'");
+      }
+    }
     if (!std::isfinite(c.start_rad)) fail(channel_field(c, "start angle") + " is not finite");
     if (!std::isfinite(c.stop_rad)) fail(channel_field(c, "stop angle") + " is not finite");
     if (!std::isfinite(c.current_mA) || c.current_mA < 0.0) {

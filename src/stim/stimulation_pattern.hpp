@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "config/option.hpp"
 #include "devices/stimulator.hpp"
 #include "stim/channel_limits.hpp"
 
@@ -52,6 +53,18 @@ MuscleGroup parse_muscle_group(const std::string& text);
 /// Parses "right", "left"; throws naming the text.
 Side parse_side(const std::string& text);
 
+/// The muscle group / side a name such as "left_gluteus" names. Throws fesctl::InputError
+/// naming the name when it names none: a misspelt "rigth_quadriceps" must not silently
+/// become a right "other" muscle.
+MuscleGroup muscle_group_named(const std::string& name);
+Side side_named(const std::string& name);
+
+/// The file names of MuscleGroup, Side and PulseMode values (config/option.hpp one_of()).
+#define FESCTL_MUSCLE_GROUP_NAMES                                                                  \
+  {{"quadriceps", ::fesctl::stim::MuscleGroup::quadriceps}, {"hamstrings", ::fesctl::stim::MuscleGroup::hamstrings}, \
+   {"gluteus", ::fesctl::stim::MuscleGroup::gluteus}, {"other", ::fesctl::stim::MuscleGroup::other}}
+#define FESCTL_SIDE_NAMES {{"right", ::fesctl::stim::Side::right}, {"left", ::fesctl::stim::Side::left}}
+
 /// One stimulation channel (one muscle group on one side).
 struct ChannelSettings {
   std::string name;              ///< e.g. "right_quadriceps"
@@ -64,6 +77,32 @@ struct ChannelSettings {
   double latency_s = 0.13;       ///< T_L in (4.4); seeds: 130 ms (trike), 150 ms (ergometer)
   PulseMode mode = PulseMode::single;
   ChannelLimits limits;
+
+  /// One [[channel]] of a pattern file (angles in degrees, times in ms); config/option.hpp.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    constexpr double kDegPerRad = 57.295779513082320876798;  // 180 / pi
+    a->Visit(FESCTL_NVP(name).required().doc("e.g. \"right_quadriceps\"; names the muscle and side unless given"));
+    a->Visit(FESCTL_NVP(muscle)
+                 .one_of(FESCTL_MUSCLE_GROUP_NAMES)
+                 .default_from([this] { return muscle_group_named(name); }, "from the name"));
+    a->Visit(FESCTL_NVP(side).one_of(FESCTL_SIDE_NAMES).default_from([this] { return side_named(name); }, "from the name"));
+    a->Visit(FESCTL_NVP(channel)
+                 .at_least(0)
+                 .at_most(kMaxStimChannels - 1)
+                 .default_from([a] { return static_cast<int>(a->array_index()); }, "position in the list")
+                 .doc("stimulator channel"));
+    a->Visit(config::option("start_deg", &start_rad).required().scaled(kDegPerRad).at_least(0).at_most(360).in_unit("deg").doc(
+        "static interval start, 0 = cranks horizontal, right crank towards the hip"));
+    a->Visit(config::option("stop_deg", &stop_rad).required().scaled(kDegPerRad).at_least(0).at_most(360).in_unit("deg").doc(
+        "static interval stop, in the cycling direction"));
+    a->Visit(FESCTL_NVP(current_mA).required().at_least(0).in_unit("mA").doc("fixed current (<= max_current_mA)"));
+    a->Visit(config::option("latency_ms", &latency_s).scaled(1e3).at_least(0).in_unit("ms").doc("latency T_L of (4.4)"));
+    a->Visit(FESCTL_NVP(mode).one_of({{"single", PulseMode::single}, {"doublet", PulseMode::doublet}, {"triplet", PulseMode::triplet}}));
+    a->Visit(config::option("max_current_mA", &limits.max_current_mA).above(0).in_unit("mA").doc("limit of every pulse"));
+    a->Visit(config::option("max_pulse_width_us", &limits.max_pulse_width_us).above(0).in_unit("us").doc("limit of every pulse"));
+    a->Visit(config::option("max_frequency_Hz", &limits.max_frequency_Hz).above(0).in_unit("Hz").doc("limit of the pulse rate"));
+  }
 };
 
 struct PatternSettings {
@@ -77,8 +116,20 @@ struct PatternSettings {
   /// Throws std::invalid_argument naming the field (with the channel name) and value:
   /// non-finite angles, negative/NaN current or latency, current above the channel limit,
   /// channel index out of range or used twice, stimulation frequency above a channel's
-  /// max_frequency_Hz, non-positive periods, negative ramp.
+  /// max_frequency_Hz, non-positive periods, negative ramp; start_deg or stop_deg outside
+  /// [0, 360] or equal (an empty interval); a muscle group and side used by two channels.
   void validate() const;
+
+  /// A pattern file, or the [pattern] table of a subject file; config/option.hpp.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(config::option("decision_period_ms", &decision_period_s).scaled(1e3).above(0).in_unit("ms").doc(
+        "period of the decisions: 50 ms on the trike (§4.4.3), 5 ms on the ergometer (§5.5.3)"));
+    a->Visit(FESCTL_NVP(stimulation_period_decisions).at_least(1).doc("a pulse every n decisions"));
+    a->Visit(FESCTL_NVP(onset_ramp_pulses).at_least(0).doc("pulse-width ramp at activation onset (§5.5.2); 0 = none"));
+    a->Visit(FESCTL_NVP(inhibit_reactivation).doc("no re-activation within one stimulation period (§5.5.3)"));
+    a->Visit(config::option("channel", &channels).doc("one per stimulated muscle"));
+  }
 };
 
 /// The stimulation pattern at run time.
