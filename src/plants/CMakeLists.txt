@@ -1,4 +1,4 @@
-fesctl_module(NAME plants DEPS fesctl::config fesctl::stim fesctl::model Eigen3::Eigen)
+fesctl_module(NAME plants DEPS fesctl::config fesctl::stim nlohmann_json::nlohmann_json fesctl::model Eigen3::Eigen)
 # Test-only: the presets are checked with the identification module (the library itself
 # does not depend on it).
 if(TARGET fesctl_plants_tests AND TARGET fesctl::ident)

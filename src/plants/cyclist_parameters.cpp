@@ -4,52 +4,24 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/check_options.hpp"
+#include "config/checks.hpp"
 #include "stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {
 
 [[noreturn]] void fail(const std::string& where, const char* field, double value, const char* rule) {
-  throw std::invalid_argument(where + "." + field + " must be " + rule + ", got " + std::to_string(value));
-}
-
-void positive(const std::string& where, const char* field, double v) {
-  if (!std::isfinite(v) || v <= 0.0) fail(where, field, v, "finite and > 0");
-}
-void non_negative(const std::string& where, const char* field, double v) {
-  if (!std::isfinite(v) || v < 0.0) fail(where, field, v, "finite and >= 0");
-}
-void fraction(const std::string& where, const char* field, double v) {
-  if (!std::isfinite(v) || v < 0.0 || v > 1.0) fail(where, field, v, "in [0, 1]");
+  input_error(where + "." + field, value, std::string("must be ") + rule);
 }
 
 }  // namespace
 
 void MuscleParameters::validate() const {
   const std::string where = "muscle '" + name + "'";
-  if (channel < 0 || channel >= devices::kMaxStimChannels) {
-    fail(where, "channel", channel, "in 0..7");
-  }
-  non_negative(where, "max_torque_Nm", max_torque_Nm);
-  non_negative(where, "threshold_charge_nC", threshold_charge_nC);
-  positive(where, "saturation_charge_nC", saturation_charge_nC);
+  config::check_options(*this, where + ".");
   if (saturation_charge_nC <= threshold_charge_nC) {
     fail(where, "saturation_charge_nC", saturation_charge_nC, "above threshold_charge_nC");
-  }
-  non_negative(where, "contraction_delay_s", contraction_delay_s);
-  positive(where, "activation_time_constant_s", activation_time_constant_s);
-  non_negative(where, "relaxation_delay_s", relaxation_delay_s);
-  positive(where, "relaxation_time_constant_s", relaxation_time_constant_s);
-  positive(where, "fatigue_time_constant_s", fatigue_time_constant_s);
-  positive(where, "recovery_time_constant_s", recovery_time_constant_s);
-  fraction(where, "min_fitness", min_fitness);
-  non_negative(where, "coactivation_ratio", coactivation_ratio);
-  positive(where, "max_shortening_velocity_rad_s", max_shortening_velocity_rad_s);
-  if (!std::isfinite(max_lengthening_factor) || max_lengthening_factor < 1.0) {
-    fail(where, "max_lengthening_factor", max_lengthening_factor, ">= 1");
-  }
-  if (contraction_delay_s > 1.0 || relaxation_delay_s > 1.0) {
-    fail(where, "contraction/relaxation delay", std::max(contraction_delay_s, relaxation_delay_s), "<= 1 s");
   }
 }
 
@@ -60,29 +32,13 @@ void CyclistParameters::validate() const {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(where + ": " + e.what());
   }
-  non_negative(where, "thigh_mass_kg", thigh_mass_kg);
-  non_negative(where, "shank_mass_kg", shank_mass_kg);
-  fraction(where, "thigh_com_fraction", thigh_com_fraction);
-  fraction(where, "shank_com_fraction", shank_com_fraction);
-  fraction(where, "thigh_gyration_fraction", thigh_gyration_fraction);
-  fraction(where, "shank_gyration_fraction", shank_gyration_fraction);
-  positive(where, "crank_inertia_kgm2", crank_inertia_kgm2);
-  non_negative(where, "static_friction_Nm", static_friction_Nm);
-  positive(where, "static_friction_smoothing_rad_s", static_friction_smoothing_rad_s);
-  non_negative(where, "viscous_friction_Nms", viscous_friction_Nms);
-  non_negative(where, "nominal_resistance_Nms", nominal_resistance_Nms);
-  non_negative(where, "torque_noise_Nm", torque_noise_Nm);
-  positive(where, "torque_noise_time_constant_s", torque_noise_time_constant_s);
-  positive(where, "pulse_hold_s", pulse_hold_s);
-  if (encoder_bits < 4 || encoder_bits > 24) fail(where, "encoder_bits", encoder_bits, "in 4..24");
-  positive(where, "sensor_period_s", sensor_period_s);
-  positive(where, "cadence_window_s", cadence_window_s);
+  // The declared bounds; the muscles are checked one by one below, with their names.
+  CyclistParameters without_muscles = *this;
+  without_muscles.muscles.clear();
+  config::check_options(without_muscles, where + ": ");
   if (cadence_window_s / sensor_period_s > 64.5) {
     fail(where, "cadence_window_s", cadence_window_s, "at most 64 sensor periods");
   }
-  non_negative(where, "cadence_filter_time_constant_s", cadence_filter_time_constant_s);
-  positive(where, "integration_step_s", integration_step_s);
-  if (integration_step_s > 0.01) fail(where, "integration_step_s", integration_step_s, "<= 0.01 s");
   if (sensor_period_s < integration_step_s) {
     fail(where, "sensor_period_s", sensor_period_s, ">= integration_step_s");
   }

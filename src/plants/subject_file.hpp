@@ -3,7 +3,9 @@
 // the field names of CyclistParameters / MuscleParameters (units in the names), grouped
 // in tables; the stimulation pattern is the [pattern] table in the format of
 // stim/pattern_file.hpp. Every key is optional (defaults of CyclistParameters); unknown
-// keys are rejected with the table and key named.
+// keys are rejected with the table and key named. The keys are declared once, in
+// VirtualSubject / CyclistParameters / MuscleParameters::Serialize (cyclist_parameters.hpp);
+// docs/cycling-model.md holds the generated table. A directory or a device is refused.
 //
 //   name = "S1"
 //   nominal_pulse_width_us = 300.0
@@ -18,6 +20,8 @@
 //   [pattern]    decision_period_ms, ..., [[pattern.channel]] ...
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "plants/cyclist_parameters.hpp"
 
 namespace fesctl::plants {
@@ -28,7 +32,12 @@ VirtualSubject load_subject_file(const std::string& path);
 VirtualSubject load_subject(const std::string& preset_name_or_path);
 /// Parses subject TOML text (source names it in errors).
 VirtualSubject parse_subject(const std::string& toml_text, const std::string& source);
-/// TOML text that load/parse turn back into the same subject (numbers to 12 digits).
+/// TOML text that load/parse turn back into the same subject (numbers exact, degrees and
+/// ms to 12 significant digits).
 std::string format_subject(const VirtualSubject& subject);
+/// The same keys as a JSON object.
+nlohmann::json subject_to_json(const VirtualSubject& subject);
+/// Markdown table of every key of a subject file.
+std::string subject_file_keys_markdown();
 
 }  // namespace fesctl::plants

@@ -24,6 +24,7 @@
 // Default dimensions: thesis Table 4.2 (subject S2 on trike I).
 #include <array>
 
+#include "config/option.hpp"
 #include "stim/crank_angle.hpp"
 #include "stim/stimulation_pattern.hpp"
 
@@ -35,6 +36,21 @@ struct RiderGeometry {
   double crank_m = 0.10;                    ///< l_c
   double hip_crank_m = 0.82;                ///< l_hc
   double hip_crank_slope_rad = deg_to_rad(2.0);  ///< phi_hc
+
+  /// The [geometry] table of a subject file (config/option.hpp).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(thigh_m).above(0).in_unit("m").doc("l_t (4.1)"));
+    a->Visit(FESCTL_NVP(shank_m).above(0).in_unit("m").doc("l_s"));
+    a->Visit(FESCTL_NVP(crank_m).above(0).in_unit("m").doc("l_c"));
+    a->Visit(FESCTL_NVP(hip_crank_m).above(0).in_unit("m").doc("l_hc, hip to crank axis"));
+    a->Visit(config::option("hip_crank_slope_deg", &hip_crank_slope_rad)
+                 .scaled(57.295779513082320876798)
+                 .at_least(-90)
+                 .at_most(90)
+                 .in_unit("deg")
+                 .doc("phi_hc, slope of the hip-crank line"));
+  }
   /// Throws std::invalid_argument naming the field and value: non-positive lengths, or a
   /// linkage that cannot close for every crank angle (|l_t - l_s| <= l_hc - l_c and
   /// l_hc + l_c <= l_t + l_s are required).
