@@ -11,7 +11,7 @@ packages=(
   libbenchmark-dev                                    # bench/
   libcli11-dev                                        # command line
   libtomlplusplus-dev                                 # session / design spec files
-  nlohmann-json3-dev                                  # --json answers, summary.json
+  nlohmann-json3-dev                                  # --json answers, summary.json, JSON echo of declared options
   libfmt-dev                                          # formatting
   libmatio-dev                                        # MATLAB .mat datasets and logs
   gnuplot-nox                                         # report plots
