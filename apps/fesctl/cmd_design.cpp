@@ -62,6 +62,7 @@ nlohmann::json to_json(const design::DesignProblem& prob, const design::Design& 
   if (!prob.description.empty()) j["description"] = prob.description;
   j["method"] = design::to_string(d.spec.method);
   j["Ts_s"] = d.plant.Ts_s();
+  j["spec"] = design::design_problem_to_json(prob);  // the effective spec, defaults filled in
   j["R"] = coeffs(d.rst.R);
   j["S"] = coeffs(d.rst.S);
   j["T"] = coeffs(d.rst.T);

@@ -43,6 +43,7 @@ std::optional<std::string> generated_block(const std::string& markdown, const st
   const std::size_t start = b + begin_marker(name).size();
   const std::size_t e = markdown.find(end_marker(name), start);
   if (e == std::string::npos) return std::nullopt;
+  FESCTL_ASSERT(start <= e && e <= markdown.size());
   return markdown.substr(start, e - start);
 }
 

@@ -5,7 +5,9 @@
 // An absent key leaves the field at its default (or its default_from() value).
 #include <cstddef>
 #include <string>
+#include <optional>
 #include <utility>
+#include <vector>
 
 #include "config/option.hpp"
 #include "config/toml_reader.hpp"
@@ -104,7 +106,9 @@ void TomlReadArchive::Visit(Option<T> o) {
     }
     reader_.fail(key, "must be one of " + choices_text(o));
   } else if constexpr (std::is_same_v<T, std::vector<double>>) {
-    *o.value = *reader_.numbers(key);
+    std::optional<std::vector<double>> numbers = reader_.numbers(key);
+    FESCTL_CHECK(numbers.has_value());  // has(key) was true
+    *o.value = std::move(*numbers);
     for (double x : *o.value) check(o, x);
   } else if constexpr (is_optional<T>::value) {
     using S = typename T::value_type;

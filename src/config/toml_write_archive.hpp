@@ -63,7 +63,9 @@ class TomlWriteArchive {
     } else if constexpr (std::is_same_v<T, std::string>) {
       line(o.name, toml_string_text(*o.value));
     } else if constexpr (std::is_enum_v<T>) {
-      line(o.name, toml_string_text(o.choice_name(*o.value)));
+      const char* name = o.choice_name(*o.value);
+      FESCTL_CHECK(*name != '\0');  // every enum value of a declared option has a file name
+      line(o.name, toml_string_text(name));
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
       std::string t = "[";
       for (std::size_t i = 0; i < o.value->size(); ++i) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "config/checks.hpp"
 #include "config/toml_reader.hpp"
 #include "config/toml_write_archive.hpp"
 
@@ -96,7 +97,9 @@ nlohmann::json factor_json(const WeightingFactor& f) {
 void ValueCodec<std::vector<WeightingFactor>>::read(TomlReader& reader, const std::string& key,
                                                     std::vector<WeightingFactor>& out) {
   out.clear();
-  parse_factor(*reader.value(key), reader.source(), reader.full_key(key), out, true);
+  const toml::node* n = reader.value(key);
+  FESCTL_CHECK(n != nullptr);  // the archive reads a codec only for a present key
+  parse_factor(*n, reader.source(), reader.full_key(key), out, true);
 }
 
 std::string ValueCodec<std::vector<WeightingFactor>>::toml_text(const std::vector<WeightingFactor>& factors) {
