@@ -206,3 +206,27 @@ TEST(Checks, TiersThrowWhatTheyPromise) {
 
 }  // namespace
 }  // namespace fesctl::config
+
+namespace fesctl::config {
+namespace {
+
+TEST(Options, DirectoriesAndDevicesAreNoTomlFiles) {
+  for (const std::string& path : {std::string("src"), std::string("/dev/null")}) {
+    try {
+      parse_toml_file(path);
+      FAIL() << path;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "cannot read TOML file '" + path + "': not a regular file");
+    }
+  }
+}
+
+TEST(Options, GeneratedDocsBlocksAreFoundAndReplaced) {
+  const std::string doc = "intro\n<!-- generated: t -->\nold\n<!-- end generated: t -->\noutro\n";
+  EXPECT_EQ(generated_block(doc, "t"), "old\n");
+  EXPECT_EQ(generated_block(doc, "u"), std::nullopt);
+  EXPECT_EQ(with_generated_block(doc, "t", "new\n"), "intro\n<!-- generated: t -->\nnew\n<!-- end generated: t -->\noutro\n");
+}
+
+}  // namespace
+}  // namespace fesctl::config

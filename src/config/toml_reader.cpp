@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "config/checks.hpp"
+
 namespace fesctl::config {
 namespace {
 
@@ -52,7 +54,7 @@ toml::table parse_toml_text(const std::string& toml_text, const std::string& sou
   try {
     return toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(fmt::format("{}:{}:{}: TOML syntax error: {}", source_name, e.source().begin.line,
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source_name, e.source().begin.line,
                                             e.source().begin.column, e.description()));
   }
 }
@@ -61,10 +63,10 @@ std::string toml_file_text(const std::string& path) {
   // A directory or /dev/null opens and reads as empty text, i.e. a file of defaults.
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-    throw std::invalid_argument(fmt::format("cannot read TOML file '{}': not a regular file", path));
+    throw InputError(fmt::format("cannot read TOML file '{}': not a regular file", path));
   }
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read TOML file '{}'", path));
+  if (!in) throw InputError(fmt::format("cannot read TOML file '{}'", path));
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -74,7 +76,7 @@ toml::table parse_toml_file(const std::string& path) { return parse_toml_text(to
 
 void fail_value(const std::string& source, const toml::node& value, const std::string& full_key,
                 const std::string& why) {
-  throw std::invalid_argument(fmt::format("{}: {} = {}: {}", where(source, &value), full_key, value_text(value), why));
+  throw InputError(fmt::format("{}: {} = {}: {}", where(source, &value), full_key, value_text(value), why));
 }
 
 TomlReader::TomlReader(const toml::table& table, std::string path, std::string source)
@@ -87,7 +89,7 @@ std::string TomlReader::full_key(const std::string& key) const {
 void TomlReader::fail(const std::string& key, const std::string& why) const {
   const toml::node* n = table_->get(key);
   if (n != nullptr) fail_value(source_, *n, full_key(key), why);
-  throw std::invalid_argument(fmt::format("{}: {}: {}", source_, full_key(key), why));
+  throw InputError(fmt::format("{}: {}: {}", source_, full_key(key), why));
 }
 
 bool TomlReader::has(const std::string& key) {
@@ -104,7 +106,7 @@ const toml::node* TomlReader::value(const std::string& key) { return node(key); 
 
 void TomlReader::require(const std::string& key, const char* what) {
   if (has(key)) return;
-  throw std::invalid_argument(fmt::format("{}: {} is missing ({} is required)", source_, full_key(key), what));
+  throw InputError(fmt::format("{}: {} is missing ({} is required)", source_, full_key(key), what));
 }
 
 double TomlReader::number(const std::string& key, double fallback) {
@@ -180,7 +182,7 @@ std::string TomlReader::choice(const std::string& key, const std::string& fallba
 
 std::string TomlReader::required_choice(const std::string& key, std::initializer_list<const char*> allowed) {
   if (!has(key)) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: {} is missing (one of {} is required)", source_, full_key(key), quoted_list(allowed)));
   }
   return choice(key, "", allowed);
@@ -218,7 +220,7 @@ TomlReader TomlReader::table(const std::string& key) {
 
 TomlReader TomlReader::required_table(const std::string& key) {
   if (!has(key)) {
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: {} is missing (a table [{}] is required)", source_, full_key(key), full_key(key)));
   }
   return table(key);
@@ -245,7 +247,7 @@ void TomlReader::finish() const {
     if (known_.count(key) != 0) continue;
     std::string list;
     for (const std::string& name : known_) list += (list.empty() ? "" : ", ") + name;
-    throw std::invalid_argument(fmt::format("{}: unknown key {}{}", where(source_, &v), full_key(key),
+    throw InputError(fmt::format("{}: unknown key {}{}", where(source_, &v), full_key(key),
                                             list.empty() ? std::string(" (this table takes no keys)")
                                                          : " (known keys: " + list + ")"));
   }

@@ -2,6 +2,8 @@
 // The one strict reader for every TOML file fesctl reads (session files, design specs,
 // stimulation patterns, virtual subjects).
 //
+// Every error is a fesctl::InputError (config/checks.hpp), a std::invalid_argument.
+//
 // Strict: every key that is read (or asked for with has()) is marked known; finish()
 // rejects the first key of the table that is not (a misspelt "rho" must never silently
 // become the default). Every error is a std::invalid_argument shaped
