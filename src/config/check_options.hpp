@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <string>
 
-#include "config/option.hpp"
+#include "fesctl/config/option.hpp"
 
 namespace fesctl::config {
 

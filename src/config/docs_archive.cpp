@@ -1,4 +1,4 @@
-#include "config/docs_archive.hpp"
+#include "fesctl/config/docs_archive.hpp"
 
 #include <cstdlib>
 #include <fstream>

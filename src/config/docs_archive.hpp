@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "config/option.hpp"
-#include "config/toml_write_archive.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::config {
 

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/option.hpp"
+#include "fesctl/config/option.hpp"
 
 namespace fesctl::config {
 

@@ -36,7 +36,7 @@
 #include <utility>
 #include <vector>
 
-#include "config/checks.hpp"
+#include "fesctl/config/checks.hpp"
 
 namespace fesctl::config {
 

@@ -9,13 +9,13 @@
 
 #include <gtest/gtest.h>
 
-#include "config/check_options.hpp"
-#include "config/checks.hpp"
-#include "config/docs_archive.hpp"
-#include "config/json_write_archive.hpp"
-#include "config/option.hpp"
-#include "config/toml_read_archive.hpp"
-#include "config/toml_write_archive.hpp"
+#include "fesctl/config/check_options.hpp"
+#include "fesctl/config/checks.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/config/json_write_archive.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/config/toml_read_archive.hpp"
+#include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::config {
 namespace {

@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "config/option.hpp"
-#include "config/toml_reader.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 namespace fesctl::config {
 

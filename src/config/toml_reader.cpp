@@ -1,4 +1,4 @@
-#include "config/toml_reader.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "config/checks.hpp"
+#include "fesctl/config/checks.hpp"
 
 namespace fesctl::config {
 namespace {

@@ -1,9 +1,9 @@
-#include "design/design_spec.hpp"
+#include "fesctl/design/design_spec.hpp"
 
 #include <cmath>
 
-#include "config/check_options.hpp"
-#include "config/checks.hpp"
+#include "fesctl/config/check_options.hpp"
+#include "fesctl/config/checks.hpp"
 
 namespace fesctl::design {
 

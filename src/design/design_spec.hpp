@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "config/option.hpp"
-#include "design/weighting_factor_codec.hpp"
-#include "design/weighting_factors.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/design/weighting_factor_codec.hpp"
+#include "fesctl/design/weighting_factors.hpp"
 
 namespace fesctl::design {
 

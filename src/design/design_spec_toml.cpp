@@ -1,4 +1,4 @@
-#include "design/design_spec_toml.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
 
 #include <optional>
 #include <utility>
@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/docs_archive.hpp"
-#include "config/json_write_archive.hpp"
-#include "config/toml_read_archive.hpp"
-#include "config/toml_write_archive.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/config/json_write_archive.hpp"
+#include "fesctl/config/toml_read_archive.hpp"
+#include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::design {
 

@@ -36,8 +36,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "design/design_spec.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/design/design_spec.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::design {
 

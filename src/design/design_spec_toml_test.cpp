@@ -1,4 +1,4 @@
-#include "design/design_spec_toml.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,11 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/checks.hpp"
-#include "config/docs_archive.hpp"
+#include "fesctl/config/checks.hpp"
+#include "fesctl/config/docs_archive.hpp"
 
-#include "design/design.hpp"
-#include "design/design_test_support.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/design/design_test_support.hpp"
 
 namespace fesctl::design {
 namespace {

@@ -1,4 +1,4 @@
-#include "design/weighting_factor_codec.hpp"
+#include "fesctl/design/weighting_factor_codec.hpp"
 
 #include <cmath>
 
@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/checks.hpp"
-#include "config/toml_reader.hpp"
-#include "config/toml_write_archive.hpp"
+#include "fesctl/config/checks.hpp"
+#include "fesctl/config/toml_reader.hpp"
+#include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::config {
 namespace {

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "config/option.hpp"
-#include "design/weighting_factors.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/design/weighting_factors.hpp"
 
 namespace fesctl::config {
 class TomlReader;

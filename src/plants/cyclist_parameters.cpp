@@ -1,12 +1,12 @@
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "config/check_options.hpp"
-#include "config/checks.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/config/check_options.hpp"
+#include "fesctl/config/checks.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "config/option.hpp"
-#include "stim/rider_geometry.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/stim/rider_geometry.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::plants {
 

@@ -1,14 +1,14 @@
-#include "plants/subject_file.hpp"
+#include "fesctl/plants/subject_file.hpp"
 
 #include <filesystem>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
-#include "config/docs_archive.hpp"
-#include "config/json_write_archive.hpp"
-#include "config/toml_read_archive.hpp"
-#include "config/toml_write_archive.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/config/json_write_archive.hpp"
+#include "fesctl/config/toml_read_archive.hpp"
+#include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/subject_file.hpp"
+#include "fesctl/plants/subject_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/docs_archive.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -1,9 +1,9 @@
-#include "plants/virtual_cyclist.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 

@@ -1,13 +1,13 @@
-#include "stim/pattern_file.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
-#include "config/docs_archive.hpp"
-#include "config/json_write_archive.hpp"
-#include "config/toml_read_archive.hpp"
-#include "config/toml_write_archive.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/config/json_write_archive.hpp"
+#include "fesctl/config/toml_read_archive.hpp"
+#include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::stim {
 

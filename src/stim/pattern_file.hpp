@@ -22,8 +22,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "config/toml_reader.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/config/toml_reader.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::stim {
 

@@ -1,9 +1,9 @@
-#include "stim/pattern_file.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 #include <gtest/gtest.h>
 
-#include "config/docs_archive.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 #include <nlohmann/json.hpp>
 

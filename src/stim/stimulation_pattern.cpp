@@ -1,12 +1,12 @@
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "config/checks.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/config/checks.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {

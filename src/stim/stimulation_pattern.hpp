@@ -34,9 +34,9 @@
 #include <string>
 #include <vector>
 
-#include "config/option.hpp"
-#include "devices/stimulator.hpp"
-#include "stim/channel_limits.hpp"
+#include "fesctl/config/option.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/stim/channel_limits.hpp"
 
 namespace fesctl::stim {
 
