@@ -49,7 +49,7 @@ Rehastim1Stimulator::Rehastim1Stimulator(const std::string& port, Rehastim1Optio
   if (wake_fd_ < 0) throw std::runtime_error("Rehastim1Stimulator: eventfd failed");
   diag_.low_latency = port_->low_latency_enabled();
   thread_ = std::thread([this] {
-    const bool rt = make_current_thread_realtime(options_.realtime_priority);
+    const bool rt = base::make_current_thread_realtime(options_.realtime_priority);
     {
       std::lock_guard lock(mutex_);
       diag_.realtime = rt;

@@ -75,7 +75,7 @@ class Rehastim1Stimulator final : public Stimulator {
   std::thread thread_;
   std::atomic<bool> quit_{false};
 
-  mutable PiMutex mutex_;
+  mutable base::PiMutex mutex_;
   std::condition_variable_any cv_;
   StimulatorStatus status_{};
   bool port_lost_ = false;
