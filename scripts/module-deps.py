@@ -30,7 +30,8 @@ def declared_deps():
             if w in ("DEPS", "TEST_DEPS", "TEST_LABELS", "NAME", "RECURSE"):
                 in_deps = w == "DEPS"
                 continue
-            if in_deps and w.startswith("fesctl::"):
+            # fesctl::<module> only (fesctl::version is the generated version header)
+            if in_deps and w.startswith("fesctl::") and w[len("fesctl::"):] in modules:
                 listed.append(w[len("fesctl::"):])
         deps[m] = listed
     return modules, deps

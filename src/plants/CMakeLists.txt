@@ -1,6 +1,6 @@
 # Test-only: the presets are checked with the identification module (the library itself
 # does not depend on it).
-fesctl_module(NAME plants DEPS fesctl::config fesctl::stim fesctl::model Eigen3::Eigen
+fesctl_module(NAME plants DEPS fesctl::config fesctl::stim fesctl::model Eigen3::Eigen nlohmann_json::nlohmann_json
               TEST_DEPS fesctl::ident)
 if(TARGET fesctl_plants_tests)
   target_compile_definitions(fesctl_plants_tests PRIVATE FESCTL_HAVE_IDENT=1)
