@@ -19,7 +19,7 @@ void BM_VirtualCyclistOneHour(benchmark::State& state) {
   for (auto _ : state) {
     plants::VirtualCyclist cyclist(s.cyclist, 1);
     stim::StimulationPattern pattern(s.pattern);
-    std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+    std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
     cyclist.start(0.0, 50.0);
     for (int k = 0; k < 72000; ++k) {
       pattern.decide(cyclist.crank_angle_rad(), cyclist.cadence_rpm(), 300.0, pulses);
@@ -37,7 +37,7 @@ void BM_VirtualCyclistStep50ms(benchmark::State& state) {
   const plants::VirtualSubject s = plants::subject_preset("S2");
   plants::VirtualCyclist cyclist(s.cyclist, 1);
   stim::StimulationPattern pattern(s.pattern);
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
   cyclist.start(0.0, 50.0);
   for (auto _ : state) {
     pattern.decide(cyclist.crank_angle_rad(), cyclist.cadence_rpm(), 300.0, pulses);

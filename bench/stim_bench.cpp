@@ -12,7 +12,7 @@ using namespace fesctl;
 
 void BM_PatternDecideSixChannels(benchmark::State& state) {
   stim::StimulationPattern pattern(stim::propose_pattern(stim::RiderGeometry{}));
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> out{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> out{};
   double angle = 0.0;
   for (auto _ : state) {
     angle += 0.26;
