@@ -25,15 +25,15 @@ void SimulatedStimulator::start(const devices::ChannelListConfig& config) {
   world_.clear_pulses();
 }
 
-void SimulatedStimulator::update(std::span<const devices::ChannelPulse> pulses) noexcept {
+void SimulatedStimulator::update(std::span<const stim::ChannelPulse> pulses) noexcept {
   if (!status_.running) {
     ++status_.errors;  // an update to a stopped device is refused
     return;
   }
-  masked_.fill(devices::ChannelPulse{});
+  masked_.fill(stim::ChannelPulse{});
   for (std::size_t ch = 0; ch < pulses.size() && ch < masked_.size(); ++ch) {
     if (!config_.active[ch]) continue;
-    const devices::ChannelPulse& p = pulses[ch];
+    const stim::ChannelPulse& p = pulses[ch];
     if (!(p.current_mA >= 0.0 && p.current_mA <= limits_.max_current_mA) ||
         !(p.pulse_width_us >= 0.0 && p.pulse_width_us <= limits_.max_pulse_width_us)) {
       inject_fault(devices::StimulatorFault::limit_violation);

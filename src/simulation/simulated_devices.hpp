@@ -30,7 +30,7 @@ class SimulatedStimulator final : public devices::Stimulator {
   void start(const devices::ChannelListConfig& config) override;
   /// A pulse beyond the hardware limits latches limit_violation and stops (a real device
   /// refuses it too); inactive channels are not stimulated.
-  void update(std::span<const devices::ChannelPulse> pulses) noexcept override;
+  void update(std::span<const stim::ChannelPulse> pulses) noexcept override;
   void stop() noexcept override;
   devices::StimulatorStatus status() const noexcept override { return status_; }
 
@@ -43,7 +43,7 @@ class SimulatedStimulator final : public devices::Stimulator {
   SimulatedStimulatorLimits limits_;
   devices::ChannelListConfig config_;
   devices::StimulatorStatus status_;
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> masked_{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> masked_{};
 };
 
 class SimulatedErgometer final : public devices::Ergometer {

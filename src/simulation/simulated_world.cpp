@@ -18,15 +18,15 @@ void SimulatedWorld::advance_to(double t_s) noexcept {
   ++sequence_;
 }
 
-void SimulatedWorld::set_pulses(std::span<const devices::ChannelPulse> pulses) noexcept {
-  pending_.fill(devices::ChannelPulse{});
+void SimulatedWorld::set_pulses(std::span<const stim::ChannelPulse> pulses) noexcept {
+  pending_.fill(stim::ChannelPulse{});
   const std::size_t n = std::min(pulses.size(), pending_.size());
   std::copy_n(pulses.begin(), n, pending_.begin());
   have_pending_ = true;
 }
 
 void SimulatedWorld::clear_pulses() noexcept {
-  pending_.fill(devices::ChannelPulse{});
+  pending_.fill(stim::ChannelPulse{});
   have_pending_ = false;
 }
 

@@ -30,17 +30,17 @@ class SimulatedWorld {
   /// the stimulator sends again (each update() is one pulse per channel, thesis §5.5).
   void advance_to(double t_s) noexcept;
   /// Pulses to fire at the next advance (index = channel).
-  void set_pulses(std::span<const devices::ChannelPulse> pulses) noexcept;
+  void set_pulses(std::span<const stim::ChannelPulse> pulses) noexcept;
   /// Withdraws pulses not yet fired (stop of stimulation).
   void clear_pulses() noexcept;
   /// Increments whenever simulated time moved on (a new sensor sample exists).
   std::uint32_t sample_sequence() const noexcept { return sequence_; }
   /// The pulse waiting to fire on a channel (zero when none).
-  const devices::ChannelPulse& pending_pulse(int channel) const noexcept { return pending_[channel]; }
+  const stim::ChannelPulse& pending_pulse(int channel) const noexcept { return pending_[channel]; }
 
  private:
   plants::VirtualCyclist cyclist_;
-  std::array<devices::ChannelPulse, devices::kMaxStimChannels> pending_{};
+  std::array<stim::ChannelPulse, stim::kMaxStimChannels> pending_{};
   bool have_pending_ = false;
   std::uint32_t sequence_ = 0;
 };

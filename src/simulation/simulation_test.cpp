@@ -19,8 +19,8 @@ devices::ChannelListConfig six_channels() {
 
 /// Pulses at `w_us` on the channels whose static interval contains the angle (a crude
 /// pattern: quadriceps 55-155 / 235-335 degrees, thesis Table 6.1), current 90 mA.
-std::vector<devices::ChannelPulse> quadriceps_pulses(double angle_rad, double w_us) {
-  std::vector<devices::ChannelPulse> p(6);
+std::vector<stim::ChannelPulse> quadriceps_pulses(double angle_rad, double w_us) {
+  std::vector<stim::ChannelPulse> p(6);
   const double deg = angle_rad * 180.0 / M_PI;
   if (deg >= 55 && deg < 155) p[0] = {90.0, w_us};
   if (deg >= 235 && deg < 335) p[1] = {90.0, w_us};
@@ -59,7 +59,7 @@ TEST(SimulatedWorld, StimulationDrivesTheCrankAndNoStimulationLetsItStop) {
 
 TEST(SimulatedWorld, PulsesFireOnceAndTimeMovesOnlyForward) {
   SimulatedWorld world(plants::VirtualCyclist::preset("S1", 1));
-  const std::vector<devices::ChannelPulse> p = {{90.0, 300.0}};
+  const std::vector<stim::ChannelPulse> p = {{90.0, 300.0}};
   world.set_pulses(p);
   EXPECT_DOUBLE_EQ(world.pending_pulse(0).pulse_width_us, 300.0);
   const std::uint32_t seq = world.sample_sequence();
@@ -83,12 +83,12 @@ TEST(SimulatedStimulator, MasksInactiveChannelsAndRefusesOutOfRangePulses) {
   cfg.main_period_ms = 50.0;
   stim.start(cfg);
   EXPECT_TRUE(stim.status().running);
-  const std::vector<devices::ChannelPulse> p = {{90.0, 300.0}, {80.0, 200.0}};
+  const std::vector<stim::ChannelPulse> p = {{90.0, 300.0}, {80.0, 200.0}};
   stim.update(p);
   EXPECT_DOUBLE_EQ(world.pending_pulse(0).pulse_width_us, 0.0);  // channel 0 is inactive
   EXPECT_DOUBLE_EQ(world.pending_pulse(1).pulse_width_us, 200.0);
   EXPECT_EQ(stim.status().updates_sent, 1u);
-  const std::vector<devices::ChannelPulse> too_long = {{0.0, 0.0}, {80.0, 900.0}};
+  const std::vector<stim::ChannelPulse> too_long = {{0.0, 0.0}, {80.0, 900.0}};
   stim.update(too_long);
   EXPECT_EQ(stim.status().fault, devices::StimulatorFault::limit_violation);
   EXPECT_FALSE(stim.status().running);
@@ -141,7 +141,7 @@ TEST(SimulatedDevices, TheRealTimePathAllocatesNothing) {
   SimulatedStimulator stim(world);
   SimulatedErgometer erg(world);
   stim.start(six_channels());
-  std::vector<devices::ChannelPulse> p(6, devices::ChannelPulse{90.0, 250.0});
+  std::vector<stim::ChannelPulse> p(6, stim::ChannelPulse{90.0, 250.0});
   fesctl::testing::AllocationCounter counter;
   for (int k = 1; k <= 100; ++k) {
     (void)erg.read();
