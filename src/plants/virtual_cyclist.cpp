@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plants/muscle_dynamics.hpp"
 #include "stim/crank_angle.hpp"
 
 namespace fesctl::plants {
@@ -76,8 +77,8 @@ double VirtualCyclist::max_received_current_mA(int channel) const noexcept {
 
 void VirtualCyclist::set_step_factors(double h) noexcept {
   for (std::size_t i = 0; i < muscles_.size(); ++i) {
-    muscles_[i].rise_factor = 1.0 - std::exp(-h / p_.muscles[i].activation_time_constant_s);
-    muscles_[i].fall_factor = 1.0 - std::exp(-h / p_.muscles[i].relaxation_time_constant_s);
+    muscles_[i].rise_factor = first_order_factor(h, p_.muscles[i].activation_time_constant_s);
+    muscles_[i].fall_factor = first_order_factor(h, p_.muscles[i].relaxation_time_constant_s);
   }
   factors_step_s_ = h;
 }
@@ -156,9 +157,9 @@ void VirtualCyclist::step(double h) noexcept {
     const MuscleParameters& mp = p_.muscles[i];
     const double u = excitation(m, mp, t);
     const double a = m.activation;
-    m.fitness += h * (-(m.fitness - mp.min_fitness) * a / mp.fatigue_time_constant_s +
-                      (1.0 - m.fitness) * (1.0 - a) / mp.recovery_time_constant_s);
-    m.activation = a + (u - a) * (u > a ? m.rise_factor : m.fall_factor);
+    m.fitness += h * fitness_rate(m.fitness, a, mp.fatigue_time_constant_s,
+                                  mp.recovery_time_constant_s, mp.min_fitness);
+    m.activation = activation_update(a, u, m.rise_factor, m.fall_factor);
   }
   time_s_ = t + h;
   if (time_s_ >= next_sensor_time_s_ - 1e-9) {
