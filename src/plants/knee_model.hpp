@@ -31,8 +31,8 @@
 
 namespace fesctl::plants {
 
-/// The state at a sample instant. previous_recruitment is the recruitment of the last pulse of
-/// the previous sample, still exciting the muscle for the first contraction_delay_s.
+/// The state at a sample instant. previous_recruitment is the recruitment of the previous
+/// sample's pulses, still exciting the muscle for the first contraction_delay_s of this one.
 struct KneeState {
   double extension_rad = 0.0;
   double velocity_rad_s = 0.0;

@@ -125,7 +125,7 @@ TEST(KneeModel, PulseWidthSaturatesAndStepAllocatesNothing) {
 
 TEST(KneeModel, RejectsBadParametersAndUnreachableAngles) {
   KneeParameters p = knee_preset("IFAC2000");
-  p.contraction_delay_s = 0.08;
+  p.contraction_delay_s = 0.15;
   EXPECT_THROW(p.validate(), std::invalid_argument);
   EXPECT_THROW(knee_preset("nobody"), std::invalid_argument);
   EXPECT_THROW(knee_equilibrium_pulse_width_us(noiseless(), 0.999), std::invalid_argument);

@@ -54,8 +54,8 @@ void KneeParameters::validate() const {
   require(std::isfinite(max_lengthening_factor) && max_lengthening_factor >= 1.0,
           "max_lengthening_factor", max_lengthening_factor, "must be >= 1");
   non_negative("contraction_delay_s", contraction_delay_s);
-  require(contraction_delay_s <= pulse_period_s + 1e-12, "contraction_delay_s",
-          contraction_delay_s, "must not exceed pulse_period_s");
+  require(contraction_delay_s <= Ts_s + 1e-12, "contraction_delay_s", contraction_delay_s,
+          "must not exceed Ts_s");
   const double delay_steps = contraction_delay_s / integration_step_s;
   require(std::abs(delay_steps - std::round(delay_steps)) < 1e-6, "contraction_delay_s",
           contraction_delay_s, "must be a multiple of integration_step_s");
