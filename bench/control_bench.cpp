@@ -1,8 +1,8 @@
 // Rst::step cost (one controller sample). Results: README (2-core x86_64 sandbox).
 #include <benchmark/benchmark.h>
 
-#include "control/rst.hpp"
-#include "design/design.hpp"
+#include "fesctl/control/rst.hpp"
+#include "fesctl/design/design.hpp"
 
 namespace {
 

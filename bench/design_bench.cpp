@@ -2,7 +2,7 @@
 // cycle, so synthesis must take microseconds. Results: README (2-core x86_64 sandbox).
 #include <benchmark/benchmark.h>
 
-#include "design/design.hpp"
+#include "fesctl/design/design.hpp"
 
 namespace {
 

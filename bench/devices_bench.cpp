@@ -5,9 +5,9 @@
 #include <array>
 #include <cstdint>
 
-#include "devices/sm1_codec.hpp"
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
 
 namespace sm2 = fesctl::devices::sm2;
 namespace sm1 = fesctl::devices::sm1;

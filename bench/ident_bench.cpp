@@ -7,11 +7,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "ident/arx.hpp"
-#include "ident/pem.hpp"
-#include "ident/prbs.hpp"
-#include "ident/rls.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/arx.hpp"
+#include "fesctl/ident/pem.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/rls.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace {
 

@@ -4,12 +4,12 @@
 
 #include <vector>
 
-#include "ilc/convergence.hpp"
-#include "ilc/learner.hpp"
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_model.hpp"
-#include "ilc/q_filter.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/learner.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
+#include "fesctl/ilc/q_filter.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace {
 

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "model/filter.hpp"
-#include "model/step_info.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/model/filter.hpp"
+#include "fesctl/model/step_info.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace {
 

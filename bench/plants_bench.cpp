@@ -3,9 +3,9 @@
 
 #include <array>
 
-#include "plants/cycling_run.hpp"
-#include "plants/virtual_cyclist.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/plants/cycling_run.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace {
 

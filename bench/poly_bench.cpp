@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "poly/algebra.hpp"
-#include "poly/laurent.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/algebra.hpp"
+#include "fesctl/poly/laurent.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace {
 

@@ -6,12 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "control/rst.hpp"
-#include "plants/virtual_cyclist.hpp"
-#include "runtime/cadence_loop.hpp"
-#include "runtime/rst_command.hpp"
-#include "runtime/stim_pattern_adapter.hpp"
-#include "simulation/simulated_devices.hpp"
+#include "fesctl/control/rst.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
+#include "fesctl/runtime/cadence_loop.hpp"
+#include "fesctl/runtime/rst_command.hpp"
+#include "fesctl/runtime/stim_pattern_adapter.hpp"
+#include "fesctl/simulation/simulated_devices.hpp"
 
 namespace {
 

@@ -3,8 +3,8 @@
 
 #include <array>
 
-#include "stim/rider_geometry.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/stim/rider_geometry.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace {
 

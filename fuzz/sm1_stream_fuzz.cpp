@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "devices/sm1_codec.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
 
 using namespace fesctl::devices::sm1;
 

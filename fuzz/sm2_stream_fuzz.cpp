@@ -4,8 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
 
 using namespace fesctl::devices::sm2;
 

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "design/design.hpp"
-#include "design/design_spec_toml.hpp"
-#include "design/polynomial_tools.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
 
 namespace {
 

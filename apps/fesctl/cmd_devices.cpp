@@ -9,8 +9,8 @@
 #include <string>
 
 #include "command_registry.hpp"
-#include "devices/device_check.hpp"
-#include "devices/device_spec.hpp"
+#include "fesctl/devices/device_check.hpp"
+#include "fesctl/devices/device_spec.hpp"
 
 namespace {
 

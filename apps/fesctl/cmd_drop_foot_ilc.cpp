@@ -10,8 +10,8 @@
 
 #include "command_registry.hpp"
 #include "session_command.hpp"
-#include "sessions/drop_foot_config.hpp"
-#include "sessions/drop_foot_session.hpp"
+#include "fesctl/sessions/drop_foot_config.hpp"
+#include "fesctl/sessions/drop_foot_session.hpp"
 
 namespace {
 

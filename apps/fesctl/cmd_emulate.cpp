@@ -16,8 +16,8 @@
 #include <string>
 
 #include "command_registry.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
 
 namespace {
 

@@ -13,15 +13,15 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "ident/dataset_csv.hpp"
-#include "ident/dataset_mat.hpp"
-#include "ident/delay.hpp"
-#include "ident/identify.hpp"
-#include "ident/order_selection.hpp"
-#include "ident/pem.hpp"
-#include "ident/preprocess.hpp"
-#include "ident/prbs.hpp"
-#include "ident/validation.hpp"
+#include "fesctl/ident/dataset_csv.hpp"
+#include "fesctl/ident/dataset_mat.hpp"
+#include "fesctl/ident/delay.hpp"
+#include "fesctl/ident/identify.hpp"
+#include "fesctl/ident/order_selection.hpp"
+#include "fesctl/ident/pem.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/validation.hpp"
 
 namespace {
 

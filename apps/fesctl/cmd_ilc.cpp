@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "ilc/convergence.hpp"
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_model.hpp"
-#include "model/transfer_function.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace {
 

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "model/frequency_response.hpp"
-#include "model/step_info.hpp"
-#include "model/transfer_function.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/model/frequency_response.hpp"
+#include "fesctl/model/step_info.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace {
 

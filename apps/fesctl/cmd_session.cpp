@@ -10,8 +10,8 @@
 
 #include "command_registry.hpp"
 #include "session_command.hpp"
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_session.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_session.hpp"
 
 namespace {
 

@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "command_registry.hpp"
-#include "ident/prbs.hpp"
-#include "plants/cycling_run.hpp"
-#include "plants/subject_file.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/plants/cycling_run.hpp"
+#include "fesctl/plants/subject_file.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "config/toml_reader.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "control/rst.hpp"
+#include "fesctl/control/rst.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "design/rst_polynomials.hpp"
+#include "fesctl/design/rst_polynomials.hpp"
 
 namespace fesctl::control {
 

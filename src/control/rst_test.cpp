@@ -1,4 +1,4 @@
-#include "control/rst.hpp"
+#include "fesctl/control/rst.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "design/design.hpp"
+#include "fesctl/design/design.hpp"
 
 namespace fesctl::control {
 namespace {

@@ -1,12 +1,12 @@
-#include "design/closed_loop.hpp"
+#include "fesctl/design/closed_loop.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "design/polynomial_tools.hpp"
-#include "model/step_info.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
+#include "fesctl/model/step_info.hpp"
 
 namespace fesctl::design {
 

@@ -18,8 +18,8 @@
 #include <optional>
 #include <vector>
 
-#include "design/rst_polynomials.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/design/rst_polynomials.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::design {
 

@@ -1,4 +1,4 @@
-#include "design/closed_loop.hpp"
+#include "fesctl/design/closed_loop.hpp"
 
 #include <gtest/gtest.h>
 

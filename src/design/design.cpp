@@ -1,4 +1,4 @@
-#include "design/design.hpp"
+#include "fesctl/design/design.hpp"
 
 #include <cmath>
 #include <limits>
@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "design/lqg.hpp"
-#include "design/pole_placement.hpp"
-#include "design/polynomial_tools.hpp"
-#include "design/reference_model.hpp"
-#include "design/rise_time_polynomial.hpp"
-#include "poly/algebra.hpp"
+#include "fesctl/design/lqg.hpp"
+#include "fesctl/design/pole_placement.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
+#include "fesctl/design/reference_model.hpp"
+#include "fesctl/design/rise_time_polynomial.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 namespace fesctl::design {
 

@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "design/closed_loop.hpp"
-#include "design/design_spec.hpp"
-#include "design/repetitive.hpp"
-#include "design/rst_polynomials.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/design/closed_loop.hpp"
+#include "fesctl/design/design_spec.hpp"
+#include "fesctl/design/repetitive.hpp"
+#include "fesctl/design/rst_polynomials.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::design {
 

@@ -1,4 +1,4 @@
-#include "design/design_spec.hpp"
+#include "fesctl/design/design_spec.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "design/weighting_factors.hpp"
+#include "fesctl/design/weighting_factors.hpp"
 
 namespace fesctl::design {
 

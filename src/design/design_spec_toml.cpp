@@ -1,4 +1,4 @@
-#include "design/design_spec_toml.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "config/toml_reader.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 namespace fesctl::design {
 

@@ -32,8 +32,8 @@
 // full key and value (config::TomlReader: "t.toml:9: controller.rho = 'big': must be a number").
 #include <string>
 
-#include "design/design_spec.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/design/design_spec.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::design {
 

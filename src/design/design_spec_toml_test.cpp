@@ -1,12 +1,12 @@
-#include "design/design_spec_toml.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 
-#include "design/design.hpp"
-#include "design/design_test_support.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/design/design_test_support.hpp"
 
 namespace fesctl::design {
 namespace {

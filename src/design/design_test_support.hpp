@@ -1,6 +1,6 @@
 #pragma once
 // The published designs used by several test files.
-#include "design/design.hpp"
+#include "fesctl/design/design.hpp"
 
 namespace fesctl::design::testing {
 

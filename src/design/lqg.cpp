@@ -1,12 +1,12 @@
-#include "design/lqg.hpp"
+#include "fesctl/design/lqg.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "design/polynomial_tools.hpp"
-#include "poly/algebra.hpp"
-#include "poly/laurent.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
+#include "fesctl/poly/algebra.hpp"
+#include "fesctl/poly/laurent.hpp"
 
 namespace fesctl::design {
 

@@ -23,7 +23,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

@@ -1,12 +1,12 @@
-#include "design/lqg.hpp"
+#include "fesctl/design/lqg.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "design/polynomial_tools.hpp"
-#include "design/rise_time_polynomial.hpp"
-#include "design/weighting_factors.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
+#include "fesctl/design/rise_time_polynomial.hpp"
+#include "fesctl/design/weighting_factors.hpp"
 
 namespace fesctl::design {
 namespace {

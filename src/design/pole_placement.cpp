@@ -1,9 +1,9 @@
-#include "design/pole_placement.hpp"
+#include "fesctl/design/pole_placement.hpp"
 
 #include <stdexcept>
 #include <string>
 
-#include "poly/algebra.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 namespace fesctl::design {
 

@@ -3,7 +3,7 @@
 //   Ā_cl = R̄ Ā + S̄ B̄,   Ā = R̄_d A-,   B̄ = S̄_d q^-nk B-                    (2.29)-(2.30)
 // for the minimal-degree R̄ (deg B̄ - 1) and S̄ (deg Ā - 1) (2.40)-(2.41), after checking the
 // admissible degree deg Ā_cl <= deg Ā + deg B̄ - 1 (2.39).
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

@@ -1,4 +1,4 @@
-#include "design/polynomial_tools.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // Small polynomial utilities the design steps share (all allocate; design time only).
 #include <vector>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

@@ -1,10 +1,10 @@
-#include "design/reference_model.hpp"
+#include "fesctl/design/reference_model.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "design/polynomial_tools.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
 
 namespace fesctl::design {
 

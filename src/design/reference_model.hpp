@@ -8,7 +8,7 @@
 //   B_t/A_t = A_o A+ (A_r(1)/B-(1)) / 1                                         (2.54)
 // Both are computed from the full closed-loop polynomial as B_t = (A_cl / (B+ [A_r]))
 // (A_r(1)/B-(1)), which also covers LQG (A_cl = D_c C). T_r = H_r then has unity gain.
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

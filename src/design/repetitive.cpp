@@ -1,4 +1,4 @@
-#include "design/repetitive.hpp"
+#include "fesctl/design/repetitive.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "design/closed_loop.hpp"
-#include "design/polynomial_tools.hpp"
-#include "poly/algebra.hpp"
+#include "fesctl/design/closed_loop.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 namespace fesctl::design {
 

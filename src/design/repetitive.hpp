@@ -16,9 +16,9 @@
 #include <optional>
 #include <vector>
 
-#include "design/design_spec.hpp"
-#include "design/rst_polynomials.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/design/design_spec.hpp"
+#include "fesctl/design/rst_polynomials.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::design {
 

@@ -1,13 +1,13 @@
-#include "design/repetitive.hpp"
+#include "fesctl/design/repetitive.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "design/design.hpp"
-#include "design/design_test_support.hpp"
-#include "design/polynomial_tools.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/design/design_test_support.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
 
 namespace fesctl::design {
 namespace {

@@ -1,6 +1,6 @@
-#include "design/rise_time_polynomial.hpp"
+#include "fesctl/design/rise_time_polynomial.hpp"
 
-#include "model/rise_time_spec.hpp"
+#include "fesctl/model/rise_time_spec.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -6,7 +6,7 @@
 //   order 2:  1 - 2 e^{-w0 Ts} q^-1 + e^{-2 w0 Ts} q^-2,  w0 = 3.2/t_r  (2.56)
 //             (critically damped s^2 + 2 w0 s + w0^2, sampled)
 //   t_r = 0:  1 (dead beat: all poles at the origin, as for the windup observer of §6.4)
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

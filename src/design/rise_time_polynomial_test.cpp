@@ -1,4 +1,4 @@
-#include "design/rise_time_polynomial.hpp"
+#include "fesctl/design/rise_time_polynomial.hpp"
 
 #include <gtest/gtest.h>
 

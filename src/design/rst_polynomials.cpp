@@ -1,10 +1,10 @@
-#include "design/rst_polynomials.hpp"
+#include "fesctl/design/rst_polynomials.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "design/polynomial_tools.hpp"
+#include "fesctl/design/polynomial_tools.hpp"
 
 namespace fesctl::design {
 

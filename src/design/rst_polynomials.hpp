@@ -10,7 +10,7 @@
 // which coincides with (2.69) while the output does not saturate.
 #include <limits>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

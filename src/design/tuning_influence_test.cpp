@@ -9,8 +9,8 @@
 
 #include <cmath>
 
-#include "design/design.hpp"
-#include "design/design_test_support.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/design/design_test_support.hpp"
 
 namespace fesctl::design {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::design {
 

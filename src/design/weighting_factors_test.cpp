@@ -1,4 +1,4 @@
-#include "design/weighting_factors.hpp"
+#include "fesctl/design/weighting_factors.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "devices/channel_list_timing.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -17,7 +17,7 @@
 // Both functions throw std::invalid_argument naming the violated constraint and values.
 #include <cstdint>
 
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
 

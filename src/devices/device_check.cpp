@@ -1,4 +1,4 @@
-#include "devices/device_check.hpp"
+#include "fesctl/devices/device_check.hpp"
 
 #include <chrono>
 #include <stdexcept>
@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "devices/rehastim1_driver.hpp"
-#include "devices/rehastim2_driver.hpp"
+#include "fesctl/devices/rehastim1_driver.hpp"
+#include "fesctl/devices/rehastim2_driver.hpp"
 
 namespace fesctl::devices {
 namespace {

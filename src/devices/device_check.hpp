@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "devices/gap_statistics.hpp"
-#include "devices/sm2_frame.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
 
 namespace fesctl::devices {
 

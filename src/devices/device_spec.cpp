@@ -1,4 +1,4 @@
-#include "devices/device_spec.hpp"
+#include "fesctl/devices/device_spec.hpp"
 
 #include <cctype>
 #include <stdexcept>

@@ -23,10 +23,10 @@
 #include <optional>
 #include <string>
 
-#include "devices/ergometer.hpp"
-#include "devices/rehastim1_driver.hpp"
-#include "devices/rehastim2_driver.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/rehastim1_driver.hpp"
+#include "fesctl/devices/rehastim2_driver.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
 

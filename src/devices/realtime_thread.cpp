@@ -1,4 +1,4 @@
-#include "devices/realtime_thread.hpp"
+#include "fesctl/base/realtime_thread.hpp"
 
 #include <pthread.h>
 #include <sched.h>

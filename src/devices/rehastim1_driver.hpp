@@ -20,11 +20,11 @@
 #include <string>
 #include <thread>
 
-#include "devices/gap_statistics.hpp"
-#include "devices/pi_mutex.hpp"
-#include "devices/serial_port.hpp"
-#include "devices/sm1_codec.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/devices/serial_port.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
 

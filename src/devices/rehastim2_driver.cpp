@@ -1,4 +1,4 @@
-#include "devices/rehastim2_driver.hpp"
+#include "fesctl/devices/rehastim2_driver.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/realtime_thread.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/base/realtime_thread.hpp"
 
 namespace fesctl::devices {
 namespace {

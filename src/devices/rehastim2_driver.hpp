@@ -27,13 +27,13 @@
 #include <string>
 #include <thread>
 
-#include "devices/ergometer.hpp"
-#include "devices/gap_statistics.hpp"
-#include "devices/pi_mutex.hpp"
-#include "devices/serial_port.hpp"
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/devices/serial_port.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
 

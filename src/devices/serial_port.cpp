@@ -1,4 +1,4 @@
-#include "devices/serial_port.hpp"
+#include "fesctl/devices/serial_port.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

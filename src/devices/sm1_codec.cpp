@@ -1,4 +1,4 @@
-#include "devices/sm1_codec.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
 
 namespace fesctl::devices::sm1 {
 namespace {

@@ -21,7 +21,7 @@
 #include <span>
 #include <string_view>
 
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices::sm1 {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "devices/channel_list_timing.hpp"
-#include "devices/sm1_codec.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
 
 namespace fesctl::devices::sm1 {
 namespace {

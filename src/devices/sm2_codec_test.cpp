@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
 
 namespace fesctl::devices::sm2 {
 namespace {

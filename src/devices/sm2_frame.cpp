@@ -1,4 +1,4 @@
-#include "devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
 
 namespace fesctl::devices::sm2 {
 namespace {

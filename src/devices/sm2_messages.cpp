@@ -1,4 +1,4 @@
-#include "devices/sm2_messages.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
 
 namespace fesctl::devices::sm2 {
 namespace {

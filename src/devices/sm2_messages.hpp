@@ -15,8 +15,8 @@
 #include <string_view>
 #include <variant>
 
-#include "devices/sm2_frame.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices::sm2 {
 

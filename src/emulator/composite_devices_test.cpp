@@ -10,10 +10,10 @@
 #include <memory>
 #include <thread>
 
-#include "devices/device_spec.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
-#include "emulator/wait_for_test_support.hpp"
+#include "fesctl/devices/device_spec.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
+#include "fesctl/emulator/wait_for_test_support.hpp"
 
 namespace fesctl::emulator {
 namespace {

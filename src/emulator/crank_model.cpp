@@ -1,10 +1,10 @@
-#include "emulator/crank_model.hpp"
+#include "fesctl/emulator/crank_model.hpp"
 
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
-#include "plants/virtual_cyclist.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
 
 namespace fesctl::emulator {
 namespace {

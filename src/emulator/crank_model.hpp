@@ -11,8 +11,8 @@
 #include <memory>
 #include <string>
 
-#include "devices/stimulator.hpp"
-#include "emulator/virtual_crank.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/emulator/virtual_crank.hpp"
 
 namespace fesctl::emulator {
 

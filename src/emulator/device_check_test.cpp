@@ -3,8 +3,8 @@
 
 #include <stdexcept>
 
-#include "devices/device_check.hpp"
-#include "emulator/emulator_runner.hpp"
+#include "fesctl/devices/device_check.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
 
 namespace fesctl::emulator {
 namespace {

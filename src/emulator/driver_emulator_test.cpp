@@ -11,10 +11,10 @@
 #include <thread>
 
 #include "allocation_counter.hpp"
-#include "devices/rehastim1_driver.hpp"
-#include "devices/rehastim2_driver.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/wait_for_test_support.hpp"
+#include "fesctl/devices/rehastim1_driver.hpp"
+#include "fesctl/devices/rehastim2_driver.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/wait_for_test_support.hpp"
 
 namespace fesctl::emulator {
 namespace {

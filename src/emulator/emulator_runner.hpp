@@ -11,11 +11,11 @@
 #include <string>
 #include <thread>
 
-#include "devices/pi_mutex.hpp"
-#include "devices/realtime_thread.hpp"
-#include "emulator/pty_link.hpp"
-#include "emulator/rehastim1_device.hpp"
-#include "emulator/rehastim2_device.hpp"
+#include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/base/realtime_thread.hpp"
+#include "fesctl/emulator/pty_link.hpp"
+#include "fesctl/emulator/rehastim1_device.hpp"
+#include "fesctl/emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {
 

@@ -1,4 +1,4 @@
-#include "emulator/pty_link.hpp"
+#include "fesctl/emulator/pty_link.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

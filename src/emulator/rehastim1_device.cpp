@@ -1,4 +1,4 @@
-#include "emulator/rehastim1_device.hpp"
+#include "fesctl/emulator/rehastim1_device.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "devices/sm1_codec.hpp"
-#include "emulator/crank_model.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 

@@ -1,4 +1,4 @@
-#include "emulator/rehastim2_device.hpp"
+#include "fesctl/emulator/rehastim2_device.hpp"
 
 #include <algorithm>
 #include <cmath>

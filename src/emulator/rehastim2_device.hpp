@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "devices/gap_statistics.hpp"
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
-#include "emulator/crank_model.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
+#include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 

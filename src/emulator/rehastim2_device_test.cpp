@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "devices/sm2_frame.hpp"
-#include "devices/sm2_messages.hpp"
-#include "emulator/rehastim2_device.hpp"
+#include "fesctl/devices/sm2_frame.hpp"
+#include "fesctl/devices/sm2_messages.hpp"
+#include "fesctl/emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {
 namespace {

@@ -1,4 +1,4 @@
-#include "emulator/shared_crank_model.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
 
 #include <mutex>
 #include <stdexcept>

@@ -11,8 +11,8 @@
 // acts from the model's time -- an error of at most one runner iteration (~1 ms).
 #include <memory>
 
-#include "devices/pi_mutex.hpp"
-#include "emulator/crank_model.hpp"
+#include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/emulator/crank_model.hpp"
 
 namespace fesctl::emulator {
 

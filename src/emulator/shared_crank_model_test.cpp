@@ -1,6 +1,6 @@
 // The crank shared by an emulated RehaStim (pulses) and an emulated RehaStim2 + MOTOmed
 // (what the MOTOmed reports): the pulses one device delivers are the crank the other sees.
-#include "emulator/shared_crank_model.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "devices/sm1_codec.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/rehastim1_device.hpp"
-#include "emulator/rehastim2_device.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/rehastim1_device.hpp"
+#include "fesctl/emulator/rehastim2_device.hpp"
 
 namespace fesctl::emulator {
 namespace {

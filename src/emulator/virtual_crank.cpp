@@ -1,4 +1,4 @@
-#include "emulator/virtual_crank.hpp"
+#include "fesctl/emulator/virtual_crank.hpp"
 
 #include <algorithm>
 #include <cmath>

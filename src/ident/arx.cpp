@@ -1,4 +1,4 @@
-#include "ident/arx.hpp"
+#include "fesctl/ident/arx.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "ident/filtering.hpp"
-#include "ident/parameterization.hpp"
-#include "ident/validation.hpp"
+#include "fesctl/ident/filtering.hpp"
+#include "fesctl/ident/parameterization.hpp"
+#include "fesctl/ident/validation.hpp"
 
 namespace fesctl::ident {
 

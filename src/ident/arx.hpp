@@ -9,9 +9,9 @@
 //
 // IV: the same regression with instruments built from the input only (the ARX model's
 // simulated output), consistent under coloured noise; it supplies OE/BJ starting points.
-#include "ident/dataset.hpp"
-#include "ident/estimate.hpp"
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/estimate.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 namespace fesctl::ident {
 

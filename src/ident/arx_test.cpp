@@ -1,12 +1,12 @@
-#include "ident/arx.hpp"
+#include "fesctl/ident/arx.hpp"
 
 #include <cmath>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "ident/prbs.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

@@ -1,4 +1,4 @@
-#include "ident/dataset.hpp"
+#include "fesctl/ident/dataset.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "ident/dataset_csv.hpp"
+#include "fesctl/ident/dataset_csv.hpp"
 
 #include <algorithm>
 #include <cmath>

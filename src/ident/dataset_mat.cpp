@@ -1,4 +1,4 @@
-#include "ident/dataset_mat.hpp"
+#include "fesctl/ident/dataset_mat.hpp"
 
 #include <matio.h>
 

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "ident/dataset.hpp"
+#include "fesctl/ident/dataset.hpp"
 
 namespace fesctl::ident {
 

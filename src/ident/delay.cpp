@@ -1,4 +1,4 @@
-#include "ident/delay.hpp"
+#include "fesctl/ident/delay.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "ident/filtering.hpp"
-#include "ident/preprocess.hpp"
-#include "ident/statistics.hpp"
+#include "fesctl/ident/filtering.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/statistics.hpp"
 
 namespace fesctl::ident {
 

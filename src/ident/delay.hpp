@@ -8,7 +8,7 @@
 // relative_threshold * max |r| (guards against a chance crossing before the true delay).
 #include <vector>
 
-#include "ident/dataset.hpp"
+#include "fesctl/ident/dataset.hpp"
 
 namespace fesctl::ident {
 

@@ -1,10 +1,10 @@
-#include "ident/delay.hpp"
+#include "fesctl/ident/delay.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "ident/prbs.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

@@ -1,4 +1,4 @@
-#include "ident/estimate.hpp"
+#include "fesctl/ident/estimate.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 namespace fesctl::ident {
 

@@ -1,4 +1,4 @@
-#include "ident/filtering.hpp"
+#include "fesctl/ident/filtering.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "ident/filtering.hpp"
+#include "fesctl/ident/filtering.hpp"
 
 #include <cmath>
 #include <complex>
 
 #include <gtest/gtest.h>
 
-#include "ident/statistics.hpp"
+#include "fesctl/ident/statistics.hpp"
 
 namespace fesctl::ident::detail {
 namespace {

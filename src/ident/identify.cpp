@@ -1,4 +1,4 @@
-#include "ident/identify.hpp"
+#include "fesctl/ident/identify.hpp"
 
 #include <stdexcept>
 

@@ -6,13 +6,13 @@
 // both use it.
 #include <optional>
 
-#include "ident/dataset.hpp"
-#include "ident/delay.hpp"
-#include "ident/estimate.hpp"
-#include "ident/order_selection.hpp"
-#include "ident/pem.hpp"
-#include "ident/preprocess.hpp"
-#include "ident/validation.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/delay.hpp"
+#include "fesctl/ident/estimate.hpp"
+#include "fesctl/ident/order_selection.hpp"
+#include "fesctl/ident/pem.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/validation.hpp"
 
 namespace fesctl::ident {
 

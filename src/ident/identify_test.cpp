@@ -1,11 +1,11 @@
-#include "ident/identify.hpp"
+#include "fesctl/ident/identify.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "ident/prbs.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

@@ -1,4 +1,4 @@
-#include "ident/order_selection.hpp"
+#include "fesctl/ident/order_selection.hpp"
 
 #include <algorithm>
 #include <stdexcept>

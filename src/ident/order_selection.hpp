@@ -12,10 +12,10 @@
 // the simulation fit, aic by Akaike's criterion on the estimation data (lowest first).
 #include <vector>
 
-#include "ident/dataset.hpp"
-#include "ident/estimate.hpp"
-#include "ident/pem.hpp"
-#include "ident/validation.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/estimate.hpp"
+#include "fesctl/ident/pem.hpp"
+#include "fesctl/ident/validation.hpp"
 
 namespace fesctl::ident {
 

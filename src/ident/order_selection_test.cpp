@@ -1,13 +1,13 @@
-#include "ident/order_selection.hpp"
+#include "fesctl/ident/order_selection.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "ident/preprocess.hpp"
-#include "ident/prbs.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

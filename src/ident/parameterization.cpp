@@ -1,4 +1,4 @@
-#include "ident/parameterization.hpp"
+#include "fesctl/ident/parameterization.hpp"
 
 #include <cmath>
 

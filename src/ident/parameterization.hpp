@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "ident/estimate.hpp"
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/estimate.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 namespace fesctl::ident::detail {
 

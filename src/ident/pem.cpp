@@ -1,4 +1,4 @@
-#include "ident/pem.hpp"
+#include "fesctl/ident/pem.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "ident/arx.hpp"
-#include "ident/filtering.hpp"
-#include "ident/parameterization.hpp"
-#include "ident/validation.hpp"
+#include "fesctl/ident/arx.hpp"
+#include "fesctl/ident/filtering.hpp"
+#include "fesctl/ident/parameterization.hpp"
+#include "fesctl/ident/validation.hpp"
 
 namespace fesctl::ident {
 

@@ -28,9 +28,9 @@
 // fixed D on the unit circle are allowed; C stays stable.
 #include <optional>
 
-#include "ident/dataset.hpp"
-#include "ident/estimate.hpp"
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/estimate.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 namespace fesctl::ident {
 

@@ -1,4 +1,4 @@
-#include "ident/pem.hpp"
+#include "fesctl/ident/pem.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,10 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "ident/filtering.hpp"
-#include "ident/preprocess.hpp"
-#include "ident/prbs.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/filtering.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

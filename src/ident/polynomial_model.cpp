@@ -1,4 +1,4 @@
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "ident/filtering.hpp"
+#include "fesctl/ident/filtering.hpp"
 
 namespace fesctl::ident {
 

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "ident/dataset.hpp"
-#include "model/transfer_function.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::ident {
 

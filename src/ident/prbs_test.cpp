@@ -1,4 +1,4 @@
-#include "ident/prbs.hpp"
+#include "fesctl/ident/prbs.hpp"
 
 #include <cmath>
 #include <numeric>

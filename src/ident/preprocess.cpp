@@ -1,4 +1,4 @@
-#include "ident/preprocess.hpp"
+#include "fesctl/ident/preprocess.hpp"
 
 #include <stdexcept>
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ident/dataset.hpp"
+#include "fesctl/ident/dataset.hpp"
 
 namespace fesctl::ident {
 

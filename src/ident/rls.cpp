@@ -1,4 +1,4 @@
-#include "ident/rls.hpp"
+#include "fesctl/ident/rls.hpp"
 
 #include <cmath>
 #include <stdexcept>

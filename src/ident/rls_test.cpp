@@ -1,4 +1,4 @@
-#include "ident/rls.hpp"
+#include "fesctl/ident/rls.hpp"
 
 #include <array>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

@@ -1,4 +1,4 @@
-#include "ident/staircase.hpp"
+#include "fesctl/ident/staircase.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "ident/statistics.hpp"
+#include "fesctl/ident/statistics.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,11 +1,11 @@
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 #include <random>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "ident/filtering.hpp"
+#include "fesctl/ident/filtering.hpp"
 
 namespace fesctl::ident {
 

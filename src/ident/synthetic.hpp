@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "ident/dataset.hpp"
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 namespace fesctl::ident {
 

@@ -1,4 +1,4 @@
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 #include <cmath>
 

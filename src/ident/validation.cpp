@@ -1,4 +1,4 @@
-#include "ident/validation.hpp"
+#include "fesctl/ident/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "ident/statistics.hpp"
+#include "fesctl/ident/statistics.hpp"
 
 namespace fesctl::ident {
 

@@ -16,8 +16,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "ident/dataset.hpp"
-#include "ident/polynomial_model.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/polynomial_model.hpp"
 
 namespace fesctl::ident {
 

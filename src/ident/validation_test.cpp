@@ -1,13 +1,13 @@
-#include "ident/validation.hpp"
+#include "fesctl/ident/validation.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "ident/arx.hpp"
-#include "ident/filtering.hpp"
-#include "ident/prbs.hpp"
-#include "ident/synthetic.hpp"
+#include "fesctl/ident/arx.hpp"
+#include "fesctl/ident/filtering.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/synthetic.hpp"
 
 namespace fesctl::ident {
 namespace {

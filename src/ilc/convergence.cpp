@@ -1,11 +1,11 @@
-#include "ilc/convergence.hpp"
+#include "fesctl/ilc/convergence.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "ilc/learning_matrices.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
 
 namespace fesctl::ilc {
 

@@ -1,4 +1,4 @@
-#include "ilc/convergence.hpp"
+#include "fesctl/ilc/convergence.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_system.hpp"
-#include "ilc/test_models.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
+#include "fesctl/ilc/test_models.hpp"
 
 namespace fesctl::ilc {
 namespace {

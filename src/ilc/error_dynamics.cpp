@@ -1,9 +1,9 @@
-#include "ilc/error_dynamics.hpp"
+#include "fesctl/ilc/error_dynamics.hpp"
 
 #include <stdexcept>
 #include <string>
 
-#include "ilc/learning_matrices.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
 
 namespace fesctl::ilc {
 

@@ -1,14 +1,14 @@
-#include "ilc/error_dynamics.hpp"
+#include "fesctl/ilc/error_dynamics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "ilc/convergence.hpp"
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_system.hpp"
-#include "ilc/q_filter.hpp"
-#include "ilc/test_models.hpp"
+#include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
+#include "fesctl/ilc/q_filter.hpp"
+#include "fesctl/ilc/test_models.hpp"
 
 namespace fesctl::ilc {
 namespace {

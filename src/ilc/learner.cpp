@@ -1,4 +1,4 @@
-#include "ilc/learner.hpp"
+#include "fesctl/ilc/learner.hpp"
 
 #include <cmath>
 #include <stdexcept>

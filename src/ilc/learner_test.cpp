@@ -1,4 +1,4 @@
-#include "ilc/learner.hpp"
+#include "fesctl/ilc/learner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "ilc/error_dynamics.hpp"
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_system.hpp"
-#include "ilc/q_filter.hpp"
-#include "ilc/test_models.hpp"
+#include "fesctl/ilc/error_dynamics.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
+#include "fesctl/ilc/q_filter.hpp"
+#include "fesctl/ilc/test_models.hpp"
 
 namespace fesctl::ilc {
 namespace {

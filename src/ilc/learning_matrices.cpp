@@ -1,4 +1,4 @@
-#include "ilc/learning_matrices.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,10 +1,10 @@
-#include "ilc/lifted_model.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
 
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "ilc/lifted_system.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
 
 namespace fesctl::ilc {
 

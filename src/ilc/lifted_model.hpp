@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "model/transfer_function.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::ilc {
 

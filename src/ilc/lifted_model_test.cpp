@@ -1,9 +1,9 @@
-#include "ilc/lifted_model.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
 
 #include <gtest/gtest.h>
 
-#include "ilc/lifted_system.hpp"
-#include "ilc/test_models.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
+#include "fesctl/ilc/test_models.hpp"
 
 namespace fesctl::ilc {
 namespace {

@@ -1,4 +1,4 @@
-#include "ilc/lifted_system.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "ilc/lifted_system.hpp"
+#include "fesctl/ilc/lifted_system.hpp"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <vector>
 
-#include "ilc/test_models.hpp"
+#include "fesctl/ilc/test_models.hpp"
 
 namespace fesctl::ilc {
 namespace {

@@ -1,4 +1,4 @@
-#include "ilc/q_filter.hpp"
+#include "fesctl/ilc/q_filter.hpp"
 
 #include <algorithm>
 #include <cmath>

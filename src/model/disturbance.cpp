@@ -1,4 +1,4 @@
-#include "model/disturbance.hpp"
+#include "fesctl/model/disturbance.hpp"
 
 #include <cmath>
 #include <stdexcept>

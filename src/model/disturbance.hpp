@@ -2,7 +2,7 @@
 // Disturbance (internal-model) polynomials of thesis Table 2.2: D(q^-1) d(k) = 0 for the
 // signal class, so a controller factor D absorbs the disturbance (internal model
 // principle, thesis (2.27)-(2.28)).
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::model {
 

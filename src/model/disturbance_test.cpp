@@ -1,4 +1,4 @@
-#include "model/disturbance.hpp"
+#include "fesctl/model/disturbance.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <functional>
 #include <numbers>
 
-#include "model/filter.hpp"
+#include "fesctl/model/filter.hpp"
 
 namespace fesctl::model {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/filter.hpp"
+#include "fesctl/model/filter.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::model {
 

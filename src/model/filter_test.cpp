@@ -1,4 +1,4 @@
-#include "model/filter.hpp"
+#include "fesctl/model/filter.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <random>
 
 #include "allocation_counter.hpp"
-#include "model/transfer_function.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::model {
 namespace {

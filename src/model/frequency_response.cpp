@@ -1,4 +1,4 @@
-#include "model/frequency_response.hpp"
+#include "fesctl/model/frequency_response.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -5,7 +5,7 @@
 // the phase is right on any grid (no unwrapping). Frequencies above pi/Ts are rejected.
 #include <vector>
 
-#include "model/transfer_function.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::model {
 

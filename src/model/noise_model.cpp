@@ -1,9 +1,9 @@
-#include "model/noise_model.hpp"
+#include "fesctl/model/noise_model.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "model/filter.hpp"
+#include "fesctl/model/filter.hpp"
 
 namespace fesctl::model {
 

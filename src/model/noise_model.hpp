@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "model/transfer_function.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::model {
 

@@ -1,9 +1,9 @@
-#include "model/noise_model.hpp"
+#include "fesctl/model/noise_model.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "model/disturbance.hpp"
+#include "fesctl/model/disturbance.hpp"
 
 namespace fesctl::model {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/rise_time_spec.hpp"
+#include "fesctl/model/rise_time_spec.hpp"
 
 #include <cmath>
 #include <stdexcept>

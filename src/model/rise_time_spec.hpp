@@ -10,7 +10,7 @@
 // the first-order lag (63 % rise; the 10-90 % rise time is ln 9 t_r = 2.197 t_r), while
 // in (2.56) the 10-90 % rise time of the critically damped pair is 3.358/w0 = 1.049 t_r.
 // Both formulas are implemented exactly as printed; see docs/poly-model.md.
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::model {
 

@@ -1,10 +1,10 @@
-#include "model/rise_time_spec.hpp"
+#include "fesctl/model/rise_time_spec.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/step_info.hpp"
+#include "fesctl/model/step_info.hpp"
 
 namespace fesctl::model {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/step_info.hpp"
+#include "fesctl/model/step_info.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,7 @@
 // Times are measured from k = 0 (the sample at which the step is applied): t_k = k Ts.
 #include <vector>
 
-#include "model/transfer_function.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::model {
 

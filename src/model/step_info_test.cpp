@@ -1,4 +1,4 @@
-#include "model/step_info.hpp"
+#include "fesctl/model/step_info.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

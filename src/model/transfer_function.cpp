@@ -1,4 +1,4 @@
-#include "model/transfer_function.hpp"
+#include "fesctl/model/transfer_function.hpp"
 
 #include <cmath>
 #include <sstream>

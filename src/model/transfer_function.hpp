@@ -3,7 +3,7 @@
 // A monic (a_0 = 1), with the sample time Ts_s carried along (architecture.md).
 #include <vector>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::model {
 

@@ -1,10 +1,10 @@
-#include "plants/crank_encoder.hpp"
+#include "fesctl/plants/crank_encoder.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 

@@ -1,11 +1,11 @@
-#include "plants/crank_encoder.hpp"
+#include "fesctl/plants/crank_encoder.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "allocation_counter.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/cycling_run.hpp"
+#include "fesctl/plants/cycling_run.hpp"
 
 #include <array>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "plants/virtual_cyclist.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 namespace fesctl::plants {
 

@@ -1,10 +1,10 @@
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "stim/rider_geometry.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/stim/rider_geometry.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::plants {
 

@@ -1,4 +1,4 @@
-#include "plants/foot_model.hpp"
+#include "fesctl/plants/foot_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "plants/foot_swing_geometry.hpp"
+#include "fesctl/plants/foot_swing_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

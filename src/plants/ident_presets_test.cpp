@@ -11,12 +11,12 @@
 
 #include <cmath>
 
-#include "ident/dataset.hpp"
-#include "ident/delay.hpp"
-#include "ident/pem.hpp"
-#include "ident/preprocess.hpp"
-#include "ident/prbs.hpp"
-#include "plants/cycling_run.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/delay.hpp"
+#include "fesctl/ident/pem.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/plants/cycling_run.hpp"
 
 namespace fesctl::plants {
 namespace {

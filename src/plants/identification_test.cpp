@@ -7,7 +7,7 @@
 //   M2 = 0.0039 q^-3 / (1 - 0.968 q^-1): DC gain 0.1219 rpm/us, tau = -Ts/ln 0.968 = 1.54 s
 #include <gtest/gtest.h>
 
-#include "plants/test_support.hpp"
+#include "fesctl/plants/test_support.hpp"
 
 namespace fesctl::plants {
 namespace {

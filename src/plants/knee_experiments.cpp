@@ -1,4 +1,4 @@
-#include "plants/knee_experiments.hpp"
+#include "fesctl/plants/knee_experiments.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "plants/knee_model.hpp"
+#include "fesctl/plants/knee_model.hpp"
 
 namespace fesctl::plants {
 

@@ -7,10 +7,10 @@
 #include <complex>
 #include <iostream>
 
-#include "ident/arx.hpp"
-#include "ident/dataset.hpp"
-#include "ident/prbs.hpp"
-#include "plants/knee_experiments.hpp"
+#include "fesctl/ident/arx.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/plants/knee_experiments.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/knee_model.hpp"
+#include "fesctl/plants/knee_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "plants/muscle_dynamics.hpp"
+#include "fesctl/plants/muscle_dynamics.hpp"
 
 namespace fesctl::plants {
 namespace {

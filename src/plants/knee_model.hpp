@@ -25,9 +25,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/transfer_function.hpp"
-#include "plants/knee_parameters.hpp"
-#include "plants/seeded_random.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/plants/knee_parameters.hpp"
+#include "fesctl/plants/seeded_random.hpp"
 
 namespace fesctl::plants {
 

@@ -6,8 +6,8 @@
 #include <complex>
 #include <iostream>
 
-#include "plants/knee_experiments.hpp"
-#include "plants/knee_model.hpp"
+#include "fesctl/plants/knee_experiments.hpp"
+#include "fesctl/plants/knee_model.hpp"
 #include "allocation_counter.hpp"
 
 namespace fesctl::plants {

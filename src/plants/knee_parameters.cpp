@@ -1,4 +1,4 @@
-#include "plants/knee_parameters.hpp"
+#include "fesctl/plants/knee_parameters.hpp"
 
 #include <cmath>
 #include <sstream>

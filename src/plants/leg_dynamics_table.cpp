@@ -1,9 +1,9 @@
-#include "plants/leg_dynamics_table.hpp"
+#include "fesctl/plants/leg_dynamics_table.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -15,7 +15,7 @@
 #include <array>
 #include <vector>
 
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 namespace fesctl::plants {
 

@@ -1,11 +1,11 @@
-#include "plants/leg_dynamics_table.hpp"
+#include "fesctl/plants/leg_dynamics_table.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

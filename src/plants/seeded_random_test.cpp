@@ -1,4 +1,4 @@
-#include "plants/seeded_random.hpp"
+#include "fesctl/plants/seeded_random.hpp"
 
 #include <gtest/gtest.h>
 

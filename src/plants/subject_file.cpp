@@ -1,4 +1,4 @@
-#include "plants/subject_file.hpp"
+#include "fesctl/plants/subject_file.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -6,9 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "config/toml_reader.hpp"
-#include "stim/crank_angle.hpp"
-#include "stim/pattern_file.hpp"
+#include "fesctl/config/toml_reader.hpp"
+#include "fesctl/stim/crank_angle.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 namespace fesctl::plants {
 namespace {

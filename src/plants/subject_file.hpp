@@ -18,7 +18,7 @@
 //   [pattern]    decision_period_ms, ..., [[pattern.channel]] ...
 #include <string>
 
-#include "plants/cyclist_parameters.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
 
 namespace fesctl::plants {
 

@@ -1,8 +1,8 @@
-#include "plants/subject_file.hpp"
+#include "fesctl/plants/subject_file.hpp"
 
 #include <gtest/gtest.h>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -10,8 +10,8 @@
 
 #include <Eigen/Dense>
 
-#include "plants/virtual_cyclist.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::plants::test {
 

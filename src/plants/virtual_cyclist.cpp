@@ -1,10 +1,10 @@
-#include "plants/virtual_cyclist.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "plants/muscle_dynamics.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/plants/muscle_dynamics.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 

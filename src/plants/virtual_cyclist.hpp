@@ -44,11 +44,11 @@
 #include <string>
 #include <vector>
 
-#include "devices/stimulator.hpp"
-#include "plants/crank_encoder.hpp"
-#include "plants/cyclist_parameters.hpp"
-#include "plants/leg_dynamics_table.hpp"
-#include "plants/seeded_random.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/plants/crank_encoder.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/plants/leg_dynamics_table.hpp"
+#include "fesctl/plants/seeded_random.hpp"
 
 namespace fesctl::plants {
 

@@ -1,4 +1,4 @@
-#include "plants/virtual_cyclist.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <random>
 
 #include "allocation_counter.hpp"
-#include "plants/test_support.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/plants/test_support.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::plants {
 namespace {

@@ -1,4 +1,4 @@
-#include "poly/algebra.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "poly/roots.hpp"
+#include "fesctl/poly/roots.hpp"
 
 namespace fesctl::poly {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "poly/laurent.hpp"
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/laurent.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::poly {
 

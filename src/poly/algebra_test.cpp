@@ -1,4 +1,4 @@
-#include "poly/algebra.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

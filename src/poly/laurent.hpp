@@ -4,7 +4,7 @@
 // (thesis (2.46)).
 #include <vector>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::poly {
 

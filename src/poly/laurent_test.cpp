@@ -1,4 +1,4 @@
-#include "poly/laurent.hpp"
+#include "fesctl/poly/laurent.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "poly/roots.hpp"
+#include "fesctl/poly/roots.hpp"
 
 namespace fesctl::poly {
 

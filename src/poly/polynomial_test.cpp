@@ -1,4 +1,4 @@
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <numbers>
 #include <random>
 
-#include "poly/roots.hpp"
+#include "fesctl/poly/roots.hpp"
 
 namespace fesctl::poly {
 namespace {

@@ -1,4 +1,4 @@
-#include "poly/roots.hpp"
+#include "fesctl/poly/roots.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -5,7 +5,7 @@
 // polynomial itself. Complex roots are returned as exact conjugate pairs.
 #include <vector>
 
-#include "poly/polynomial.hpp"
+#include "fesctl/poly/polynomial.hpp"
 
 namespace fesctl::poly {
 

@@ -1,4 +1,4 @@
-#include "report/gnuplot_renderer.hpp"
+#include "fesctl/report/gnuplot_renderer.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

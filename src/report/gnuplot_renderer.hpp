@@ -5,7 +5,7 @@
 // shell).
 #include <string>
 
-#include "report/plot.hpp"
+#include "fesctl/report/plot.hpp"
 
 namespace fesctl::report {
 

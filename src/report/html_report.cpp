@@ -1,4 +1,4 @@
-#include "report/html_report.hpp"
+#include "fesctl/report/html_report.hpp"
 
 #include <fstream>
 #include <sstream>

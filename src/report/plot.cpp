@@ -1,4 +1,4 @@
-#include "report/plot.hpp"
+#include "fesctl/report/plot.hpp"
 
 #include <stdexcept>
 

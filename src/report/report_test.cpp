@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "report/gnuplot_renderer.hpp"
-#include "report/html_report.hpp"
+#include "fesctl/report/gnuplot_renderer.hpp"
+#include "fesctl/report/html_report.hpp"
 #include "test_output_dir.hpp"
 
 namespace fesctl::report {

@@ -1,4 +1,4 @@
-#include "runtime/cadence_loop.hpp"
+#include "fesctl/runtime/cadence_loop.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -21,14 +21,14 @@
 #include <string>
 #include <vector>
 
-#include "devices/ergometer.hpp"
-#include "devices/stimulator.hpp"
-#include "runtime/clock.hpp"
-#include "runtime/loop_interfaces.hpp"
-#include "runtime/safety_supervisor.hpp"
-#include "runtime/signal_recorder.hpp"
-#include "runtime/step_schedule.hpp"
-#include "runtime/timing_statistics.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/runtime/clock.hpp"
+#include "fesctl/runtime/loop_interfaces.hpp"
+#include "fesctl/runtime/safety_supervisor.hpp"
+#include "fesctl/runtime/signal_recorder.hpp"
+#include "fesctl/runtime/step_schedule.hpp"
+#include "fesctl/runtime/timing_statistics.hpp"
 
 namespace fesctl::runtime {
 

@@ -1,4 +1,4 @@
-#include "runtime/cadence_loop.hpp"
+#include "fesctl/runtime/cadence_loop.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "runtime/fake_devices_test_support.hpp"
+#include "fesctl/runtime/fake_devices_test_support.hpp"
 #include "test_output_dir.hpp"
 
 namespace fesctl::runtime {
@@ -238,7 +238,7 @@ TEST(SteadyClock, SleepsUntilTheDeadline) {
 }  // namespace
 }  // namespace fesctl::runtime
 
-#include "runtime/stim_pattern_adapter.hpp"
+#include "fesctl/runtime/stim_pattern_adapter.hpp"
 
 namespace fesctl::runtime {
 namespace {
@@ -269,7 +269,7 @@ TEST(StimPatternAdapter, PassesTheCrankStateToThePatternWithoutAllocating) {
 }  // namespace
 }  // namespace fesctl::runtime
 
-#include "runtime/rst_command.hpp"
+#include "fesctl/runtime/rst_command.hpp"
 
 namespace fesctl::runtime {
 namespace {

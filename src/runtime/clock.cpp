@@ -1,4 +1,4 @@
-#include "runtime/clock.hpp"
+#include "fesctl/runtime/clock.hpp"
 
 #include <thread>
 

@@ -2,8 +2,8 @@
 // Scriptable devices for the runtime's own tests (not a simulation: no physics).
 #include <vector>
 
-#include "devices/ergometer.hpp"
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::runtime::testing {
 

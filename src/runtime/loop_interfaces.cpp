@@ -1,4 +1,4 @@
-#include "runtime/loop_interfaces.hpp"
+#include "fesctl/runtime/loop_interfaces.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::runtime {
 

@@ -4,8 +4,8 @@
 // The supervisor's limits sit outside the controller's own saturation [u_min, u_max]; when
 // the supervisor stops stimulation the controller's state is left alone (a stopped test is
 // not resumed). Allocation-free.
-#include "control/rst.hpp"
-#include "runtime/loop_interfaces.hpp"
+#include "fesctl/control/rst.hpp"
+#include "fesctl/runtime/loop_interfaces.hpp"
 
 namespace fesctl::runtime {
 

@@ -19,9 +19,9 @@
 #include <array>
 #include <span>
 
-#include "devices/ergometer.hpp"
-#include "devices/stimulator.hpp"
-#include "runtime/stop_reason.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/runtime/stop_reason.hpp"
 
 namespace fesctl::runtime {
 

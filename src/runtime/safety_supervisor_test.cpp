@@ -1,4 +1,4 @@
-#include "runtime/safety_supervisor.hpp"
+#include "fesctl/runtime/safety_supervisor.hpp"
 
 #include <cmath>
 #include <limits>

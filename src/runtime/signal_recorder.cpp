@@ -1,4 +1,4 @@
-#include "runtime/signal_recorder.hpp"
+#include "fesctl/runtime/signal_recorder.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "runtime/step_schedule.hpp"
+#include "fesctl/runtime/step_schedule.hpp"
 
 #include <cmath>
 

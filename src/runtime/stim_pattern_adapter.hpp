@@ -4,8 +4,8 @@
 // the latency rotation and the channel limits of the pattern. Allocation-free.
 #include <array>
 
-#include "runtime/loop_interfaces.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/runtime/loop_interfaces.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::runtime {
 

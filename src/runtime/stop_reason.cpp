@@ -1,4 +1,4 @@
-#include "runtime/stop_reason.hpp"
+#include "fesctl/runtime/stop_reason.hpp"
 
 namespace fesctl::runtime {
 

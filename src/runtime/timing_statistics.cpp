@@ -1,4 +1,4 @@
-#include "runtime/timing_statistics.hpp"
+#include "fesctl/runtime/timing_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>

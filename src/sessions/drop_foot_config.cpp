@@ -1,4 +1,4 @@
-#include "sessions/drop_foot_config.hpp"
+#include "fesctl/sessions/drop_foot_config.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "config/toml_reader.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 namespace fesctl::sessions {
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <string>
 
-#include "plants/foot_model.hpp"
-#include "plants/foot_swing_geometry.hpp"
+#include "fesctl/plants/foot_model.hpp"
+#include "fesctl/plants/foot_swing_geometry.hpp"
 
 namespace fesctl::sessions {
 

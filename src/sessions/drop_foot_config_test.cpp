@@ -1,4 +1,4 @@
-#include "sessions/drop_foot_config.hpp"
+#include "fesctl/sessions/drop_foot_config.hpp"
 
 #include <gtest/gtest.h>
 

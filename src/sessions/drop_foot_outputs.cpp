@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "report/gnuplot_renderer.hpp"
-#include "report/plot.hpp"
-#include "sessions/drop_foot_session.hpp"
+#include "fesctl/report/gnuplot_renderer.hpp"
+#include "fesctl/report/plot.hpp"
+#include "fesctl/sessions/drop_foot_session.hpp"
 
 namespace fesctl::sessions {
 

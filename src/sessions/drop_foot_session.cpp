@@ -1,4 +1,4 @@
-#include "sessions/drop_foot_session.hpp"
+#include "fesctl/sessions/drop_foot_session.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +9,15 @@
 
 #include <Eigen/Dense>
 
-#include "ident/arx.hpp"
-#include "ident/pem.hpp"
-#include "ident/dataset.hpp"
-#include "ilc/convergence.hpp"
-#include "ilc/learner.hpp"
-#include "ilc/learning_matrices.hpp"
-#include "ilc/lifted_model.hpp"
-#include "ilc/q_filter.hpp"
-#include "plants/foot_model.hpp"
+#include "fesctl/ident/arx.hpp"
+#include "fesctl/ident/pem.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/learner.hpp"
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
+#include "fesctl/ilc/q_filter.hpp"
+#include "fesctl/plants/foot_model.hpp"
 
 namespace fesctl::sessions {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "sessions/drop_foot_config.hpp"
+#include "fesctl/sessions/drop_foot_config.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/drop_foot_session.hpp"
+#include "fesctl/sessions/drop_foot_session.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "report/gnuplot_renderer.hpp"
-#include "sessions/drop_foot_config.hpp"
+#include "fesctl/report/gnuplot_renderer.hpp"
+#include "fesctl/sessions/drop_foot_config.hpp"
 
 namespace fesctl::sessions {
 namespace {

@@ -1,4 +1,4 @@
-#include "sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "config/toml_reader.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 namespace fesctl::sessions {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/safety_supervisor.hpp"
-#include "runtime/step_schedule.hpp"
+#include "fesctl/runtime/safety_supervisor.hpp"
+#include "fesctl/runtime/step_schedule.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
 
 #include <gtest/gtest.h>
 

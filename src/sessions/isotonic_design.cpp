@@ -1,11 +1,11 @@
-#include "sessions/isotonic_design.hpp"
+#include "fesctl/sessions/isotonic_design.hpp"
 
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "design/closed_loop.hpp"
-#include "design/weighting_factors.hpp"
+#include "fesctl/design/closed_loop.hpp"
+#include "fesctl/design/weighting_factors.hpp"
 
 namespace fesctl::sessions {
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "design/design.hpp"
-#include "model/transfer_function.hpp"
-#include "sessions/isotonic_config.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
 
 namespace fesctl::sessions {
 

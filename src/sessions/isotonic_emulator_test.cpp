@@ -18,10 +18,10 @@
 
 #include <gtest/gtest.h>
 
-#include "emulator/emulator_runner.hpp"
-#include "sessions/isotonic_rig.hpp"
-#include "sessions/isotonic_session.hpp"
-#include "sessions/emulator_session_test_support.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/sessions/isotonic_rig.hpp"
+#include "fesctl/sessions/isotonic_session.hpp"
+#include "fesctl/sessions/emulator_session_test_support.hpp"
 
 namespace fesctl::sessions {
 namespace {

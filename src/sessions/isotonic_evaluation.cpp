@@ -1,10 +1,10 @@
-#include "sessions/isotonic_evaluation.hpp"
+#include "fesctl/sessions/isotonic_evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "sessions/isotonic_metrics.hpp"
+#include "fesctl/sessions/isotonic_metrics.hpp"
 
 namespace fesctl::sessions {
 

@@ -4,8 +4,8 @@
 // isotonic_metrics.hpp.
 #include <nlohmann/json.hpp>
 
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_test_record.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_test_record.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic_evaluation.hpp"
+#include "fesctl/sessions/isotonic_evaluation.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic_identification.hpp"
+#include "fesctl/sessions/isotonic_identification.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,13 +7,13 @@
 
 #include <fmt/format.h>
 
-#include "ident/dataset.hpp"
-#include "ident/delay.hpp"
-#include "ident/order_selection.hpp"
-#include "ident/prbs.hpp"
-#include "ident/preprocess.hpp"
-#include "ident/validation.hpp"
-#include "sessions/isotonic_metrics.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/delay.hpp"
+#include "fesctl/ident/order_selection.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/preprocess.hpp"
+#include "fesctl/ident/validation.hpp"
+#include "fesctl/sessions/isotonic_metrics.hpp"
 
 namespace fesctl::sessions {
 

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "model/transfer_function.hpp"
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_test_record.hpp"
+#include "fesctl/model/transfer_function.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_test_record.hpp"
 
 namespace fesctl::sessions {
 

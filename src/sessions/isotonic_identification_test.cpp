@@ -1,12 +1,12 @@
-#include "sessions/isotonic_identification.hpp"
+#include "fesctl/sessions/isotonic_identification.hpp"
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "ident/prbs.hpp"
-#include "sessions/isotonic_design.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/sessions/isotonic_design.hpp"
 
 namespace fesctl::sessions {
 namespace {

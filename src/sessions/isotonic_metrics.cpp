@@ -1,4 +1,4 @@
-#include "sessions/isotonic_metrics.hpp"
+#include "fesctl/sessions/isotonic_metrics.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -20,13 +20,13 @@
 
 #include <gtest/gtest.h>
 
-#include "devices/sm1_codec.hpp"
-#include "emulator/emulator_runner.hpp"
-#include "emulator/shared_crank_model.hpp"
-#include "sessions/emulator_session_test_support.hpp"
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_identification.hpp"
-#include "sessions/isotonic_rig.hpp"
+#include "fesctl/devices/sm1_codec.hpp"
+#include "fesctl/emulator/emulator_runner.hpp"
+#include "fesctl/emulator/shared_crank_model.hpp"
+#include "fesctl/sessions/emulator_session_test_support.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_identification.hpp"
+#include "fesctl/sessions/isotonic_rig.hpp"
 
 namespace fesctl::sessions {
 namespace {

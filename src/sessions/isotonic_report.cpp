@@ -1,11 +1,11 @@
-#include "sessions/isotonic_report.hpp"
+#include "fesctl/sessions/isotonic_report.hpp"
 
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "report/gnuplot_renderer.hpp"
-#include "report/html_report.hpp"
+#include "fesctl/report/gnuplot_renderer.hpp"
+#include "fesctl/report/html_report.hpp"
 
 namespace fesctl::sessions {
 

@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_design.hpp"
-#include "sessions/isotonic_identification.hpp"
-#include "sessions/isotonic_rig.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_design.hpp"
+#include "fesctl/sessions/isotonic_identification.hpp"
+#include "fesctl/sessions/isotonic_rig.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic_rig.hpp"
+#include "fesctl/sessions/isotonic_rig.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,13 +7,13 @@
 
 #include <fmt/format.h>
 
-#include "devices/channel_list_timing.hpp"
-#include "devices/device_spec.hpp"
-#include "plants/cyclist_parameters.hpp"
-#include "plants/virtual_cyclist.hpp"
-#include "runtime/signal_recorder.hpp"
-#include "stim/crank_angle.hpp"
-#include "stim/pattern_file.hpp"
+#include "fesctl/devices/channel_list_timing.hpp"
+#include "fesctl/devices/device_spec.hpp"
+#include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
+#include "fesctl/runtime/signal_recorder.hpp"
+#include "fesctl/stim/crank_angle.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 namespace fesctl::sessions {
 

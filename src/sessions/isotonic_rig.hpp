@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "runtime/cadence_loop.hpp"
-#include "runtime/clock.hpp"
-#include "runtime/stim_pattern_adapter.hpp"
-#include "sessions/isotonic_config.hpp"
-#include "sessions/isotonic_test_record.hpp"
-#include "simulation/simulated_devices.hpp"
-#include "simulation/simulated_world.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/runtime/cadence_loop.hpp"
+#include "fesctl/runtime/clock.hpp"
+#include "fesctl/runtime/stim_pattern_adapter.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_test_record.hpp"
+#include "fesctl/simulation/simulated_devices.hpp"
+#include "fesctl/simulation/simulated_world.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::sessions {
 

@@ -1,4 +1,4 @@
-#include "sessions/isotonic_session.hpp"
+#include "fesctl/sessions/isotonic_session.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,14 +9,14 @@
 
 #include <fmt/format.h>
 
-#include "control/rst.hpp"
-#include "runtime/loop_interfaces.hpp"
-#include "runtime/rst_command.hpp"
-#include "sessions/isotonic_design.hpp"
-#include "sessions/isotonic_evaluation.hpp"
-#include "sessions/isotonic_identification.hpp"
-#include "sessions/isotonic_report.hpp"
-#include "sessions/isotonic_rig.hpp"
+#include "fesctl/control/rst.hpp"
+#include "fesctl/runtime/loop_interfaces.hpp"
+#include "fesctl/runtime/rst_command.hpp"
+#include "fesctl/sessions/isotonic_design.hpp"
+#include "fesctl/sessions/isotonic_evaluation.hpp"
+#include "fesctl/sessions/isotonic_identification.hpp"
+#include "fesctl/sessions/isotonic_report.hpp"
+#include "fesctl/sessions/isotonic_rig.hpp"
 
 namespace fesctl::sessions {
 

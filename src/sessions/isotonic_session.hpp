@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sessions/isotonic_config.hpp"
+#include "fesctl/sessions/isotonic_config.hpp"
 
 namespace fesctl::sessions {
 

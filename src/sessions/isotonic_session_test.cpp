@@ -1,5 +1,5 @@
 // The isotonic session end to end on the virtual subjects, with short tests (ctest runs it).
-#include "sessions/isotonic_session.hpp"
+#include "fesctl/sessions/isotonic_session.hpp"
 
 
 #include <filesystem>

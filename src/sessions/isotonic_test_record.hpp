@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/cadence_loop.hpp"
+#include "fesctl/runtime/cadence_loop.hpp"
 
 namespace fesctl::sessions {
 

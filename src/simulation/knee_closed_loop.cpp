@@ -1,4 +1,4 @@
-#include "simulation/knee_closed_loop.hpp"
+#include "fesctl/simulation/knee_closed_loop.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 #include <span>
 #include <vector>
 
-#include "control/rst.hpp"
-#include "plants/knee_model.hpp"
+#include "fesctl/control/rst.hpp"
+#include "fesctl/plants/knee_model.hpp"
 
 namespace fesctl::simulation {
 

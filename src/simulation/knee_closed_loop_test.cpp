@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "design/design.hpp"
-#include "design/design_spec_toml.hpp"
-#include "ident/arx.hpp"
-#include "ident/dataset.hpp"
-#include "ident/prbs.hpp"
-#include "plants/knee_experiments.hpp"
-#include "simulation/knee_closed_loop.hpp"
+#include "fesctl/design/design.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
+#include "fesctl/ident/arx.hpp"
+#include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/prbs.hpp"
+#include "fesctl/plants/knee_experiments.hpp"
+#include "fesctl/simulation/knee_closed_loop.hpp"
 
 namespace fesctl::simulation {
 namespace {

@@ -1,4 +1,4 @@
-#include "simulation/simulated_devices.hpp"
+#include "fesctl/simulation/simulated_devices.hpp"
 
 #include <algorithm>
 #include <cmath>

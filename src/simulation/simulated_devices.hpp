@@ -8,9 +8,9 @@
 // update(), stop(), read(), set_resistance() allocate nothing and throw nothing.
 #include <cstdint>
 
-#include "devices/ergometer.hpp"
-#include "devices/stimulator.hpp"
-#include "simulation/simulated_world.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/simulation/simulated_world.hpp"
 
 namespace fesctl::simulation {
 

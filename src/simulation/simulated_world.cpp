@@ -1,4 +1,4 @@
-#include "simulation/simulated_world.hpp"
+#include "fesctl/simulation/simulated_world.hpp"
 
 #include <algorithm>
 

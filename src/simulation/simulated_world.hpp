@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <span>
 
-#include "devices/stimulator.hpp"
-#include "plants/virtual_cyclist.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/plants/virtual_cyclist.hpp"
 
 namespace fesctl::simulation {
 

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "simulation/simulated_devices.hpp"
-#include "simulation/simulated_world.hpp"
+#include "fesctl/simulation/simulated_devices.hpp"
+#include "fesctl/simulation/simulated_world.hpp"
 
 namespace fesctl::simulation {
 namespace {

@@ -1,4 +1,4 @@
-#include "stim/channel_limits.hpp"
+#include "fesctl/stim/channel_limits.hpp"
 
 #include <algorithm>
 #include <cmath>

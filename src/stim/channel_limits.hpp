@@ -7,7 +7,7 @@
 // Defaults follow the trike stimulator of Schauer thesis §4.4.2 (currents up to 120 mA) and
 // the pulse-width range of the RehaStim (thesis Table 5.5: 0, 20 ... 500 us); the trike
 // itself allowed up to 800 us (seed 000 §2.1), which a subject file may set.
-#include "devices/stimulator.hpp"
+#include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::stim {
 

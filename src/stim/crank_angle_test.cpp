@@ -1,4 +1,4 @@
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-#include "stim/pattern_file.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {

@@ -18,8 +18,8 @@
 #include <initializer_list>
 #include <string>
 
-#include "stim/stimulation_pattern.hpp"
-#include "config/toml_reader.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
+#include "fesctl/config/toml_reader.hpp"
 
 namespace fesctl::stim {
 

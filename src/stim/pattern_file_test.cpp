@@ -1,8 +1,8 @@
-#include "stim/pattern_file.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 #include <gtest/gtest.h>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {

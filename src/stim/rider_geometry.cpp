@@ -1,11 +1,11 @@
-#include "stim/rider_geometry.hpp"
+#include "fesctl/stim/rider_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {

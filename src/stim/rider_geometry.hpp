@@ -24,8 +24,8 @@
 // Default dimensions: thesis Table 4.2 (subject S2 on trike I).
 #include <array>
 
-#include "stim/crank_angle.hpp"
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/stim/crank_angle.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::stim {
 

@@ -1,10 +1,10 @@
-#include "stim/rider_geometry.hpp"
+#include "fesctl/stim/rider_geometry.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {

@@ -1,11 +1,11 @@
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {

@@ -34,8 +34,8 @@
 #include <string>
 #include <vector>
 
-#include "devices/stimulator.hpp"
-#include "stim/channel_limits.hpp"
+#include "fesctl/devices/stimulator.hpp"
+#include "fesctl/stim/channel_limits.hpp"
 
 namespace fesctl::stim {
 

@@ -1,4 +1,4 @@
-#include "stim/stimulation_pattern.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "stim/crank_angle.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::stim {
 namespace {
