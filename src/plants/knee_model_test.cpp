@@ -54,6 +54,30 @@ TEST(KneeModel, GainRisesAndDampingFallsTowardsLowExtension) {
   EXPECT_NEAR(extended.dominant_poles[0].imag(), 0.0, 1e-9);
 }
 
+// Second method for the poles: the activation is a cascade into the pendulum, so the dominant
+// discrete poles are exp(s Ts) of J s^2 + c s + k with k and c from the model's equations by
+// hand: k = mgl cos(phi) + k_e lambda E - M_max r G'(Theta) / phi_full, c = d_0 + d_e E + M_q / v_max.
+TEST(KneeModel, DominantPolesAreThePendulumsLinearisedByHand) {
+  const KneeParameters p = noiseless();
+  for (double angle : {0.3, 0.5, 0.7}) {
+    const KneeLinearisation lin = linearise_knee(p, angle);
+    const double phi = angle * p.full_extension_rad;
+    const double r = knee_recruitment(p, lin.pulse_width_us);
+    const double x = (angle - p.optimal_angle) / p.moment_angle_width;
+    const double G = std::exp(-x * x);
+    const double dG = -2.0 * x / p.moment_angle_width * G;
+    const double E = std::exp(p.passive_exponent_per_rad * (phi - p.full_extension_rad));
+    const double k = p.gravity_moment_Nm * std::cos(phi) + p.elastic_moment_Nm * p.passive_exponent_per_rad * E -
+                     p.max_moment_Nm * r * dG / p.full_extension_rad;
+    const double c = p.viscous_Nms + p.extension_viscous_Nms * E +
+                     p.max_moment_Nm * r * G / p.max_shortening_velocity_rad_s;
+    const double J = p.inertia_kgm2;
+    const std::complex<double> s = (-c + std::sqrt(std::complex<double>(c * c - 4.0 * J * k))) / (2.0 * J);
+    const std::complex<double> z = std::exp(s * p.Ts_s);
+    EXPECT_LT(std::abs(lin.dominant_poles[0] - z), 1e-5) << "Theta " << angle;
+  }
+}
+
 // Second method for the gain: the DC gain of the Jacobian model equals the slope of the
 // static curve (a central difference of two equilibria), and the static curve solves the
 // moment balance.
