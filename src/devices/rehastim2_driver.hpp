@@ -141,7 +141,7 @@ class Rehastim2Driver {
   std::atomic<bool> quit_{false};
   Clock::time_point opened_at_;
 
-  mutable PiMutex mutex_;
+  mutable base::PiMutex mutex_;
   std::condition_variable_any cv_;
   // --- guarded by mutex_ ---
   sm2::FrameDecoder decoder_;

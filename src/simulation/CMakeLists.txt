@@ -1,5 +1,4 @@
-fesctl_module(NAME simulation DEPS fesctl::plants fesctl::devices fesctl::control fesctl::design)
+# control, design: the closed-loop knee runs (seed 003 §3) step an RST controller.
 # Test-only: the knee tests identify the virtual knee (seed 003 §2.1) before designing.
-if(TARGET fesctl_simulation_tests AND TARGET fesctl::ident)
-  target_link_libraries(fesctl_simulation_tests PRIVATE fesctl::ident)
-endif()
+fesctl_module(NAME simulation DEPS fesctl::plants fesctl::devices fesctl::control fesctl::design
+              TEST_DEPS fesctl::ident)
