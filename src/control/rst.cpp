@@ -44,7 +44,7 @@ bool Rst::load(const design::RstPolynomials& p) noexcept {
   if (!finite(p.R) || !finite(p.S) || !finite(p.T) || !finite(p.A_aw)) return false;
   if (std::abs(p.R[0] - 1.0) > 1e-9 || std::abs(p.A_aw[0] - 1.0) > 1e-9) return false;
   if (std::isnan(p.u_min) || std::isnan(p.u_max) || !(p.u_min < p.u_max)) return false;
-  auto copy = [this](const poly::Polynomial& src, std::vector<double>& dst, std::size_t& n) {
+  auto copy = [](const poly::Polynomial& src, std::vector<double>& dst, std::size_t& n) {
     n = static_cast<std::size_t>(src.size());
     std::fill(dst.begin(), dst.end(), 0.0);
     std::copy(src.coeffs().begin(), src.coeffs().end(), dst.begin());

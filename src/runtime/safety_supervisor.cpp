@@ -93,13 +93,15 @@ void SafetySupervisor::check_sample(const devices::CrankSample& sample, double t
     trip(StopReason::invalid_sample, t_s, sample.cadence_rpm);
     return;
   }
+  // Above the range always trips; below it only once the cadence has been in range (the
+  // crank may start from rest).
   const double v = sample.cadence_rpm;
-  if (v > limits_.max_cadence_rpm) {
+  const bool above = v > limits_.max_cadence_rpm;
+  const bool below = v < limits_.min_cadence_rpm;
+  if (above || (below && cadence_armed_)) {
     trip(StopReason::cadence_out_of_range, t_s, v);
-  } else if (v >= limits_.min_cadence_rpm) {
+  } else if (!below) {
     cadence_armed_ = true;
-  } else if (cadence_armed_) {
-    trip(StopReason::cadence_out_of_range, t_s, v);
   }
 }
 
