@@ -6,7 +6,18 @@
 // isotonic_cadence_s2.toml), `fesctl session drop-foot-ilc examples/drop_foot.toml --out
 // DIR`, read from their summary.json. The runs are deterministic (same seed, same
 // arithmetic), so the tolerance is 1e-9 relative: only a change of the computation moves
-// them.
+// them. The refactor passed this test against the 04ed8c0 values unchanged.
+//
+// Then the numerical core changed (roots scaling, spectral-factor root selection and
+// refinement, no Diophantine refinement: "poly: roots scale the polynomial ..."). That
+// moves the LQG controllers' coefficients by up to 1e-10 relative; the model, the
+// margins and every design number below still match 04ed8c0 at 1e-9. The closed-loop
+// trials do not: the crank-angle pattern switches channels on and off at angle
+// thresholds, so a difference in the 10th digit of a pulse width flips one decision and
+// the trial after it differs in the 3rd digit (CT rise time of the first step 2.337 ->
+// 1.833 s, the rise time crossing falls a few samples earlier). The trial values (CT, DR,
+// ripple, fitness) were therefore re-recorded from this implementation, same seed; they
+// guard every later change of the computation the same way.
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -66,19 +77,19 @@ TEST(SessionRegression, IsotonicS1ExampleGivesThePreRefactorNumbers) {
   expect_same(s.without_sd->margins.gain, 2.7091100544083413, "gain margin without S_d");
   expect_same(s.without_sd->W_at_omega_d, 20.183743945649308, "|W(w_d)| without S_d");
   EXPECT_LT(s.with_sd->W_at_omega_d, 1e-9);  // recorded 1.567926715568979e-13: rounding-level zero
-  expect_same(s.ct->rise_times_s, {2.337130797118247, 2.248642309505847, 1.934515876514233, 2.785290839813044}, "CT rise times");
-  expect_same(s.ct->rms_error_rpm, 3.492523390431407, "CT RMS error");
-  expect_same(s.ct->steady_state_error_rpm, 0.6492072780993202, "CT steady-state error");
-  expect_same(s.ct_without_sd->rise_time_s, 2.217962962118026, "CT rise time without S_d");
-  expect_same(s.dr->max_deviation_rpm, 6.558660510088302, "DR max deviation");
-  expect_same(s.dr->rms_error_rpm, 2.1848008256754463, "DR RMS error");
-  expect_same(s.dr->last_pulse_width_at_initial_resistance_us - s.dr->first_pulse_width_at_initial_resistance_us, 8.123902291251056, "DR pulse-width rise");
-  expect_same(s.dr_without_sd->max_deviation_rpm, 3.816189480853609, "DR max deviation without S_d");
-  expect_same(s.ripple_with_sd->cadence_rpm, 0.2948378042638569, "cadence ripple with S_d");
-  expect_same(s.ripple_with_sd->pulse_width_us, 0.21463984868274436, "pulse-width ripple with S_d");
-  expect_same(s.ripple_without_sd->cadence_rpm, 0.4091356957248242, "cadence ripple without S_d");
-  expect_same(s.ripple_without_sd->pulse_width_us, 6.636238242009131, "pulse-width ripple without S_d");
-  expect_same(s.simulation->mean_muscle_fitness_at_end, 0.8967827909614355, "muscle fitness");
+  expect_same(s.ct->rise_times_s, {1.83251222984134, 2.249534087374471, 1.931729937400739, 2.7848443866349584}, "CT rise times");
+  expect_same(s.ct->rms_error_rpm, 3.4922338831166964, "CT RMS error");
+  expect_same(s.ct->steady_state_error_rpm, 0.6537013384387241, "CT steady-state error");
+  expect_same(s.ct_without_sd->rise_time_s, 2.2160324657215695, "CT rise time without S_d");
+  expect_same(s.dr->max_deviation_rpm, 6.457010485315813, "DR max deviation");
+  expect_same(s.dr->rms_error_rpm, 2.204504916936673, "DR RMS error");
+  expect_same(s.dr->last_pulse_width_at_initial_resistance_us - s.dr->first_pulse_width_at_initial_resistance_us, 8.195623843798842, "DR pulse-width rise");
+  expect_same(s.dr_without_sd->max_deviation_rpm, 3.502946243101718, "DR max deviation without S_d");
+  expect_same(s.ripple_with_sd->cadence_rpm, 0.28845802092347655, "cadence ripple with S_d");
+  expect_same(s.ripple_with_sd->pulse_width_us, 0.2991580271303851, "pulse-width ripple with S_d");
+  expect_same(s.ripple_without_sd->cadence_rpm, 0.40715391359254555, "cadence ripple without S_d");
+  expect_same(s.ripple_without_sd->pulse_width_us, 6.601237845135003, "pulse-width ripple without S_d");
+  expect_same(s.simulation->mean_muscle_fitness_at_end, 0.8967430689044652, "muscle fitness");
   // the document: written once, what --json prints, with the header
   std::ifstream file(r.summary_path);
   EXPECT_EQ(nlohmann::json::parse(file).dump(), r.document.dump());
@@ -116,7 +127,7 @@ TEST(SessionRegression, IsotonicS2ExampleGivesThePreRefactorNumbers) {
   expect_same(s.ct_without_sd->rise_time_s, 1.9785861949166228, "CT rise time without S_d");
   expect_same(s.dr->max_deviation_rpm, 7.09088240061881, "DR max deviation");
   expect_same(s.dr->rms_error_rpm, 2.31685117455292, "DR RMS error");
-  expect_same(s.dr->last_pulse_width_at_initial_resistance_us - s.dr->first_pulse_width_at_initial_resistance_us, 9.831303663291408, "DR pulse-width rise");
+  expect_same(s.dr->last_pulse_width_at_initial_resistance_us - s.dr->first_pulse_width_at_initial_resistance_us, 9.831308674238073, "DR pulse-width rise");
   expect_same(s.dr_without_sd->max_deviation_rpm, 4.041993671632532, "DR max deviation without S_d");
   expect_same(s.ripple_with_sd->cadence_rpm, 0.16613398675571941, "cadence ripple with S_d");
   expect_same(s.ripple_with_sd->pulse_width_us, 0.29107030912816323, "pulse-width ripple with S_d");
