@@ -95,8 +95,13 @@ function(fesctl_module)
     if(ARG_TEST_LABELS)
       set(labels ${ARG_TEST_LABELS})
     endif()
+    # One label word per test, "<kinds>:<module>" (e.g. "unit-threaded:devices"):
+    # gtest_discover_tests' PROPERTIES would split a list of labels into separate words,
+    # and `ctest -L` takes a regular expression, so -L unit, -L threaded and -L devices
+    # all select from it.
+    string(JOIN "-" kinds ${labels})
     include(GoogleTest)
     gtest_discover_tests(${target}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels};${ARG_NAME}")
+                         DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${kinds}:${ARG_NAME}")
   endif()
 endfunction()
