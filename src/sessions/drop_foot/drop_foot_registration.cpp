@@ -49,7 +49,7 @@ SessionOutcome run_drop_foot(const SessionRequest& request, const DropFootOverri
   }
   std::filesystem::create_directories(request.out_dir);
   SessionLog log(request.out_dir + "/session.log", request.progress);
-  const DropFootResult result = run_drop_foot_session(config);
+  const DropFootResult result = run_drop_foot_session(config, request.out_dir + "/loop");
   const DropFootOutputs outputs =
       write_drop_foot_outputs(result, config, request.out_dir, {"drop-foot-ilc", request.command}, request.plots);
 

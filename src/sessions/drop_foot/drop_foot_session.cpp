@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Dense>
+#include <fmt/format.h>
 
 #include "fesctl/ident/arx.hpp"
 #include "fesctl/ident/pem.hpp"
@@ -18,6 +21,10 @@
 #include "fesctl/ilc/lifted_model.hpp"
 #include "fesctl/ilc/q_filter.hpp"
 #include "fesctl/plants/foot_model.hpp"
+#include "fesctl/runtime/signal_recorder.hpp"
+#include "fesctl/sessions/drop_foot/foot_commands.hpp"
+#include "fesctl/sessions/drop_foot/foot_rig.hpp"
+#include "fesctl/sessions/drop_foot/simulated_foot_devices.hpp"
 
 namespace fesctl::sessions {
 
@@ -46,24 +53,18 @@ std::vector<double> trapezoid(const TrapezoidProfile& p, int n, double Ts_s) {
   return u;
 }
 
-struct Recorder {
-  std::vector<double> u, y;
-  double step(plants::VirtualFoot& foot, double value) {
-    const double measured = foot.step(value);
-    u.push_back(value);
-    y.push_back(measured);
-    return measured;
-  }
-};
-
-DropFootIdentified identify(plants::VirtualFoot& foot, const DropFootConfig& c, std::mt19937_64& rng) {
+// The identification profiles (§4), each one run of the loop: 1 s at rest, then per
+// profile a stride (its trapezoid with random steps, then stance). All random numbers are
+// drawn before the runs, in the order the profiles are applied.
+DropFootIdentified identify(SimulatedFootWorld& world, FootRig& rig, const DropFootConfig& c,
+                            std::mt19937_64& rng) {
   const double Ts = c.foot.Ts_s;
   const int n = c.swing.pass_length;
   const auto& id = c.identification;
   std::uniform_real_distribution<double> step(-id.excitation, id.excitation);
   std::uniform_real_distribution<double> jitter(-c.swing.stance_jitter_s, c.swing.stance_jitter_s);
-  Recorder rec;
-  for (int k = 0; k < samples_of(1.0, Ts); ++k) rec.step(foot, 0.0);  // at rest
+  std::vector<std::vector<double>> runs;
+  runs.emplace_back(static_cast<std::size_t>(samples_of(1.0, Ts)), 0.0);  // at rest
   for (int p = 0; p < id.profiles; ++p) {
     const double level =
         id.profiles == 1 ? id.level_min
@@ -79,12 +80,22 @@ DropFootIdentified identify(plants::VirtualFoot& foot, const DropFootConfig& c, 
       double& value = u[static_cast<std::size_t>(i)];
       value = std::clamp(value + (value > 0.0 ? offset : 0.0), 0.0, 1.0);
     }
-    foot.begin_stride();
-    for (double value : u) rec.step(foot, value);
     const int stance = samples_of(c.swing.stance_s + jitter(rng), Ts) + n / 2;
-    for (int k = 0; k < stance; ++k) rec.step(foot, 0.0);
+    u.resize(u.size() + static_cast<std::size_t>(std::max(stance, 0)), 0.0);
+    runs.push_back(std::move(u));
   }
-  const ident::Dataset data(rec.u, rec.y, Ts, {"pulse_width", "normalised"},
+  std::size_t capacity = 0;
+  for (const auto& r : runs) capacity = std::max(capacity, r.size());
+  RecordedSequenceCommand command(capacity, kFootFullScalePulseWidthUs);
+  std::vector<double> all_u, all_y;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (r > 0) world.begin_stride();
+    command.prepare(runs[r]);
+    rig.run_stride(command, command.periods(), nullptr);
+    all_u.insert(all_u.end(), command.applied_u().begin(), command.applied_u().end());
+    all_y.insert(all_y.end(), command.measured().begin(), command.measured().end());
+  }
+  const ident::Dataset data(all_u, all_y, Ts, {"pulse_width", "normalised"},
                             {"pitch", "normalised"});
   DropFootIdentified best;
   double best_loss = std::numeric_limits<double>::infinity();
@@ -114,7 +125,7 @@ DropFootIdentified identify(plants::VirtualFoot& foot, const DropFootConfig& c, 
 
 }  // namespace
 
-DropFootResult run_drop_foot_session(const DropFootConfig& config) {
+DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::string& loop_log_dir) {
   config.validate();
   const DropFootConfig& c = config;
   const double Ts = c.foot.Ts_s;
@@ -122,7 +133,16 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config) {
   std::mt19937_64 rng(c.seed * 7919u + 17u);
   plants::FootParameters foot_parameters = c.foot;
   foot_parameters.seed = static_cast<unsigned>(c.seed);
-  plants::VirtualFoot foot(foot_parameters);
+  SimulatedFootWorld world(foot_parameters);
+  // Identification and every stride are runs of the runtime loop on the foot's stimulator
+  // and pitch sensor; on hardware the same rig gets the real devices.
+  SimulatedFootStimulator stimulator(world);
+  SimulatedFootPitchSensor pitch_sensor(world);
+  FootWorldClock clock(world);
+  FootRigSettings rig_settings;
+  rig_settings.Ts_s = Ts;
+  rig_settings.safety.max_pulse_width_us = kFootFullScalePulseWidthUs;  // u <= 1, as the foot clips
+  FootRig rig(stimulator, pitch_sensor, clock, rig_settings);
 
   DropFootResult result;
   result.full_pass_length = n;
@@ -130,7 +150,7 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config) {
   result.toe_contact_curve = c.geometry.toe_contact_curve(n);
 
   // 1. identification from typical profiles (§4)
-  result.model = identify(foot, c, rng);
+  result.model = identify(world, rig, c, rng);
   const model::TransferFunction G(poly::Polynomial(result.model.num),
                                   poly::Polynomial(result.model.den), result.model.nk, Ts);
 
@@ -186,8 +206,8 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config) {
       Eigen::Map<const Eigen::VectorXd>(first.data(), n), options);
   std::uniform_real_distribution<double> jitter(-c.swing.stance_jitter_s, c.swing.stance_jitter_s);
   const int phi = d.phase_lead;
-  std::vector<double> measured;
-  measured.reserve(static_cast<std::size_t>(n));
+  IlcStrideCommand command(result.toe_contact_curve, kFootFullScalePulseWidthUs);
+  if (!loop_log_dir.empty()) std::filesystem::create_directories(loop_log_dir);
   for (int j = 1; j <= c.strides; ++j) {
     DropFootStride s;
     s.stride = j;
@@ -196,36 +216,34 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config) {
     // u_j(i + 1) = u(i + 1 - phi). The window ends phi samples before the swing does; the
     // last value is held until heel strike, since the real delay may be shorter than phi.
     const auto profile_at = [&](int i) { return i < n ? u(i) : u(n - 1); };
-    foot.begin_stride();
+    world.begin_stride();
     const int stance = std::max(samples_of(c.swing.stance_s + jitter(rng), Ts), phi);
-    for (int k = 0; k < stance - phi; ++k) foot.step(0.0);
-    plants::VirtualFoot mpl_foot = foot;  // same state and noise: the uncut swing
-    for (int i = 0; i < phi; ++i) {
-      foot.step(profile_at(i));
-      mpl_foot.step(profile_at(i));
+    command.prepare(s.profile, stance, phi);
+    std::unique_ptr<runtime::SignalRecorder> recorder;
+    if (!loop_log_dir.empty()) {
+      runtime::RecorderOptions ro;
+      ro.csv_path = fmt::format("{}/stride_{:02d}.csv", loop_log_dir, j);
+      ro.capacity_rows = static_cast<std::size_t>(command.periods() + 1);
+      recorder = std::make_unique<runtime::SignalRecorder>(runtime::CadenceLoop::channel_names(1), ro);
     }
-    measured.clear();
-    bool touched = false;
-    for (int k = 1; k <= n; ++k) {
-      const int i = phi + k - 1;
-      s.angle_mpl.push_back(mpl_foot.step(profile_at(i)));
-      if (touched) {
-        foot.step(0.0);  // foot on the ground: stimulation off
-        continue;
-      }
-      const double y = foot.step(profile_at(i));
-      measured.push_back(y);
-      if (y < result.toe_contact_curve[static_cast<std::size_t>(k - 1)]) touched = true;
-    }
+    rig.run_stride(command, command.periods(), recorder.get());
+    if (recorder) recorder->close();
+    const std::span<const double> measured = command.measured();
+    // Simulation only: the same stride replayed without the abort (same state and noise)
+    // gives the maximum-pass-length error.
+    plants::VirtualFoot mpl_foot = world.stride_start();
+    for (int k = 0; k < stance - phi; ++k) mpl_foot.step(0.0);
+    for (int i = 0; i < phi; ++i) mpl_foot.step(profile_at(i));
+    for (int k = 1; k <= n; ++k) s.angle_mpl.push_back(mpl_foot.step(profile_at(phi + k - 1)));
     s.pass_length = static_cast<int>(measured.size());
-    s.angle_measured = measured;
+    s.angle_measured.assign(measured.begin(), measured.end());
     for (int k = 0; k < n; ++k) {
       const double e = result.reference[static_cast<std::size_t>(k)] - s.angle_mpl[static_cast<std::size_t>(k)];
       s.error_l1_mpl += std::abs(e);
     }
-    learner.learn(measured);
+    learner.learn(s.angle_measured);
     s.error_l1_measured = learner.last_error_l1();
-    s.fatigue = foot.fatigue();
+    s.fatigue = world.foot().fatigue();
     result.strides.push_back(std::move(s));
   }
   return result;

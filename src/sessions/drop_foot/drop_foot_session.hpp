@@ -7,7 +7,7 @@
 //  2. design: lifted P (3) with phase lead = relative degree, the learning matrix
 //     (L_diag(lambda), L_inv(l1, l2) designed by min gamma, or P^-1) and the zero-phase
 //     Butterworth Q, with gamma (5) of the design reported;
-//  3. learning: strides of stance (no stimulation, except the phase-lead samples of the
+//  3. learning, each stride one run of the runtime loop (foot_rig.hpp): strides of stance (no stimulation, except the phase-lead samples of the
 //     profile just before toe-off) and swing phase of at most n_bar samples; the swing
 //     ends at the first sample below the toe-contact curve c(k) (§3), and the learner gets
 //     the n_j samples measured up to there (1). The profile window u(1-phi)..u(n_bar-phi)
@@ -66,9 +66,12 @@ struct DropFootResult {
   int first_full_stride() const;
 };
 
-/// Runs the whole session (no files written). Throws std::invalid_argument on a bad
-/// configuration and std::runtime_error when identification or design fails.
-DropFootResult run_drop_foot_session(const DropFootConfig& config);
+/// Runs the whole session. Every stride runs through the runtime loop (foot_rig.hpp);
+/// when loop_log_dir is not empty its ticks are journalled to
+/// <loop_log_dir>/stride_NN.csv, otherwise no files are written. Throws
+/// std::invalid_argument on a bad configuration and std::runtime_error when
+/// identification or design fails or the supervisor stops a stride.
+DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::string& loop_log_dir = "");
 
 struct DropFootOutputs {
   nlohmann::json document;           ///< what DIR/summary.json holds

@@ -1,0 +1,48 @@
+#include "fesctl/sessions/drop_foot/simulated_foot_devices.hpp"
+
+#include <cmath>
+
+namespace fesctl::sessions {
+
+SimulatedFootWorld::SimulatedFootWorld(const plants::FootParameters& parameters)
+    : foot_(parameters), Ts_s_(parameters.Ts_s) {}
+
+void SimulatedFootWorld::begin_stride() {
+  foot_.begin_stride();
+  stride_start_ = foot_;
+}
+
+void SimulatedFootWorld::advance_to(double t_s) noexcept {
+  const long target = std::lround(t_s / Ts_s_);
+  while (steps_ < target) {
+    measured_ = foot_.step(pulse_width_us_ / kFootFullScalePulseWidthUs);
+    ++steps_;
+  }
+}
+
+void SimulatedFootStimulator::start(const devices::ChannelListConfig&) {
+  status_ = {};
+  status_.running = true;
+  world_.set_pulse_width_us(0.0);
+}
+
+void SimulatedFootStimulator::update(std::span<const devices::ChannelPulse> pulses) noexcept {
+  world_.set_pulse_width_us(pulses.empty() ? 0.0 : pulses[0].pulse_width_us);
+  ++status_.updates_sent;
+}
+
+void SimulatedFootStimulator::stop() noexcept {
+  world_.set_pulse_width_us(0.0);
+  status_.running = false;
+}
+
+devices::CrankSample SimulatedFootPitchSensor::read() noexcept {
+  devices::CrankSample s;
+  s.t_s = world_.time_s();
+  s.angle_rad = world_.last_measurement();
+  s.valid = true;
+  s.sequence = static_cast<std::uint32_t>(world_.steps());
+  return s;
+}
+
+}  // namespace fesctl::sessions
