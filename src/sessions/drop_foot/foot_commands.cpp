@@ -1,6 +1,7 @@
 #include "fesctl/sessions/drop_foot/foot_commands.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 namespace fesctl::sessions {
 
