@@ -4,9 +4,17 @@
 // name). Defaults are the seed's: 50 Hz, swing phases of at most 0.8 s (40 samples),
 // diagonal learning matrix with lambda = 0.6 and phase lead = relative degree (Bild 7),
 // zero-phase 2nd-order Butterworth Q at 5 Hz (§4), model structure of (7).
+//
+// The keys are declared once, in the Serialize members below (config/option.hpp): unit,
+// bounds and description drive the reader, the bounds check of a config built in code,
+// the TOML and JSON writers (the "config" echoed in summary.json) and the key table of
+// docs/sessions.md. validate() adds the checks that relate several keys.
 #include <cstdint>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
+#include "fesctl/config/option.hpp"
 #include "fesctl/plants/foot_model.hpp"
 #include "fesctl/plants/foot_swing_geometry.hpp"
 
@@ -16,6 +24,15 @@ struct DropFootSwing {
   int pass_length = 40;          ///< n_bar: 0.8 s at 50 Hz (§3)
   double stance_s = 0.7;         ///< unstimulated stance between swing phases
   double stance_jitter_s = 0.06; ///< uniform +- jitter of the stance duration
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(pass_length).at_least(2).at_most(500).in_unit("samples")
+                 .doc("n_bar: longest swing phase (40 = 0.8 s at 50 Hz, §3)"));
+    a->Visit(FESCTL_NVP(stance_s).at_least(0).in_unit("s").doc("unstimulated stance between swing phases"));
+    a->Visit(FESCTL_NVP(stance_jitter_s).at_least(0).in_unit("s")
+                 .doc("uniform +- jitter of the stance duration, at most stance_s"));
+  }
 };
 
 /// Trapezoid first profile (§3): ramps up over rise_s from the start of the profile
@@ -25,6 +42,13 @@ struct TrapezoidProfile {
   double level = 0.2;
   double rise_s = 0.2;
   double fall_s = 0.0;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(level).at_least(0).at_most(1).doc("held normalised pulse width of the trapezoid (§3)"));
+    a->Visit(FESCTL_NVP(rise_s).at_least(0).in_unit("s").doc("ramp up from the start of the profile window"));
+    a->Visit(FESCTL_NVP(fall_s).at_least(0).in_unit("s").doc("ramp down at the end of the window"));
+  }
 };
 
 struct DropFootIdentification {
@@ -38,6 +62,19 @@ struct DropFootIdentification {
   int nb = 1;                ///< ... with b_0, b_1 ...
   int nk_min = 6;            ///< ... and a delay searched in [nk_min, nk_max]
   int nk_max = 14;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(profiles).at_least(1).at_most(1000).doc("typical stimulation profiles recorded before learning (§4)"));
+    a->Visit(FESCTL_NVP(level_min).at_least(0).at_most(1).doc("lowest trapezoid level of the profiles"));
+    a->Visit(FESCTL_NVP(level_max).at_least(0).at_most(1).doc("highest trapezoid level, at least level_min"));
+    a->Visit(FESCTL_NVP(excitation).at_least(0).at_most(0.5).doc("+- random steps on top (held 3 samples)"));
+    a->Visit(FESCTL_NVP(method).doc("\"oe\" (output error, suits the lifted model P) or \"arx\" (least squares)"));
+    a->Visit(FESCTL_NVP(na).at_least(1).at_most(5).doc("denominator order of (7)"));
+    a->Visit(FESCTL_NVP(nb).at_least(0).at_most(5).doc("numerator order of (7): b_0 .. b_nb"));
+    a->Visit(FESCTL_NVP(nk_min).at_least(0).at_most(40).in_unit("samples").doc("smallest delay searched"));
+    a->Visit(FESCTL_NVP(nk_max).at_least(0).at_most(40).in_unit("samples").doc("largest delay searched, at least nk_min"));
+  }
 };
 
 struct DropFootLearning {
@@ -53,6 +90,21 @@ struct DropFootLearning {
   /// Toeplitz Q of §4, whose edge rows shrink the profile ends by ~40 % every pass.
   std::string q_edge = "row_normalised";
   double high_angle_weight = 1.0;             ///< §6 asymmetric law; 1 = linear law (1)
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(learning_matrix).doc("\"diagonal\", \"inversion\" or \"model_inverse\""));
+    a->Visit(FESCTL_NVP(lambda).at_least(0).at_most(10).doc("L_diag gain (Bild 7: 0.6); --lambda overrides"));
+    a->Visit(FESCTL_NVP(l1).doc("L_inv(l1, l2); both 0: designed by min gamma"));
+    a->Visit(FESCTL_NVP(l2).doc("see l1"));
+    a->Visit(FESCTL_NVP(phase_lead).at_least(-1).at_most(40).in_unit("samples")
+                 .doc("-1: the relative degree of the identified model"));
+    a->Visit(FESCTL_NVP(q_filter).doc("\"butterworth\" (zero-phase, §4) or \"identity\""));
+    a->Visit(FESCTL_NVP(q_order).at_least(1).at_most(12).doc("Butterworth order"));
+    a->Visit(FESCTL_NVP(q_cutoff_hz).above(0).in_unit("Hz").doc("Q cut-off, below the Nyquist frequency"));
+    a->Visit(FESCTL_NVP(q_edge).doc("\"row_normalised\" (unit DC gain in every row) or \"truncated\" (plain Toeplitz Q of §4)"));
+    a->Visit(FESCTL_NVP(high_angle_weight).at_least(0).at_most(1).doc("§6 asymmetric law; 1 = linear law (1)"));
+  }
 };
 
 struct DropFootConfig {
@@ -65,11 +117,75 @@ struct DropFootConfig {
   DropFootIdentification identification;
   DropFootLearning learning;
   TrapezoidProfile first_profile;
-  /// Throws std::invalid_argument naming the key and value.
+  /// The declared bounds (Serialize), then the checks relating several keys; throws
+  /// std::invalid_argument naming the key and value.
   void validate() const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(seed).doc("seeds the virtual foot's noise and the excitation; same seed, same numbers"));
+    a->Visit(FESCTL_NVP(strides).at_least(1).at_most(10000).doc("strides walked; --strides overrides"));
+    a->Visit(FESCTL_NVP(swing).doc("swing and stance phases"));
+    a->Visit(FESCTL_NVP(learning).doc("learning law (1), L and Q (§4, §6)"));
+    a->Visit(FESCTL_NVP(first_profile).doc("trapezoid first profile (§3)"));
+    a->Visit(FESCTL_NVP(identification).doc("typical profiles recorded before learning and the model (7)"));
+    a->Table("reference", "natural swing-phase foot angle (normalised)", [&](auto& t) {
+      using config::option;
+      t.Visit(option("start", &reference.start).doc("angle at toe-off"));
+      t.Visit(option("peak", &reference.peak).doc("highest angle"));
+      t.Visit(option("end", &reference.end).doc("angle at heel strike"));
+      t.Visit(option("rise_fraction", &reference.rise_fraction).above(0).at_most(1)
+                  .doc("part of the swing spent rising to the peak"));
+    });
+    a->Table("geometry", "toe-contact curve c(k) from ankle height and foot length", [&](auto& t) {
+      using config::option;
+      t.Visit(option("foot_length_m", &geometry.foot_length_m).above(0).in_unit("m").doc("ankle to toe"));
+      t.Visit(option("ankle_height_start_m", &geometry.ankle_height_start_m).at_least(0).in_unit("m").doc("at toe-off"));
+      t.Visit(option("ankle_height_end_m", &geometry.ankle_height_end_m).at_least(0).in_unit("m").doc("at heel strike"));
+      t.Visit(option("ankle_height_bump_m", &geometry.ankle_height_bump_m).at_least(0).in_unit("m")
+                  .doc("clearance bump mid-swing"));
+      t.Visit(option("pitch_min_deg", &geometry.pitch_min_deg).in_unit("deg").doc("foot pitch of normalised angle 0"));
+      t.Visit(option("pitch_max_deg", &geometry.pitch_max_deg).in_unit("deg")
+                  .doc("foot pitch of normalised angle 1, above pitch_min_deg"));
+    });
+    a->Table("foot", "virtual foot (plants/foot_model.hpp)", [&](auto& t) {
+      using config::option;
+      t.Visit(option("substeps", &foot.substeps).at_least(1).at_most(1000)
+                  .doc("integration steps per sample; enough to resolve the ankle and activation dynamics"));
+      t.Visit(option("recruitment_threshold", &foot.recruitment_threshold).at_least(0).below(1)
+                  .doc("normalised pulse width where recruitment starts"));
+      t.Visit(option("recruitment_saturation", &foot.recruitment_saturation)
+                  .doc("normalised pulse width of full recruitment, above the threshold"));
+      t.Visit(option("recruitment_sigmoid", &foot.recruitment_sigmoid).at_least(0).at_most(1)
+                  .doc("0: linear ramp, 1: S-shaped (smoothstep)"));
+      t.Visit(option("activation_delay_samples", &foot.activation_delay_samples).at_least(0).at_most(100)
+                  .in_unit("samples").doc("dead time of the activation"));
+      t.Visit(option("activation_time_constant_s", &foot.activation_time_constant_s).above(0).in_unit("s")
+                  .doc("first-order activation"));
+      t.Visit(option("muscle_gain", &foot.muscle_gain).above(0).doc("static normalised angle per unit activation"));
+      t.Visit(option("creep_ratio", &foot.creep_ratio).at_least(0).doc("kappa"));
+      t.Visit(option("creep_time_constant_s", &foot.creep_time_constant_s).above(0).in_unit("s").doc("tau_creep"));
+      t.Visit(option("ankle_natural_frequency_hz", &foot.ankle_natural_frequency_hz).above(0).in_unit("Hz")
+                  .doc("ankle dynamics"));
+      t.Visit(option("ankle_damping_ratio", &foot.ankle_damping_ratio).above(0).doc("ankle dynamics"));
+      t.Visit(option("fatigue_time_constant_s", &foot.fatigue_time_constant_s).above(0).in_unit("s")
+                  .doc("fatigue while stimulated"));
+      t.Visit(option("recovery_time_constant_s", &foot.recovery_time_constant_s).above(0).in_unit("s")
+                  .doc("recovery while not"));
+      t.Visit(option("sensor_noise_std", &foot.sensor_noise_std).at_least(0).doc("normalised angle"));
+      t.Visit(option("stride_gain_std", &foot.stride_gain_std).at_least(0).below(0.5).doc("relative, per stride"));
+      t.Visit(option("stride_offset_std", &foot.stride_offset_std).at_least(0).doc("normalised angle, per stride"));
+    });
+  }
 };
 
 DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::string& source_name);
 DropFootConfig load_drop_foot_config(const std::string& path);
+/// TOML text that parse_drop_foot_config() reads back into the same configuration.
+std::string format_drop_foot_config(const DropFootConfig& config);
+/// The same keys as a JSON object: the effective configuration echoed in summary.json.
+nlohmann::json drop_foot_config_to_json(const DropFootConfig& config);
+/// Markdown table of every key of a drop-foot session file (docs/sessions.md).
+std::string drop_foot_config_keys_markdown();
 
 }  // namespace fesctl::sessions

@@ -24,6 +24,7 @@ nlohmann::json summary_json(const DropFootResult& r, const DropFootConfig& c, co
   j["Ts_s"] = c.foot.Ts_s;
   j["seed"] = c.seed;
   j["first_profile_level"] = c.first_profile.level;
+  j["config"] = drop_foot_config_to_json(c);  // the effective configuration, after command-line overrides
   j["first_full_stride"] = r.first_full_stride();
   j["model"] = {{"num", r.model.num}, {"den", r.model.den}, {"nk", r.model.nk},
                 {"fit_percent", r.model.fit_percent}, {"samples", r.model.samples}};

@@ -1,6 +1,16 @@
 #include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/config/toml_reader.hpp"
+#include "fesctl/sessions/common/file_echo_test_support.hpp"
 
 namespace fesctl::sessions {
 namespace {
@@ -124,6 +134,79 @@ TEST(IsotonicConfig, TheShippedExampleIsValid) {
   EXPECT_EQ(c.subject, "S1");
   EXPECT_EQ(load_isotonic_config("examples/isotonic_cadence_s2.toml").subject, "S2");
   EXPECT_THROW(load_isotonic_config("examples/does_not_exist.toml"), std::invalid_argument);
+}
+
+std::vector<std::string> example_files(const std::string& prefix) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator("examples")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && e.path().extension() == ".toml") out.push_back(e.path().string());
+  }
+  return out;
+}
+
+// format -> parse -> format is a fixed point, the echo equals the one of the file read, and
+// every value written in the file appears unchanged in the echo (walked with toml++).
+TEST(IsotonicConfig, ExamplesRoundTripThroughTheWriterAndTheEcho) {
+  const std::vector<std::string> files = example_files("isotonic_cadence");
+  ASSERT_GE(files.size(), 2u);  // isotonic_cadence.toml, isotonic_cadence_s2.toml
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    const IsotonicConfig c = load_isotonic_config(path);
+    const std::string text = format_isotonic_config(c);
+    const IsotonicConfig back = parse_isotonic_config(text, "written.toml");
+    EXPECT_EQ(format_isotonic_config(back), text);
+    EXPECT_EQ(isotonic_config_to_json(back), isotonic_config_to_json(c));
+    EXPECT_EQ(back.ct.reference_rpm.steps().size(), c.ct.reference_rpm.steps().size());
+    EXPECT_EQ(back.dr.resistance.value_at(1e9), c.dr.resistance.value_at(1e9));
+    testing::expect_file_values_echoed(config::parse_toml_file(path), isotonic_config_to_json(c), "");
+  }
+}
+
+TEST(IsotonicConfig, EchoLeavesAnAbsentNominalResistanceOut) {
+  IsotonicConfig c = parse_isotonic_config("subject = \"S1\"\n", "t.toml");
+  EXPECT_FALSE(isotonic_config_to_json(c).contains("nominal_resistance"));
+  c = parse_isotonic_config("subject = \"S1\"\nnominal_resistance = 2.5\n", "t.toml");
+  ASSERT_TRUE(c.nominal_resistance.has_value());
+  EXPECT_DOUBLE_EQ(*c.nominal_resistance, 2.5);
+  EXPECT_EQ(isotonic_config_to_json(c).at("nominal_resistance"), 2.5);
+  EXPECT_EQ(parse_isotonic_config(format_isotonic_config(c), "w.toml").nominal_resistance.value_or(0.0), 2.5);
+}
+
+// The messages name file, line, full key, value and the violated bound (config/option.hpp).
+TEST(IsotonicConfig, BoundViolationsNameKeyAndBound) {
+  const std::string s = "subject = \"S1\"\n";
+  EXPECT_EQ(error_of(s + "[prbs]\nregister_bits = 17\n"),
+            "test.toml:3: prbs.register_bits = 17: above the largest allowed value 16 (allowed [3, 16])");
+  EXPECT_EQ(error_of(s + "[identification]\nmax_delay = 0\n"),
+            "test.toml:3: identification.max_delay = 0: below the smallest allowed value 1 (allowed [1, 40])");
+  EXPECT_EQ(error_of(s + "[design]\nmin_phase_margin_deg = 90\n"),
+            "test.toml:3: design.min_phase_margin_deg = 90: must be less than 90 (allowed [0, 90))");
+  EXPECT_EQ(error_of(s + "[stimulation]\nlatency_ms = 501\n"),
+            "test.toml:3: stimulation.latency_ms = 501: above the largest allowed value 500 (allowed [0, 500])");
+  EXPECT_EQ(error_of(s + "[safety]\nmax_current_mA = 151\n"),
+            "test.toml:3: safety.max_current_mA = 151: above the largest allowed value 150 (allowed (0, 150])");
+  EXPECT_EQ(error_of(s + "[[stimulation.channel]]\nmuscle=\"a\"\nstart_deg=10\nstop_deg=360\ncurrent_mA=30\n"),
+            "test.toml:5: stimulation.channel[0].stop_deg = 360: must be less than 360 (allowed [0, 360))");
+  EXPECT_EQ(error_of(s + "[dr]\ninitial_resistance = -1\n"),
+            "test.toml:3: dr.initial_resistance = -1: below the smallest allowed value 0 (allowed [0, 1000000])");
+  // the same declared bounds check a configuration built in code (no file, no line)
+  IsotonicConfig c;
+  c.subject = "S1";
+  c.design.rho = 0.0;
+  try {
+    c.validate();
+    ADD_FAILURE() << "rho = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "design.rho = 0: must be greater than 0 (allowed > 0)");
+  }
+}
+
+TEST(IsotonicConfig, TheKeyTableOfTheDocsIsGenerated) {
+  const std::string table = isotonic_config_keys_markdown();
+  EXPECT_NE(table.find("| `ct.steps` |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `stimulation.channel[].current_mA` |"), std::string::npos) << table;
+  EXPECT_EQ(config::check_generated_docs("docs/sessions.md", "isotonic-session-keys", table), "");
 }
 
 }  // namespace

@@ -190,6 +190,7 @@ json IsotonicSummary::to_json() const {
   j["link_latency_s"] = link_latency_s;
   j["seed"] = seed;
   j["Ts_s"] = Ts_s;
+  j["config"] = isotonic_config_to_json(config);
   j["prbs"] = prbs.to_json();
   if (model) j["model"] = model->to_json();
   if (with_sd) {
@@ -260,6 +261,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   summary.link_latency_s = rig.link_latency_s();
   summary.seed = config.seed;
   summary.Ts_s = Ts;
+  summary.config = config;
   const auto finish = [&] {
     result.prbs_stop_reason = summary.prbs.stop_reason;
     result.design_accepted = summary.design_accepted;

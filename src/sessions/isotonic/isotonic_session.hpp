@@ -63,6 +63,7 @@ struct IsotonicSummary {
   double link_latency_s = 0.0;
   std::uint64_t seed = 0;
   double Ts_s = 0.0;
+  IsotonicConfig config;  ///< the effective configuration, echoed as "config"
   TrialOutcome prbs;
   std::optional<IdentificationResult> model;
   std::optional<CadenceController> with_sd, without_sd;
