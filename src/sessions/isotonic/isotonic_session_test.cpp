@@ -150,6 +150,10 @@ TEST(IsotonicSession, RefusedDesignRunsNoClosedLoopTest) {
   EXPECT_FALSE(r.document.contains("ct"));
   EXPECT_NE(r.document["controller"]["with_sd"]["refusal"].get<std::string>().find("phase margin"), std::string::npos);
   EXPECT_TRUE(fs::exists(r.report_path));
+  // the configuration in effect is echoed, with the keys of the session file
+  EXPECT_EQ(r.document["config"], isotonic_config_to_json(c));
+  EXPECT_EQ(r.document["config"]["design"]["min_phase_margin_deg"], 89.0);
+  EXPECT_EQ(r.document["config"]["subject"], "S1");
 }
 
 }  // namespace
