@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/config/toml_reader.hpp"
 #include "fesctl/config/toml_write_archive.hpp"
 
 namespace fesctl::config {

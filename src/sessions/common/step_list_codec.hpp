@@ -8,10 +8,11 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "fesctl/config/option.hpp"
-#include "fesctl/config/toml_reader.hpp"
 #include "fesctl/runtime/step_schedule.hpp"
 
 namespace fesctl::config {
+
+class TomlReader;
 
 template <>
 struct ValueCodec<std::vector<runtime::Step>> {
