@@ -10,6 +10,7 @@
 #include "fesctl/estimation/passive_torque_table.hpp"
 #include "fesctl/estimation/sector_disk.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/stim/pulse.hpp"
 #include "fesctl/plants/motorised_ergometer.hpp"
 #include "fesctl/stim/stimulation_pattern.hpp"
 
@@ -61,14 +62,14 @@ struct Rig {
 
   /// One filter step; pulse_width_us = 0: no stimulation.
   void step(double pulse_width_us) {
-    std::array<devices::ChannelPulse, devices::kMaxStimChannels> pulses{};
+    std::array<stim::ChannelPulse, stim::kMaxStimChannels> pulses{};
     const bool decide = step_index % kStepsPerDecision == 0;
     if (decide && pulse_width_us > 0.0) {
       const plants::VirtualCyclist* r = ergometer.rider();
       pattern.decide(r->true_crank_angle_rad(), r->true_cadence_rpm(), pulse_width_us, pulses);
     }
-    ergometer.advance(kEkfStep_s, decide && pulse_width_us > 0.0 ? std::span<const devices::ChannelPulse>(pulses)
-                                                                 : std::span<const devices::ChannelPulse>{});
+    ergometer.advance(kEkfStep_s, decide && pulse_width_us > 0.0 ? std::span<const stim::ChannelPulse>(pulses)
+                                                                 : std::span<const stim::ChannelPulse>{});
     ++step_index;
     estimation::CrankMeasurement y;
     const plants::ErgometerSerialSample& s = ergometer.last_serial_sample();
