@@ -10,6 +10,7 @@
 #include "fesctl/estimation/passive_torque_table.hpp"
 #include "fesctl/estimation/sector_disk.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/stim/pulse.hpp"
 #include "fesctl/plants/motorised_ergometer.hpp"
 #include "fesctl/stim/stimulation_pattern.hpp"
 
