@@ -51,7 +51,7 @@ void count_one() noexcept {
   own_slot().count.fetch_add(1, std::memory_order_relaxed);
 }
 
-bool valid_alignment(std::size_t alignment) noexcept {
+[[maybe_unused]] bool valid_alignment(std::size_t alignment) noexcept {  // unused under ASan/TSan
   return alignment != 0 && (alignment & (alignment - 1)) == 0;
 }
 
