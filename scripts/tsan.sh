@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # scripts/tsan.sh: ThreadSanitizer build of the test programs whose CTest cases carry the
 # label "threaded" (devices, runtime, emulator; scripts/threaded-test-targets.sh reads them
-# from the Release build in build/), then those tests. Not yet part of .ci/run: its findings
-# on the drivers and emulators have not been triaged.
+# from the Release build in build/), then those tests. .ci/run calls it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR=true

@@ -71,21 +71,22 @@ PtyLink::~PtyLink() {
 }
 
 void PtyLink::close_master() noexcept {
-  if (master_ >= 0) ::close(master_);
-  master_ = -1;
+  const int master = master_.exchange(-1);
+  if (master >= 0) ::close(master);
   // Drop our own slave handle too, so that the client sees the hang-up.
-  if (slave_keepalive_ >= 0) ::close(slave_keepalive_);
-  slave_keepalive_ = -1;
+  const int slave = slave_keepalive_.exchange(-1);
+  if (slave >= 0) ::close(slave);
 }
 
 long PtyLink::read_some(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) noexcept {
-  if (master_ < 0) return -1;
-  pollfd p{master_, POLLIN, 0};
+  const int master = master_.load();
+  if (master < 0) return -1;
+  pollfd p{master, POLLIN, 0};
   const int ms = static_cast<int>((timeout.count() + 999) / 1000);
   const int r = ::poll(&p, 1, ms < 0 ? 0 : ms);
   if (r <= 0) return 0;
   if ((p.revents & POLLIN) != 0) {
-    const ssize_t n = ::read(master_, buffer.data(), buffer.size());
+    const ssize_t n = ::read(master, buffer.data(), buffer.size());
     if (n > 0) return static_cast<long>(n);
     return 0;
   }
@@ -97,15 +98,16 @@ long PtyLink::read_some(std::span<std::uint8_t> buffer, std::chrono::microsecond
 }
 
 bool PtyLink::write_all(std::span<const std::uint8_t> bytes) noexcept {
-  if (master_ < 0) return false;
+  const int master = master_.load();
+  if (master < 0) return false;
   std::size_t done = 0;
   int stalls = 0;
   while (done < bytes.size()) {
-    const ssize_t w = ::write(master_, bytes.data() + done, bytes.size() - done);
+    const ssize_t w = ::write(master, bytes.data() + done, bytes.size() - done);
     if (w > 0) {
       done += static_cast<std::size_t>(w);
     } else if (w < 0 && (errno == EAGAIN || errno == EINTR) && ++stalls < 5) {
-      pollfd p{master_, POLLOUT, 0};
+      pollfd p{master, POLLOUT, 0};
       ::poll(&p, 1, 1);
     } else {
       return true;  // the client is not reading: the bytes are lost, as on a real line

@@ -4,6 +4,7 @@
 // constructor as if it were /dev/ttyUSB0. The emulator keeps its own handle on the slave
 // so that the master does not see a hang-up while no client is connected; close_master()
 // pulls the cable (the client's reads fail with EIO).
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -33,8 +34,10 @@ class PtyLink {
   bool closed() const noexcept { return master_ < 0; }
 
  private:
-  int master_ = -1;
-  int slave_keepalive_ = -1;
+  // Atomic: a test pulls the link (close_master) while the emulator's thread reads and
+  // writes through it.
+  std::atomic<int> master_{-1};
+  std::atomic<int> slave_keepalive_{-1};
   std::string slave_path_;
   std::string link_path_;
 };
