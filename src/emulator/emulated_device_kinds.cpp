@@ -48,23 +48,33 @@ std::shared_ptr<Rehastim2Emulator> start_rehastim2(std::shared_ptr<CrankModel> c
   return std::make_shared<Rehastim2Emulator>("", Rehastim2Device{o}, epoch);
 }
 
-}  // namespace
-
-devices::DeviceKindInfo emulated_rehastim2_kind() {
+/// What both emulated kinds share: no port, a stimulator and a crank, the rider options.
+devices::DeviceKindInfo emulated_kind(std::string name, std::string summary, std::string example,
+                                      std::string own_crank_note) {
   devices::DeviceKindInfo k;
-  k.name = "emulated-rehastim2";
-  k.summary = "RehaStim2 + MOTOmed emulator on a pty, opened by the rehastim2 driver";
-  k.example = "emulated-rehastim2,rider=S1";
+  k.name = std::move(name);
+  k.summary = std::move(summary);
+  k.example = std::move(example);
   k.takes_port = false;
   k.brings_stimulator = true;
   k.brings_crank = true;
-  k.own_crank_note = "brings its own MOTOmed on the same link";
+  k.own_crank_note = std::move(own_crank_note);
   k.options = rider_options();
   k.validate = [](const devices::DevicePart& p) {
     validate_seed(p);
     (void)crank_of(p);
   };
   k.describe = describe_rider;
+  return k;
+}
+
+}  // namespace
+
+devices::DeviceKindInfo emulated_rehastim2_kind() {
+  devices::DeviceKindInfo k =
+      emulated_kind("emulated-rehastim2",
+                    "RehaStim2 + MOTOmed emulator on a pty, opened by the rehastim2 driver",
+                    "emulated-rehastim2,rider=S1", "brings its own MOTOmed on the same link");
   k.open = [](const devices::DevicePart& p, devices::HardwareDevices& out) {
     const auto emu = start_rehastim2(std::shared_ptr<CrankModel>(crank_of(p)), std::chrono::steady_clock::now());
     const auto driver = std::make_shared<devices::Rehastim2Driver>(emu->port());
@@ -82,20 +92,10 @@ devices::DeviceKindInfo emulated_rehastim2_kind() {
 }
 
 devices::DeviceKindInfo emulated_rehastim1_kind() {
-  devices::DeviceKindInfo k;
-  k.name = "emulated-rehastim1";
-  k.summary = "RehaStim emulator + a RehaStim2/MOTOmed emulator sharing its crank, opened as rehastim1:A+motomed:B";
-  k.example = "emulated-rehastim1,rider=S2,seed=3";
-  k.takes_port = false;
-  k.brings_stimulator = true;
-  k.brings_crank = true;
-  k.own_crank_note = "brings its own MOTOmed link";
-  k.options = rider_options();
-  k.validate = [](const devices::DevicePart& p) {
-    validate_seed(p);
-    (void)crank_of(p);
-  };
-  k.describe = describe_rider;
+  devices::DeviceKindInfo k =
+      emulated_kind("emulated-rehastim1",
+                    "RehaStim emulator + a RehaStim2/MOTOmed emulator sharing its crank, opened as rehastim1:A+motomed:B",
+                    "emulated-rehastim1,rider=S2,seed=3", "brings its own MOTOmed link");
   k.open = [](const devices::DevicePart& p, devices::HardwareDevices& out) {
     const auto crank = std::make_shared<SharedCrankModel>(crank_of(p));
     const auto epoch = std::chrono::steady_clock::now();
