@@ -71,10 +71,9 @@ devices::DeviceKindInfo emulated_kind(std::string name, std::string summary, std
 }  // namespace
 
 devices::DeviceKindInfo emulated_rehastim2_kind() {
-  devices::DeviceKindInfo k =
-      emulated_kind("emulated-rehastim2",
-                    "RehaStim2 + MOTOmed emulator on a pty, opened by the rehastim2 driver",
-                    "emulated-rehastim2,rider=S1", "brings its own MOTOmed on the same link");
+  devices::DeviceKindInfo k = emulated_kind(
+      "emulated-rehastim2", "RehaStim2 + MOTOmed emulator on a pty, opened by the rehastim2 driver",
+      "emulated-rehastim2,rider=S1", "brings its own MOTOmed on the same link");
   k.open = [](const devices::DevicePart& p, devices::HardwareDevices& out) {
     const auto emu = start_rehastim2(std::shared_ptr<CrankModel>(crank_of(p)), std::chrono::steady_clock::now());
     const auto driver = std::make_shared<devices::Rehastim2Driver>(emu->port());
@@ -92,10 +91,10 @@ devices::DeviceKindInfo emulated_rehastim2_kind() {
 }
 
 devices::DeviceKindInfo emulated_rehastim1_kind() {
-  devices::DeviceKindInfo k =
-      emulated_kind("emulated-rehastim1",
-                    "RehaStim emulator + a RehaStim2/MOTOmed emulator sharing its crank, opened as rehastim1:A+motomed:B",
-                    "emulated-rehastim1,rider=S2,seed=3", "brings its own MOTOmed link");
+  devices::DeviceKindInfo k = emulated_kind(
+      "emulated-rehastim1",
+      "RehaStim emulator + a RehaStim2/MOTOmed emulator sharing its crank, opened as rehastim1:A+motomed:B",
+      "emulated-rehastim1,rider=S2,seed=3", "brings its own MOTOmed link");
   k.open = [](const devices::DevicePart& p, devices::HardwareDevices& out) {
     const auto crank = std::make_shared<SharedCrankModel>(crank_of(p));
     const auto epoch = std::chrono::steady_clock::now();
