@@ -6,7 +6,6 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config  # toolchain
   clang libclang-rt-14-dev                            # libFuzzer harnesses (CI fuzz step)
-  xxd                                                 # scripts/fuzz.sh turns the hex seed vectors into corpus files
   clang-format clang-tidy                             # style and static checks in CI (.clang-format, .clang-tidy)
   libeigen3-dev                                       # linear algebra
   libgtest-dev libgmock-dev                           # unit tests

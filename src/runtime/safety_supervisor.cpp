@@ -33,6 +33,8 @@ void SafetyLimits::validate() const {
           min_cadence_rpm, "must be >= 0");
   require(std::isfinite(max_cadence_rpm) && max_cadence_rpm > min_cadence_rpm,
           "max_cadence_rpm", max_cadence_rpm, "must be > min_cadence_rpm");
+  require(std::isfinite(max_torque_Nm) && max_torque_Nm > 0.0, "max_torque_Nm", max_torque_Nm,
+          "must be > 0 N m");
 }
 
 SafetySupervisor::SafetySupervisor(const SafetyLimits& limits) : limits_(limits) {
@@ -95,6 +97,9 @@ void SafetySupervisor::check_sample(const devices::CrankSample& sample, double t
   }
   // Above the range always trips; below it only once the cadence has been in range (the
   // crank may start from rest).
+  if (std::abs(sample.torque_Nm) > limits_.max_torque_Nm) {
+    trip(StopReason::spasm_torque, t_s, sample.torque_Nm);
+  }
   const double v = sample.cadence_rpm;
   const bool above = v > limits_.max_cadence_rpm;
   const bool below = v < limits_.min_cadence_rpm;

@@ -6,7 +6,7 @@
 //  * Stops (latched): a stale crank sensor, NaN/Inf in a sample or in the command, a
 //    cadence out of [min, max] (the lower bound is armed once the crank has been inside
 //    the range, so start-up from rest is possible; overspeed is checked from the start),
-//    a channel current above the limit, a stimulator or ergometer fault, an operator stop.
+//    a crank torque beyond the spasm limit, a channel current above the limit, a stimulator or ergometer fault, an operator stop.
 //    Once stopped, every later pulse is forced to zero until a new supervisor is built:
 //    restarting after a fault is a deliberate act of the operator, not of the loop.
 //  * Every reason seen is recorded once (time, reason, offending value), not just the
@@ -33,6 +33,9 @@ struct SafetyLimits {
   double stale_timeout_s = 0.25;      ///< 5 stimulation periods at 20 Hz without a sample
   double min_cadence_rpm = 5.0;       ///< slower than this counts as a stalled crank
   double max_cadence_rpm = 100.0;     ///< overspeed
+  /// |crank torque| beyond this is a spasm (the stimulated legs of S1 stay below 10 N m,
+  /// docs/runtime.md): stimulation stops at once.
+  double max_torque_Nm = 40.0;
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
 };
@@ -56,7 +59,7 @@ class SafetySupervisor {
   void check_configuration(const devices::ChannelListConfig& config,
                            std::span<const double> currents_mA) const;
 
-  /// Sensor checks of one tick (staleness, NaN, cadence range).
+  /// Sensor checks of one tick (staleness, NaN, cadence range, spasm torque).
   void check_sample(const devices::CrankSample& sample, double t_s) noexcept;
   /// Device checks of one tick.
   void check_devices(const devices::StimulatorStatus& stimulator, bool ergometer_faulted,

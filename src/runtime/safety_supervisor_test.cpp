@@ -87,6 +87,21 @@ TEST(SafetySupervisor, StallStopsOnlyOnceTheCrankHasTurned) {
   EXPECT_DOUBLE_EQ(sup.events()[0].value, 4.9);
 }
 
+TEST(SafetySupervisor, SpasmTorqueStopsAtOnceInEitherDirection) {
+  for (const double torque_Nm : {40.5, -40.5}) {  // max_torque_Nm = 40
+    SafetySupervisor sup{SafetyLimits{}};
+    devices::CrankSample s = sample(50.0, 1);
+    s.torque_Nm = 40.0;  // at the limit: still allowed
+    sup.check_sample(s, 0.0);
+    EXPECT_FALSE(sup.stopped());
+    s.sequence = 2;
+    s.torque_Nm = torque_Nm;
+    sup.check_sample(s, 0.05);
+    EXPECT_EQ(sup.stop_reason(), StopReason::spasm_torque) << torque_Nm;
+    EXPECT_DOUBLE_EQ(sup.events()[0].value, torque_Nm);
+  }
+}
+
 TEST(SafetySupervisor, OperatorStopAndDeviceFaultsAreRecorded) {
   SafetySupervisor sup{SafetyLimits{}};
   devices::StimulatorStatus st;
@@ -182,6 +197,9 @@ TEST(SafetyLimits, ValidateNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_cadence_rpm = 2"), std::string::npos) << e.what();
   }
+  lim = SafetyLimits{};
+  lim.max_torque_Nm = 0.0;
+  EXPECT_THROW(lim.validate(), std::invalid_argument);
   lim = SafetyLimits{};
   lim.max_pulse_width_us = std::nan("");
   EXPECT_THROW(SafetySupervisor{lim}, std::invalid_argument);

@@ -17,6 +17,7 @@ enum class StopReason : std::uint8_t {
   stimulator_fault,      ///< the stimulator latched a fault (link lost, device error, ...)
   ergometer_fault,       ///< the trainer/ergometer reported a fault
   end_of_test,           ///< normal end of a test (recorded, not a fault)
+  spasm_torque,          ///< crank torque beyond the limit: a spasm (appended: codes are logged)
 };
 
 std::string_view to_string(StopReason reason) noexcept;
