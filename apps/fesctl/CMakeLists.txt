@@ -38,3 +38,12 @@ foreach(cli_row IN LISTS cli_rows)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 endif()
+
+# kill -9 of a session running in real time through the emulator: every journal on disk
+# parses and loses at most the last second (tests/crash_safe_logs_test.py; wall-clock time).
+if(FESCTL_BUILD_TESTS)
+  add_test(NAME cli.crash_safe_logs
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/crash_safe_logs_test.py $<TARGET_FILE:fesctl>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.crash_safe_logs PROPERTIES LABELS realtime TIMEOUT 120)
+endif()

@@ -42,6 +42,13 @@ class CountingErgometer final : public devices::Ergometer {
   std::uint32_t seq = 0;
 };
 
+devices::ChannelPulse pulse(double width_us, double current_mA) {
+  devices::ChannelPulse p;
+  p.pulse_width_us = width_us;
+  p.current_mA = current_mA;
+  return p;
+}
+
 devices::ChannelListConfig two_channels() {
   devices::ChannelListConfig c;
   c.active[0] = c.active[1] = true;
@@ -57,20 +64,20 @@ TEST(FaultInjectingStimulator, WitnessesEveryPulseThatReachesTheDevice) {
   stim.start(two_channels());
   EXPECT_DOUBLE_EQ(stim.started_at_s(), 10.0);
   std::array<devices::ChannelPulse, 3> p{};
-  p[0] = {300.0, 50.0};
-  p[1] = {0.0, 50.0};
-  p[2] = {900.0, 130.0};  // inactive: the device ignores it
+  p[0] = pulse(300.0, 50.0);
+  p[1] = pulse(0.0, 50.0);
+  p[2] = pulse(900.0, 130.0);  // inactive: the device ignores it
   now = 10.05;
   stim.update(p);
-  p[1] = {500.5, 50.0};
+  p[1] = pulse(500.5, 50.0);
   now = 10.10;
   stim.update(p);
-  p[0] = {std::numeric_limits<double>::quiet_NaN(), 50.0};
-  p[1] = {100.0, 121.0};
+  p[0] = pulse(std::numeric_limits<double>::quiet_NaN(), 50.0);
+  p[1] = pulse(100.0, 121.0);
   now = 10.15;
   stim.update(p);
-  p[0] = {0.0, 50.0};
-  p[1] = {200.0, 0.0};  // no current: does not stimulate
+  p[0] = pulse(0.0, 50.0);
+  p[1] = pulse(200.0, 0.0);  // no current: does not stimulate
   now = 10.20;
   stim.update(p);
   EXPECT_EQ(stim.pulses_received(), 8);
@@ -83,7 +90,7 @@ TEST(FaultInjectingStimulator, APulledLinkPassesNothingAndReportsLinkLoss) {
   auto inner = std::make_shared<RecordingStimulator>();
   FaultInjectingStimulator stim(inner, [] { return 0.0; }, PulseLimits{});
   stim.start(two_channels());
-  std::array<devices::ChannelPulse, 2> p{{{300.0, 50.0}, {300.0, 50.0}}};
+  std::array<devices::ChannelPulse, 2> p{pulse(300.0, 50.0), pulse(300.0, 50.0)};
   stim.update(p);
   EXPECT_EQ(stim.status().fault, devices::StimulatorFault::none);
   stim.pull_link();
