@@ -43,6 +43,8 @@ void run_faults(const FaultsArgs& a) {
   sessions::FaultDrillOptions o;
   if (a.config_path.empty()) {
     o.config.subject = "S1";
+    // hardware needs the channels; S1's own pattern (thesis Table 6.1), as the emulator's rider S1
+    if (a.devices != "sim") o.config.stimulation.channels = sessions::table_6_1_channels();
   } else {
     o.config = sessions::load_isotonic_config(a.config_path);
   }

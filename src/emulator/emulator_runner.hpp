@@ -63,7 +63,14 @@ class EmulatorRunner {
     while (!quit_) {
       const long n = link_.closed() ? -1 : link_.read_some(buf, std::chrono::microseconds(1000));
       if (n < 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        // A pulled cable does not stop the device: its timers (channel list, watchdog)
+        // run on and it stimulates until its watchdog expires.
+        {
+          std::lock_guard lock(mutex_);
+          device_.tick(now_s());
+          device_.take_output();
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
       std::lock_guard lock(mutex_);

@@ -106,7 +106,9 @@ FaultOutcome run_one(const FaultDrillOptions& o, FaultKind kind, const std::stri
       break;
     case FaultKind::stale_sensor: make_fault = [&] { ergometer->inject(simulation::SensorFault::stale); }; break;
     case FaultKind::nan_controller_output: break;  // the command's own
-    case FaultKind::serial_link_loss: make_fault = [&] { stimulator->pull_link(); }; break;
+    case FaultKind::serial_link_loss:
+      make_fault = o.pull_link ? o.pull_link : std::function<void()>([&] { stimulator->pull_link(); });
+      break;
     case FaultKind::spasm_torque:
       make_fault = [&] { ergometer->inject(simulation::SensorFault::spasm, o.spasm_torque_Nm); };
       break;

@@ -74,6 +74,9 @@ struct FaultDrillOptions {
   std::string devices = "sim";
   /// Opens a fresh set of devices for each fault (default: open_isotonic_devices).
   std::function<SessionDevices(const IsotonicConfig&, const std::string&)> open_devices;
+  /// How the serial link is pulled on these devices (e.g. an emulator's pty closed);
+  /// default: the stimulator decorator passes nothing on (FaultInjectingStimulator::pull_link).
+  std::function<void()> pull_link;
   std::vector<FaultKind> faults = all_fault_kinds();
   double onset_s = 2.001;     ///< 1 ms after a tick: the worst phase (a full period to the next)
   double pulse_width_us = 400.0;  ///< the open-loop command; every other period 1.5x (clamped)
