@@ -2,6 +2,7 @@
 
 #include <matio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -29,9 +30,15 @@ std::size_t element_count(const matvar_t& v) {
   return n;
 }
 
+// A hostile file may declare more elements (dims) than it holds data for (nbytes): such a
+// vector is refused, a string cut to its data (found by fuzzing, fuzz/dataset_mat_fuzz.cpp).
 template <typename T>
-std::vector<double> convert(const void* data, std::size_t n) {
-  const T* p = static_cast<const T*>(data);
+std::vector<double> convert(const matvar_t& var, std::size_t n, const std::string& path, const std::string& name) {
+  if (n > 0 && (var.data == nullptr || var.nbytes / sizeof(T) < n)) {
+    throw std::invalid_argument(fmt::format("{}: variable '{}' declares {} elements but holds {} bytes", path, name,
+                                            n, var.data == nullptr ? 0 : var.nbytes));
+  }
+  const T* p = static_cast<const T*>(var.data);
   return std::vector<double>(p, p + n);
 }
 
@@ -48,14 +55,14 @@ std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::
   }
   std::vector<double> out;
   switch (var->class_type) {
-    case MAT_C_DOUBLE: out = convert<double>(var->data, n); break;
-    case MAT_C_SINGLE: out = convert<float>(var->data, n); break;
-    case MAT_C_INT8: out = convert<std::int8_t>(var->data, n); break;
-    case MAT_C_UINT8: out = convert<std::uint8_t>(var->data, n); break;
-    case MAT_C_INT16: out = convert<std::int16_t>(var->data, n); break;
-    case MAT_C_UINT16: out = convert<std::uint16_t>(var->data, n); break;
-    case MAT_C_INT32: out = convert<std::int32_t>(var->data, n); break;
-    case MAT_C_UINT32: out = convert<std::uint32_t>(var->data, n); break;
+    case MAT_C_DOUBLE: out = convert<double>(*var, n, path, name); break;
+    case MAT_C_SINGLE: out = convert<float>(*var, n, path, name); break;
+    case MAT_C_INT8: out = convert<std::int8_t>(*var, n, path, name); break;
+    case MAT_C_UINT8: out = convert<std::uint8_t>(*var, n, path, name); break;
+    case MAT_C_INT16: out = convert<std::int16_t>(*var, n, path, name); break;
+    case MAT_C_UINT16: out = convert<std::uint16_t>(*var, n, path, name); break;
+    case MAT_C_INT32: out = convert<std::int32_t>(*var, n, path, name); break;
+    case MAT_C_UINT32: out = convert<std::uint32_t>(*var, n, path, name); break;
     default:
       throw std::invalid_argument(
           fmt::format("{}: variable '{}' is not a real numeric array", path, name));
@@ -72,9 +79,11 @@ std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::
 std::string read_string(mat_t* mat, const std::string& name) {
   MatVar var(Mat_VarRead(mat, name.c_str()));
   if (!var || var->class_type != MAT_C_CHAR || var->data == nullptr) return "";
-  const std::size_t n = element_count(*var);
+  const bool wide = var->data_type == MAT_T_UINT16 || var->data_type == MAT_T_UTF16;
+  // no more characters than the data holds (a hostile file may declare more)
+  const std::size_t n = std::min(element_count(*var), var->nbytes / (wide ? 2 : 1));
   std::string out;
-  if (var->data_type == MAT_T_UINT16 || var->data_type == MAT_T_UTF16) {
+  if (wide) {
     const auto* p = static_cast<const std::uint16_t*>(var->data);
     for (std::size_t i = 0; i < n; ++i) out.push_back(p[i] < 128 ? static_cast<char>(p[i]) : '?');
   } else {
