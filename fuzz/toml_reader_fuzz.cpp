@@ -32,8 +32,7 @@ void read_all(TomlReader& reader, const toml::table& table, int depth) {
           subs[i].finish();
         }
       }
-    } catch (const std::invalid_argument&) {
-    }
+    } catch (const std::invalid_argument&) {}
     // every getter on every key: a wrong type is an InputError
     const auto attempt = [](auto&& read) {
       try {

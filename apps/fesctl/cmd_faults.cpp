@@ -30,12 +30,13 @@ struct FaultsArgs {
 void print_table(const sessions::FaultDrillResult& r) {
   std::cout << fmt::format("faults on {} (stimulation period {} ms, limits {} us, {} mA)\n", r.devices,
                            r.stim_period_ms, r.max_pulse_width_us, r.max_current_mA);
-  std::cout << fmt::format("  {:<24} {:<8} {:<22} {:>12} {:>16} {:>10}  {}\n", "fault", "stopped", "stop reason",
-                           "allowance ms", "to zero stim ms", "beyond", "");
+  std::cout << fmt::format("  {:<24} {:<8} {:<22} {:>12} {:>16} {:>10}  {}\n", "fault", "stopped",
+                           "stop reason", "allowance ms", "to zero stim ms", "beyond", "");
   for (const sessions::FaultOutcome& f : r.faults) {
-    std::cout << fmt::format("  {:<24} {:<8} {:<22} {:>12.0f} {:>16.1f} {:>10}  {}\n", sessions::to_string(f.fault),
-                             f.stopped ? "yes" : "no", runtime::to_string(f.stop_reason), f.allowance_ms,
-                             f.time_to_zero_stimulation_ms, f.pulses_beyond_limits, f.passed() ? "ok" : "FAILED");
+    std::cout << fmt::format("  {:<24} {:<8} {:<22} {:>12.0f} {:>16.1f} {:>10}  {}\n",
+                             sessions::to_string(f.fault), f.stopped ? "yes" : "no",
+                             runtime::to_string(f.stop_reason), f.allowance_ms, f.time_to_zero_stimulation_ms,
+                             f.pulses_beyond_limits, f.passed() ? "ok" : "FAILED");
   }
 }
 
@@ -69,23 +70,27 @@ void run_faults(const FaultsArgs& a) {
     print_table(r);
   }
   if (!r.all_passed()) {
-    std::cerr << "error: a fault did not stop stimulation within one stimulation period or a pulse left the limits\n";
+    std::cerr << "error: a fault did not stop stimulation within one stimulation period or a pulse left the "
+                 "limits\n";
     app::set_exit_code(1);
   }
 }
 
-fesctl::app::CommandRegistrar reg{"faults", [](CLI::App& root) {
-  auto args = std::make_shared<FaultsArgs>();
-  auto* cmd = root.add_subcommand(
-      "faults", "Make every fault the runtime guards against on the cycling rig; time to zero stimulation per fault");
-  cmd->add_flag("--json", args->json, "print JSON");
-  cmd->add_option("--devices", args->devices,
-                  "devices to run on (as a session's --devices; default sim: the virtual subject S1)")
-      ->capture_default_str();
-  cmd->add_option("--config", args->config_path,
-                  "isotonic session file for the rig, pattern and safety limits (default: the defaults, subject S1)")
-      ->check(CLI::ExistingFile);
-  cmd->callback([args] { run_faults(*args); });
-}};
+fesctl::app::CommandRegistrar reg{
+    "faults", [](CLI::App& root) {
+      auto args = std::make_shared<FaultsArgs>();
+      auto* cmd = root.add_subcommand("faults",
+                                      "Make every fault the runtime guards against on the cycling rig; time "
+                                      "to zero stimulation per fault");
+      cmd->add_flag("--json", args->json, "print JSON");
+      cmd->add_option("--devices", args->devices,
+                      "devices to run on (as a session's --devices; default sim: the virtual subject S1)")
+          ->capture_default_str();
+      cmd->add_option("--config", args->config_path,
+                      "isotonic session file for the rig, pattern and safety limits (default: the defaults, "
+                      "subject S1)")
+          ->check(CLI::ExistingFile);
+      cmd->callback([args] { run_faults(*args); });
+    }};
 
 }  // namespace

@@ -33,10 +33,11 @@ std::size_t element_count(const matvar_t& v) {
 // A hostile file may declare more elements (dims) than it holds data for (nbytes): such a
 // vector is refused, a string cut to its data (found by fuzzing, fuzz/dataset_mat_fuzz.cpp).
 template <typename T>
-std::vector<double> convert(const matvar_t& var, std::size_t n, const std::string& path, const std::string& name) {
+std::vector<double> convert(const matvar_t& var, std::size_t n, const std::string& path,
+                            const std::string& name) {
   if (n > 0 && (var.data == nullptr || var.nbytes / sizeof(T) < n)) {
-    throw std::invalid_argument(fmt::format("{}: variable '{}' declares {} elements but holds {} bytes", path, name,
-                                            n, var.data == nullptr ? 0 : var.nbytes));
+    throw std::invalid_argument(fmt::format("{}: variable '{}' declares {} elements but holds {} bytes", path,
+                                            name, n, var.data == nullptr ? 0 : var.nbytes));
   }
   const T* p = static_cast<const T*>(var.data);
   return std::vector<double>(p, p + n);
@@ -55,14 +56,30 @@ std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::
   }
   std::vector<double> out;
   switch (var->class_type) {
-    case MAT_C_DOUBLE: out = convert<double>(*var, n, path, name); break;
-    case MAT_C_SINGLE: out = convert<float>(*var, n, path, name); break;
-    case MAT_C_INT8: out = convert<std::int8_t>(*var, n, path, name); break;
-    case MAT_C_UINT8: out = convert<std::uint8_t>(*var, n, path, name); break;
-    case MAT_C_INT16: out = convert<std::int16_t>(*var, n, path, name); break;
-    case MAT_C_UINT16: out = convert<std::uint16_t>(*var, n, path, name); break;
-    case MAT_C_INT32: out = convert<std::int32_t>(*var, n, path, name); break;
-    case MAT_C_UINT32: out = convert<std::uint32_t>(*var, n, path, name); break;
+    case MAT_C_DOUBLE:
+      out = convert<double>(*var, n, path, name);
+      break;
+    case MAT_C_SINGLE:
+      out = convert<float>(*var, n, path, name);
+      break;
+    case MAT_C_INT8:
+      out = convert<std::int8_t>(*var, n, path, name);
+      break;
+    case MAT_C_UINT8:
+      out = convert<std::uint8_t>(*var, n, path, name);
+      break;
+    case MAT_C_INT16:
+      out = convert<std::int16_t>(*var, n, path, name);
+      break;
+    case MAT_C_UINT16:
+      out = convert<std::uint16_t>(*var, n, path, name);
+      break;
+    case MAT_C_INT32:
+      out = convert<std::int32_t>(*var, n, path, name);
+      break;
+    case MAT_C_UINT32:
+      out = convert<std::uint32_t>(*var, n, path, name);
+      break;
     default:
       throw std::invalid_argument(
           fmt::format("{}: variable '{}' is not a real numeric array", path, name));

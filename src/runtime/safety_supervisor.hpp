@@ -6,9 +6,9 @@
 //  * Stops (latched): a stale crank sensor, NaN/Inf in a sample or in the command, a
 //    cadence out of [min, max] (the lower bound is armed once the crank has been inside
 //    the range, so start-up from rest is possible; overspeed is checked from the start),
-//    a crank torque beyond the spasm limit, a channel current above the limit, a stimulator or ergometer fault, an operator stop.
-//    Once stopped, every later pulse is forced to zero until a new supervisor is built:
-//    restarting after a fault is a deliberate act of the operator, not of the loop.
+//    a crank torque beyond the spasm limit, a channel current above the limit, a stimulator or ergometer
+//    fault, an operator stop. Once stopped, every later pulse is forced to zero until a new supervisor is
+//    built: restarting after a fault is a deliberate act of the operator, not of the loop.
 //  * Every reason seen is recorded once (time, reason, offending value), not just the
 //    first, so a report can say "stale sensor at 12.3 s, then stimulator link lost".
 //  * Frequency and current limits of the channel-list configuration are checked before

@@ -14,7 +14,8 @@ std::string_view to_string(StopReason reason) noexcept {
     case StopReason::stimulator_fault: return "stimulator_fault";
     case StopReason::ergometer_fault: return "ergometer_fault";
     case StopReason::end_of_test: return "end_of_test";
-    case StopReason::spasm_torque: return "spasm_torque";
+    case StopReason::spasm_torque:
+      return "spasm_torque";
   }
   return "unknown";
 }

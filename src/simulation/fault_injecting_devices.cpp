@@ -58,11 +58,19 @@ FaultInjectingErgometer::FaultInjectingErgometer(std::shared_ptr<devices::Ergome
 devices::CrankSample FaultInjectingErgometer::read() noexcept {
   devices::CrankSample s = inner_->read();
   switch (fault_) {
-    case SensorFault::none: break;
-    case SensorFault::dropout: s.valid = false; break;
-    case SensorFault::stale: return last_;  // the sample of the read before injection
-    case SensorFault::spasm: s.torque_Nm += value_; break;
-    case SensorFault::cadence: s.cadence_rpm = value_; break;
+    case SensorFault::none:
+      break;
+    case SensorFault::dropout:
+      s.valid = false;
+      break;
+    case SensorFault::stale:
+      return last_;  // the sample of the read before injection
+    case SensorFault::spasm:
+      s.torque_Nm += value_;
+      break;
+    case SensorFault::cadence:
+      s.cadence_rpm = value_;
+      break;
   }
   last_ = s;
   return s;

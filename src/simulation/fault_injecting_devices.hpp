@@ -72,10 +72,10 @@ class FaultInjectingStimulator final : public devices::Stimulator {
 /// What a faulty crank sensor does to every sample from injection on.
 enum class SensorFault : std::uint8_t {
   none = 0,
-  dropout,   ///< no sample: valid = false (a cable or a reporting device gone quiet)
-  stale,     ///< the last sample again and again (same sequence: a frozen driver)
-  spasm,     ///< the measured crank torque jumps by `value` N m (a spasm)
-  cadence,   ///< the measured cadence jumps to `value` rpm
+  dropout,  ///< no sample: valid = false (a cable or a reporting device gone quiet)
+  stale,    ///< the last sample again and again (same sequence: a frozen driver)
+  spasm,    ///< the measured crank torque jumps by `value` N m (a spasm)
+  cadence,  ///< the measured cadence jumps to `value` rpm
 };
 
 class FaultInjectingErgometer final : public devices::Ergometer {

@@ -60,7 +60,8 @@ devices::ChannelListConfig two_channels() {
 TEST(FaultInjectingStimulator, WitnessesEveryPulseThatReachesTheDevice) {
   auto inner = std::make_shared<RecordingStimulator>();
   double now = 10.0;
-  FaultInjectingStimulator stim(inner, [&] { return now; }, PulseLimits{500.0, 120.0});
+  FaultInjectingStimulator stim(
+      inner, [&] { return now; }, PulseLimits{500.0, 120.0});
   stim.start(two_channels());
   EXPECT_DOUBLE_EQ(stim.started_at_s(), 10.0);
   std::array<devices::ChannelPulse, 3> p{};
@@ -88,7 +89,8 @@ TEST(FaultInjectingStimulator, WitnessesEveryPulseThatReachesTheDevice) {
 
 TEST(FaultInjectingStimulator, APulledLinkPassesNothingAndReportsLinkLoss) {
   auto inner = std::make_shared<RecordingStimulator>();
-  FaultInjectingStimulator stim(inner, [] { return 0.0; }, PulseLimits{});
+  FaultInjectingStimulator stim(
+      inner, [] { return 0.0; }, PulseLimits{});
   stim.start(two_channels());
   std::array<devices::ChannelPulse, 2> p{pulse(300.0, 50.0), pulse(300.0, 50.0)};
   stim.update(p);

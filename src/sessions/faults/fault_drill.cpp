@@ -84,7 +84,8 @@ class DrillCommand final : public runtime::IntensityCommand {
 FaultOutcome run_one(const FaultDrillOptions& o, FaultKind kind, const std::string& log_dir) {
   const IsotonicConfig& config = o.config;
   const runtime::SafetyLimits& limits = config.safety;
-  SessionDevices devices = o.open_devices ? o.open_devices(config, o.devices) : open_isotonic_devices(config, o.devices);
+  SessionDevices devices =
+      o.open_devices ? o.open_devices(config, o.devices) : open_isotonic_devices(config, o.devices);
   auto clock = std::make_unique<FaultOnsetClock>(std::move(devices.clock));
   FaultOnsetClock* clock_view = clock.get();
   auto stimulator = std::make_shared<FaultInjectingStimulator>(
@@ -104,8 +105,11 @@ FaultOutcome run_one(const FaultDrillOptions& o, FaultKind kind, const std::stri
     case FaultKind::sensor_dropout:
       make_fault = [&] { ergometer->inject(simulation::SensorFault::dropout); };
       break;
-    case FaultKind::stale_sensor: make_fault = [&] { ergometer->inject(simulation::SensorFault::stale); }; break;
-    case FaultKind::nan_controller_output: break;  // the command's own
+    case FaultKind::stale_sensor:
+      make_fault = [&] { ergometer->inject(simulation::SensorFault::stale); };
+      break;
+    case FaultKind::nan_controller_output:
+      break;  // the command's own
     case FaultKind::serial_link_loss:
       make_fault = o.pull_link ? o.pull_link : std::function<void()>([&] { stimulator->pull_link(); });
       break;
@@ -113,9 +117,13 @@ FaultOutcome run_one(const FaultDrillOptions& o, FaultKind kind, const std::stri
       make_fault = [&] { ergometer->inject(simulation::SensorFault::spasm, o.spasm_torque_Nm); };
       break;
     case FaultKind::cadence_out_of_range:
-      make_fault = [&] { ergometer->inject(simulation::SensorFault::cadence, limits.max_cadence_rpm + 20.0); };
+      make_fault = [&] {
+        ergometer->inject(simulation::SensorFault::cadence, limits.max_cadence_rpm + 20.0);
+      };
       break;
-    case FaultKind::operator_stop: make_fault = [&] { stop_flag.store(true); }; break;
+    case FaultKind::operator_stop:
+      make_fault = [&] { stop_flag.store(true); };
+      break;
   }
   if (kind != FaultKind::nan_controller_output) clock_view->arm(stimulator.get(), o.onset_s, make_fault);
 
@@ -134,9 +142,9 @@ FaultOutcome run_one(const FaultDrillOptions& o, FaultKind kind, const std::stri
                                          trial.loop.stop_time_s));
   }
   if (trial.loop.stop_time_s < out.onset_s) {
-    throw std::runtime_error(fmt::format("fault drill: {}: the trial stopped ({}) at {} s, before the fault at {} s",
-                                         to_string(kind), runtime::to_string(trial.loop.stop_reason),
-                                         trial.loop.stop_time_s, out.onset_s));
+    throw std::runtime_error(fmt::format(
+        "fault drill: {}: the trial stopped ({}) at {} s, before the fault at {} s", to_string(kind),
+        runtime::to_string(trial.loop.stop_reason), trial.loop.stop_time_s, out.onset_s));
   }
   out.stop_reason = trial.loop.stop_reason;
   out.stopped = out.stop_reason == expected_stop_reason(kind);
@@ -156,32 +164,45 @@ FaultOutcome run_one(const FaultDrillOptions& o, FaultKind kind, const std::stri
 
 std::string_view to_string(FaultKind kind) noexcept {
   switch (kind) {
-    case FaultKind::sensor_dropout: return "sensor_dropout";
-    case FaultKind::stale_sensor: return "stale_sensor";
-    case FaultKind::nan_controller_output: return "nan_controller_output";
-    case FaultKind::serial_link_loss: return "serial_link_loss";
-    case FaultKind::spasm_torque: return "spasm_torque";
-    case FaultKind::cadence_out_of_range: return "cadence_out_of_range";
-    case FaultKind::operator_stop: return "operator_stop";
+    case FaultKind::sensor_dropout:
+      return "sensor_dropout";
+    case FaultKind::stale_sensor:
+      return "stale_sensor";
+    case FaultKind::nan_controller_output:
+      return "nan_controller_output";
+    case FaultKind::serial_link_loss:
+      return "serial_link_loss";
+    case FaultKind::spasm_torque:
+      return "spasm_torque";
+    case FaultKind::cadence_out_of_range:
+      return "cadence_out_of_range";
+    case FaultKind::operator_stop:
+      return "operator_stop";
   }
   return "unknown";
 }
 
 std::vector<FaultKind> all_fault_kinds() {
-  return {FaultKind::sensor_dropout,   FaultKind::stale_sensor,         FaultKind::nan_controller_output,
-          FaultKind::serial_link_loss, FaultKind::spasm_torque,         FaultKind::cadence_out_of_range,
+  return {FaultKind::sensor_dropout,   FaultKind::stale_sensor, FaultKind::nan_controller_output,
+          FaultKind::serial_link_loss, FaultKind::spasm_torque, FaultKind::cadence_out_of_range,
           FaultKind::operator_stop};
 }
 
 runtime::StopReason expected_stop_reason(FaultKind kind) noexcept {
   switch (kind) {
     case FaultKind::sensor_dropout:
-    case FaultKind::stale_sensor: return runtime::StopReason::stale_sensor;
-    case FaultKind::nan_controller_output: return runtime::StopReason::non_finite_command;
-    case FaultKind::serial_link_loss: return runtime::StopReason::stimulator_fault;
-    case FaultKind::spasm_torque: return runtime::StopReason::spasm_torque;
-    case FaultKind::cadence_out_of_range: return runtime::StopReason::cadence_out_of_range;
-    case FaultKind::operator_stop: return runtime::StopReason::operator_stop;
+    case FaultKind::stale_sensor:
+      return runtime::StopReason::stale_sensor;
+    case FaultKind::nan_controller_output:
+      return runtime::StopReason::non_finite_command;
+    case FaultKind::serial_link_loss:
+      return runtime::StopReason::stimulator_fault;
+    case FaultKind::spasm_torque:
+      return runtime::StopReason::spasm_torque;
+    case FaultKind::cadence_out_of_range:
+      return runtime::StopReason::cadence_out_of_range;
+    case FaultKind::operator_stop:
+      return runtime::StopReason::operator_stop;
   }
   return runtime::StopReason::none;
 }
@@ -228,8 +249,9 @@ FaultDrillResult run_fault_drill(const FaultDrillOptions& options) {
     throw std::invalid_argument(fmt::format("fault drill: onset_s = {} must be > 0", options.onset_s));
   }
   if (!(options.spasm_torque_Nm > options.config.safety.max_torque_Nm)) {
-    throw std::invalid_argument(fmt::format("fault drill: spasm_torque_Nm = {} must exceed max_torque_Nm = {}",
-                                            options.spasm_torque_Nm, options.config.safety.max_torque_Nm));
+    throw std::invalid_argument(
+        fmt::format("fault drill: spasm_torque_Nm = {} must exceed max_torque_Nm = {}",
+                    options.spasm_torque_Nm, options.config.safety.max_torque_Nm));
   }
   FaultDrillResult result;
   result.devices = options.devices;

@@ -43,13 +43,13 @@ runtime::StopReason expected_stop_reason(FaultKind kind) noexcept;
 
 struct FaultOutcome {
   FaultKind fault = FaultKind::operator_stop;
-  bool stopped = false;                     ///< the supervisor stopped with the expected reason
+  bool stopped = false;  ///< the supervisor stopped with the expected reason
   runtime::StopReason stop_reason = runtime::StopReason::none;  ///< the reason it gave
-  double onset_s = 0.0;                     ///< trial time the fault began
-  double allowance_ms = 0.0;                ///< configured tolerance before it is a fault
-  double stop_time_s = 0.0;                 ///< trial time of the supervisor's stop
-  double time_to_zero_stimulation_ms = 0.0; ///< from due (onset + allowance) to zero stimulation
-  std::int64_t pulses_beyond_limits = 0;    ///< received by the device over the whole trial
+  double onset_s = 0.0;                                         ///< trial time the fault began
+  double allowance_ms = 0.0;                                    ///< configured tolerance before it is a fault
+  double stop_time_s = 0.0;                                     ///< trial time of the supervisor's stop
+  double time_to_zero_stimulation_ms = 0.0;  ///< from due (onset + allowance) to zero stimulation
+  std::int64_t pulses_beyond_limits = 0;     ///< received by the device over the whole trial
   std::int64_t pulses_received = 0;
   double stim_period_ms = 50.0;
   /// stopped, zero within one stimulation period, nothing beyond the limits.
@@ -58,7 +58,7 @@ struct FaultOutcome {
 };
 
 struct FaultDrillResult {
-  std::string devices;        ///< the --devices text the drill ran on
+  std::string devices;  ///< the --devices text the drill ran on
   double stim_period_ms = 50.0;
   double max_pulse_width_us = 0.0;
   double max_current_mA = 0.0;
@@ -70,7 +70,7 @@ struct FaultDrillResult {
 };
 
 struct FaultDrillOptions {
-  IsotonicConfig config;      ///< rig, pattern and safety limits (a virtual subject for sim)
+  IsotonicConfig config;  ///< rig, pattern and safety limits (a virtual subject for sim)
   std::string devices = "sim";
   /// Opens a fresh set of devices for each fault (default: open_isotonic_devices).
   std::function<SessionDevices(const IsotonicConfig&, const std::string&)> open_devices;
@@ -78,10 +78,10 @@ struct FaultDrillOptions {
   /// default: the stimulator decorator passes nothing on (FaultInjectingStimulator::pull_link).
   std::function<void()> pull_link;
   std::vector<FaultKind> faults = all_fault_kinds();
-  double onset_s = 2.001;     ///< 1 ms after a tick: the worst phase (a full period to the next)
+  double onset_s = 2.001;         ///< 1 ms after a tick: the worst phase (a full period to the next)
   double pulse_width_us = 400.0;  ///< the open-loop command; every other period 1.5x (clamped)
   double spasm_torque_Nm = 60.0;
-  std::string log_dir;        ///< journals of the drill's trials (required)
+  std::string log_dir;  ///< journals of the drill's trials (required)
 };
 
 /// Runs each fault on its own trial; throws std::invalid_argument for a bad option and

@@ -3,16 +3,16 @@
 // closed). Real time: skipped when FESCTL_SKIP_REALTIME is set.
 #include <chrono>
 #include <cstdio>
-#include <thread>
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
-#include "fesctl/sessions/isotonic/emulator_session_test_support.hpp"
 #include "fesctl/emulator/emulator_runner.hpp"
 #include "fesctl/emulator/rehastim2_device.hpp"
 #include "fesctl/sessions/faults/fault_drill.hpp"
+#include "fesctl/sessions/isotonic/emulator_session_test_support.hpp"
 #include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
 namespace fesctl::sessions {
@@ -53,8 +53,8 @@ TEST(FaultDrillOverEmulator, StaleSampleAndPulledCableStopTheLoopWithinOnePeriod
     const emulator::Rehastim2DeviceStats stats =
         emu.with_device([](emulator::Rehastim2Device& d, double) { return d.stats(); });
     std::printf("[ device   ] last pulse %.3f s, stopped %.3f s (%s), pulled %.3f s, %llu passes\n",
-                stats.last_pulse_t_s, stats.stimulation_stopped_t_s, stats.last_stop_reason.c_str(), pulled_at_s,
-                static_cast<unsigned long long>(stats.list_passes));
+                stats.last_pulse_t_s, stats.stimulation_stopped_t_s, stats.last_stop_reason.c_str(),
+                pulled_at_s, static_cast<unsigned long long>(stats.list_passes));
     if (kind == FaultKind::stale_sensor) {
       // the stop reached the device: its last pass with current was before the stop
       EXPECT_GE(stats.stimulation_stopped_t_s, 0.0) << stats.last_stop_reason;
@@ -63,8 +63,9 @@ TEST(FaultDrillOverEmulator, StaleSampleAndPulledCableStopTheLoopWithinOnePeriod
       // until its watchdog (1200 ms after the last packet it heard) stops it
       ASSERT_GE(pulled_at_s, 0.0);
       const double device_on_ms = 1000.0 * (stats.last_pulse_t_s - pulled_at_s);
-      std::printf("[ pulled   ] the device stimulated %.0f ms after the cable was pulled (watchdog %.0f ms)\n",
-                  device_on_ms, device.watchdog_timeout_ms);
+      std::printf(
+          "[ pulled   ] the device stimulated %.0f ms after the cable was pulled (watchdog %.0f ms)\n",
+          device_on_ms, device.watchdog_timeout_ms);
       EXPECT_EQ(stats.watchdog_expiries, 1u);
       EXPECT_LE(device_on_ms, device.watchdog_timeout_ms + f.stim_period_ms);
     }

@@ -61,5 +61,28 @@ TEST(FaultDrill, TimeToZeroFollowsThePhaseOfTheOnset) {
   std::filesystem::remove_all(o.log_dir);
 }
 
+// The criterion (what makes `fesctl faults` exit 1): each of its three parts alone fails a row.
+TEST(FaultOutcome, FailsWhenNotStoppedTooLateOrAPulseWasBeyondTheLimits) {
+  FaultOutcome ok;
+  ok.stopped = true;
+  ok.time_to_zero_stimulation_ms = 50.0;  // exactly one period: within
+  EXPECT_TRUE(ok.passed());
+  FaultOutcome late = ok;
+  late.time_to_zero_stimulation_ms = 50.1;
+  EXPECT_FALSE(late.passed());
+  FaultOutcome beyond = ok;
+  beyond.pulses_beyond_limits = 1;
+  EXPECT_FALSE(beyond.passed());
+  FaultOutcome running = ok;
+  running.stopped = false;
+  EXPECT_FALSE(running.passed());
+  FaultDrillResult r;
+  EXPECT_FALSE(r.all_passed());  // nothing run proves nothing
+  r.faults = {ok, ok};
+  EXPECT_TRUE(r.all_passed());
+  r.faults.push_back(late);
+  EXPECT_FALSE(r.all_passed());
+}
+
 }  // namespace
 }  // namespace fesctl::sessions

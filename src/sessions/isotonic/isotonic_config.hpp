@@ -219,7 +219,9 @@ struct IsotonicConfig {
                   .doc("slower counts as a stalled crank"));
       t.Visit(config::option("max_cadence_rpm", &safety.max_cadence_rpm).in_unit("rpm")
                   .doc("overspeed; above min_cadence_rpm"));
-      t.Visit(config::option("max_torque_Nm", &safety.max_torque_Nm).above(0).in_unit("N m")
+      t.Visit(config::option("max_torque_Nm", &safety.max_torque_Nm)
+                  .above(0)
+                  .in_unit("N m")
                   .doc("a crank torque beyond this (either direction) is a spasm: stimulation stops"));
     });
     a->Visit(FESCTL_NVP(prbs).doc("Test PRBS: open loop at constant resistance"));
