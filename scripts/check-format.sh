@@ -9,7 +9,7 @@ if ! git cat-file -e "$baseline^{commit}" 2>/dev/null; then
   echo "check-format: baseline $baseline is not in this clone (a shallow clone?)" >&2
   exit 1
 fi
-out=$(git clang-format --diff --extensions cpp,hpp "$baseline" -- src apps bench fuzz tests examples 2>&1 || true)
+out=$(git clang-format --diff --extensions cpp,hpp "$baseline" -- src apps bench fuzz tests examples python 2>&1 || true)
 case "$out" in
   ""|*"no modified files to format"*|*"clang-format did not modify any files"*)
     echo "check-format: lines changed since ${baseline:0:10} are formatted"

@@ -18,6 +18,10 @@ packages=(
   libmatio-dev                                        # MATLAB .mat datasets and logs
   gnuplot-nox                                         # report plots
   python3                                             # the independent ScienceMode2 client test (standard library only)
+  python3-dev python3-pybind11 pybind11-dev          # the fesctl Python package (python/): bindings for Debian's python3
+  python3-numpy                                       # arrays in and out of the Python package
+  python3-pytest                                      # python/tests (CTest runs them)
+  python3-matplotlib                                  # examples/python/m1_lqg.py plots S, T, W (run headless in CI)
 )
 
 missing=()

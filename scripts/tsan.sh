@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR=true
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFESCTL_TSAN=ON \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DFESCTL_WERROR=ON -DFESCTL_BUILD_BENCH=OFF >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DFESCTL_WERROR=ON -DFESCTL_BUILD_BENCH=OFF \
+  -DFESCTL_BUILD_PYTHON=OFF >/dev/null
 threaded_targets=$(scripts/threaded-test-targets.sh build)
 # shellcheck disable=SC2086  # a list of target names
 cmake --build build-tsan -j "$(nproc)" --target fesctl $threaded_targets

@@ -14,9 +14,9 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "design_json.hpp"
 #include "json_document.hpp"
 #include "fesctl/design/design.hpp"
+#include "fesctl/design/design_json.hpp"
 #include "fesctl/design/design_spec_toml.hpp"
 #include "fesctl/design/polynomial_tools.hpp"
 
@@ -31,16 +31,6 @@ struct DesignArgs {
   std::string bode_path;
   std::vector<double> plant_gains;
 };
-
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json coeffs(const poly::Polynomial& p) { return p.coeffs(); }
-
-nlohmann::json complex_list(const std::vector<poly::Complex>& z) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& v : z) out.push_back({v.real(), v.imag()});
-  return out;
-}
 
 void write_bode(const design::Design& d, const std::string& path) {
   std::ofstream out(path);
@@ -57,80 +47,6 @@ void write_bode(const design::Design& d, const std::string& path) {
                        std::abs(f.T), std::abs(f.W), std::abs(f.Sv), std::abs(f.Wv), std::abs(f.Tr), std::abs(hr),
                        std::abs(f.L), std::arg(f.L) * 180.0 / std::numbers::pi);
   }
-}
-
-nlohmann::json to_json(const design::DesignProblem& prob, const design::Design& d, const DesignArgs& a) {
-  const design::Analysis& an = *d.analysis;
-  nlohmann::json j = fesctl::app::json_document("design");
-  if (!prob.description.empty()) j["description"] = prob.description;
-  j["method"] = design::to_string(d.spec.method);
-  j["Ts_s"] = d.plant.Ts_s();
-  j["spec"] = design::design_problem_to_json(prob);  // the effective spec, defaults filled in
-  j["R"] = coeffs(d.rst.R);
-  j["S"] = coeffs(d.rst.S);
-  j["T"] = coeffs(d.rst.T);
-  j["A_aw"] = coeffs(d.rst.A_aw);
-  j["u_min"] = finite_or_null(d.rst.u_min);
-  j["u_max"] = finite_or_null(d.rst.u_max);
-  j["gain_scale"] = d.spec.gain_scale;
-  j["factors"] = {{"A_plus", coeffs(d.A_plus)}, {"B_plus", coeffs(d.B_plus)}, {"Rd", coeffs(d.Rd)},
-                  {"Sd", coeffs(d.Sd)},         {"R_bar", coeffs(d.R_bar)},  {"S_bar", coeffs(d.S_bar)}};
-  j["A_cl"] = coeffs(d.A_cl);
-  j["closed_loop_poles"] = complex_list(an.closed_loop_poles);
-  j["stable"] = an.stable;
-  if (d.spec.method == design::Method::lqg) {
-    j["lqg"] = {{"rho", d.spec.rho},
-                {"Dc", coeffs(*d.Dc)},
-                {"C", coeffs(*d.C)},
-                {"max_degree_C", d.max_degree},
-                {"equations", d.coupled_equations ? "coupled (2.44)-(2.45), Theorem 2.3.1"
-                                                  : "implied (2.47), Theorem 2.3.2"}};
-  } else {
-    j["pole_placement"] = {{"A_cl_bar", coeffs(d.A_cl_bar)},
-                           {"max_degree_A_cl_bar", d.max_degree}};
-  }
-  j["reference_model"] = {{"num", coeffs(d.H_r_num)}, {"den", coeffs(d.H_r_den)}};
-  j["prefilter"] = {{"B_t", coeffs(d.B_t)}, {"A_t", coeffs(d.A_t)}};
-  j["margins"] = fesctl::app::to_json(an.margins);
-  j["reference_step"] = {{"rise_time_s", finite_or_null(an.reference_step.rise_time_s)},
-                         {"overshoot_pct", finite_or_null(an.reference_step.overshoot_pct)},
-                         {"settling_time_s", finite_or_null(an.reference_step.settling_time_s)}};
-  j["reference_gain"] = an.reference_gain;
-  const design::ClosedLoop loop(d.plant, d.rst);
-  nlohmann::json at = nlohmann::json::array();
-  for (double w : a.at_w) {
-    const design::FrequencyPoint f = loop.at(w);
-    at.push_back({{"w_rad_s", w},
-                  {"S", std::abs(f.S)},
-                  {"T", std::abs(f.T)},
-                  {"W", std::abs(f.W)},
-                  {"Sv", std::abs(f.Sv)},
-                  {"Wv", std::abs(f.Wv)}});
-  }
-  j["at"] = at;
-  if (d.repetitive) {
-    const auto& rs = *an.repetitive_stability;
-    j["repetitive"] = {{"period_samples", d.repetitive->spec.period_samples},
-                       {"gain", d.repetitive->spec.gain},
-                       {"q_filter", design::to_string(d.repetitive->spec.q_filter)},
-                       {"stable", rs.stable},
-                       {"worst_ratio", rs.worst_ratio},
-                       {"w_worst_rad_s", rs.w_worst_rad_s},
-                       {"b", d.repetitive->b},
-                       {"max_sensitivity", finite_or_null(an.max_sensitivity_with_repetitive.value_or(NAN))},
-                       {"periods_to_10pct", an.periods_to_10pct ? nlohmann::json(*an.periods_to_10pct)
-                                                                : nlohmann::json(nullptr)}};
-  }
-  if (!a.plant_gains.empty()) {
-    nlohmann::json rob = nlohmann::json::array();
-    for (double g : a.plant_gains) {
-      const model::TransferFunction scaled(d.plant.B() * g, d.plant.A(), d.plant.nk(), d.plant.Ts_s());
-      const design::ClosedLoop l(scaled, d.rst);
-      rob.push_back({{"plant_gain", g}, {"stable", l.stable()}, {"max_pole_radius", design::spectral_radius(l.poles())}});
-    }
-    j["robustness"] = rob;
-  }
-  return j;
 }
 
 void print_text(const design::DesignProblem& prob, const design::Design& d, const nlohmann::json& j) {
@@ -173,7 +89,8 @@ void run(const DesignArgs& a) {
   for (double g : a.plant_gains)
     if (!(g > 0.0) || !std::isfinite(g)) throw std::invalid_argument(fmt::format("--plant-gain {}: must be > 0", g));
   const design::Design d = design::design_controller(prob.plant, prob.spec);
-  const nlohmann::json j = to_json(prob, d, a);
+  const nlohmann::json j =
+      fesctl::app::json_document("design", design::design_to_json(prob, d, a.at_w, a.plant_gains));
   if (!a.bode_path.empty()) write_bode(d, a.bode_path);
   if (a.json) std::cout << j.dump(2) << "\n";
   else print_text(prob, d, j);

@@ -11,9 +11,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "fesctl/ilc/convergence.hpp"
-#include "fesctl/ilc/learning_matrices.hpp"
-#include "fesctl/ilc/lifted_model.hpp"
+#include "fesctl/ilc/convergence_analysis.hpp"
 #include "json_document.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/poly/polynomial.hpp"
@@ -47,51 +45,33 @@ void run_analyze(const AnalyzeArgs& a) {
     }
   };
   const model::TransferFunction G(parse("--num", a.num), parse("--den", a.den), a.nk, a.Ts_s);
-  const int phi = a.phase_lead.value_or(ilc::relative_degree(G));
-  const Eigen::MatrixXd P = ilc::lifted_matrix(G, a.pass_length, phi);
-  const ilc::LambdaSweep sweep =
-      ilc::sweep_diagonal_gain(P, ilc::lambda_grid(a.lambda_min, a.lambda_max, a.lambda_step));
-  const ilc::DiagonalGainDesign design = ilc::design_diagonal_gain(P);
-  std::optional<double> gamma_inv, gamma_inv_2norm;
-  if (a.l1) {
-    const Eigen::MatrixXd L = ilc::inversion_learning_matrix(a.pass_length, *a.l1, *a.l2);
-    gamma_inv = ilc::convergence_gamma(P, L);
-    gamma_inv_2norm = ilc::convergence_gamma_2norm(P, L);
-  }
+  ilc::ConvergenceAnalysisOptions options;
+  options.pass_length = a.pass_length;
+  options.phase_lead = a.phase_lead;
+  options.lambda_min = a.lambda_min;
+  options.lambda_max = a.lambda_max;
+  options.lambda_step = a.lambda_step;
+  options.l1 = a.l1;
+  options.l2 = a.l2;
+  const ilc::ConvergenceAnalysis r = ilc::analyze_convergence(G, options);
   if (a.json) {
-    nlohmann::json out = fesctl::app::json_document("ilc analyze");
-    out["pass_length"] = a.pass_length;
-    out["phase_lead"] = phi;
-    out["relative_degree"] = ilc::relative_degree(G);
-    out["lambda"] = sweep.lambda;
-    out["gamma"] = sweep.gamma;
-    out["gamma_2norm"] = sweep.gamma_2norm;
-    out["monotone_lambda_max"] = design.monotone_lambda_max;
-    out["best_lambda"] = design.best_lambda;
-    out["best_gamma"] = design.best_gamma;
-    if (gamma_inv) {
-      out["l1"] = *a.l1;
-      out["l2"] = *a.l2;
-      out["gamma_inv"] = *gamma_inv;
-      out["gamma_inv_2norm"] = *gamma_inv_2norm;
-    }
-    std::cout << out.dump(2) << '\n';
+    std::cout << fesctl::app::json_document("ilc analyze", r.to_json()).dump(2) << '\n';
     return;
   }
-  std::cout << fmt::format("pass length {}, phase lead {} (relative degree {})\n", a.pass_length,
-                           phi, ilc::relative_degree(G));
+  std::cout << fmt::format("pass length {}, phase lead {} (relative degree {})\n", r.pass_length,
+                           r.phase_lead, r.relative_degree);
   std::cout << "lambda    gamma=||I-lambda P||_1    ||I-lambda P||_2\n";
-  for (std::size_t i = 0; i < sweep.lambda.size(); ++i)
-    std::cout << fmt::format("{:7.3f}   {:10.6f}{}             {:10.6f}\n", sweep.lambda[i],
-                             sweep.gamma[i], sweep.gamma[i] <= 1.0 ? " " : "*",
-                             sweep.gamma_2norm[i]);
+  for (std::size_t i = 0; i < r.sweep.lambda.size(); ++i)
+    std::cout << fmt::format("{:7.3f}   {:10.6f}{}             {:10.6f}\n", r.sweep.lambda[i],
+                             r.sweep.gamma[i], r.sweep.gamma[i] <= 1.0 ? " " : "*",
+                             r.sweep.gamma_2norm[i]);
   std::cout << fmt::format(
       "monotone convergence (Theorem 1, gamma <= 1) for lambda in [0, {:.4f}]\n"
       "fastest: lambda = {:.4f}, gamma = {:.6f}\n",
-      design.monotone_lambda_max, design.best_lambda, design.best_gamma);
-  if (gamma_inv)
-    std::cout << fmt::format("L_inv({}, {}): gamma = {:.6f}, 2-norm {:.6f}\n", *a.l1, *a.l2,
-                             *gamma_inv, *gamma_inv_2norm);
+      r.diagonal.monotone_lambda_max, r.diagonal.best_lambda, r.diagonal.best_gamma);
+  if (r.gamma_inv)
+    std::cout << fmt::format("L_inv({}, {}): gamma = {:.6f}, 2-norm {:.6f}\n", *r.l1, *r.l2,
+                             *r.gamma_inv, *r.gamma_inv_2norm);
 }
 
 const fesctl::app::CommandRegistrar registrar{"ilc", [](CLI::App& root) {

@@ -18,10 +18,11 @@
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "fesctl/design/closed_loop.hpp"
-#include "design_json.hpp"
+#include "fesctl/design/design_json.hpp"
 #include "json_document.hpp"
 #include "fesctl/model/frequency_response.hpp"
 #include "fesctl/model/step_info.hpp"
+#include "fesctl/model/step_info_json.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/poly/polynomial.hpp"
 
@@ -101,12 +102,7 @@ void run_info(const ModelArgs& a) {
     out["dc_gain"] = dc_gain ? nlohmann::json(*dc_gain) : nlohmann::json(nullptr);
     out["time_constant_s"] = tau ? nlohmann::json(*tau) : nlohmann::json(nullptr);
     if (info) {
-      out["rise_time_s"] = info->rise_time_s;
-      out["settling_time_s"] = info->settling_time_s;
-      out["overshoot_pct"] = info->overshoot_pct;
-      out["undershoot_pct"] = info->undershoot_pct;
-      out["peak"] = info->peak;
-      out["peak_time_s"] = info->peak_time_s;
+      out.update(fesctl::model::to_json(*info));
     } else {
       for (const char* k : {"rise_time_s", "settling_time_s", "overshoot_pct", "undershoot_pct", "peak", "peak_time_s"})
         out[k] = nullptr;
@@ -198,7 +194,7 @@ void run_margins(const ModelArgs& a) {
     out["den"] = L.A().coeffs();
     out["nk"] = L.nk();
     out["Ts_s"] = L.Ts_s();
-    out.update(fesctl::app::to_json(m));
+    out.update(fesctl::design::to_json(m));
     std::cout << out.dump(2) << '\n';
     return;
   }

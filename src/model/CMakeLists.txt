@@ -1,1 +1,1 @@
-fesctl_module(NAME model DEPS fesctl::poly)
+fesctl_module(NAME model DEPS fesctl::poly nlohmann_json::nlohmann_json)

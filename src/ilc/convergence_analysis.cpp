@@ -1,0 +1,49 @@
+#include "fesctl/ilc/convergence_analysis.hpp"
+
+#include <stdexcept>
+
+#include "fesctl/ilc/learning_matrices.hpp"
+#include "fesctl/ilc/lifted_model.hpp"
+
+namespace fesctl::ilc {
+
+ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G, const ConvergenceAnalysisOptions& options) {
+  if (options.l1.has_value() != options.l2.has_value()) throw std::invalid_argument("l1 and l2 must be given together");
+  ConvergenceAnalysis a;
+  a.pass_length = options.pass_length;
+  a.relative_degree = relative_degree(G);
+  a.phase_lead = options.phase_lead.value_or(a.relative_degree);
+  const Eigen::MatrixXd P = lifted_matrix(G, options.pass_length, a.phase_lead);
+  a.sweep = sweep_diagonal_gain(P, lambda_grid(options.lambda_min, options.lambda_max, options.lambda_step));
+  a.diagonal = design_diagonal_gain(P);
+  if (options.l1) {
+    const Eigen::MatrixXd L = inversion_learning_matrix(options.pass_length, *options.l1, *options.l2);
+    a.l1 = options.l1;
+    a.l2 = options.l2;
+    a.gamma_inv = convergence_gamma(P, L);
+    a.gamma_inv_2norm = convergence_gamma_2norm(P, L);
+  }
+  return a;
+}
+
+nlohmann::json ConvergenceAnalysis::to_json() const {
+  nlohmann::json out = nlohmann::json::object();
+  out["pass_length"] = pass_length;
+  out["phase_lead"] = phase_lead;
+  out["relative_degree"] = relative_degree;
+  out["lambda"] = sweep.lambda;
+  out["gamma"] = sweep.gamma;
+  out["gamma_2norm"] = sweep.gamma_2norm;
+  out["monotone_lambda_max"] = diagonal.monotone_lambda_max;
+  out["best_lambda"] = diagonal.best_lambda;
+  out["best_gamma"] = diagonal.best_gamma;
+  if (gamma_inv) {
+    out["l1"] = *l1;
+    out["l2"] = *l2;
+    out["gamma_inv"] = *gamma_inv;
+    out["gamma_inv_2norm"] = *gamma_inv_2norm;
+  }
+  return out;
+}
+
+}  // namespace fesctl::ilc
