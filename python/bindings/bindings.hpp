@@ -33,7 +33,7 @@ struct DesignResult {
 py::array_t<double> to_array(std::vector<double>&& v);
 py::array_t<std::complex<double>> to_array(std::vector<std::complex<double>>&& v);
 
-/// The samples of a 1-D array (read in place).
+/// The samples of a 1-D array or a number (read in place).
 std::span<const double> as_span(const DoubleArray& a, const char* name);
 std::vector<double> to_vector(const DoubleArray& a, const char* name);
 

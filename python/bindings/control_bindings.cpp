@@ -26,7 +26,7 @@ void bind_control(py::module_& m) {
             p.R = poly::Polynomial(to_vector(R, "R"));
             p.S = poly::Polynomial(to_vector(S, "S"));
             p.T = poly::Polynomial(to_vector(T, "T"));
-            p.A_aw = A_aw ? poly::Polynomial(to_vector(*A_aw, "A_aw")) : poly::Polynomial(1.0);
+            p.A_aw = A_aw ? poly::Polynomial(to_vector(*A_aw, "A_aw")) : poly::Polynomial::constant(1.0);
             p.u_min = u_min;
             p.u_max = u_max;
             p.Ts_s = Ts;

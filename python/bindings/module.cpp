@@ -22,6 +22,7 @@ py::array_t<std::complex<double>> to_array(std::vector<std::complex<double>>&& v
 }
 
 std::span<const double> as_span(const DoubleArray& a, const char* name) {
+  if (a.ndim() == 0) return {a.data(), 1};  // a number: one sample (e.g. Model(0.0035, ...))
   if (a.ndim() != 1) {
     throw std::invalid_argument(std::string(name) + ": expected a 1-D array, got " + std::to_string(a.ndim()) +
                                 " dimensions");
@@ -35,8 +36,9 @@ std::vector<double> to_vector(const DoubleArray& a, const char* name) {
 }
 
 py::object to_python(const nlohmann::json& j) {
-  static py::object loads = py::module_::import("json").attr("loads");
-  return loads(j.dump());
+  // Never destroyed: a static py::object would be released after the interpreter has gone.
+  static const py::object* const loads = new py::object(py::module_::import("json").attr("loads"));
+  return (*loads)(j.dump());
 }
 
 const model::TransferFunction& as_model(const py::handle& h) { return h.cast<const model::TransferFunction&>(); }

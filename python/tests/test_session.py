@@ -12,8 +12,10 @@ CONFIG = "examples/isotonic_cadence.toml"
 
 
 def comparable(document, out):
-    """The document with its output folder named "<out>" (the two runs write to different ones)."""
-    return json.loads(json.dumps(document).replace(str(out), "<out>"))
+    """The document with its output folder named "<out>" (the two runs write to different ones) and without
+    "timing" (this machine's wall clock per tick, not a result)."""
+    kept = {k: v for k, v in document.items() if k != "timing"}
+    return json.loads(json.dumps(kept).replace(str(out), "<out>"))
 
 
 def test_session_matches_the_command_line(cli, root, tmp_path):
@@ -21,7 +23,7 @@ def test_session_matches_the_command_line(cli, root, tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the session succeeds: no RuntimeWarning
         summary = fesctl.run_session("isotonic-cadence", str(root / CONFIG), str(tmp_path / "py"), plots=False)
-    assert summary["session"] == "isotonic-cadence"
+    assert summary["session"] == "isotonic-cadence" and "timing" in summary
     assert summary == json.loads((tmp_path / "py" / "summary.json").read_text())
     assert comparable(summary, tmp_path / "py") == comparable(doc, tmp_path / "cli")
 
