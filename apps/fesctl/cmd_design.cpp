@@ -14,11 +14,11 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "json_document.hpp"
 #include "fesctl/design/design.hpp"
 #include "fesctl/design/design_json.hpp"
 #include "fesctl/design/design_spec_toml.hpp"
 #include "fesctl/design/polynomial_tools.hpp"
+#include "json_document.hpp"
 
 namespace {
 

@@ -12,9 +12,9 @@
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "fesctl/ilc/convergence_analysis.hpp"
-#include "json_document.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/poly/polynomial.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -63,15 +63,14 @@ void run_analyze(const AnalyzeArgs& a) {
   std::cout << "lambda    gamma=||I-lambda P||_1    ||I-lambda P||_2\n";
   for (std::size_t i = 0; i < r.sweep.lambda.size(); ++i)
     std::cout << fmt::format("{:7.3f}   {:10.6f}{}             {:10.6f}\n", r.sweep.lambda[i],
-                             r.sweep.gamma[i], r.sweep.gamma[i] <= 1.0 ? " " : "*",
-                             r.sweep.gamma_2norm[i]);
+                             r.sweep.gamma[i], r.sweep.gamma[i] <= 1.0 ? " " : "*", r.sweep.gamma_2norm[i]);
   std::cout << fmt::format(
       "monotone convergence (Theorem 1, gamma <= 1) for lambda in [0, {:.4f}]\n"
       "fastest: lambda = {:.4f}, gamma = {:.6f}\n",
       r.diagonal.monotone_lambda_max, r.diagonal.best_lambda, r.diagonal.best_gamma);
   if (r.gamma_inv)
-    std::cout << fmt::format("L_inv({}, {}): gamma = {:.6f}, 2-norm {:.6f}\n", *r.l1, *r.l2,
-                             *r.gamma_inv, *r.gamma_inv_2norm);
+    std::cout << fmt::format("L_inv({}, {}): gamma = {:.6f}, 2-norm {:.6f}\n", *r.l1, *r.l2, *r.gamma_inv,
+                             *r.gamma_inv_2norm);
 }
 
 const fesctl::app::CommandRegistrar registrar{"ilc", [](CLI::App& root) {

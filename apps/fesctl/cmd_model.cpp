@@ -19,12 +19,12 @@
 #include "command_registry.hpp"
 #include "fesctl/design/closed_loop.hpp"
 #include "fesctl/design/design_json.hpp"
-#include "json_document.hpp"
 #include "fesctl/model/frequency_response.hpp"
 #include "fesctl/model/step_info.hpp"
 #include "fesctl/model/step_info_json.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/poly/polynomial.hpp"
+#include "json_document.hpp"
 
 namespace {
 

@@ -12,16 +12,17 @@
 namespace fesctl::python {
 
 void bind_control(py::module_& m) {
-  py::class_<control::Rst>(m, "Rst",
-                           "Run-time RST controller A_aw u_bar = T r - S y + (A_aw - R) u, u = sat(u_bar) "
-                           "(thesis (2.76)-(2.77)); while u stays inside [u_min, u_max] this is R u = T r - S y "
-                           "(2.69). Built once, then step() per sample (allocation-free in C++).")
+  py::class_<control::Rst>(
+      m, "Rst",
+      "Run-time RST controller A_aw u_bar = T r - S y + (A_aw - R) u, u = sat(u_bar) "
+      "(thesis (2.76)-(2.77)); while u stays inside [u_min, u_max] this is R u = T r - S y "
+      "(2.69). Built once, then step() per sample (allocation-free in C++).")
       .def(py::init([](const DesignResult& d) { return control::Rst(d.design.rst); }), py::arg("design"),
            "Rst(design): the controller of a fesctl.Design, with its actuator limits.")
       .def_static(
           "from_polynomials",
-          [](const DoubleArray& R, const DoubleArray& S, const DoubleArray& T, std::optional<DoubleArray> A_aw,
-             double u_min, double u_max, double Ts) {
+          [](const DoubleArray& R, const DoubleArray& S, const DoubleArray& T,
+             std::optional<DoubleArray> A_aw, double u_min, double u_max, double Ts) {
             design::RstPolynomials p;
             p.R = poly::Polynomial(to_vector(R, "R"));
             p.S = poly::Polynomial(to_vector(S, "S"));
@@ -38,12 +39,15 @@ void bind_control(py::module_& m) {
           "Rst from its polynomials (lowest power of q^-1 first; R and A_aw monic, default A_aw = 1) "
           "(2.69)-(2.77). Raises ValueError naming the bad field.")
       .def("step", &control::Rst::step, py::arg("r"), py::arg("y"),
-           "One sample: u(k) from the reference r(k) and the measurement y(k) (2.76)-(2.77). A non-finite r or y "
+           "One sample: u(k) from the reference r(k) and the measurement y(k) (2.76)-(2.77). A non-finite r "
+           "or y "
            "is counted and the last output held.")
-      .def("reset", &control::Rst::reset, py::arg("u0") = 0.0, py::arg("r0") = 0.0, py::arg("y0") = 0.0,
-           "Fill the histories with the steady state (r0, y0, u = u0): a bumpless start from a manual output.")
+      .def(
+          "reset", &control::Rst::reset, py::arg("u0") = 0.0, py::arg("r0") = 0.0, py::arg("y0") = 0.0,
+          "Fill the histories with the steady state (r0, y0, u = u0): a bumpless start from a manual output.")
       .def_property_readonly("output", &control::Rst::output, "The last u(k).")
-      .def_property_readonly("unsaturated_output", &control::Rst::unsaturated_output, "The last u_bar(k) (2.76).")
+      .def_property_readonly("unsaturated_output", &control::Rst::unsaturated_output,
+                             "The last u_bar(k) (2.76).")
       .def_property_readonly("saturated", &control::Rst::saturated, "True when the last u was limited.")
       .def_property_readonly("saturation_count", &control::Rst::saturation_count, "Samples limited so far.")
       .def_property_readonly("rejected_input_count", &control::Rst::rejected_input_count,

@@ -28,25 +28,28 @@ py::array_t<double> coeffs(const poly::Polynomial& p) { return to_array(std::vec
 void check_frequency(const DesignResult& r, double w) {
   const double nyquist = std::numbers::pi / r.design.plant.Ts_s();
   if (!(w >= 0.0) || !std::isfinite(w) || w > nyquist) {
-    throw std::invalid_argument("w = " + std::to_string(w) + " rad/s must lie in [0, pi/Ts = " +
-                                std::to_string(nyquist) + "] rad/s");
+    throw std::invalid_argument("w = " + std::to_string(w) +
+                                " rad/s must lie in [0, pi/Ts = " + std::to_string(nyquist) + "] rad/s");
   }
 }
 
 }  // namespace
 
 void bind_design(py::module_& m) {
-  py::class_<DesignResult>(m, "Design",
-                           "A 2-DOF RST controller R u = T r - S y (2.69) with its analysis (thesis §2.3.8, §2.4, "
-                           "§2.5). Nothing ships unanalysed: closed-loop poles, margins (2.16)-(2.20), reference "
-                           "step and the repetitive stability (2.68) come with it.")
+  py::class_<DesignResult>(
+      m, "Design",
+      "A 2-DOF RST controller R u = T r - S y (2.69) with its analysis (thesis §2.3.8, §2.4, "
+      "§2.5). Nothing ships unanalysed: closed-loop poles, margins (2.16)-(2.20), reference "
+      "step and the repetitive stability (2.68) come with it.")
       .def_property_readonly(
           "R", [](const DesignResult& r) { return coeffs(r.design.rst.R); },
           "R(q^-1) of the controller as run (2.70)/(2.73), monic, lowest power first.")
       .def_property_readonly(
-          "S", [](const DesignResult& r) { return coeffs(r.design.rst.S); }, "S(q^-1) (2.71)/(2.74), lowest power first.")
+          "S", [](const DesignResult& r) { return coeffs(r.design.rst.S); },
+          "S(q^-1) (2.71)/(2.74), lowest power first.")
       .def_property_readonly(
-          "T", [](const DesignResult& r) { return coeffs(r.design.rst.T); }, "T(q^-1) (2.72)/(2.75), lowest power first.")
+          "T", [](const DesignResult& r) { return coeffs(r.design.rst.T); },
+          "T(q^-1) (2.72)/(2.75), lowest power first.")
       .def_property_readonly(
           "A_aw", [](const DesignResult& r) { return coeffs(r.design.rst.A_aw); },
           "Anti-windup observer polynomial A_aw (2.76)-(2.77).")
@@ -60,16 +63,20 @@ void bind_design(py::module_& m) {
       .def_property_readonly(
           "Ts", [](const DesignResult& r) { return r.design.plant.Ts_s(); }, "Sample time in s.")
       .def_property_readonly(
-          "plant", [](const DesignResult& r) { return r.design.plant; }, "The plant the design is for, as a Model.")
+          "plant", [](const DesignResult& r) { return r.design.plant; },
+          "The plant the design is for, as a Model.")
       .def_property_readonly(
           "closed_loop_poles",
-          [](const DesignResult& r) { return to_array(std::vector<poly::Complex>(r.design.analysis->closed_loop_poles)); },
+          [](const DesignResult& r) {
+            return to_array(std::vector<poly::Complex>(r.design.analysis->closed_loop_poles));
+          },
           "Roots of A R + q^-nk B S of the controller as run (2.12), a complex array.")
       .def_property_readonly(
           "stable", [](const DesignResult& r) { return r.design.analysis->stable; },
           "True when every closed-loop pole lies inside the unit circle.")
       .def_property_readonly(
-          "margins", [](const DesignResult& r) { return to_python(design::to_json(r.design.analysis->margins)); },
+          "margins",
+          [](const DesignResult& r) { return to_python(design::to_json(r.design.analysis->margins)); },
           "Gain, phase, delay margins and max |S| (2.16)-(2.20) of the feedback loop, the keys of `fesctl "
           "design --json`'s \"margins\" (a margin without crossover is None).")
       .def_property_readonly(
@@ -121,7 +128,8 @@ void bind_design(py::module_& m) {
           "command): RST, factors, closed-loop poles, margins, reference step, repetitive, at, robustness.");
 
   m.def(
-      "_design_file", [](const std::string& path) { return design_problem(design::load_design_problem(path)); },
+      "_design_file",
+      [](const std::string& path) { return design_problem(design::load_design_problem(path)); },
       py::arg("path"), "Design from a TOML design file (docs/design.md); fesctl.design() calls it.");
   m.def(
       "_design_toml",

@@ -37,7 +37,8 @@ struct IdentifyRequest {
 ident::ModelOrders orders_for(const IdentifyRequest& r, ModelStructure s, int nk, int fixed_D_degree) {
   using S = ModelStructure;
   auto reject = [&](const std::optional<int>& v, const char* name) {
-    if (v) throw std::invalid_argument(std::string(name) + " does not apply to structure " + ident::to_string(s));
+    if (v)
+      throw std::invalid_argument(std::string(name) + " does not apply to structure " + ident::to_string(s));
   };
   if (s != S::arx && s != S::armax) reject(r.na, "na");
   if (s == S::arx || s == S::oe) reject(r.nc, "nc");
@@ -53,7 +54,8 @@ ident::ModelOrders orders_for(const IdentifyRequest& r, ModelStructure s, int nk
   return o;
 }
 
-ident::Identification run_identify(const DoubleArray& u, const DoubleArray& y, double Ts, const IdentifyRequest& r) {
+ident::Identification run_identify(const DoubleArray& u, const DoubleArray& y, double Ts,
+                                   const IdentifyRequest& r) {
   ident::IdentifyOptions opt;
   opt.structure = ident::parse_structure(r.structure);
   opt.detrend = ident::parse_detrend(r.detrend);
@@ -74,11 +76,13 @@ ident::Identification run_identify(const DoubleArray& u, const DoubleArray& y, d
   }
   int nk = 0;
   if (const auto* text = std::get_if<std::string>(&r.nk)) {
-    if (*text != "auto") throw std::invalid_argument("nk must be a delay in samples >= 0 or 'auto', got '" + *text + "'");
+    if (*text != "auto")
+      throw std::invalid_argument("nk must be a delay in samples >= 0 or 'auto', got '" + *text + "'");
     opt.auto_delay = true;
   } else {
     nk = std::get<int>(r.nk);
-    if (nk < 0) throw std::invalid_argument("nk must be a delay in samples >= 0 or 'auto', got " + std::to_string(nk));
+    if (nk < 0)
+      throw std::invalid_argument("nk must be a delay in samples >= 0 or 'auto', got " + std::to_string(nk));
   }
   opt.orders = orders_for(r, opt.structure, nk, fixed_degree);
   ident::Dataset data(to_vector(u, "u"), to_vector(y, "y"), Ts);
@@ -93,7 +97,8 @@ py::array_t<double> coeffs(const poly::Polynomial& p) { return to_array(std::vec
 void bind_ident(py::module_& m) {
   m.def(
       "prbs",
-      [](int samples, int hold_samples, double mean, double amplitude, int period_samples, std::uint32_t seed) {
+      [](int samples, int hold_samples, double mean, double amplitude, int period_samples,
+         std::uint32_t seed) {
         ident::PrbsOptions o;
         o.samples = samples;
         o.hold_samples = hold_samples;
@@ -103,8 +108,8 @@ void bind_ident(py::module_& m) {
         o.seed = seed;
         return to_array(ident::prbs(o));
       },
-      py::arg("samples"), py::arg("hold_samples"), py::arg("mean"), py::arg("amplitude"), py::arg("period_samples") = 0,
-      py::arg("seed") = 1,
+      py::arg("samples"), py::arg("hold_samples"), py::arg("mean"), py::arg("amplitude"),
+      py::arg("period_samples") = 0, py::arg("seed") = 1,
       "Pseudo-random binary test signal (thesis §5.7.2): a maximum-length sequence switching between mean +- "
       "amplitude, each level held at least hold_samples; period_samples 0 = samples. The signal of "
       "`fesctl prbs`.");
@@ -114,20 +119,26 @@ void bind_ident(py::module_& m) {
       "An identified model A y = q^-nk B/F u + C/D e (thesis Table 2.1, Schauer et al. 2002 (1)) with its "
       "covariance, fits and optimizer status; the numbers `fesctl identify --json` prints.")
       .def_property_readonly(
-          "A", [](const ident::Identification& r) { return coeffs(r.estimate.model.A); }, "A(q^-1), lowest power first.")
+          "A", [](const ident::Identification& r) { return coeffs(r.estimate.model.A); },
+          "A(q^-1), lowest power first.")
       .def_property_readonly(
-          "B", [](const ident::Identification& r) { return coeffs(r.estimate.model.B); }, "B(q^-1), lowest power first.")
+          "B", [](const ident::Identification& r) { return coeffs(r.estimate.model.B); },
+          "B(q^-1), lowest power first.")
       .def_property_readonly(
-          "C", [](const ident::Identification& r) { return coeffs(r.estimate.model.C); }, "C(q^-1), lowest power first.")
+          "C", [](const ident::Identification& r) { return coeffs(r.estimate.model.C); },
+          "C(q^-1), lowest power first.")
       .def_property_readonly(
-          "D", [](const ident::Identification& r) { return coeffs(r.estimate.model.D); }, "D(q^-1), lowest power first.")
+          "D", [](const ident::Identification& r) { return coeffs(r.estimate.model.D); },
+          "D(q^-1), lowest power first.")
       .def_property_readonly(
-          "F", [](const ident::Identification& r) { return coeffs(r.estimate.model.F); }, "F(q^-1), lowest power first.")
+          "F", [](const ident::Identification& r) { return coeffs(r.estimate.model.F); },
+          "F(q^-1), lowest power first.")
       .def_property_readonly(
           "nk", [](const ident::Identification& r) { return r.orders.nk; },
           "Input delay in samples actually used (from correlation analysis with nk='auto').")
       .def_property_readonly(
-          "structure", [](const ident::Identification& r) { return ident::to_string(r.estimate.model.structure); },
+          "structure",
+          [](const ident::Identification& r) { return ident::to_string(r.estimate.model.structure); },
           "'arx', 'armax', 'oe' or 'bj'.")
       .def_property_readonly(
           "orders",
@@ -145,9 +156,11 @@ void bind_ident(py::module_& m) {
           "Ts", [](const ident::Identification& r) { return r.estimate.model.Ts_s; }, "Sample time in s.")
       .def_property_readonly(
           "fit_percent", [](const ident::Identification& r) { return r.validation.fit_percent; },
-          "Simulation fit 100 (1 - |y - y_sim| / |y - mean y|) on the validation part (or the estimation data).")
+          "Simulation fit 100 (1 - |y - y_sim| / |y - mean y|) on the validation part (or the estimation "
+          "data).")
       .def_property_readonly(
-          "prediction_fit_percent", [](const ident::Identification& r) { return r.validation.prediction_fit_percent; },
+          "prediction_fit_percent",
+          [](const ident::Identification& r) { return r.validation.prediction_fit_percent; },
           "k-step prediction fit, k = the horizon.")
       .def_property_readonly(
           "fit_percent_estimation", [](const ident::Identification& r) { return r.estimate.fit_percent; },
@@ -177,7 +190,8 @@ void bind_ident(py::module_& m) {
           "converged", [](const ident::Identification& r) { return r.estimate.converged; },
           "True when the estimator converged (or the estimate is closed-form); see `termination`.")
       .def_property_readonly(
-          "termination", [](const ident::Identification& r) { return ident::to_string(r.estimate.termination); },
+          "termination",
+          [](const ident::Identification& r) { return ident::to_string(r.estimate.termination); },
           "How the estimator stopped, e.g. 'converged', 'closed_form', 'max_iterations'.")
       .def_property_readonly(
           "termination_detail", [](const ident::Identification& r) { return r.estimate.termination_detail; },
@@ -194,17 +208,19 @@ void bind_ident(py::module_& m) {
 
   m.def(
       "identify",
-      [](const DoubleArray& u, const DoubleArray& y, double Ts, const std::string& structure, std::optional<int> na,
-         std::optional<int> nb, std::optional<int> nc, std::optional<int> nd, std::optional<int> nf,
-         std::variant<int, std::string> nk, const std::string& detrend, double cut_s, double validate, int horizon,
-         int max_delay, std::optional<std::vector<double>> fixed_D) {
-        IdentifyRequest r{structure, na, nb, nc, nd, nf, nk, detrend, cut_s, validate, horizon, max_delay, fixed_D};
+      [](const DoubleArray& u, const DoubleArray& y, double Ts, const std::string& structure,
+         std::optional<int> na, std::optional<int> nb, std::optional<int> nc, std::optional<int> nd,
+         std::optional<int> nf, std::variant<int, std::string> nk, const std::string& detrend, double cut_s,
+         double validate, int horizon, int max_delay, std::optional<std::vector<double>> fixed_D) {
+        IdentifyRequest r{structure, na,    nb,       nc,      nd,        nf,     nk,
+                          detrend,   cut_s, validate, horizon, max_delay, fixed_D};
         return run_identify(u, y, Ts, r);
       },
       py::arg("u"), py::arg("y"), py::arg("Ts"), py::arg("structure") = "oe", py::arg("na") = py::none(),
-      py::arg("nb") = py::none(), py::arg("nc") = py::none(), py::arg("nd") = py::none(), py::arg("nf") = py::none(),
-      py::arg("nk") = "auto", py::arg("detrend") = "mean", py::arg("cut_s") = 0.0, py::arg("validate") = 0.0,
-      py::arg("horizon") = 10, py::arg("max_delay") = 20, py::arg("fixed_D") = py::none(),
+      py::arg("nb") = py::none(), py::arg("nc") = py::none(), py::arg("nd") = py::none(),
+      py::arg("nf") = py::none(), py::arg("nk") = "auto", py::arg("detrend") = "mean", py::arg("cut_s") = 0.0,
+      py::arg("validate") = 0.0, py::arg("horizon") = 10, py::arg("max_delay") = 20,
+      py::arg("fixed_D") = py::none(),
       "Identify A y = q^-nk B/F u + C/D e from the input u and output y sampled every Ts s, as `fesctl "
       "identify` (thesis §5.7.2-5.7.3, Table 2.1; Schauer et al. 2002 (1)). structure: 'arx', 'armax', 'oe', "
       "'bj'. Orders are polynomial DEGREES (thesis (2.2)-(2.3); nb = 0 is one coefficient b0); an order the "

@@ -24,8 +24,9 @@ using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
 
 void bind_ilc(py::module_& m) {
   py::module_ ilc = m.def_submodule(
-      "ilc", "Iterative learning control with variable pass length (Seel/Schauer/Raisch 2013): lifted "
-             "system (3), learning matrices (§4), convergence indicator gamma = ||I - P L||_1 (5), learner (1).");
+      "ilc",
+      "Iterative learning control with variable pass length (Seel/Schauer/Raisch 2013): lifted "
+      "system (3), learning matrices (§4), convergence indicator gamma = ||I - P L||_1 (5), learner (1).");
   ilc.def(
       "analyze",
       [](const model::TransferFunction& G, int pass_length, std::optional<int> phase_lead, double lambda_min,
@@ -45,15 +46,15 @@ void bind_ilc(py::module_& m) {
         }
         return to_python(a.to_json());
       },
-      py::arg("model"), py::arg("pass_length") = 40, py::arg("phase_lead") = py::none(), py::arg("lambda_min") = 0.0,
-      py::arg("lambda_max") = 2.0, py::arg("lambda_step") = 0.05, py::arg("l1") = py::none(),
-      py::arg("l2") = py::none(),
+      py::arg("model"), py::arg("pass_length") = 40, py::arg("phase_lead") = py::none(),
+      py::arg("lambda_min") = 0.0, py::arg("lambda_max") = 2.0, py::arg("lambda_step") = 0.05,
+      py::arg("l1") = py::none(), py::arg("l2") = py::none(),
       "Convergence analysis of `fesctl ilc analyze` (Theorem 1 (5), Bild 6) as a dict with its keys: gamma "
       "and gamma_2norm of L_diag(lambda) over the lambda grid, monotone_lambda_max, best_lambda, best_gamma, "
       "and with l1, l2 the gamma of L_inv(l1, l2). phase_lead defaults to the relative degree.");
   ilc.def(
-      "relative_degree", [](const model::TransferFunction& G) { return ilc::relative_degree(G); }, py::arg("model"),
-      "Index of the first non-zero Markov parameter (nk plus leading zeros of B).");
+      "relative_degree", [](const model::TransferFunction& G) { return ilc::relative_degree(G); },
+      py::arg("model"), "Index of the first non-zero Markov parameter (nk plus leading zeros of B).");
   ilc.def(
       "lifted_matrix",
       [](const model::TransferFunction& G, int pass_length, std::optional<int> phase_lead) {
@@ -64,16 +65,18 @@ void bind_ilc(py::module_& m) {
   ilc.def("diagonal_learning_matrix", &ilc::diagonal_learning_matrix, py::arg("pass_length"), py::arg("lam"),
           "L_diag(lambda) = lambda I (§4).");
   ilc.def("inversion_learning_matrix", &ilc::inversion_learning_matrix, py::arg("pass_length"), py::arg("l1"),
-          py::arg("l2"), "L_inv(l1, l2) (§4): l1 on the diagonal, l2 (n - d)/(n - 1) on the d-th subdiagonal.");
+          py::arg("l2"),
+          "L_inv(l1, l2) (§4): l1 on the diagonal, l2 (n - d)/(n - 1) on the d-th subdiagonal.");
   ilc.def(
       "convergence_gamma",
-      [](const MatrixRef& P, const MatrixRef& L) { return ilc::convergence_gamma(P, L); }, py::arg("P"), py::arg("L"),
+      [](const MatrixRef& P, const MatrixRef& L) { return ilc::convergence_gamma(P, L); }, py::arg("P"),
+      py::arg("L"),
       "gamma = ||I - P L||_1 (5): monotone convergence of the maximum-pass-length error iff gamma <= 1.");
 
-  py::class_<ilc::VariablePassLengthLearner>(
-      ilc, "Learner",
-      "Variable-pass-length learner, law (1): u_{j+1} = sat(Q (u_j + L H_{n_j} w(e_j))), e_j = r - y_j, from the "
-      "first n_j samples of the last pass.")
+  py::class_<ilc::VariablePassLengthLearner>(ilc, "Learner",
+                                             "Variable-pass-length learner, law (1): u_{j+1} = sat(Q (u_j + "
+                                             "L H_{n_j} w(e_j))), e_j = r - y_j, from the "
+                                             "first n_j samples of the last pass.")
       .def(py::init([](const MatrixRef& L, const MatrixRef& Q, const VectorRef& reference,
                        const VectorRef& first_profile, double u_min, double u_max, double high_angle_weight) {
              ilc::LearnerOptions o;
@@ -85,14 +88,14 @@ void bind_ilc(py::module_& m) {
            py::arg("L"), py::arg("Q"), py::arg("reference"), py::arg("first_profile"), py::arg("u_min") = 0.0,
            py::arg("u_max") = 1.0, py::arg("high_angle_weight") = 1.0,
            "Learner(L, Q, reference, first_profile, u_min=0, u_max=1, high_angle_weight=1): L and Q n_bar x "
-           "n_bar, reference and first_profile of length n_bar; high_angle_weight < 1 is the asymmetric law of "
+           "n_bar, reference and first_profile of length n_bar; high_angle_weight < 1 is the asymmetric law "
+           "of "
            "§6.")
       .def_property_readonly(
           "profile", [](const ilc::VariablePassLengthLearner& l) { return Eigen::VectorXd(l.profile()); },
           "The profile u_j to apply in the next pass.")
       .def(
-          "learn",
-          [](ilc::VariablePassLengthLearner& l, const DoubleArray& y) { l.learn(as_span(y, "y")); },
+          "learn", [](ilc::VariablePassLengthLearner& l, const DoubleArray& y) { l.learn(as_span(y, "y")); },
           py::arg("y"), "One learning step (1) from the n_j = len(y) samples measured in the pass just run.")
       .def_property_readonly("last_error_l1", &ilc::VariablePassLengthLearner::last_error_l1,
                              "||H_{n_j} e_j||_1 of the last learn() (6).")
@@ -108,7 +111,8 @@ void bind_ilc(py::module_& m) {
             d["clipped_inputs"] = l.faults().clipped_inputs;
             return d;
           },
-          "Counts of ignored samples beyond n_bar, passes cut at a non-finite sample, clipped profile entries.");
+          "Counts of ignored samples beyond n_bar, passes cut at a non-finite sample, clipped profile "
+          "entries.");
 }
 
 }  // namespace fesctl::python

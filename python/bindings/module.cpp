@@ -17,15 +17,17 @@ py::array_t<double> to_array(std::vector<double>&& v) {
 
 py::array_t<std::complex<double>> to_array(std::vector<std::complex<double>>&& v) {
   auto* owned = new std::vector<std::complex<double>>(std::move(v));
-  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<std::complex<double>>*>(p); });
-  return py::array_t<std::complex<double>>({static_cast<py::ssize_t>(owned->size())}, owned->data(), free_when_done);
+  py::capsule free_when_done(owned,
+                             [](void* p) { delete static_cast<std::vector<std::complex<double>>*>(p); });
+  return py::array_t<std::complex<double>>({static_cast<py::ssize_t>(owned->size())}, owned->data(),
+                                           free_when_done);
 }
 
 std::span<const double> as_span(const DoubleArray& a, const char* name) {
   if (a.ndim() == 0) return {a.data(), 1};  // a number: one sample (e.g. Model(0.0035, ...))
   if (a.ndim() != 1) {
-    throw std::invalid_argument(std::string(name) + ": expected a 1-D array, got " + std::to_string(a.ndim()) +
-                                " dimensions");
+    throw std::invalid_argument(std::string(name) + ": expected a 1-D array, got " +
+                                std::to_string(a.ndim()) + " dimensions");
   }
   return {a.data(), static_cast<std::size_t>(a.shape(0))};
 }
@@ -41,7 +43,9 @@ py::object to_python(const nlohmann::json& j) {
   return (*loads)(j.dump());
 }
 
-const model::TransferFunction& as_model(const py::handle& h) { return h.cast<const model::TransferFunction&>(); }
+const model::TransferFunction& as_model(const py::handle& h) {
+  return h.cast<const model::TransferFunction&>();
+}
 
 }  // namespace fesctl::python
 

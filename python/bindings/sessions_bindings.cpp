@@ -21,12 +21,13 @@ void bind_sessions(py::module_& m) {
       "The sessions run_session() knows (`fesctl session list`).");
   m.def(
       "run_session",
-      [](const std::string& name, const std::string& config_path, const std::string& out, const std::string& devices,
-         std::optional<std::uint64_t> seed, bool plots) {
+      [](const std::string& name, const std::string& config_path, const std::string& out,
+         const std::string& devices, std::optional<std::uint64_t> seed, bool plots) {
         const sessions::SessionDefinition* found = nullptr;
         for (const sessions::SessionDefinition& s : sessions::session_registry())
           if (s.name == name) found = &s;
-        if (found == nullptr) throw std::invalid_argument("unknown session '" + name + "' (see session_names())");
+        if (found == nullptr)
+          throw std::invalid_argument("unknown session '" + name + "' (see session_names())");
         sessions::SessionRequest request;
         request.config_path = config_path;
         request.out_dir = out;
@@ -41,15 +42,16 @@ void bind_sessions(py::module_& m) {
         }
         if (outcome.exit != sessions::SessionExit::ok) {
           // The command line exits non-zero and prints the message; the document is still the result.
-          const std::string text = "session " + name + " exit " + std::to_string(static_cast<int>(outcome.exit)) +
-                                   ": " + outcome.message;
+          const std::string text = "session " + name + " exit " +
+                                   std::to_string(static_cast<int>(outcome.exit)) + ": " + outcome.message;
           if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) != 0) throw py::error_already_set();
         }
         return to_python(outcome.document);
       },
-      py::arg("name"), py::arg("config_path"), py::arg("out"), py::arg("devices") = "sim", py::arg("seed") = py::none(),
-      py::arg("plots") = true,
-      "Run the session `name` (e.g. 'isotonic-cadence') on config_path, writing into the folder out, as `fesctl "
+      py::arg("name"), py::arg("config_path"), py::arg("out"), py::arg("devices") = "sim",
+      py::arg("seed") = py::none(), py::arg("plots") = true,
+      "Run the session `name` (e.g. 'isotonic-cadence') on config_path, writing into the folder out, as "
+      "`fesctl "
       "session <name> config --out out`; returns the session's typed results as the summary.json document (a "
       "dict). A refused design (exit 2) or a stopped trial (exit 3) still returns the document and issues a "
       "RuntimeWarning with the command line's message; bad configuration raises ValueError.");

@@ -35,8 +35,9 @@ py::dict record_arrays(plants::CyclingRecord&& r) {
 void bind_simulation(py::module_& m) {
   m.def(
       "simulate_cycling",
-      [](const py::object& pulse_width_us, const std::string& subject_name, double duration_s, std::uint64_t seed,
-         std::optional<std::variant<double, std::string>> resistance, double start_cadence_rpm) {
+      [](const py::object& pulse_width_us, const std::string& subject_name, double duration_s,
+         std::uint64_t seed, std::optional<std::variant<double, std::string>> resistance,
+         double start_cadence_rpm) {
         const plants::VirtualSubject subject = plants::load_subject(subject_name);
         plants::CyclingRunOptions options;
         options.duration_s = duration_s;
@@ -60,13 +61,14 @@ void bind_simulation(py::module_& m) {
           widths = to_vector(pulse_width_us.cast<DoubleArray>(), "pulse_width_us");
           if (widths.size() != n) {
             throw std::invalid_argument("pulse_width_us has " + std::to_string(widths.size()) +
-                                        " samples; duration_s / 0.05 s = " + std::to_string(n) + " are needed");
+                                        " samples; duration_s / 0.05 s = " + std::to_string(n) +
+                                        " are needed");
           }
         }
         for (std::size_t k = 0; k < widths.size(); ++k) {
           if (!std::isfinite(widths[k]) || widths[k] < 0.0) {
-            throw std::invalid_argument("pulse_width_us[" + std::to_string(k) + "] = " + std::to_string(widths[k]) +
-                                        " must be >= 0");
+            throw std::invalid_argument("pulse_width_us[" + std::to_string(k) +
+                                        "] = " + std::to_string(widths[k]) + " must be >= 0");
           }
         }
         plants::CyclingRecord record;
@@ -78,8 +80,10 @@ void bind_simulation(py::module_& m) {
       },
       py::arg("pulse_width_us"), py::arg("subject") = "S1", py::arg("duration_s") = 60.0, py::arg("seed") = 1,
       py::arg("resistance") = py::none(), py::arg("start_cadence_rpm") = 50.0,
-      "Open-loop run of the virtual FES cyclist, as `fesctl simulate cycling`: subject 'S1', 'S2' or a subject "
-      "TOML file; pulse_width_us a constant or one value per 50 ms sample (e.g. fesctl.prbs(...)); resistance "
+      "Open-loop run of the virtual FES cyclist, as `fesctl simulate cycling`: subject 'S1', 'S2' or a "
+      "subject "
+      "TOML file; pulse_width_us a constant or one value per 50 ms sample (e.g. fesctl.prbs(...)); "
+      "resistance "
       "None (the subject's), N m s/rad, or a schedule 't0:R0,t1:R1'. Returns a dict of arrays: t_s, "
       "crank_angle_rad, cadence_rpm, true_cadence_rpm, pulse_width_us, resistance_Nms, active_torque_Nm, "
       "trainer_power_W.");

@@ -10,7 +10,9 @@ namespace fesctl::design {
 
 namespace {
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json coeffs(const poly::Polynomial& p) { return p.coeffs(); }
 
@@ -32,9 +34,10 @@ nlohmann::json to_json(const Margins& m) {
           {"w_max_sensitivity_rad_s", m.w_max_sensitivity_rad_s}};
 }
 
-nlohmann::json design_to_json(const DesignProblem& problem, const Design& d, std::span<const double> at_w_rad_s,
-                              std::span<const double> plant_gains) {
-  if (!d.analysis) throw std::invalid_argument("design_to_json: the design carries no analysis (use design_controller)");
+nlohmann::json design_to_json(const DesignProblem& problem, const Design& d,
+                              std::span<const double> at_w_rad_s, std::span<const double> plant_gains) {
+  if (!d.analysis)
+    throw std::invalid_argument("design_to_json: the design carries no analysis (use design_controller)");
   const Analysis& an = *d.analysis;
   nlohmann::json j = nlohmann::json::object();
   if (!problem.description.empty()) j["description"] = problem.description;
@@ -49,7 +52,7 @@ nlohmann::json design_to_json(const DesignProblem& problem, const Design& d, std
   j["u_max"] = finite_or_null(d.rst.u_max);
   j["gain_scale"] = d.spec.gain_scale;
   j["factors"] = {{"A_plus", coeffs(d.A_plus)}, {"B_plus", coeffs(d.B_plus)}, {"Rd", coeffs(d.Rd)},
-                  {"Sd", coeffs(d.Sd)},         {"R_bar", coeffs(d.R_bar)},  {"S_bar", coeffs(d.S_bar)}};
+                  {"Sd", coeffs(d.Sd)},         {"R_bar", coeffs(d.R_bar)},   {"S_bar", coeffs(d.S_bar)}};
   j["A_cl"] = coeffs(d.A_cl);
   j["closed_loop_poles"] = complex_list(an.closed_loop_poles);
   j["stable"] = an.stable;
@@ -100,7 +103,8 @@ nlohmann::json design_to_json(const DesignProblem& problem, const Design& d, std
     for (double g : plant_gains) {
       const model::TransferFunction scaled(d.plant.B() * g, d.plant.A(), d.plant.nk(), d.plant.Ts_s());
       const ClosedLoop l(scaled, d.rst);
-      rob.push_back({{"plant_gain", g}, {"stable", l.stable()}, {"max_pole_radius", spectral_radius(l.poles())}});
+      rob.push_back(
+          {{"plant_gain", g}, {"stable", l.stable()}, {"max_pole_radius", spectral_radius(l.poles())}});
     }
     j["robustness"] = rob;
   }

@@ -21,7 +21,8 @@ nlohmann::json to_json(const Margins& m);
 /// |Sv|, |Wv| at each of at_w_rad_s ("at") and, when plant_gains is not empty, the
 /// closed-loop stability with the plant gain scaled by each ("robustness").
 /// Throws std::invalid_argument when d carries no analysis.
-nlohmann::json design_to_json(const DesignProblem& problem, const Design& d, std::span<const double> at_w_rad_s = {},
+nlohmann::json design_to_json(const DesignProblem& problem, const Design& d,
+                              std::span<const double> at_w_rad_s = {},
                               std::span<const double> plant_gains = {});
 
 }  // namespace fesctl::design

@@ -7,8 +7,10 @@
 
 namespace fesctl::ilc {
 
-ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G, const ConvergenceAnalysisOptions& options) {
-  if (options.l1.has_value() != options.l2.has_value()) throw std::invalid_argument("l1 and l2 must be given together");
+ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G,
+                                        const ConvergenceAnalysisOptions& options) {
+  if (options.l1.has_value() != options.l2.has_value())
+    throw std::invalid_argument("l1 and l2 must be given together");
   ConvergenceAnalysis a;
   a.pass_length = options.pass_length;
   a.relative_degree = relative_degree(G);

@@ -12,19 +12,19 @@
 namespace fesctl::ilc {
 
 struct ConvergenceAnalysisOptions {
-  int pass_length = 40;              ///< n_bar in samples
-  std::optional<int> phase_lead;     ///< phi in samples; default the relative degree
+  int pass_length = 40;           ///< n_bar in samples
+  std::optional<int> phase_lead;  ///< phi in samples; default the relative degree
   double lambda_min = 0.0;
   double lambda_max = 2.0;
   double lambda_step = 0.05;
-  std::optional<double> l1, l2;      ///< L_inv(l1, l2); both or neither
+  std::optional<double> l1, l2;  ///< L_inv(l1, l2); both or neither
 };
 
 struct ConvergenceAnalysis {
   int pass_length = 0;
   int phase_lead = 0;
   int relative_degree = 0;
-  LambdaSweep sweep;                 ///< gamma (5) and its 2-norm counterpart over the grid
+  LambdaSweep sweep;  ///< gamma (5) and its 2-norm counterpart over the grid
   DiagonalGainDesign diagonal;
   std::optional<double> l1, l2;
   std::optional<double> gamma_inv, gamma_inv_2norm;  ///< of L_inv(l1, l2)
@@ -35,6 +35,7 @@ struct ConvergenceAnalysis {
 };
 
 /// Throws std::invalid_argument when only one of l1, l2 is given or an option is out of range.
-ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G, const ConvergenceAnalysisOptions& options);
+ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G,
+                                        const ConvergenceAnalysisOptions& options);
 
 }  // namespace fesctl::ilc
