@@ -32,6 +32,9 @@ def _value(value, key):
     if hasattr(value, "tolist"):  # numpy arrays and scalars
         return _value(value.tolist(), key)
     if isinstance(value, (list, tuple)):
+        numbers_only = all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in value)
+        if numbers_only and not all(isinstance(v, numbers.Integral) for v in value):
+            value = [float(v) for v in value]  # coefficients [1, -0.985]: one type, as a design file writes them
         return "[" + ", ".join(_value(v, f"{key}[{i}]") for i, v in enumerate(value)) + "]"
     raise ValueError(f"{key} = {value!r}: cannot be written to a design file (type {type(value).__name__})")
 
