@@ -1,14 +1,24 @@
 #pragma once
-// One grammar for the numbers on fesctl's command line. CLI11 alone converts "" to 0,
-// accepts "nan", "inf" and 1e400 for a double, and wraps "-1" to 2^64 - 1 for an unsigned
-// option; add_number() refuses all of these with a message that names the option and value.
+// One grammar for the numbers and paths on fesctl's command line. CLI11 alone converts ""
+// to 0, accepts "nan", "inf" and 1e400 for a double, and wraps "-1" to 2^64 - 1 for an
+// unsigned option; add_number() refuses all of these, and every number carries its allowed
+// range, declared once with the option, so that a size, count or step that would run for
+// minutes or exhaust memory is refused at once, naming the option, the value and the
+// largest (or smallest) allowed value:
 //
-// Names list the unit-carrying spelling first and older spellings after it as aliases:
-//   add_number(cmd, "--Ts-s,--Ts", args.Ts_s, "sample time in s");
+//   add_number(cmd, "--samples", args.samples, "number of samples", {.min = 1, .max = 1e6});
+//
+// The range is config::Bounds, the one the file keys declare (config/option.hpp).
+// A whole number may be written in exponent form ("2e3"); it is rewritten to its digits
+// before CLI11 converts it, and "2.5" stays refused. Names list the unit-carrying spelling
+// first and older spellings after it as aliases ("--Ts-s,--Ts").
+//
+// add_path() is the same for a path: "" is refused (it would name nothing).
 //
 // Header-only: apps/fesctl/CMakeLists.txt compiles main.cpp, command_registry.cpp and
 // cmd_*.cpp only.
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <charconv>
 #include <cmath>
@@ -19,7 +29,19 @@
 #include <type_traits>
 #include <vector>
 
+#include "fesctl/config/option.hpp"
+
 namespace fesctl::app {
+
+using NumberBounds = config::Bounds;
+
+/// The ranges shared by several commands. Counts are capped where a larger one would run
+/// for minutes or exhaust memory; a sample time of an hour is already far beyond FES use.
+inline constexpr double kMaxSamples = 1'000'000;      ///< samples of a signal or response
+inline constexpr double kMaxPoints = 100'000;         ///< frequencies of a grid
+inline constexpr double kMaxDelaySamples = 10'000;    ///< an input delay q^-nk
+inline constexpr double kMaxDurationSamples = 1e6;    ///< a simulated or emulated run, in samples
+inline constexpr NumberBounds kSampleTimeBounds_s{.min = 0, .max = 3600, .min_open = true};
 
 namespace detail {
 
@@ -36,43 +58,77 @@ struct number_type<std::vector<T>> {
   using type = T;
 };
 
-/// "" when text is a number of type T, else why not.
+/// "" when text is a number of type T inside `bounds`, else why not. A whole number
+/// written in exponent form is rewritten to its digits (CLI11 then converts it).
 template <class T>
-std::string number_error(const std::string& text) {
+std::string number_error(std::string& text, const NumberBounds& bounds) {
   if (text.empty()) return "an empty value is not a number";
+  double v = 0.0;
   if constexpr (std::is_floating_point_v<T>) {
     char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
+    v = std::strtod(text.c_str(), &end);
     if (end != text.c_str() + text.size()) return "'" + text + "' is not a number";
+    if (text.find_first_of("xX") != std::string::npos) return "'" + text + "' is not a decimal number";
     if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
-    return {};
   } else {
     static_assert(std::is_integral_v<T>);
-    T v{};
+    if (std::is_unsigned_v<T> && text.front() == '-') {
+      return "'" + text + "' is negative; a whole number >= 0 is needed";
+    }
+    T parsed{};
     const char* first = text.data();
     const char* last = text.data() + text.size();
-    if (std::is_unsigned_v<T> && *first == '+') ++first;
-    const auto [ptr, ec] = std::from_chars(first, last, v);
-    if (std::is_unsigned_v<T> && text.front() == '-') return "'" + text + "' is negative; a whole number >= 0 is needed";
-    if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range";
-    if (ec != std::errc() || ptr != last) return "'" + text + "' is not a whole number";
-    return {};
+    if (*first == '+') ++first;
+    const auto [ptr, ec] = std::from_chars(first, last, parsed);
+    if (ec == std::errc() && ptr == last) {
+      v = static_cast<double>(parsed);
+    } else {
+      // "2e9": a whole number in exponent form; out of range or fractional: refused
+      char* end = nullptr;
+      v = std::strtod(text.c_str(), &end);
+      const bool whole = end == text.c_str() + text.size() && std::isfinite(v) && v == std::floor(v) &&
+                         text.find_first_of("xX") == std::string::npos;
+      if (!whole) return "'" + text + "' is not a whole number";
+      const std::string bound = bounds.violation(v);
+      if (!bound.empty()) return "'" + text + "' " + bound;
+      if (v < static_cast<double>(std::numeric_limits<T>::min()) ||
+          v > static_cast<double>(std::numeric_limits<T>::max())) {
+        return "'" + text + "' is out of range";
+      }
+      text = fmt::format("{}", static_cast<T>(v));
+      return {};
+    }
   }
+  const std::string bound = bounds.violation(v);
+  if (!bound.empty()) return "'" + text + "' " + bound;
+  return {};
 }
 
 }  // namespace detail
 
-/// Validator that accepts exactly the numbers of type T (finite for floating point).
+/// Validator that accepts exactly the numbers of type T (finite for floating point) inside `bounds`.
 template <class T>
-CLI::Validator number_check() {
+CLI::Validator number_check(const NumberBounds& bounds) {
   using N = typename detail::number_type<T>::type;
-  return CLI::Validator([](std::string& text) { return detail::number_error<N>(text); }, "", "number");
+  return CLI::Validator([bounds](std::string& text) { return detail::number_error<N>(text, bounds); },
+                        bounds.text(), "number");
 }
 
-/// add_option with number_check(): value is a number, std::optional or std::vector of numbers.
+/// add_option with number_check(): value is a number, std::optional or std::vector of
+/// numbers; `bounds` is its allowed range (every number has one: sizes and counts a
+/// largest value, so nothing runs for minutes or runs out of memory).
 template <class T>
-CLI::Option* add_number(CLI::App* cmd, const std::string& names, T& value, const std::string& description) {
-  return cmd->add_option(names, value, description)->check(number_check<T>());
+CLI::Option* add_number(CLI::App* cmd, const std::string& names, T& value, const std::string& description,
+                        const NumberBounds& bounds) {
+  return cmd->add_option(names, value, description)->check(number_check<T>(bounds));
+}
+
+/// add_option for a path: "" is refused.
+inline CLI::Option* add_path(CLI::App* cmd, const std::string& names, std::string& value,
+                             const std::string& description) {
+  return cmd->add_option(names, value, description)->check(CLI::Validator(
+      [](std::string& text) { return text.empty() ? std::string("an empty path names no file") : std::string(); },
+      "PATH", "path"));
 }
 
 }  // namespace fesctl::app

@@ -14,6 +14,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "design_json.hpp"
 #include "json_document.hpp"
 #include "fesctl/design/design.hpp"
@@ -144,6 +145,7 @@ void print_text(const design::DesignProblem& prob, const design::Design& d, cons
       "margins: gain {:.4g} (at {:.4g} rad/s), phase {:.4g} deg (at {:.4g} rad/s), delay {:.4g} s, max|S| {:.4g}\n",
       an.margins.gain, an.margins.w_phase_crossover_rad_s, an.margins.phase_deg, an.margins.w_gain_crossover_rad_s,
       an.margins.delay_s, an.margins.max_sensitivity);
+  std::cout << "stable for gain factors " << fesctl::app::gain_interval_text(an.margins) << "\n";
   std::cout << fmt::format("reference step: rise {:.4g} s, overshoot {:.3g} %\n", an.reference_step.rise_time_s,
                            an.reference_step.overshoot_pct);
   for (const auto& e : j["at"])
@@ -175,7 +177,7 @@ void run(const DesignArgs& a) {
   const design::Design d = design::design_controller(prob.plant, prob.spec);
   const nlohmann::json j = to_json(prob, d, a);
   if (!a.bode_path.empty()) write_bode(d, a.bode_path);
-  if (a.json) std::cout << j.dump(2) << "\n";
+  if (a.json) fesctl::app::print_json(j);
   else print_text(prob, d, j);
 }
 
@@ -189,10 +191,12 @@ const fesctl::app::CommandRegistrar registrar{"design", [](CLI::App& root) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json, "print the design and its analysis as JSON");
   fesctl::app::add_number(cmd, "--at-rad-s,--at", args->at_w,
-                          "report |S|, |T|, |W|, |Sv|, |Wv| at these frequencies (rad/s)");
-  cmd->add_option("--bode", args->bode_path, "write frequency responses (CSV) to this file");
+                          "report |S|, |T|, |W|, |Sv|, |Wv| at these frequencies (rad/s)",
+                          {.min = 0, .max = 1e6, .min_open = true});
+  fesctl::app::add_path(cmd, "--bode", args->bode_path, "write frequency responses (CSV) to this file");
   fesctl::app::add_number(cmd, "--plant-gain", args->plant_gains,
-                  "also check closed-loop stability with the plant gain multiplied by these factors");
+                  "also check closed-loop stability with the plant gain multiplied by these factors",
+                  {.min = 0, .max = 1e6, .min_open = true});
   cmd->callback([args] { run(*args); });
 }};
 

@@ -11,7 +11,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "fesctl/devices/device_check.hpp"
 #include "fesctl/devices/device_registry.hpp"
 #include "fesctl/devices/device_spec.hpp"
@@ -116,17 +118,20 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   auto json = std::make_shared<bool>(false);
   auto* devices_opt = check->add_option("--devices", *spec_text,
                                         "What to test, as a session's --devices (fesctl devices kinds)");
-  auto* port_opt = check->add_option("--port", o->port,
+  auto* port_opt = fesctl::app::add_path(check, "--port", o->port,
                                      "Serial port (e.g. /dev/ttyUSB0 or an emulator link): --devices "
                                      "rehastim2:PORT, or rehastim1:PORT with --protocol sm1");
   port_opt->excludes(devices_opt);
   check->add_option("--protocol", *protocol, "With --port: sm2 (RehaStim2) or sm1 (RehaStim)")
       ->capture_default_str();
-  check->add_option("--channel", o->channel, "Channel used for the zero-current list (1..8)")
+  fesctl::app::add_number(check, "--channel", o->channel, "Channel used for the zero-current list (1..8)",
+                          {.min = 1, .max = 8})
       ->capture_default_str();
-  check->add_option("--idle-s", o->idle_s, "Stay idle (watchdog only) after the handshake, s")
+  fesctl::app::add_number(check, "--idle-s", o->idle_s, "Stay idle (watchdog only) after the handshake, s",
+                          {.min = 0, .max = 3600})
       ->capture_default_str();
-  check->add_option("--soak-s", o->soak_s, "Keep the zero-current list running, s")
+  fesctl::app::add_number(check, "--soak-s", o->soak_s, "Keep the zero-current list running, s",
+                          {.min = 0, .max = 3600})
       ->capture_default_str();
   check->add_flag("--json", *json, "Machine-readable report");
   check->callback([o, spec_text, protocol, json] {
@@ -155,7 +160,7 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
         for (const DeviceCheckReport& r : reports) j["parts"].push_back(report_json(r));
       }
       j["devices"] = to_string(spec);
-      std::cout << fesctl::app::json_document("devices check", j).dump(2) << "\n";
+      fesctl::app::print_json(fesctl::app::json_document("devices check", j));
     } else {
       for (const DeviceCheckReport& r : reports) print_text(r);
     }
@@ -183,7 +188,7 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   kinds->add_flag("--json", *kinds_as_json, "Machine-readable list");
   kinds->callback([kinds_as_json] {
     if (*kinds_as_json) {
-      std::cout << fesctl::app::json_document("devices kinds", kinds_json()).dump(2) << "\n";
+      fesctl::app::print_json(fesctl::app::json_document("devices kinds", kinds_json()));
       return;
     }
     for (const auto& k : fesctl::devices::device_registry().kinds()) {

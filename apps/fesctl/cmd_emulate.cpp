@@ -17,6 +17,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "fesctl/emulator/emulated_device_kinds.hpp"
 #include "fesctl/emulator/emulator_runner.hpp"
 #include "fesctl/emulator/shared_crank_model.hpp"
@@ -117,7 +118,7 @@ void run_rehastim2(const EmulateArgs& a) {
   run_until_done(emu, a, signals);
   const nlohmann::json j = rehastim2_stats(emu, a);
   if (a.json) {
-    std::cout << fesctl::app::json_document("emulate rehastim2", j).dump(2) << "\n";
+    fesctl::app::print_json(fesctl::app::json_document("emulate rehastim2", j));
   } else {
     std::cout << fmt::format(
         "rehastim2 emulator: {} handshakes, {} watchdog expiries, {} frames ({} receive errors), "
@@ -152,7 +153,7 @@ void run_rehastim1(const EmulateArgs& a) {
     Rehastim1Emulator emu(a.link, Rehastim1Device{std::shared_ptr<CrankModel>(std::move(model))});
     run_until_done(emu, a, signals);
     const nlohmann::json j = fesctl::app::json_document("emulate rehastim1", rehastim1_stats(emu));
-    std::cout << (a.json ? j.dump(2) : j.dump()) << "\n";
+    fesctl::app::print_json(j, a.json ? 2 : -1);
     return;
   }
   // One crank for both devices, one clock for both runners (advance_to ignores times not
@@ -172,7 +173,7 @@ void run_rehastim1(const EmulateArgs& a) {
   a2.motomed = true;
   j["motomed_link"] = rehastim2_stats(motomed, a2);
   if (a.json) {
-    std::cout << fesctl::app::json_document("emulate rehastim1", j).dump(2) << "\n";
+    fesctl::app::print_json(fesctl::app::json_document("emulate rehastim1", j));
   } else {
     const nlohmann::json& m = j["motomed_link"];
     std::cout << fmt::format(
@@ -187,19 +188,21 @@ void run_rehastim1(const EmulateArgs& a) {
 
 void add_rider_options(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
   fesctl::app::add_number(cmd, "--initial-cadence-rpm", a->initial_cadence_rpm,
-                  "Cyclist riders: crank speed at power-on (as if brought up to speed)")
+                  "Cyclist riders: crank speed at power-on (as if brought up to speed)", {.min = 0, .max = 300})
       ->capture_default_str();
   fesctl::app::add_number(cmd, "--gear-resistance-Nms", a->gear_resistance_Nms,
-                  "Cyclist riders: trainer resistance per MOTOmed gear, N m s")
+                  "Cyclist riders: trainer resistance per MOTOmed gear, N m s", {.min = 0, .max = 10})
       ->capture_default_str();
   fesctl::app::add_number(cmd, "--seed", a->seed,
-                  "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)")
+                  "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)",
+                  {.min = 0, .max = 1.8e19})
       ->capture_default_str();
 }
 
 void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
-  cmd->add_option("--link", a->link, "Path of the symlink to the emulated serial port")->required();
-  fesctl::app::add_number(cmd, "--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+  fesctl::app::add_path(cmd, "--link", a->link, "Path of the symlink to the emulated serial port")->required();
+  fesctl::app::add_number(cmd, "--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)",
+                          {.min = 0, .max = 86400})
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the device's statistics as JSON on exit");
   cmd->add_option("--rider", a->rider,
@@ -230,7 +233,7 @@ fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
   auto a1 = std::make_shared<EmulateArgs>();
   auto* rs1 = emulate->add_subcommand("rehastim1", "RehaStim (ScienceMode1), optionally with a RehaStim2 + MOTOmed as its crank");
   add_common(rs1, a1);
-  rs1->add_option("--motomed-link", a1->motomed_link,
+  fesctl::app::add_path(rs1, "--motomed-link", a1->motomed_link,
                   "Also emulate a RehaStim2 + MOTOmed at this path whose crank is driven by this "
                   "RehaStim's pulses (for --devices rehastim1:LINK+motomed:MOTOMED_LINK)");
   add_rider_options(rs1, a1);

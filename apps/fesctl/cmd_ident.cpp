@@ -14,6 +14,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "fesctl/ident/dataset_csv.hpp"
 #include "fesctl/ident/dataset_mat.hpp"
 #include "fesctl/ident/delay.hpp"
@@ -37,6 +38,15 @@ const char* const kOrderHelp =
     "single coefficient b0), likewise nc, nd, nf; MATLAB counts coefficients instead (MATLAB nb = our nb + 1, "
     "nk is the same). Model: A y = q^-nk B/F u + C/D e.";
 
+using fesctl::app::kMaxSamples;
+/// Signal levels: beyond this, mean +- amplitude is no pulse width, current or torque.
+constexpr double kMaxLevel = 1e9;
+/// Polynomial degrees of an identified model: beyond 30 the estimate is noise, and a
+/// degree of thousands would only make the optimiser run for minutes.
+constexpr fesctl::app::NumberBounds kDegree{.min = 0, .max = 30};
+/// Delays and prediction horizons in samples.
+constexpr double kMaxDelay = 1000;
+
 // ---------------------------------------------------------------------------------- prbs
 struct PrbsArgs {
   ident::PrbsOptions options;
@@ -44,7 +54,8 @@ struct PrbsArgs {
   std::string out;
   std::string name = "u";
   std::string unit;
-  double bandwidth_rad_s = 0.0;
+  std::optional<double> bandwidth_rad_s;  ///< absent: no bandwidth check
+  std::optional<int> period_samples;      ///< absent: one period of --samples
   bool json = false;
 };
 
@@ -52,15 +63,18 @@ void run_prbs(const PrbsArgs& a) {
   if (!(a.Ts_s > 0.0) || !std::isfinite(a.Ts_s)) {
     throw std::invalid_argument(fmt::format("--Ts-s must be a positive number of seconds, got {}", a.Ts_s));
   }
-  const std::vector<double> u = ident::prbs(a.options);
+  ident::PrbsOptions options = a.options;
+  options.period_samples = a.period_samples.value_or(0);
+  const std::vector<double> u = ident::prbs(options);
+  fesctl::app::require_finite_samples(u, "prbs: the levels mean +- amplitude");
   std::ofstream f(a.out, std::ios::trunc);
   if (!f) throw std::invalid_argument(fmt::format("--out: cannot write '{}'", a.out));
   f << "t_s," << (a.unit.empty() ? a.name : fmt::format("{} [{}]", a.name, a.unit)) << "\n";
   for (std::size_t k = 0; k < u.size(); ++k) f << fmt::format("{},{}\n", static_cast<double>(k) * a.Ts_s, u[k]);
   if (!f) throw std::runtime_error(fmt::format("--out: writing '{}' failed", a.out));
-  const ident::SpectrumCheck s = ident::check_spectrum(u, a.Ts_s, a.options.hold_samples, a.bandwidth_rad_s,
+  const ident::SpectrumCheck s = ident::check_spectrum(u, a.Ts_s, a.options.hold_samples, a.bandwidth_rad_s.value_or(0.0),
                                                        std::min<int>(512, static_cast<int>(u.size())));
-  const int period = a.options.period_samples == 0 ? a.options.samples : a.options.period_samples;
+  const int period = a.period_samples.value_or(a.options.samples);
   if (a.json) {
     json j = json_document("prbs", {{"file", a.out},
            {"samples", u.size()},
@@ -70,8 +84,8 @@ void run_prbs(const PrbsArgs& a) {
            {"levels", {a.options.mean - a.options.amplitude, a.options.mean + a.options.amplitude}},
            {"bandwidth_3dB_rad_s", s.theoretical_bandwidth_rad_s},
            {"measured_bandwidth_rad_s", s.measured_bandwidth_rad_s}});
-    if (a.bandwidth_rad_s > 0.0) j["covers_required_bandwidth"] = s.passed;
-    std::cout << j.dump(2) << "\n";
+    if (a.bandwidth_rad_s) j["covers_required_bandwidth"] = s.passed;
+    fesctl::app::print_json(j);
     return;
   }
   std::cout << fmt::format("wrote {} samples to {} (Ts = {} s, levels {} / {}, hold {} samples, period {})\n",
@@ -79,8 +93,8 @@ void run_prbs(const PrbsArgs& a) {
                            a.options.mean + a.options.amplitude, a.options.hold_samples, period);
   std::cout << fmt::format("excited band: -3 dB at {:.3g} rad/s (sinc^2 law), measured {:.3g} rad/s\n",
                            s.theoretical_bandwidth_rad_s, s.measured_bandwidth_rad_s);
-  if (a.bandwidth_rad_s > 0.0) {
-    std::cout << fmt::format("required bandwidth {:.3g} rad/s: {}\n", a.bandwidth_rad_s,
+  if (a.bandwidth_rad_s) {
+    std::cout << fmt::format("required bandwidth {:.3g} rad/s: {}\n", *a.bandwidth_rad_s,
                              s.passed ? "covered" : "NOT covered (shorten --hold-samples)");
   }
 }
@@ -228,13 +242,11 @@ void run_identify(const IdentifyArgs& a) {
                         {"whiteness_p", r.validation.tests.whiteness.p_value},
                         {"input_correlation_p", r.validation.tests.input_correlation.p_value}});
       }
-      std::cout << json_document("identify", {{"structure", ident::to_string(structure)},
-                                              {"nk", nk},
-                                              {"validation_fraction", validate_fraction},
-                                              {"prediction_horizon", a.horizon},
-                                              {"candidates", rows}})
-                       .dump(2)
-                << "\n";
+      fesctl::app::print_json(json_document("identify", {{"structure", ident::to_string(structure)},
+                                                         {"nk", nk},
+                                                         {"validation_fraction", validate_fraction},
+                                                         {"prediction_horizon", a.horizon},
+                                                         {"candidates", rows}}));
       return;
     }
     std::cout << fmt::format("{} candidates, nk = {}, fits on the last {:.0f} % of the record "
@@ -314,7 +326,7 @@ void run_identify(const IdentifyArgs& a) {
     } catch (const std::exception&) {
       j["dc_gain"] = nullptr;
     }
-    std::cout << j.dump(2) << "\n";
+    fesctl::app::print_json(j);
     return;
   }
   std::cout << fmt::format("{} model, {} = q^-{} B/(A F) {} + C/(A D) e, Ts = {:g} s ({})\n", ident::to_string(structure),
@@ -343,21 +355,26 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   CLI::App* prbs = root.add_subcommand(
       "prbs", "Design a pseudo-random binary test signal (Schauer thesis §5.7.2: --samples 2000 --hold 50 "
               "--mean 40 --amplitude 10) and write it as CSV (t_s,<name>)");
-  add_number(prbs, "--samples", pa->options.samples, "number of samples")->required();
+  add_number(prbs, "--samples", pa->options.samples, "number of samples", {.min = 2, .max = kMaxSamples})->required();
   add_number(prbs, "--hold-samples,--hold", pa->options.hold_samples,
-             "minimum hold time after each transition (samples)")
+             "minimum hold time after each transition (samples)", {.min = 1, .max = kMaxSamples})
       ->required();
-  add_number(prbs, "--mean", pa->options.mean, "mean level (the signal switches between mean +- amplitude)")
+  add_number(prbs, "--mean", pa->options.mean, "mean level (the signal switches between mean +- amplitude)",
+             {.min = -kMaxLevel, .max = kMaxLevel})
       ->required();
-  add_number(prbs, "--amplitude", pa->options.amplitude, "amplitude (deviation from the mean)")->required();
-  add_number(prbs, "--Ts-s,--Ts", pa->Ts_s, "sample time (s)")->required();
-  prbs->add_option("--out", pa->out, "output CSV file")->required();
-  add_number(prbs, "--period-samples,--period", pa->options.period_samples, "period in samples (default: --samples)");
-  add_number(prbs, "--seed", pa->options.seed, "shift-register start state (nonzero)");
+  add_number(prbs, "--amplitude", pa->options.amplitude, "amplitude (deviation from the mean)",
+             {.min = 0, .max = kMaxLevel, .min_open = true})
+      ->required();
+  add_number(prbs, "--Ts-s,--Ts", pa->Ts_s, "sample time (s)", fesctl::app::kSampleTimeBounds_s)->required();
+  fesctl::app::add_path(prbs, "--out", pa->out, "output CSV file")->required();
+  add_number(prbs, "--period-samples,--period", pa->period_samples, "period in samples (default: --samples)",
+             {.min = 2, .max = kMaxSamples});
+  add_number(prbs, "--seed", pa->options.seed, "shift-register start state (nonzero)",
+             {.min = 1, .max = 4294967295.0});
   prbs->add_option("--name", pa->name, "column name of the signal")->capture_default_str();
   prbs->add_option("--unit", pa->unit, "unit written into the header, e.g. us");
   add_number(prbs, "--bandwidth-rad-s,--bandwidth", pa->bandwidth_rad_s,
-             "check that the PRBS excites up to this frequency (rad/s)");
+             "check that the PRBS excites up to this frequency (rad/s)", {.min = 0, .max = 1e6, .min_open = true});
   prbs->add_flag("--json", pa->json, "print the summary as JSON");
   prbs->callback([pa] { run_prbs(*pa); });
 
@@ -369,29 +386,43 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   id->add_option("--input", a->input, "input column / variable")->capture_default_str();
   id->add_option("--output", a->output, "output column / variable")->capture_default_str();
   id->add_option("--time", a->time, "time column in seconds (checked to be uniform)")->capture_default_str();
-  add_number(id, "--Ts-s,--Ts", a->Ts_s, "sample time (s); needed when the file has no time column");
+  add_number(id, "--Ts-s,--Ts", a->Ts_s, "sample time (s); needed when the file has no time column",
+             fesctl::app::kSampleTimeBounds_s);
   id->add_option("--structure", a->structure, "arx | armax | oe | bj")->capture_default_str();
-  a->opt_na = add_number(id, "--na", a->na, "deg A (arx, armax)")->capture_default_str();
-  add_number(id, "--nb", a->nb, "deg B (0 = single coefficient b0)")->capture_default_str();
-  a->opt_nc = add_number(id, "--nc", a->nc, "deg C (armax, bj)")->capture_default_str();
-  a->opt_nd = add_number(id, "--nd", a->nd, "deg D (bj; taken from --fixed-D when given)")->capture_default_str();
-  a->opt_nf = add_number(id, "--nf", a->nf, "deg F (oe, bj)")->capture_default_str();
-  id->add_option("--nk", a->nk, "input delay in samples, or 'auto' (correlation analysis)")->capture_default_str();
-  add_number(id, "--max-delay-samples,--max-delay", a->max_delay, "largest delay tried by --nk auto (samples)")
+  a->opt_na = add_number(id, "--na", a->na, "deg A (arx, armax)", kDegree)->capture_default_str();
+  add_number(id, "--nb", a->nb, "deg B (0 = single coefficient b0)", kDegree)->capture_default_str();
+  a->opt_nc = add_number(id, "--nc", a->nc, "deg C (armax, bj)", kDegree)->capture_default_str();
+  a->opt_nd = add_number(id, "--nd", a->nd, "deg D (bj; taken from --fixed-D when given)", kDegree)
+                  ->capture_default_str();
+  a->opt_nf = add_number(id, "--nf", a->nf, "deg F (oe, bj)", kDegree)->capture_default_str();
+  id->add_option("--nk", a->nk, "input delay in samples, or 'auto' (correlation analysis)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return text == "auto" ? std::string()
+                                  : fesctl::app::detail::number_error<int>(text, {.min = 0, .max = kMaxDelay});
+          },
+          "auto or [0, 1000]", "delay"));
+  add_number(id, "--max-delay-samples,--max-delay", a->max_delay, "largest delay tried by --nk auto (samples)",
+             {.min = 0, .max = kMaxDelay})
       ->capture_default_str();
   id->add_option("--detrend", a->detrend, "none | mean | linear (applied to input and output)")->capture_default_str();
-  add_number(id, "--cut-s,--cut", a->cut_s, "drop this start-up transient first (s; the thesis drops 1 s)");
-  add_number(id, "--validate", a->validate, "validate on this last fraction of the record (e.g. 0.3)");
-  add_number(id, "--horizon-samples,--horizon", a->horizon, "k of the k-step prediction fit (samples)")
+  add_number(id, "--cut-s,--cut", a->cut_s, "drop this start-up transient first (s; the thesis drops 1 s)",
+             {.min = 0, .max = 1e6});
+  add_number(id, "--validate", a->validate, "validate on this last fraction of the record (e.g. 0.3)",
+             {.min = 0, .max = 1, .max_open = true});
+  add_number(id, "--horizon-samples,--horizon", a->horizon, "k of the k-step prediction fit (samples)",
+             {.min = 1, .max = kMaxDelay})
       ->capture_default_str();
   id->add_option("--fixed-D", a->fixed_D,
                  "known disturbance polynomial D, lowest power first, e.g. \"1 -2.93 2.93 -1\" for "
                  "(1 - q^-1)(1 - 2 cos(f_d Ts) q^-1 + q^-2) (Schauer et al. 2002 (2))");
   id->add_flag("--compare", a->compare,
                "rank candidate orders: dynamic degree 1..--max-order, nb 0..--max-nb (validation 0.3 by default)");
-  add_number(id, "--max-order", a->max_order, "largest na (arx, armax) or nf (oe, bj) for --compare")
+  add_number(id, "--max-order", a->max_order, "largest na (arx, armax) or nf (oe, bj) for --compare",
+             {.min = 1, .max = 10})
       ->capture_default_str();
-  add_number(id, "--max-nb", a->max_nb, "largest nb for --compare")->capture_default_str();
+  add_number(id, "--max-nb", a->max_nb, "largest nb for --compare", {.min = 0, .max = 10})->capture_default_str();
   id->add_flag("--json", a->json, "print the result as JSON");
   id->callback([a] { run_identify(*a); });
 }};

@@ -11,6 +11,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "fesctl/ilc/convergence.hpp"
 #include "fesctl/ilc/learning_matrices.hpp"
 #include "fesctl/ilc/lifted_model.hpp"
@@ -35,6 +36,10 @@ struct AnalyzeArgs {
   bool json = false;
 };
 
+constexpr double kMaxPassLength = 400;
+constexpr double kMaxLambdaGrid = 10'000;
+constexpr fesctl::app::NumberBounds kGain{.min = -1e6, .max = 1e6};
+
 void run_analyze(const AnalyzeArgs& a) {
   using namespace fesctl;
   if (a.l1.has_value() != a.l2.has_value())
@@ -46,9 +51,25 @@ void run_analyze(const AnalyzeArgs& a) {
       throw std::invalid_argument(std::string(option) + ": " + e.what());
     }
   };
+  if (!(a.lambda_max >= a.lambda_min)) {
+    throw std::invalid_argument(
+        fmt::format("--lambda-max = {} is below --lambda-min = {}", a.lambda_max, a.lambda_min));
+  }
+  if ((a.lambda_max - a.lambda_min) / a.lambda_step > kMaxLambdaGrid) {
+    throw std::invalid_argument(fmt::format("--lambda-step = {}: the grid [{}, {}] would have more than {} points",
+                                            a.lambda_step, a.lambda_min, a.lambda_max, kMaxLambdaGrid));
+  }
   const model::TransferFunction G(parse("--num", a.num), parse("--den", a.den), a.nk, a.Ts_s);
   const int phi = a.phase_lead.value_or(ilc::relative_degree(G));
   const Eigen::MatrixXd P = ilc::lifted_matrix(G, a.pass_length, phi);
+  // A phase lead past the plant's response leaves nothing to learn from: P = 0 and every
+  // lambda gives gamma = 1, which would rank lambda = 0 as "fastest".
+  if (P.isZero(0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "--phase-lead-samples = {}: the lifted plant over --pass-length-samples = {} is zero (the lead is past "
+        "the plant's response; the relative degree is {}), so no learning gain can be judged",
+        phi, a.pass_length, ilc::relative_degree(G)));
+  }
   const ilc::LambdaSweep sweep =
       ilc::sweep_diagonal_gain(P, ilc::lambda_grid(a.lambda_min, a.lambda_max, a.lambda_step));
   const ilc::DiagonalGainDesign design = ilc::design_diagonal_gain(P);
@@ -75,7 +96,7 @@ void run_analyze(const AnalyzeArgs& a) {
       out["gamma_inv"] = *gamma_inv;
       out["gamma_inv_2norm"] = *gamma_inv_2norm;
     }
-    std::cout << out.dump(2) << '\n';
+    fesctl::app::print_json(out);
     return;
   }
   std::cout << fmt::format("pass length {}, phase lead {} (relative degree {})\n", a.pass_length,
@@ -104,18 +125,23 @@ const fesctl::app::CommandRegistrar registrar{"ilc", [](CLI::App& root) {
       ->required();
   analyze->add_option("--den", args->den, "denominator A(q^-1), lowest power first")->capture_default_str();
   using fesctl::app::add_number;
-  add_number(analyze, "--nk", args->nk, "input delay in samples (q^-nk)")->capture_default_str();
-  add_number(analyze, "--Ts-s,--Ts", args->Ts_s, "sample time in s")->capture_default_str();
-  add_number(analyze, "--phase-lead-samples,--phase-lead", args->phase_lead,
-             "phase lead phi in samples (default: relative degree)");
-  add_number(analyze, "--pass-length-samples,--pass-length", args->pass_length,
-             "maximum pass length n_bar in samples")
+  // The lifted matrices are n_bar x n_bar and each lambda costs a product of two: n_bar is
+  // capped where one analysis stays within seconds.
+  add_number(analyze, "--nk", args->nk, "input delay in samples (q^-nk)", {.min = 0, .max = kMaxPassLength})
       ->capture_default_str();
-  add_number(analyze, "--lambda-min", args->lambda_min, "first lambda of the grid")->capture_default_str();
-  add_number(analyze, "--lambda-max", args->lambda_max, "last lambda of the grid")->capture_default_str();
-  add_number(analyze, "--lambda-step", args->lambda_step, "lambda grid step")->capture_default_str();
-  add_number(analyze, "--l1", args->l1, "L_inv diagonal l1");
-  add_number(analyze, "--l2", args->l2, "L_inv subdiagonal l2");
+  add_number(analyze, "--Ts-s,--Ts", args->Ts_s, "sample time in s", fesctl::app::kSampleTimeBounds_s)
+      ->capture_default_str();
+  add_number(analyze, "--phase-lead-samples,--phase-lead", args->phase_lead,
+             "phase lead phi in samples (default: relative degree)", {.min = 0, .max = kMaxPassLength});
+  add_number(analyze, "--pass-length-samples,--pass-length", args->pass_length,
+             "maximum pass length n_bar in samples", {.min = 1, .max = kMaxPassLength})
+      ->capture_default_str();
+  add_number(analyze, "--lambda-min", args->lambda_min, "first lambda of the grid", kGain)->capture_default_str();
+  add_number(analyze, "--lambda-max", args->lambda_max, "last lambda of the grid", kGain)->capture_default_str();
+  add_number(analyze, "--lambda-step", args->lambda_step, "lambda grid step", {.min = 0, .max = 1e6, .min_open = true})
+      ->capture_default_str();
+  add_number(analyze, "--l1", args->l1, "L_inv diagonal l1", kGain);
+  add_number(analyze, "--l2", args->l2, "L_inv subdiagonal l2", kGain);
   analyze->add_flag("--json", args->json, "print JSON");
   analyze->callback([args] { run_analyze(*args); });
 }};

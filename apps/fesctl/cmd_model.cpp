@@ -17,6 +17,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "fesctl/design/closed_loop.hpp"
 #include "design_json.hpp"
 #include "json_document.hpp"
@@ -28,6 +29,10 @@
 namespace {
 
 using fesctl::app::add_number;
+using fesctl::app::kMaxDelaySamples;
+using fesctl::app::kMaxPoints;
+using fesctl::app::kMaxSamples;
+using fesctl::app::kSampleTimeBounds_s;
 using fesctl::app::json_document;
 using fesctl::model::TransferFunction;
 using fesctl::poly::Complex;
@@ -38,7 +43,7 @@ struct ModelArgs {
   std::string den = "1";
   int nk = 0;
   double Ts_s = 0.05;
-  int samples = 0;
+  std::optional<int> samples;  ///< absent: until settled (stable models only)
   int points = 50;
   double omega_min_rad_s = 0.01;
   bool json = false;
@@ -114,7 +119,7 @@ void run_info(const ModelArgs& a) {
     }
     out["poles"] = complex_list(poles);
     out["zeros"] = complex_list(zeros);
-    std::cout << out.dump(2) << '\n';
+    fesctl::app::print_json(out);
     return;
   }
   auto opt = [](const std::optional<double>& v, const char* unit) {
@@ -145,18 +150,20 @@ void run_info(const ModelArgs& a) {
 
 void run_step(const ModelArgs& a) {
   const TransferFunction G = make_model(a);
-  if (a.samples < 0) throw std::invalid_argument(fmt::format("--samples = {} must be >= 0", a.samples));
-  int n = a.samples;
-  if (n == 0) {
+  int n = 0;
+  if (a.samples) {
+    n = *a.samples;
+  } else {
     if (!G.is_stable()) throw std::invalid_argument("--samples is required for an unstable model");
     n = fesctl::model::step_horizon(G);
   }
   const std::vector<double> y = G.step_response(n);
+  fesctl::app::require_finite_samples(y, "model step: the step response");
   if (a.json) {
     nlohmann::json out = json_document("model step");
     out["Ts_s"] = G.Ts_s();
     out["y"] = y;
-    std::cout << out.dump() << '\n';
+    fesctl::app::print_json(out, -1);
     return;
   }
   std::cout << "t_s,y\n";
@@ -166,7 +173,6 @@ void run_step(const ModelArgs& a) {
 
 void run_bode(const ModelArgs& a) {
   const TransferFunction G = make_model(a);
-  if (a.points < 2) throw std::invalid_argument(fmt::format("--points = {} must be >= 2", a.points));
   const double nyquist = 3.141592653589793 / G.Ts_s();
   if (!(a.omega_min_rad_s > 0.0) || !(a.omega_min_rad_s < nyquist)) {
     throw std::invalid_argument(
@@ -182,7 +188,8 @@ void run_bode(const ModelArgs& a) {
     nlohmann::json out = json_document("model bode");
     out["Ts_s"] = G.Ts_s();
     out["points"] = points;
-    std::cout << out.dump(2) << '\n';
+    fesctl::app::require_finite(out, "model bode");
+    fesctl::app::print_json(out);
     return;
   }
   std::cout << "omega_rad_s,magnitude_db,phase_deg\n";
@@ -199,7 +206,7 @@ void run_margins(const ModelArgs& a) {
     out["nk"] = L.nk();
     out["Ts_s"] = L.Ts_s();
     out.update(fesctl::app::to_json(m));
-    std::cout << out.dump(2) << '\n';
+    fesctl::app::print_json(out);
     return;
   }
   auto margin = [](double v, const char* unit, double w) {
@@ -212,14 +219,16 @@ void run_margins(const ModelArgs& a) {
   std::cout << fmt::format("delay margin    {}\n",
                            std::isfinite(m.delay_s) ? fmt::format("{:.6g} s", m.delay_s) : std::string("none"));
   std::cout << fmt::format("max |S|         {:.6g} at {:.6g} rad/s\n", m.max_sensitivity, m.w_max_sensitivity_rad_s);
+  std::cout << "stable for gain  " << fesctl::app::gain_interval_text(m) << '\n';
 }
 
 void add_model_options(CLI::App* cmd, ModelArgs& args) {
   cmd->add_option("--num", args.num, "numerator B(q^-1), lowest power of q^-1 first, e.g. \"0.0035\"")->required();
   cmd->add_option("--den", args.den, "denominator A(q^-1), lowest power first, e.g. \"1 -0.985\"")
       ->capture_default_str();
-  add_number(cmd, "--nk", args.nk, "input delay in samples (q^-nk)")->capture_default_str();
-  add_number(cmd, "--Ts-s,--Ts", args.Ts_s, "sample time in s")->capture_default_str();
+  add_number(cmd, "--nk", args.nk, "input delay in samples (q^-nk)", {.min = 0, .max = kMaxDelaySamples})
+      ->capture_default_str();
+  add_number(cmd, "--Ts-s,--Ts", args.Ts_s, "sample time in s", kSampleTimeBounds_s)->capture_default_str();
   cmd->add_flag("--json", args.json, "print JSON");
 }
 
@@ -235,14 +244,17 @@ const fesctl::app::CommandRegistrar registrar{"model", [](CLI::App& root) {
   auto step_args = std::make_shared<ModelArgs>();
   CLI::App* step = model->add_subcommand("step", "unit step response samples (CSV t_s,y or JSON)");
   add_model_options(step, *step_args);
-  add_number(step, "--samples", step_args->samples, "number of samples (default: until settled)");
+  add_number(step, "--samples", step_args->samples, "number of samples (default: until settled)",
+             {.min = 1, .max = kMaxSamples});
   step->callback([step_args] { run_step(*step_args); });
 
   auto bode_args = std::make_shared<ModelArgs>();
   CLI::App* bode = model->add_subcommand("bode", "frequency response (dB, unwrapped phase) up to pi/Ts (CSV or JSON)");
   add_model_options(bode, *bode_args);
-  add_number(bode, "--points", bode_args->points, "number of log-spaced frequencies")->capture_default_str();
-  add_number(bode, "--omega-min-rad-s,--omega-min", bode_args->omega_min_rad_s, "lowest frequency in rad/s")
+  add_number(bode, "--points", bode_args->points, "number of log-spaced frequencies", {.min = 2, .max = kMaxPoints})
+      ->capture_default_str();
+  add_number(bode, "--omega-min-rad-s,--omega-min", bode_args->omega_min_rad_s, "lowest frequency in rad/s",
+             {.min = 0, .min_open = true})
       ->capture_default_str();
   bode->callback([bode_args] { run_bode(*bode_args); });
 

@@ -1,6 +1,7 @@
 // fesctl session <name> FILE --out DIR [--devices SPEC] [--seed K] [--json] [--quiet]
 // [--no-plots]: every registered session (src/sessions/session_registry.cpp) with the
 // shared options and exit codes, and `fesctl session list [--json]`.
+#include <optional>
 #include <atomic>
 #include <csignal>
 #include <cstdint>
@@ -10,7 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "session_command.hpp"
 #include "fesctl/sessions/common/session_definition.hpp"
 
@@ -29,7 +32,7 @@ struct SharedArgs {
   std::string config_path;
   std::string out_dir;
   std::string devices = "sim";
-  long long seed = -1;
+  std::optional<std::uint64_t> seed;
   bool json = false;
   bool quiet = false;
   bool no_plots = false;
@@ -40,7 +43,7 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   request.config_path = a.config_path;
   request.out_dir = a.out_dir;
   request.devices = a.devices;
-  if (a.seed >= 0) request.seed = static_cast<std::uint64_t>(a.seed);
+  if (a.seed) request.seed = *a.seed;
   request.progress = (a.quiet || a.json) ? nullptr : &std::cout;
   request.plots = !a.no_plots;
   request.stop_flag = &g_operator_stop;
@@ -49,7 +52,7 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   std::signal(SIGTERM, on_stop_signal);
   const fesctl::sessions::SessionOutcome out = session.run(request);
   if (a.json) {
-    std::cout << out.document.dump(2) << '\n';  // the text of summary.json
+    fesctl::app::print_json(out.document);  // the text of summary.json
   } else if (a.quiet) {
     std::cout << (out.report_path.empty() ? out.summary_path : out.report_path) << '\n';
   }
@@ -63,13 +66,13 @@ void add_session(CLI::App& parent, const SessionDefinition& session) {
   cmd->add_option("config", args->config_path, "Session file (TOML), e.g. examples/*.toml")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Output directory (created)")->required();
+  fesctl::app::add_path(cmd, "--out", args->out_dir, "Output directory (created)")->required();
   cmd->add_option("--devices", args->devices,
                   "Devices: sim (the virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
                   "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Overrides the file's seed (simulated noise, test signals)")
-      ->check(CLI::NonNegativeNumber);
+  fesctl::app::add_number(cmd, "--seed", args->seed, "Overrides the file's seed (simulated noise, test signals)",
+                          {.min = 0, .max = 1.8e19});
   cmd->add_flag("--json", args->json, "Print summary.json on stdout instead of progress");
   cmd->add_flag("--quiet", args->quiet, "No progress; print only the report (or summary) path");
   cmd->add_flag("--no-plots", args->no_plots, "Skip the gnuplot figures");

@@ -6,6 +6,10 @@
 // Open-loop runs of the virtual FES cyclist (rider + trike + cycle trainer, plants/) with
 // its crank-angle stimulation pattern (stim/), recorded at the 50 ms control rate.
 #include <chrono>
+#include <algorithm>
+#include <utility>
+#include <limits>
+#include <fmt/format.h>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -18,6 +22,7 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "finite_output.hpp"
 #include "fesctl/ident/prbs.hpp"
 #include "fesctl/plants/cycling_run.hpp"
 #include "json_document.hpp"
@@ -88,10 +93,24 @@ void run_cycling(const CyclingArgs& a) {
     }
     widths.assign(n, *a.pulse_width_us);
   }
+  // The record logs the commanded width; the pattern would deliver at most its channels'
+  // limit, so a larger command is refused rather than logged as if delivered.
+  double limit_us = std::numeric_limits<double>::infinity();
+  for (const auto& ch : subject.pattern.channels) limit_us = std::min(limit_us, ch.limits.max_pulse_width_us);
+  const double widest_us = prbs ? *a.prbs_mean_us + *a.prbs_amplitude_us : *a.pulse_width_us;
+  if (widest_us > limit_us) {
+    throw std::invalid_argument(fmt::format("{} = {} us exceeds the subject's pulse-width limit of {} us",
+                                            prbs ? "--prbs-mean-us + --prbs-amplitude-us" : "--pulse-width-us",
+                                            widest_us, limit_us));
+  }
   const auto start = std::chrono::steady_clock::now();
   const plants::CyclingRecord record =
       plants::simulate_cycling(subject, options, [&widths](std::size_t k) { return widths[k]; });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& [name, column] : {std::pair{"cadence_rpm", &record.cadence_rpm}, {"crank_angle_rad", &record.crank_angle_rad},
+                                     {"active_torque_Nm", &record.active_torque_Nm}, {"trainer_power_W", &record.trainer_power_W}}) {
+    fesctl::app::require_finite_samples(*column, fmt::format("simulate cycling: {}", name));
+  }
   if (!a.out.empty()) {
     std::ofstream file(a.out);
     if (!file) throw std::invalid_argument("--out: cannot write '" + a.out + "'");
@@ -112,7 +131,7 @@ void run_cycling(const CyclingArgs& a) {
                      {"final_cadence_rpm", record.size() ? record.cadence_rpm.back() : 0.0},
                      {"out", a.out},
                      {"wall_time_s", wall_s}});
-    std::cout << j.dump(2) << "\n";
+    fesctl::app::print_json(j);
   } else if (!a.out.empty()) {
     std::cout << "wrote " << record.size() << " samples (" << a.duration_s << " s, mean cadence " << mean
               << " rpm) to " << a.out << "\n";
@@ -137,22 +156,30 @@ const fesctl::app::CommandRegistrar registrar{"simulate", [](CLI::App& root) {
       "Virtual FES cyclist (rider + trike + cycle trainer) with its stimulation pattern, open loop; "
       "CSV at 50 ms: t_s, crank_angle_rad, cadence_rpm, true_cadence_rpm, pulse_width_us, resistance, "
       "active_torque_Nm, trainer_power_W");
-  cycling->add_option("--subject", a->subject, "preset S1 or S2, or a subject TOML file")->capture_default_str();
+  fesctl::app::add_path(cycling, "--subject", a->subject, "preset S1 or S2, or a subject TOML file")
+      ->capture_default_str();
   using fesctl::app::add_number;
-  add_number(cycling, "--duration-s", a->duration_s, "simulated time in s")->capture_default_str();
-  add_number(cycling, "--seed", a->seed, "seed of the subject's noise (>= 0)")->capture_default_str();
-  cycling->add_option("--out", a->out, "CSV file (default: standard output)");
-  add_number(cycling, "--pulse-width-us", a->pulse_width_us, "constant common pulse width in us");
-  add_number(cycling, "--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us");
-  add_number(cycling, "--prbs-amplitude-us", a->prbs_amplitude_us, "PRBS amplitude A in us (levels M-A, M+A)");
+  // A day of cycling at 50 ms is 1.7 million samples; longer runs are refused at once.
+  add_number(cycling, "--duration-s", a->duration_s, "simulated time in s", {.min = 0, .max = 86400, .min_open = true})
+      ->capture_default_str();
+  add_number(cycling, "--seed", a->seed, "seed of the subject's noise (>= 0)", {.min = 0, .max = 1.8e19})
+      ->capture_default_str();
+  fesctl::app::add_path(cycling, "--out", a->out, "CSV file (default: standard output)");
+  // Pulse widths: the subject's channels' limit is checked once the subject is read.
+  add_number(cycling, "--pulse-width-us", a->pulse_width_us, "constant common pulse width in us",
+             {.min = 0, .max = 1000});
+  add_number(cycling, "--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us", {.min = 0, .max = 1000});
+  add_number(cycling, "--prbs-amplitude-us", a->prbs_amplitude_us, "PRBS amplitude A in us (levels M-A, M+A)",
+             {.min = 0, .max = 1000, .min_open = true});
   add_number(cycling, "--prbs-hold-samples,--prbs-hold", a->prbs_hold,
-             "each PRBS level is held a multiple of H samples (50 ms)")
+             "each PRBS level is held a multiple of H samples (50 ms)", {.min = 1, .max = 100'000})
       ->capture_default_str();
   add_number(cycling, "--resistance-Nms,--resistance", a->resistance,
-             "trainer resistance in N m s/rad (default: the subject's)");
+             "trainer resistance in N m s/rad (default: the subject's)", {.min = 0, .max = 100});
   cycling->add_option("--resistance-schedule", a->resistance_schedule,
                       "resistance steps 't0:R0,t1:R1,...' (t in s, R in N m s/rad)");
-  add_number(cycling, "--start-cadence-rpm", a->start_cadence_rpm, "cadence at t = 0 (after a push-off)")
+  add_number(cycling, "--start-cadence-rpm", a->start_cadence_rpm, "cadence at t = 0 (after a push-off)",
+             {.min = -300, .max = 300})
       ->capture_default_str();
   cycling->add_flag("--json", a->json, "print a JSON summary (and write the CSV only with --out)");
   cycling->callback([a] { run_cycling(*a); });

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 #include "command_registry.hpp"
@@ -30,6 +32,12 @@ std::string unknown_subcommand(CLI::App& root, int argc, char** argv) {
   return {};
 }
 
+std::string command_line(int argc, char** argv) {
+  std::string text = "fesctl";
+  for (int i = 1; i < argc; ++i) text += std::string(" ") + argv[i];
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,6 +58,16 @@ int main(int argc, char** argv) {
     // --help and --version exit 0; every command-line error (unknown flag, missing or bad
     // value) exits 1 like any other bad input (README "Exit codes"), not CLI11's 100-114.
     return app.exit(e) == 0 ? 0 : 1;
+  } catch (const std::bad_alloc&) {
+    // Every size and count an option or key sets is bounded; this names the command line
+    // should one still reach past the memory there is.
+    std::cerr << "fesctl: error: out of memory running '" << command_line(argc, argv)
+              << "': a size, count or duration in its options or files is too large\n";
+    return 1;
+  } catch (const std::length_error& e) {
+    std::cerr << "fesctl: error: a size is too large running '" << command_line(argc, argv) << "' (" << e.what()
+              << ")\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "fesctl: error: " << e.what() << '\n';
     return 1;

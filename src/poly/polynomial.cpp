@@ -136,22 +136,47 @@ Polynomial Polynomial::from_roots(const std::vector<Complex>& roots_z, double ga
 }
 
 Polynomial Polynomial::parse(const std::string& text) {
-  std::string t = text;
-  for (char& ch : t) {
-    if (ch == ',' || ch == ';' || ch == '[' || ch == ']') ch = ' ';
-  }
-  std::istringstream is(t);
-  std::vector<double> c;
+  // Coefficients are separated by blanks and/or one ',' or ';' ("1 -0.9", "1, -0.9",
+  // "[1; -0.9]"); an empty field ("1,,2", "1,") is refused, never skipped, and so is
+  // anything strtod alone would take that is not a decimal number (hex floats, inf, nan).
+  std::vector<std::string> tokens;
   std::string token;
-  while (is >> token) {
+  bool separator_pending = false;  // a ',' or ';' was seen since the last coefficient
+  auto empty_field = [&] {
+    return std::invalid_argument("polynomial \"" + text + "\": empty coefficient between separators");
+  };
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    const char ch = i < text.size() ? text[i] : ' ';
+    const bool blank = ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '[' || ch == ']';
+    const bool comma = ch == ',' || ch == ';';
+    if (!blank && !comma) {
+      token += ch;
+      continue;
+    }
+    if (!token.empty()) {
+      tokens.push_back(token);
+      token.clear();
+      separator_pending = false;
+    }
+    if (comma) {
+      if (separator_pending || tokens.empty()) throw empty_field();
+      separator_pending = true;
+    }
+  }
+  if (separator_pending) throw empty_field();
+  if (tokens.size() > kMaxParsedCoefficients) {
+    throw std::invalid_argument("polynomial \"" + text.substr(0, 40) + "...\": " + std::to_string(tokens.size()) +
+                                " coefficients, at most " + std::to_string(kMaxParsedCoefficients));
+  }
+  std::vector<double> c;
+  for (const std::string& t : tokens) {
     char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0') {
-      throw std::invalid_argument("polynomial \"" + text + "\": bad coefficient \"" + token + "\"");
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0' || t.find_first_of("xX") != std::string::npos) {
+      throw std::invalid_argument("polynomial \"" + text + "\": bad coefficient \"" + t + "\"");
     }
     if (!std::isfinite(v)) {
-      throw std::invalid_argument("polynomial \"" + text + "\": coefficient \"" + token +
-                                  "\" is not finite");
+      throw std::invalid_argument("polynomial \"" + text + "\": coefficient \"" + t + "\" is not finite");
     }
     c.push_back(v);
   }

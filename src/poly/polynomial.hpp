@@ -10,6 +10,7 @@
 //
 // Design and identification code may allocate and throw; bad input (empty coefficient
 // list, NaN/Inf) throws std::invalid_argument naming the value.
+#include <cstddef>
 #include <complex>
 #include <initializer_list>
 #include <string>
@@ -34,7 +35,11 @@ class Polynomial {
   /// prod_i (1 - z_i q^-1) * gain, from z-plane roots; complex roots must come in
   /// conjugate pairs (checked to 1e-9 relative), the result is real.
   static Polynomial from_roots(const std::vector<Complex>& roots_z, double gain = 1.0);
-  /// Parses "1 -0.985", "1, -0.985" or "[1 -0.985]"; throws naming the bad token.
+  /// The most coefficients parse() takes: text is written by hand; a longer list is a
+  /// mistake that would only make root finding run for minutes.
+  static constexpr std::size_t kMaxParsedCoefficients = 200;
+  /// Parses "1 -0.985", "1, -0.985" or "[1 -0.985]"; throws naming the bad token, an empty
+  /// field ("1,,2") or more than kMaxParsedCoefficients coefficients.
   static Polynomial parse(const std::string& text);
 
   /// Degree after trimming exact trailing zeros; -1 for the zero polynomial.
