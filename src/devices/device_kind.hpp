@@ -5,6 +5,7 @@
 // A spec joins at most one stimulator and one crank with '+'; see device_spec.hpp.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -13,6 +14,7 @@
 #include "fesctl/devices/device_check.hpp"
 #include "fesctl/devices/ergometer.hpp"
 #include "fesctl/devices/stimulator.hpp"
+#include "fesctl/devices/stimulator_range.hpp"
 
 namespace fesctl::devices {
 
@@ -90,6 +92,9 @@ struct DeviceKindInfo {
   /// What can be checked of a channel list before any port is opened (the RehaStim's
   /// (5.30)-(5.31)); throws std::invalid_argument. May be empty.
   std::function<void(const ChannelListConfig&)> check_channel_list;
+  /// The stimulator's range (kinds that bring one and have a fixed range; the simulated
+  /// stimulator has none).
+  std::optional<StimulatorRange> stimulator_range;
 };
 
 }  // namespace fesctl::devices

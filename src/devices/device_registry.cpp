@@ -1,6 +1,7 @@
 #include "fesctl/devices/device_registry.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -15,7 +16,10 @@ std::string canonical_number(const std::string& text, const std::string& key, co
   try {
     std::size_t used = 0;
     const double v = std::stod(value, &used);
-    if (used == value.size()) return fmt::format("{}", v);
+    // decimal and finite only (stod also reads "nan", "inf" and hex floats)
+    if (used == value.size() && std::isfinite(v) && value.find_first_of("xX") == std::string::npos) {
+      return fmt::format("{}", v);
+    }
   } catch (const std::exception&) {
   }
   throw std::invalid_argument(fmt::format("--devices '{}': option {}={} is not a number", text, key, value));
@@ -141,8 +145,13 @@ DeviceSpec DeviceRegistry::parse(const std::string& text) const {
       if (!known) {
         throw std::invalid_argument(fmt::format("--devices '{}': unknown option '{}' for {}", text, key, name));
       }
+      int times = 0;
+      for (const auto& other : given) times += other.first == key ? 1 : 0;
+      if (times > 1) {  // which one was meant? refused rather than the last one winning
+        throw std::invalid_argument(fmt::format("--devices '{}': option '{}' of {} is given twice", text, key, name));
+      }
     }
-    // canonical: the kind's order, the last value given, defaults left out
+    // canonical: the kind's order, defaults left out
     for (const DeviceOptionInfo& o : kind->options) {
       const std::string* value = nullptr;
       for (const auto& [key, v] : given) {

@@ -49,6 +49,28 @@ void DeviceSpec::check_channel_list(const ChannelListConfig& config) const {
   }
 }
 
+void DeviceSpec::check_stimulation_limits(const std::vector<StimulationLimit>& limits) const {
+  using Q = StimulationLimit::Quantity;
+  for (const DevicePart& p : parts) {
+    if (!p.kind->brings_stimulator || !p.kind->stimulator_range) continue;
+    const StimulatorRange& r = *p.kind->stimulator_range;
+    for (const StimulationLimit& l : limits) {
+      double most = 0.0;
+      const char* unit = "";
+      switch (l.quantity) {
+        case Q::current_mA: most = r.max_current_mA; unit = " mA"; break;
+        case Q::pulse_width_us: most = r.max_pulse_width_us; unit = " us"; break;
+        case Q::frequency_Hz: most = r.max_frequency_Hz; unit = " Hz"; break;
+        case Q::channel_count: most = r.channels; unit = " channels"; break;
+      }
+      if (!(l.value >= 0.0 && l.value <= most)) {
+        throw std::invalid_argument(fmt::format("{} = {}{} is outside the {}'s range 0-{}{} (--devices {})", l.key,
+                                                l.value, unit, r.device, most, unit, p.text()));
+      }
+    }
+  }
+}
+
 DeviceSpec parse_device_spec(const std::string& text) { return device_registry().parse(text); }
 
 std::string to_string(const DeviceSpec& spec) {

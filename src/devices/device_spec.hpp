@@ -46,6 +46,15 @@ inline constexpr std::string_view rehastim1 = "rehastim1";
 inline constexpr std::string_view motomed = "motomed";
 }  // namespace DeviceKind
 
+/// One limit a file sets that a stimulator must be able to deliver, named by its key
+/// ("safety.max_current_mA", "stimulation.channel[2].current_mA").
+struct StimulationLimit {
+  enum class Quantity { current_mA, pulse_width_us, frequency_Hz, channel_count };
+  std::string key;
+  double value = 0.0;
+  Quantity quantity = Quantity::current_mA;
+};
+
 struct DeviceSpec {
   std::string kind;  ///< the first part's kind name (compare with DeviceKind::sim, ...)
   std::string port;  ///< the first part's port (empty for kinds without one)
@@ -60,6 +69,10 @@ struct DeviceSpec {
   /// The checks each part's kind can make of a channel list before a port is opened
   /// (RehaStim: (5.30)-(5.31)); throws std::invalid_argument.
   void check_channel_list(const ChannelListConfig& config) const;
+  /// Checks every limit against the range of each part's stimulator
+  /// (DeviceKindInfo::stimulator_range), before any port is opened; throws
+  /// std::invalid_argument naming the key, its value and the device's range.
+  void check_stimulation_limits(const std::vector<StimulationLimit>& limits) const;
 };
 
 /// Parses a specification with the process-wide registry; throws std::invalid_argument

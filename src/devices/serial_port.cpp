@@ -1,6 +1,7 @@
 #include "fesctl/devices/serial_port.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <termios.h>
@@ -46,9 +47,20 @@ SerialPort::SerialPort(const std::string& path, const SerialSettings& s) : path_
   s.validate();
   fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
+    if (errno == EBUSY) {
+      throw std::runtime_error(fmt::format("serial port {} is busy: another program holds it exclusively", path));
+    }
     throw std::runtime_error(
         fmt::format("cannot open serial port {}: {}", path, std::strerror(errno)));
   }
+  // One program per port: a second fesctl (or a terminal program that locks) would
+  // otherwise read half of each answer, which looks like a device not in ScienceMode.
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(fmt::format("serial port {} is busy: another program has it open and locked", path));
+  }
+
   termios tio{};
   if (::tcgetattr(fd_, &tio) != 0) {
     const int err = errno;

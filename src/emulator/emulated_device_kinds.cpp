@@ -87,6 +87,7 @@ devices::DeviceKindInfo emulated_rehastim2_kind() {
     return r;
   };
   k.check_channel_list = [](const devices::ChannelListConfig& c) { (void)devices::check_sm2_channel_list(c); };
+  k.stimulator_range = devices::sm2_stimulator_range();
   return k;
 }
 
@@ -112,6 +113,7 @@ devices::DeviceKindInfo emulated_rehastim1_kind() {
     return devices::check_sm1_stimulator(sm1->port(), {}, s);
   };
   k.check_channel_list = [](const devices::ChannelListConfig& c) { (void)devices::check_sm1_channel_list(c); };
+  k.stimulator_range = devices::sm1_stimulator_range();
   return k;
 }
 

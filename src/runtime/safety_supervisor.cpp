@@ -1,5 +1,6 @@
 #include "fesctl/runtime/safety_supervisor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -64,10 +65,16 @@ void SafetySupervisor::check_configuration(const devices::ChannelListConfig& con
   }
 }
 
-void SafetySupervisor::trip(StopReason reason, double t_s, double value) noexcept {
+void SafetySupervisor::trip(StopReason reason, double t_s, double value, std::string_view detail) noexcept {
   bool seen = false;
   for (int i = 0; i < event_count_; ++i) seen = seen || events_[i].reason == reason;
-  if (!seen && event_count_ < kMaxEvents) events_[event_count_++] = {t_s, reason, value};
+  if (!seen && event_count_ < kMaxEvents) {
+    StopEvent& e = events_[event_count_++];
+    e = StopEvent{t_s, reason, value, {}};
+    const std::size_t n = std::min(detail.size(), e.detail_text.size() - 1);  // fixed buffer: no allocation
+    std::copy_n(detail.data(), n, e.detail_text.data());
+    e.detail_text[n] = '\0';
+  }
   if (!stopped_) {
     stopped_ = true;
     stop_reason_ = reason;
@@ -108,7 +115,7 @@ void SafetySupervisor::check_sample(const devices::CrankSample& sample, double t
 void SafetySupervisor::check_devices(const devices::StimulatorStatus& stimulator,
                                      bool ergometer_faulted, double t_s) noexcept {
   if (stimulator.fault != devices::StimulatorFault::none) {
-    trip(StopReason::stimulator_fault, t_s, static_cast<double>(stimulator.fault));
+    trip(StopReason::stimulator_fault, t_s, static_cast<double>(stimulator.fault), stimulator.detail());
   }
   if (ergometer_faulted) trip(StopReason::ergometer_fault, t_s, 1.0);
 }

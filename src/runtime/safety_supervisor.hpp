@@ -17,6 +17,7 @@
 // Real-time contract: everything except the constructor and check_configuration allocates
 // nothing and throws nothing.
 #include <array>
+#include <string_view>
 #include <span>
 
 #include "fesctl/devices/ergometer.hpp"
@@ -41,6 +42,9 @@ struct StopEvent {
   double t_s = 0.0;
   StopReason reason = StopReason::none;
   double value = 0.0;  ///< the offending value (cadence, current, age of sample, ...)
+  /// What the device said (a stimulator fault's detail), NUL-terminated; empty otherwise.
+  std::array<char, 128> detail_text{};
+  std::string_view detail() const noexcept { return std::string_view(detail_text.data()); }
 };
 
 class SafetySupervisor {
@@ -84,7 +88,7 @@ class SafetySupervisor {
   const SafetyLimits& limits() const noexcept { return limits_; }
 
  private:
-  void trip(StopReason reason, double t_s, double value) noexcept;
+  void trip(StopReason reason, double t_s, double value, std::string_view detail = {}) noexcept;
 
   SafetyLimits limits_;
   bool stopped_ = false;

@@ -40,6 +40,7 @@ DeviceKindInfo rehastim1_kind() {
   };
   // (5.30)-(5.31), as Rehastim1Stimulator::start() will check them
   k.check_channel_list = [](const ChannelListConfig& c) { (void)check_sm1_channel_list(c); };
+  k.stimulator_range = sm1_stimulator_range();
   return k;
 }
 

@@ -29,6 +29,7 @@ DeviceKindInfo rehastim2_kind() {
     return check_sm2_link(p.port, sm2_link_settings(p), s);
   };
   k.check_channel_list = [](const ChannelListConfig& c) { (void)check_sm2_channel_list(c); };
+  k.stimulator_range = sm2_stimulator_range();
   return k;
 }
 

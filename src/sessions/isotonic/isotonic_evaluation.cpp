@@ -94,7 +94,11 @@ void TrialOutcome::add_to(json& j) const {
   j["stop_reason"] = stop_reason;
   j["stop_time_s"] = stop_time_s;
   json events = json::array();
-  for (const Event& e : stop_events) events.push_back({{"t_s", e.t_s}, {"reason", e.reason}, {"value", e.value}});
+  for (const Event& e : stop_events) {
+    json event = {{"t_s", e.t_s}, {"reason", e.reason}, {"value", e.value}};
+    if (!e.detail.empty()) event["detail"] = e.detail;
+    events.push_back(event);
+  }
   j["stop_events"] = events;
   j["pulse_width_clamps"] = pulse_width_clamps;
   j["ticks"] = ticks;
@@ -113,7 +117,7 @@ TrialOutcome trial_outcome(const TrialRecord& rec) {
   o.stop_reason = std::string(runtime::to_string(rec.loop.stop_reason));
   o.stop_time_s = rec.loop.stop_time_s;
   for (const runtime::StopEvent& e : rec.loop.stop_events) {
-    o.stop_events.push_back({e.t_s, std::string(runtime::to_string(e.reason)), e.value});
+    o.stop_events.push_back({e.t_s, std::string(runtime::to_string(e.reason)), e.value, std::string(e.detail())});
   }
   o.pulse_width_clamps = rec.loop.clamp_count;
   o.ticks = rec.loop.ticks;

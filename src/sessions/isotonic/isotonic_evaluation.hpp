@@ -26,6 +26,7 @@ struct TrialOutcome {
     double t_s = 0.0;
     std::string reason;
     double value = 0.0;
+    std::string detail;  ///< what the device said (a stimulator fault), "" otherwise
   };
   std::vector<Event> stop_events;
   long pulse_width_clamps = 0;

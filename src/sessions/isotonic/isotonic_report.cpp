@@ -91,7 +91,13 @@ void add_error_rows(std::vector<std::pair<std::string, std::string>>& kv, const 
                 num(e.pulse_width_range_us.first, "{:.0f}") + " .. " + num(e.pulse_width_range_us.second, "{:.0f}") + " us"});
 }
 
-std::string end_text(const TrialOutcome& o) { return o.completed ? "completed" : "stopped: " + o.stop_reason; }
+std::string end_text(const TrialOutcome& o) {
+  if (o.completed) return "completed";
+  for (const TrialOutcome::Event& e : o.stop_events) {
+    if (e.reason == o.stop_reason && !e.detail.empty()) return "stopped: " + o.stop_reason + " (" + e.detail + ")";
+  }
+  return "stopped: " + o.stop_reason;
+}
 
 }  // namespace
 

@@ -27,7 +27,12 @@ using nlohmann::json;
 std::string stop_text(const TrialRecord& r) {
   const std::string spin = r.spun_up ? "" : fmt::format(" (the motor had not brought the crank up to speed in {:.1f} s)", r.spin_up_s);
   if (r.loop.completed()) return "completed" + spin;
-  return fmt::format("STOPPED at {:.2f} s: {}{}", r.loop.stop_time_s, runtime::to_string(r.loop.stop_reason), spin);
+  std::string detail;  // what the device said, e.g. why the stimulator latched its fault
+  for (const runtime::StopEvent& e : r.loop.stop_events) {
+    if (e.reason == r.loop.stop_reason && !e.detail().empty()) detail = fmt::format(" ({})", e.detail());
+  }
+  return fmt::format("STOPPED at {:.2f} s: {}{}{}", r.loop.stop_time_s, runtime::to_string(r.loop.stop_reason), detail,
+                     spin);
 }
 
 double mean_of(const std::vector<double>& x) {
@@ -107,6 +112,21 @@ stim::PatternSettings session_pattern(const IsotonicConfig& config, const stim::
   return p;
 }
 
+std::vector<devices::StimulationLimit> stimulation_limits(const IsotonicConfig& config) {
+  using Q = devices::StimulationLimit::Quantity;
+  std::vector<devices::StimulationLimit> limits{
+      {"safety.max_current_mA", config.safety.max_current_mA, Q::current_mA},
+      {"safety.max_pulse_width_us", config.safety.max_pulse_width_us, Q::pulse_width_us},
+      {"safety.max_frequency_Hz", config.safety.max_frequency_Hz, Q::frequency_Hz},
+      {"stimulation.frequency_Hz", config.stimulation.frequency_Hz, Q::frequency_Hz},
+      {"stimulation.channel (entries)", static_cast<double>(config.stimulation.channels.size()), Q::channel_count}};
+  for (std::size_t i = 0; i < config.stimulation.channels.size(); ++i) {
+    limits.push_back({fmt::format("stimulation.channel[{}].current_mA", i + 1), config.stimulation.channels[i].current_mA,
+                      Q::current_mA});
+  }
+  return limits;
+}
+
 SessionDevices open_isotonic_devices(const IsotonicConfig& config, const std::string& spec_text) {
   config.validate();
   const devices::DeviceSpec spec = devices::parse_device_spec(spec_text);
@@ -118,6 +138,7 @@ SessionDevices open_isotonic_devices(const IsotonicConfig& config, const std::st
         spec_text));
   }
   require_stimulator_and_crank(spec, spec_text);
+  spec.check_stimulation_limits(stimulation_limits(config));
   const stim::PatternSettings checked = session_pattern(config, nullptr);
   if (spec.kind == devices::DeviceKind::rehastim1) {
     // (5.30)-(5.31) for the session's channels, as Rehastim1Stimulator::start() will check them

@@ -106,6 +106,10 @@ struct IsotonicSessionResult {
 /// what the session needs (a stimulator, a crank, the channels in the file, the RehaStim
 /// channel-list timing, the MOTOmed's speed range) before any port is opened. Throws
 /// std::invalid_argument naming the offending value.
+/// Every limit of the file a stimulator must be able to deliver, named by its key
+/// (safety limits, stimulation frequency, channel count and currents); checked against
+/// the selected device's range before any port is opened.
+std::vector<devices::StimulationLimit> stimulation_limits(const IsotonicConfig& config);
 SessionDevices open_isotonic_devices(const IsotonicConfig& config, const std::string& spec);
 
 /// The cycling rig of the session on `devices`: the file's (or the virtual subject's)
