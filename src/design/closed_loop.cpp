@@ -1,5 +1,6 @@
 #include "fesctl/design/closed_loop.hpp"
 
+#include <functional>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -142,7 +143,102 @@ Margins ClosedLoop::margins(int grid_points) const {
     m.w_max_sensitivity_rad_s = w[imax];
   }
   m.max_sensitivity = smax;
+  const GainInterval gi = gain_interval();
+  m.gain_lower = gi.lower;
+  m.gain_upper = gi.upper;
+  m.open_loop_unstable_poles = gi.open_loop_unstable_poles;
+  // With a lower limit the gain margin is the factor the gain may change by either way.
+  if (gi.stable_at_unity && gi.lower > 0.0) m.gain = std::min(gi.upper, 1.0 / gi.lower);
   return m;
+}
+
+GainInterval ClosedLoop::gain_interval() const {
+  // The contour |z| = rho, just outside the unit circle: poles of L on the circle
+  // (integrators, repetitive harmonics) lie inside it and count as stable open-loop poles.
+  constexpr double kRho = 1.0 + 1e-7;
+  const poly::Polynomial AR = A_ * R_;
+  const poly::Polynomial BS = Bd_ * S_;
+  auto L = [&](double theta) {  // L at z = rho e^{j theta}: q^-1 = e^{-j theta} / rho
+    const poly::Complex q_inv = std::polar(1.0 / kRho, -theta);
+    return BS.evaluate(q_inv) / AR.evaluate(q_inv);
+  };
+  GainInterval out;
+  for (const poly::Complex& r : AR.trimmed(1e-14).roots()) out.open_loop_unstable_poles += std::abs(r) >= kRho ? 1 : 0;
+
+  // Negative-real-axis crossings of L over theta in [0, pi] (L is real at both ends).
+  constexpr int kGrid = 4096;
+  std::vector<double> theta(kGrid + 1);
+  std::vector<poly::Complex> Lg(theta.size());
+  for (int i = 0; i <= kGrid; ++i) {
+    theta[i] = kPi * i / kGrid;
+    Lg[i] = L(theta[i]);
+  }
+  std::vector<double> crossing_gains;
+  auto add_crossing = [&](poly::Complex l) {
+    if (l.real() < 0.0 && std::isfinite(l.real())) crossing_gains.push_back(-1.0 / l.real());
+  };
+  add_crossing(Lg.front());
+  add_crossing(Lg.back());
+  for (int i = 0; i < kGrid; ++i) {
+    if ((Lg[i].imag() < 0.0) == (Lg[i + 1].imag() < 0.0)) continue;
+    double a = theta[i], b = theta[i + 1];
+    const bool a_negative = Lg[i].imag() < 0.0;
+    for (int it = 0; it < 60; ++it) {
+      const double c = 0.5 * (a + b);
+      if ((L(c).imag() < 0.0) == a_negative) a = c; else b = c;
+    }
+    const poly::Complex lc = L(0.5 * (a + b));
+    // a sign change through a pole of L is no crossing
+    if (std::abs(lc) <= 10.0 * std::max(std::abs(Lg[i]), std::abs(Lg[i + 1]))) add_crossing(lc);
+  }
+  std::sort(crossing_gains.begin(), crossing_gains.end());
+
+  // Counterclockwise winding of 1 + k L around 0 over the full circle: twice the argument
+  // change over [0, pi] (conjugate symmetry), followed finely enough that no step exceeds pi/8.
+  auto winding = [&](double k) {
+    double total = 0.0;
+    auto F = [&](double t) { return 1.0 + k * L(t); };
+    std::function<double(double, double, poly::Complex, poly::Complex, int)> segment =
+        [&](double t0, double t1, poly::Complex f0, poly::Complex f1, int depth) -> double {
+      const double step = std::arg(f1 / f0);
+      if (std::abs(step) < kPi / 8.0 || depth > 40) return step;
+      const double tm = 0.5 * (t0 + t1);
+      const poly::Complex fm = F(tm);
+      return segment(t0, tm, f0, fm, depth + 1) + segment(tm, t1, fm, f1, depth + 1);
+    };
+    for (int i = 0; i < kGrid; ++i) total += segment(theta[i], theta[i + 1], 1.0 + k * Lg[i], 1.0 + k * Lg[i + 1], 0);
+    return static_cast<int>(std::lround(total / kPi));
+  };
+  auto stable_at = [&](double k) { return winding(k) == out.open_loop_unstable_poles; };
+
+  // The crossing gains split k > 0 into cells; the winding is constant inside each. The
+  // interval is the cell that holds k = 1 joined with its stable neighbours (a crossing
+  // where the winding does not change bounds nothing), each cell tested at one point.
+  crossing_gains.erase(std::unique(crossing_gains.begin(), crossing_gains.end(),
+                                   [](double x, double y) { return std::abs(x - y) <= 1e-12 * y; }),
+                       crossing_gains.end());
+  const std::size_t cells = crossing_gains.size() + 1;  // cell i: (g[i-1], g[i]), g[-1] = 0, g[n] = inf
+  auto cell_low = [&](std::size_t i) { return i == 0 ? 0.0 : crossing_gains[i - 1]; };
+  auto cell_high = [&](std::size_t i) { return i + 1 == cells ? kInf : crossing_gains[i]; };
+  auto probe = [&](std::size_t i) {
+    const double lo = cell_low(i), hi = cell_high(i);
+    if (lo == 0.0) return std::isfinite(hi) ? 0.5 * hi : 1.0;
+    if (!std::isfinite(hi)) return 2.0 * lo;
+    return std::sqrt(lo * hi);
+  };
+  std::size_t home = 0;
+  while (home + 1 < cells && cell_high(home) <= 1.0) ++home;
+  out.stable_at_unity = stable_at(1.0);
+  if (!out.stable_at_unity) {
+    out.lower = out.upper = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  std::size_t first = home, last = home;
+  while (first > 0 && stable_at(probe(first - 1))) --first;
+  while (last + 1 < cells && stable_at(probe(last + 1))) ++last;
+  out.lower = cell_low(first);
+  out.upper = cell_high(last);
+  return out;
 }
 
 std::vector<double> ClosedLoop::reference_step_response(int n) const {

@@ -36,6 +36,22 @@ struct Margins {
   double delay_s = 0.0;
   double max_sensitivity = 0.0;  ///< s_m = max |S|
   double w_max_sensitivity_rad_s = 0.0;
+  /// The loop stays stable for every plant-gain factor k in (gain_lower, gain_upper), the
+  /// interval around k = 1 from the Nyquist criterion with the open-loop unstable poles
+  /// counted (gain_interval()); gain_lower = 0 and gain_upper = +inf when unbounded. Both
+  /// are NaN when the loop is not stable at k = 1. With an open-loop unstable plant
+  /// gain_lower > 0: lowering the gain destabilises the loop too.
+  double gain_lower = 0.0;
+  double gain_upper = 0.0;
+  int open_loop_unstable_poles = 0;  ///< roots of A R outside the unit circle
+};
+
+/// The stable interval of plant-gain factors around 1 (Margins::gain_lower, gain_upper).
+struct GainInterval {
+  double lower = 0.0;
+  double upper = 0.0;
+  int open_loop_unstable_poles = 0;
+  bool stable_at_unity = false;
 };
 
 /// Reference step metrics as MATLAB's stepinfo (model::step_info): rise time 10-90 %,
@@ -59,6 +75,12 @@ class ClosedLoop {
   /// Margins on a logarithmic grid of grid_points frequencies in (0, pi/Ts], crossings refined by
   /// bisection and the peak of |S| by golden-section search.
   Margins margins(int grid_points = 2000) const;
+  /// Nyquist criterion (argument principle on the unit circle, poles of A R on it counted as
+  /// stable): the loop with q^-nk B scaled by k is stable iff 1 + k L winds around 0
+  /// counterclockwise as often as A R has roots outside the circle. The winding changes only
+  /// where -1/k crosses L's negative real axis, so the gains 1/|L(w180)| split k > 0 into
+  /// intervals, each tested once.
+  GainInterval gain_interval() const;
   /// Reference step response y (n samples) and its metrics (horizon from the slowest pole,
   /// at most max_samples).
   std::vector<double> reference_step_response(int n) const;

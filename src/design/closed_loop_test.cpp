@@ -3,10 +3,109 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
+#include <utility>
+#include <limits>
 #include <numbers>
 
 namespace fesctl::design {
 namespace {
+
+// The second method: the stable set of plant-gain factors k from the roots of the
+// characteristic polynomial A R + k q^-nk B S on a logarithmic scan of k, each boundary
+// refined by bisection on "all roots inside the unit circle". Returns the interval that
+// holds k = 1 (NaN, NaN when the loop is unstable there).
+std::pair<double, double> scanned_gain_interval(const model::TransferFunction& plant, const RstPolynomials& rst) {
+  const poly::Polynomial AR = plant.A() * rst.R;
+  const poly::Polynomial BS = plant.delayed_numerator() * rst.S;
+  auto stable = [&](double k) {
+    const poly::Polynomial P = AR + BS * poly::Polynomial{k};
+    for (const poly::Complex& r : P.trimmed(1e-14).roots())
+      if (std::abs(r) >= 1.0) return false;
+    return true;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!stable(1.0)) return {nan, nan};
+  auto edge = [&](double inside, double outside) {
+    for (int it = 0; it < 80; ++it) {
+      const double mid = std::sqrt(inside * outside);
+      (stable(mid) ? inside : outside) = mid;
+    }
+    return std::sqrt(inside * outside);
+  };
+  double lower = 0.0, upper = std::numeric_limits<double>::infinity();
+  for (double k = 1.0; k > 1e-6; k /= 1.01) {
+    if (!stable(k / 1.01)) { lower = edge(k, k / 1.01); break; }
+  }
+  for (double k = 1.0; k < 1e6; k *= 1.01) {
+    if (!stable(k * 1.01)) { upper = edge(k, k * 1.01); break; }
+  }
+  return {lower, upper};
+}
+
+RstPolynomials unity_rst(double Ts_s) {
+  RstPolynomials rst;
+  rst.R = poly::Polynomial{1.0};
+  rst.S = poly::Polynomial{1.0};
+  rst.T = poly::Polynomial{1.0};
+  rst.Ts_s = Ts_s;
+  return rst;
+}
+
+TEST(GainInterval, UnstablePlantWithDelayByHand) {
+  // L = k q^-1 / (1 - 1.5 q^-1): P = 1 + (k - 1.5) q^-1, pole 1.5 - k: stable for 0.5 < k < 2.5.
+  const model::TransferFunction plant(poly::Polynomial{1.0}, poly::Polynomial{1.0, -1.5}, 1, 0.1);
+  const GainInterval g = ClosedLoop(plant, unity_rst(0.1)).gain_interval();
+  EXPECT_TRUE(g.stable_at_unity);
+  EXPECT_EQ(g.open_loop_unstable_poles, 1);
+  EXPECT_NEAR(g.lower, 0.5, 1e-9);
+  EXPECT_NEAR(g.upper, 2.5, 1e-9);
+}
+
+TEST(GainInterval, UnstablePlantWithoutDelayHasNoUpperLimit) {
+  // L = k / (1 - 1.5 q^-1): pole 1.5 / (1 + k), stable for every k > 0.5 (by hand).
+  const model::TransferFunction plant(poly::Polynomial{1.0}, poly::Polynomial{1.0, -1.5}, 0, 0.1);
+  const GainInterval g = ClosedLoop(plant, unity_rst(0.1)).gain_interval();
+  EXPECT_NEAR(g.lower, 0.5, 1e-9);
+  EXPECT_TRUE(std::isinf(g.upper));
+}
+
+TEST(GainInterval, AgreesWithAScanOfTheClosedLoopPoles) {
+  // Open-loop stable and unstable plants, with delays, complex poles and an integrating
+  // controller (a pole of L on the unit circle); the Nyquist count against the root scan.
+  struct Case {
+    poly::Polynomial B, A;
+    int nk;
+    poly::Polynomial R, S;
+  };
+  const std::vector<Case> cases = {
+      {poly::Polynomial{0.2}, poly::Polynomial{1.0, -0.9}, 3, poly::Polynomial{1.0}, poly::Polynomial{1.0}},
+      {poly::Polynomial{1.0}, poly::Polynomial{1.0, -1.5}, 1, poly::Polynomial{1.0}, poly::Polynomial{1.0}},
+      {poly::Polynomial{0.3, 0.1}, poly::Polynomial{1.0, -2.2, 1.17}, 1, poly::Polynomial{1.0}, poly::Polynomial{2.0, -1.2}},
+      {poly::Polynomial{0.1}, poly::Polynomial{1.0, -1.2}, 2, poly::Polynomial{1.0, -1.0}, poly::Polynomial{3.0, -2.5}},
+      {poly::Polynomial{0.05, 0.04}, poly::Polynomial{1.0, -1.6, 0.8}, 2, poly::Polynomial{1.0, -1.0},
+       poly::Polynomial{1.5, -1.2}},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    const model::TransferFunction plant(c.B, c.A, c.nk, 0.05);
+    RstPolynomials rst = unity_rst(0.05);
+    rst.R = c.R;
+    rst.S = c.S;
+    const GainInterval g = ClosedLoop(plant, rst).gain_interval();
+    const auto [lower, upper] = scanned_gain_interval(plant, rst);
+    SCOPED_TRACE("case " + std::to_string(i));
+    EXPECT_EQ(g.stable_at_unity, !std::isnan(lower));
+    if (std::isnan(lower)) continue;
+    EXPECT_NEAR(g.lower, lower, 1e-6 * std::max(1.0, lower));
+    if (std::isinf(upper)) {
+      EXPECT_TRUE(std::isinf(g.upper));
+    } else {
+      EXPECT_NEAR(g.upper, upper, 1e-6 * upper);
+    }
+  }
+}
 
 TEST(ClosedLoop, ReferenceStepOfAFirstOrderLoopByHand) {
   // Plant 0.1 q^-1 (A = 1), R = 1 - q^-1, S = T = 1: P = 1 - 0.9 q^-1,

@@ -66,6 +66,13 @@ poly::Polynomial lqg_spectral_factor(const poly::Polynomial& A, const poly::Poly
   if (!(rho > 0.0) || !std::isfinite(rho)) {
     throw std::invalid_argument("LQG: rho = " + std::to_string(rho) + " must be > 0");
   }
+  if (B_delayed.is_zero()) {
+    throw std::invalid_argument("LQG: the plant numerator B is zero (the input does not act on the output)");
+  }
+  if (rho > 1e8) {
+    throw std::invalid_argument("LQG: rho = " + std::to_string(rho) +
+                                " is above 1e8: (2.46) is then rho A R_d (A R_d)* to working precision");
+  }
   // The delay cancels in B S_d S_d* B*, so B without its delay gives the same density.
   const poly::Polynomial BSd = (B_delayed * Sd).shifted(-B_delayed.delay_order());
   const poly::Polynomial ARd = A * Rd;
