@@ -27,6 +27,9 @@ class CheckArchive {
       const std::string why = o.bounds.violation(static_cast<double>(*o.value));
       if (!why.empty()) input_error(key, *o.value, why);
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      if (o.value->size() > o.max_items) {
+        input_error(key, o.value->size(), "entries, at most " + std::to_string(o.max_items));
+      }
       for (std::size_t i = 0; i < o.value->size(); ++i) {
         check_number(key + "[" + std::to_string(i) + "]", o, (*o.value)[i]);
       }

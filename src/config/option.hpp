@@ -93,6 +93,9 @@ struct Option {
   /// Default computed when the key is absent, from fields declared (and read) before it.
   std::function<T()> fallback;
   const char* fallback_text = "";
+  /// The most entries a list (numbers or tables) may hold: a list is written by hand, and a
+  /// longer one is a mistake that would only make the work on it run for minutes.
+  std::size_t max_items = 4096;
   /// The names of an enum's values in the file.
   std::vector<std::pair<const char*, T>> choices;
 
@@ -104,6 +107,7 @@ struct Option {
   Option&& below(double hi) && { bounds.max = hi; bounds.max_open = true; return std::move(*this); }
   Option&& scaled(double file_per_struct) && { scale = file_per_struct; return std::move(*this); }
   Option&& required() && { is_required = true; return std::move(*this); }
+  Option&& at_most_items(std::size_t n) && { max_items = n; return std::move(*this); }
   Option&& unlimited_when_absent() && { infinite_means_absent = true; return std::move(*this); }
   Option&& default_from(std::function<T()> f, const char* text) && {
     fallback = std::move(f);

@@ -108,6 +108,9 @@ void TomlReadArchive::Visit(Option<T> o) {
   } else if constexpr (std::is_same_v<T, std::vector<double>>) {
     std::optional<std::vector<double>> numbers = reader_.numbers(key);
     FESCTL_CHECK(numbers.has_value());  // has(key) was true
+    if (numbers->size() > o.max_items) {
+      reader_.fail(key, std::to_string(numbers->size()) + " entries, at most " + std::to_string(o.max_items));
+    }
     *o.value = std::move(*numbers);
     for (double x : *o.value) check(o, x);
   } else if constexpr (is_optional<T>::value) {
@@ -119,6 +122,9 @@ void TomlReadArchive::Visit(Option<T> o) {
   } else if constexpr (is_vector<T>::value) {
     using S = typename T::value_type;
     std::vector<TomlReader> subs = reader_.tables(key);
+    if (subs.size() > o.max_items) {
+      reader_.fail(key, std::to_string(subs.size()) + " tables, at most " + std::to_string(o.max_items));
+    }
     T out;
     out.reserve(subs.size());
     for (std::size_t i = 0; i < subs.size(); ++i) {

@@ -1,5 +1,6 @@
 #include "fesctl/ident/dataset_csv.hpp"
 
+#include <string_view>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -75,7 +76,10 @@ int CsvTable::find(const std::string& name) const {
   return -1;
 }
 
-CsvTable parse_csv(const std::string& text, const std::string& source_name) {
+CsvTable parse_csv(const std::string& text_in, const std::string& source_name) {
+  // A UTF-8 byte-order mark (spreadsheet exports) is no part of the first column's name.
+  const std::string_view bom = "\xEF\xBB\xBF";
+  const std::string text = text_in.starts_with(bom) ? text_in.substr(bom.size()) : text_in;
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
@@ -122,6 +126,8 @@ CsvTable parse_csv(const std::string& text, const std::string& source_name) {
           ok = false;
         }
       }
+      // decimal numbers only: strtod would also read hex floats ("0x1p5" as 32)
+      if (cell.find_first_of("xX") != std::string::npos) ok = false;
       if (!ok || used != cell.size() || !std::isfinite(value)) {
         throw std::invalid_argument(fmt::format("{}: line {}, column '{}': value '{}' is not a finite number",
                                                 source_name, line_no, table.columns[c].name, cell));
@@ -152,6 +158,14 @@ Dataset dataset_from_csv_text(const std::string& text, const CsvColumns& columns
     throw std::invalid_argument(fmt::format("{}: no column named '{}' (columns: {})", source_name,
                                             iu < 0 ? columns.input : columns.output,
                                             column_list(table)));
+  }
+  // One column as both signals would "fit" perfectly, the time column as a signal is a ramp.
+  if (columns.input == columns.output) {
+    throw std::invalid_argument(fmt::format("{}: input and output are the same column '{}'", source_name, columns.input));
+  }
+  if (!columns.time.empty() && (columns.input == columns.time || columns.output == columns.time)) {
+    throw std::invalid_argument(fmt::format("{}: the time column '{}' cannot be the {}", source_name, columns.time,
+                                            columns.input == columns.time ? "input" : "output"));
   }
   const std::size_t n = table.data[static_cast<std::size_t>(iu)].size();
   if (n < 2) {

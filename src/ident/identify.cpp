@@ -1,6 +1,9 @@
 #include "fesctl/ident/identify.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -28,9 +31,21 @@ struct Prepared {
   std::optional<DelayEstimate> delay;
 };
 
+// A signal that never changes carries no information about the plant: any model "fits".
+void require_variation(const std::vector<double>& x, const SignalInfo& info, const char* role) {
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  const double scale = std::max(std::abs(*lo), std::abs(*hi));
+  if (!(*hi - *lo > 1e-12 * scale)) {
+    throw std::invalid_argument(fmt::format("{} '{}' is constant ({}) over the data: no excitation, nothing to identify",
+                                            role, info.name, *lo));
+  }
+}
+
 Prepared prepare(const Dataset& data, const IdentifyOptions& o, double fraction) {
   o.validate();
   const Dataset cut = o.transient_s > 0.0 ? data.without_transient(o.transient_s) : data;
+  require_variation(cut.u(), cut.input(), "input");
+  require_variation(cut.y(), cut.output(), "output");
   const DetrendedDataset pre = detrend(cut, o.detrend);
   Prepared p{pre.data, pre.data, pre.input_trend, pre.output_trend, o.orders.nk, std::nullopt};
   if (fraction > 0.0) {

@@ -15,6 +15,7 @@
 #include "fesctl/config/toml_read_archive.hpp"
 #include "fesctl/config/toml_reader.hpp"
 #include "fesctl/config/toml_write_archive.hpp"
+#include "fesctl/stim/pattern_file.hpp"
 
 namespace fesctl::sessions {
 
@@ -67,6 +68,18 @@ void IsotonicConfig::validate() const {
     const ChannelSetting& c = stimulation.channels[i];
     const std::string key = fmt::format("stimulation.channel[{}]", i);
     if (c.start_deg == c.stop_deg) bad(key + ".stop_deg", c.stop_deg, "equals start_deg (empty interval)");
+    stim::MuscleGroup group{};
+    stim::Side side{};
+    if (!stim::muscle_from_name(c.muscle, group, side)) {
+      throw std::invalid_argument(fmt::format(
+          "{}.muscle = \"{}\": not a muscle group (e.g. right_quadriceps, left_hamstrings, right_gluteus)", key, c.muscle));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (stimulation.channels[j].muscle == c.muscle) {
+        throw std::invalid_argument(fmt::format("{}.muscle = \"{}\": stimulation.channel[{}] already stimulates it",
+                                                key, c.muscle, j));
+      }
+    }
     if (c.current_mA > safety.max_current_mA) {
       bad(key + ".current_mA", c.current_mA, fmt::format("must be in (0, {}] mA (safety.max_current_mA)", safety.max_current_mA));
     }
