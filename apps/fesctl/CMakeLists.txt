@@ -37,4 +37,22 @@ foreach(cli_row IN LISTS cli_rows)
                    ${PROJECT_VERSION} ${cli_table} ${cli_row_name}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# The hostile-input table (tests/hostile_cases.txt): several hundred bad inputs over every
+# subcommand and file kind, one CTest case per group of rows (cli.hostile.<group>, the word
+# before the first '_' of a row's name), each command cut off after a few seconds, refused
+# rows checked to leave no result, accepted ones to write only finite numbers.
+set(hostile_table ${CMAKE_CURRENT_SOURCE_DIR}/tests/hostile_cases.txt)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${hostile_table})
+file(READ ${hostile_table} hostile_text)
+string(REGEX MATCHALL "\n[a-z0-9]+_" hostile_prefixes "\n${hostile_text}")
+list(REMOVE_DUPLICATES hostile_prefixes)
+foreach(hostile_prefix IN LISTS hostile_prefixes)
+  string(REGEX MATCH "[a-z0-9]+" hostile_group "${hostile_prefix}")
+  add_test(NAME cli.hostile.${hostile_group}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_table_test.py $<TARGET_FILE:fesctl>
+                   ${PROJECT_VERSION} ${hostile_table} --group ${hostile_group} --strict
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.hostile.${hostile_group} PROPERTIES LABELS hostile TIMEOUT 120)
+endforeach()
 endif()

@@ -2,10 +2,17 @@
 """Table-driven test of fesctl's command-line grammar (Python standard library only).
 
 Usage: cli_table_test.py FESCTL VERSION TABLE ROW   (run from the source root; ctest does that)
+       cli_table_test.py FESCTL VERSION TABLE --group PREFIX [--strict]
+                                                    every row whose name starts with PREFIX_,
+                                                    all failures reported together
 
 Each row of TABLE (cli_cases.txt) is `name | exit code | command | checks`:
   command  fesctl's arguments, split like a shell would (shlex); {tmp} is a fresh folder of
-           the row; several commands are separated by ' ;; ', all but the last must exit 0
+           the row; several commands are separated by ' ;; ', all but the last must exit 0;
+           a setup command may also be
+             @write PATH TEXT              write TEXT (\\n, \\t and \\xNN escapes) to PATH
+             @edit SRC DST REGEX REPLACEMENT
+                                           copy SRC to DST with REGEX replaced (re.sub, multi-line)
   checks   separated by ' ; ':
              out~REGEX / err~REGEX   stdout / stderr matches (re.search, multi-line)
              json=COMMAND            stdout is one JSON object whose fesctl_version is VERSION
@@ -14,6 +21,11 @@ Each row of TABLE (cli_cases.txt) is `name | exit code | command | checks`:
              near=KEY:VALUE:TOL      |object[KEY] - VALUE| <= TOL
              null=KEY                object[KEY] is null
              file=PATH               PATH exists and is not empty
+             absent=PATH             PATH does not exist or is empty (no result left behind)
+Every command runs at most CASE_TIMEOUT_S seconds. With --strict (the hostile-input table):
+a row expected to fail must leave stdout empty unless it checks out~ (nothing that looks like a
+result), and a row expected to succeed may write no 'nan' or 'inf' into stdout or into any .csv
+or .json file under {tmp}.
 A failing row prints which check failed, the command, its exit code, stdout and stderr.
 """
 import json
@@ -23,6 +35,9 @@ import shlex
 import subprocess
 import sys
 import tempfile
+
+CASE_TIMEOUT_S = 10
+NON_FINITE = re.compile(r"(?<![A-Za-z_])[-+]?(nan|inf|infinity)(?![A-Za-z_])", re.IGNORECASE)
 
 
 def read_rows(path):
@@ -50,15 +65,51 @@ def lookup(doc, key):
     return doc
 
 
-def run_row(fesctl, version, code, command, checks, tmp):
+def unescape(text):
+    return text.encode("latin-1", "backslashreplace").decode("unicode_escape").encode("latin-1").decode("utf-8", "surrogateescape")
+
+
+def run_setup(fesctl, setup):
+    """Runs one setup command; returns an error text or None."""
+    if setup and setup[0] == "@write":
+        if len(setup) != 3:
+            return f"@write needs PATH TEXT, got {setup}"
+        with open(setup[1], "w", encoding="utf-8", errors="surrogateescape", newline="") as f:
+            f.write(unescape(setup[2]))
+        return None
+    if setup and setup[0] == "@edit":
+        if len(setup) != 5:
+            return f"@edit needs SRC DST REGEX REPLACEMENT, got {setup}"
+        with open(setup[1], encoding="utf-8") as f:
+            text = f.read()
+        edited, count = re.subn(setup[3], unescape(setup[4]), text, flags=re.MULTILINE)
+        if count == 0:
+            return f"@edit: /{setup[3]}/ does not occur in {setup[1]}"
+        with open(setup[2], "w", encoding="utf-8") as f:
+            f.write(edited)
+        return None
+    try:
+        p = subprocess.run([fesctl] + setup, capture_output=True, text=True, timeout=CASE_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        return f"setup command ran longer than {CASE_TIMEOUT_S} s: fesctl {shlex.join(setup)}"
+    if p.returncode != 0:
+        return f"setup command exited {p.returncode}: fesctl {shlex.join(setup)}\n{p.stdout}{p.stderr}"
+    return None
+
+
+def run_row(fesctl, version, code, command, checks, tmp, strict=False):
     # "-" is the empty command line
     commands = [[] if c == "-" else shlex.split(c.replace("{tmp}", tmp)) for c in command.split(" ;; ")]
     for setup in commands[:-1]:
-        p = subprocess.run([fesctl] + setup, capture_output=True, text=True, timeout=120)
-        if p.returncode != 0:
-            return f"setup command exited {p.returncode}: fesctl {shlex.join(setup)}\n{p.stdout}{p.stderr}"
+        error = run_setup(fesctl, setup)
+        if error:
+            return error
     args = commands[-1]
-    p = subprocess.run([fesctl] + args, capture_output=True, text=True, timeout=120)
+    try:
+        p = subprocess.run([fesctl] + args, capture_output=True, text=True, timeout=CASE_TIMEOUT_S,
+                           errors="replace")
+    except subprocess.TimeoutExpired:
+        return f"FAIL: ran longer than {CASE_TIMEOUT_S} s: fesctl {shlex.join(args)}"
     where = (f"command: fesctl {shlex.join(args)}\nexit code: {p.returncode}\n"
              f"--- stdout ---\n{p.stdout[:3000]}\n--- stderr ---\n{p.stderr[:3000]}")
     failures = []
@@ -66,7 +117,7 @@ def run_row(fesctl, version, code, command, checks, tmp):
         failures.append(f"exit code {p.returncode}, expected {code}")
     doc = None
     for check in [c.strip() for c in checks.split(" ; ") if c.strip() and c.strip() != "-"]:
-        kind, value = re.match(r"(out~|err~|json=|keys=|near=|null=|file=)(.*)", check).groups()
+        kind, value = re.match(r"(out~|err~|json=|keys=|near=|null=|file=|absent=)(.*)", check).groups()
         if kind in ("out~", "err~"):
             text = p.stdout if kind == "out~" else p.stderr
             if not re.search(value, text, re.MULTILINE):
@@ -75,6 +126,10 @@ def run_row(fesctl, version, code, command, checks, tmp):
             path = value.replace("{tmp}", tmp)
             if not (os.path.isfile(path) and os.path.getsize(path) > 0):
                 failures.append(f"file {path} missing or empty")
+        elif kind == "absent=":
+            path = value.replace("{tmp}", tmp)
+            if os.path.isfile(path) and os.path.getsize(path) > 0:
+                failures.append(f"file {path} was left behind")
         elif kind == "json=":
             try:
                 doc = json.loads(p.stdout)
@@ -111,14 +166,48 @@ def run_row(fesctl, version, code, command, checks, tmp):
                     failures.append(f"{value} = {lookup(doc, value)}, expected null")
             except KeyError:
                 failures.append(f"JSON key {value} missing")
+    if strict and code != 0 and p.returncode != 0 and p.stdout.strip() and "out~" not in checks:
+        failures.append("a refused command printed on stdout (it could be taken for a result)")
+    if strict and code == 0 and p.returncode == 0:
+        texts = [("stdout", p.stdout)]
+        for root, _, names in os.walk(tmp):
+            for name in names:
+                if name.endswith((".csv", ".json")):
+                    with open(os.path.join(root, name), encoding="utf-8", errors="replace") as f:
+                        texts.append((name, f.read()))
+        for where_, text in texts:
+            m = NON_FINITE.search(text)
+            if m:
+                failures.append(f"{where_} holds a non-finite number {m.group(0)!r}")
     if failures:
         return "\n".join("FAIL: " + f for f in failures) + "\n" + where
     return None
 
 
+def run_group(fesctl, version, table, prefix, strict):
+    rows = read_rows(table)
+    names = [n for n in rows if n.startswith(prefix + "_")]
+    if not names:
+        raise SystemExit(f"no row {prefix}_* in {table}")
+    failed = []
+    for name in names:
+        code, command, checks = rows[name]
+        with tempfile.TemporaryDirectory() as tmp:
+            failure = run_row(os.path.abspath(fesctl), version, code, command, checks, tmp, strict)
+        if failure:
+            failed.append(name)
+            print(f"row {name}:\n{failure}\n")
+    print(f"{len(names) - len(failed)} of {len(names)} rows {prefix}_* pass" +
+          (f"; failing: {', '.join(failed)}" if failed else ""))
+    sys.exit(1 if failed else 0)
+
+
 def main():
+    if len(sys.argv) in (6, 7) and sys.argv[4] == "--group":
+        fesctl, version, table, _, prefix = sys.argv[1:6]
+        run_group(fesctl, version, table, prefix, sys.argv[6:] == ["--strict"])
     if len(sys.argv) != 5:
-        raise SystemExit("usage: cli_table_test.py FESCTL VERSION TABLE ROW")
+        raise SystemExit("usage: cli_table_test.py FESCTL VERSION TABLE ROW | --group PREFIX [--strict]")
     fesctl, version, table, row = sys.argv[1:]
     rows = read_rows(table)
     if row not in rows:
