@@ -17,8 +17,8 @@
 //
 // Header-only: apps/fesctl/CMakeLists.txt compiles main.cpp, command_registry.cpp and
 // cmd_*.cpp only.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -37,10 +37,10 @@ using NumberBounds = config::Bounds;
 
 /// The ranges shared by several commands. Counts are capped where a larger one would run
 /// for minutes or exhaust memory; a sample time of an hour is already far beyond FES use.
-inline constexpr double kMaxSamples = 1'000'000;      ///< samples of a signal or response
-inline constexpr double kMaxPoints = 100'000;         ///< frequencies of a grid
-inline constexpr double kMaxDelaySamples = 10'000;    ///< an input delay q^-nk
-inline constexpr double kMaxDurationSamples = 1e6;    ///< a simulated or emulated run, in samples
+inline constexpr double kMaxSamples = 1'000'000;    ///< samples of a signal or response
+inline constexpr double kMaxPoints = 100'000;       ///< frequencies of a grid
+inline constexpr double kMaxDelaySamples = 10'000;  ///< an input delay q^-nk
+inline constexpr double kMaxDurationSamples = 1e6;  ///< a simulated or emulated run, in samples
 inline constexpr NumberBounds kSampleTimeBounds_s{.min = 0, .max = 3600, .min_open = true};
 
 namespace detail {
@@ -126,9 +126,12 @@ CLI::Option* add_number(CLI::App* cmd, const std::string& names, T& value, const
 /// add_option for a path: "" is refused.
 inline CLI::Option* add_path(CLI::App* cmd, const std::string& names, std::string& value,
                              const std::string& description) {
-  return cmd->add_option(names, value, description)->check(CLI::Validator(
-      [](std::string& text) { return text.empty() ? std::string("an empty path names no file") : std::string(); },
-      "PATH", "path"));
+  return cmd->add_option(names, value, description)
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return text.empty() ? std::string("an empty path names no file") : std::string();
+          },
+          "PATH", "path"));
 }
 
 }  // namespace fesctl::app

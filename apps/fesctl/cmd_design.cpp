@@ -14,12 +14,12 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
 #include "design_json.hpp"
-#include "json_document.hpp"
 #include "fesctl/design/design.hpp"
 #include "fesctl/design/design_spec_toml.hpp"
 #include "fesctl/design/polynomial_tools.hpp"
+#include "finite_output.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -177,7 +177,8 @@ void run(const DesignArgs& a) {
   const design::Design d = design::design_controller(prob.plant, prob.spec);
   const nlohmann::json j = to_json(prob, d, a);
   if (!a.bode_path.empty()) write_bode(d, a.bode_path);
-  if (a.json) fesctl::app::print_json(j);
+  if (a.json)
+    fesctl::app::print_json(j);
   else print_text(prob, d, j);
 }
 
@@ -195,8 +196,8 @@ const fesctl::app::CommandRegistrar registrar{"design", [](CLI::App& root) {
                           {.min = 0, .max = 1e6, .min_open = true});
   fesctl::app::add_path(cmd, "--bode", args->bode_path, "write frequency responses (CSV) to this file");
   fesctl::app::add_number(cmd, "--plant-gain", args->plant_gains,
-                  "also check closed-loop stability with the plant gain multiplied by these factors",
-                  {.min = 0, .max = 1e6, .min_open = true});
+                          "also check closed-loop stability with the plant gain multiplied by these factors",
+                          {.min = 0, .max = 1e6, .min_open = true});
   cmd->callback([args] { run(*args); });
 }};
 

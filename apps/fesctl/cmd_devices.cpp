@@ -13,10 +13,10 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
 #include "fesctl/devices/device_check.hpp"
 #include "fesctl/devices/device_registry.hpp"
 #include "fesctl/devices/device_spec.hpp"
+#include "finite_output.hpp"
 #include "json_document.hpp"
 
 namespace {
@@ -119,8 +119,8 @@ fesctl::app::CommandRegistrar reg{"devices", [](CLI::App& root) {
   auto* devices_opt = check->add_option("--devices", *spec_text,
                                         "What to test, as a session's --devices (fesctl devices kinds)");
   auto* port_opt = fesctl::app::add_path(check, "--port", o->port,
-                                     "Serial port (e.g. /dev/ttyUSB0 or an emulator link): --devices "
-                                     "rehastim2:PORT, or rehastim1:PORT with --protocol sm1");
+                                         "Serial port (e.g. /dev/ttyUSB0 or an emulator link): --devices "
+                                         "rehastim2:PORT, or rehastim1:PORT with --protocol sm1");
   port_opt->excludes(devices_opt);
   check->add_option("--protocol", *protocol, "With --port: sm2 (RehaStim2) or sm1 (RehaStim)")
       ->capture_default_str();

@@ -17,10 +17,10 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
 #include "fesctl/emulator/emulated_device_kinds.hpp"
 #include "fesctl/emulator/emulator_runner.hpp"
 #include "fesctl/emulator/shared_crank_model.hpp"
+#include "finite_output.hpp"
 #include "json_document.hpp"
 
 namespace {
@@ -188,21 +188,24 @@ void run_rehastim1(const EmulateArgs& a) {
 
 void add_rider_options(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
   fesctl::app::add_number(cmd, "--initial-cadence-rpm", a->initial_cadence_rpm,
-                  "Cyclist riders: crank speed at power-on (as if brought up to speed)", {.min = 0, .max = 300})
+                          "Cyclist riders: crank speed at power-on (as if brought up to speed)",
+                          {.min = 0, .max = 300})
       ->capture_default_str();
   fesctl::app::add_number(cmd, "--gear-resistance-Nms", a->gear_resistance_Nms,
-                  "Cyclist riders: trainer resistance per MOTOmed gear, N m s", {.min = 0, .max = 10})
+                          "Cyclist riders: trainer resistance per MOTOmed gear, N m s", {.min = 0, .max = 10})
       ->capture_default_str();
-  fesctl::app::add_number(cmd, "--seed", a->seed,
-                  "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)",
-                  {.min = 0, .max = 1.8e19})
+  fesctl::app::add_number(
+      cmd, "--seed", a->seed,
+      "Cyclist riders: torque-noise seed (use the session file's seed to compare with --devices sim)",
+      {.min = 0, .max = 1.8e19})
       ->capture_default_str();
 }
 
 void add_common(CLI::App* cmd, const std::shared_ptr<EmulateArgs>& a) {
-  fesctl::app::add_path(cmd, "--link", a->link, "Path of the symlink to the emulated serial port")->required();
-  fesctl::app::add_number(cmd, "--duration-s", a->duration_s, "Stop after this many seconds (0 = until Ctrl-C)",
-                          {.min = 0, .max = 86400})
+  fesctl::app::add_path(cmd, "--link", a->link, "Path of the symlink to the emulated serial port")
+      ->required();
+  fesctl::app::add_number(cmd, "--duration-s", a->duration_s,
+                          "Stop after this many seconds (0 = until Ctrl-C)", {.min = 0, .max = 86400})
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the device's statistics as JSON on exit");
   cmd->add_option("--rider", a->rider,
@@ -234,8 +237,8 @@ fesctl::app::CommandRegistrar reg{"emulate", [](CLI::App& root) {
   auto* rs1 = emulate->add_subcommand("rehastim1", "RehaStim (ScienceMode1), optionally with a RehaStim2 + MOTOmed as its crank");
   add_common(rs1, a1);
   fesctl::app::add_path(rs1, "--motomed-link", a1->motomed_link,
-                  "Also emulate a RehaStim2 + MOTOmed at this path whose crank is driven by this "
-                  "RehaStim's pulses (for --devices rehastim1:LINK+motomed:MOTOMED_LINK)");
+                        "Also emulate a RehaStim2 + MOTOmed at this path whose crank is driven by this "
+                        "RehaStim's pulses (for --devices rehastim1:LINK+motomed:MOTOMED_LINK)");
   add_rider_options(rs1, a1);
   rs1->callback([a1] {
     if (a1->duration_s < 0) throw std::invalid_argument(fmt::format("--duration-s = {} < 0", a1->duration_s));

@@ -14,16 +14,16 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
 #include "fesctl/ident/dataset_csv.hpp"
 #include "fesctl/ident/dataset_mat.hpp"
 #include "fesctl/ident/delay.hpp"
 #include "fesctl/ident/identify.hpp"
 #include "fesctl/ident/order_selection.hpp"
 #include "fesctl/ident/pem.hpp"
-#include "fesctl/ident/preprocess.hpp"
 #include "fesctl/ident/prbs.hpp"
+#include "fesctl/ident/preprocess.hpp"
 #include "fesctl/ident/validation.hpp"
+#include "finite_output.hpp"
 #include "json_document.hpp"
 
 namespace {
@@ -72,8 +72,9 @@ void run_prbs(const PrbsArgs& a) {
   f << "t_s," << (a.unit.empty() ? a.name : fmt::format("{} [{}]", a.name, a.unit)) << "\n";
   for (std::size_t k = 0; k < u.size(); ++k) f << fmt::format("{},{}\n", static_cast<double>(k) * a.Ts_s, u[k]);
   if (!f) throw std::runtime_error(fmt::format("--out: writing '{}' failed", a.out));
-  const ident::SpectrumCheck s = ident::check_spectrum(u, a.Ts_s, a.options.hold_samples, a.bandwidth_rad_s.value_or(0.0),
-                                                       std::min<int>(512, static_cast<int>(u.size())));
+  const ident::SpectrumCheck s =
+      ident::check_spectrum(u, a.Ts_s, a.options.hold_samples, a.bandwidth_rad_s.value_or(0.0),
+                            std::min<int>(512, static_cast<int>(u.size())));
   const int period = a.period_samples.value_or(a.options.samples);
   if (a.json) {
     json j = json_document("prbs", {{"file", a.out},
@@ -355,7 +356,8 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   CLI::App* prbs = root.add_subcommand(
       "prbs", "Design a pseudo-random binary test signal (Schauer thesis §5.7.2: --samples 2000 --hold 50 "
               "--mean 40 --amplitude 10) and write it as CSV (t_s,<name>)");
-  add_number(prbs, "--samples", pa->options.samples, "number of samples", {.min = 2, .max = kMaxSamples})->required();
+  add_number(prbs, "--samples", pa->options.samples, "number of samples", {.min = 2, .max = kMaxSamples})
+      ->required();
   add_number(prbs, "--hold-samples,--hold", pa->options.hold_samples,
              "minimum hold time after each transition (samples)", {.min = 1, .max = kMaxSamples})
       ->required();
@@ -374,7 +376,8 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   prbs->add_option("--name", pa->name, "column name of the signal")->capture_default_str();
   prbs->add_option("--unit", pa->unit, "unit written into the header, e.g. us");
   add_number(prbs, "--bandwidth-rad-s,--bandwidth", pa->bandwidth_rad_s,
-             "check that the PRBS excites up to this frequency (rad/s)", {.min = 0, .max = 1e6, .min_open = true});
+             "check that the PRBS excites up to this frequency (rad/s)",
+             {.min = 0, .max = 1e6, .min_open = true});
   prbs->add_flag("--json", pa->json, "print the summary as JSON");
   prbs->callback([pa] { run_prbs(*pa); });
 
@@ -399,12 +402,13 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::Validator(
           [](std::string& text) {
-            return text == "auto" ? std::string()
-                                  : fesctl::app::detail::number_error<int>(text, {.min = 0, .max = kMaxDelay});
+            return text == "auto"
+                       ? std::string()
+                       : fesctl::app::detail::number_error<int>(text, {.min = 0, .max = kMaxDelay});
           },
           "auto or [0, 1000]", "delay"));
-  add_number(id, "--max-delay-samples,--max-delay", a->max_delay, "largest delay tried by --nk auto (samples)",
-             {.min = 0, .max = kMaxDelay})
+  add_number(id, "--max-delay-samples,--max-delay", a->max_delay,
+             "largest delay tried by --nk auto (samples)", {.min = 0, .max = kMaxDelay})
       ->capture_default_str();
   id->add_option("--detrend", a->detrend, "none | mean | linear (applied to input and output)")->capture_default_str();
   add_number(id, "--cut-s,--cut", a->cut_s, "drop this start-up transient first (s; the thesis drops 1 s)",
@@ -422,7 +426,8 @@ const fesctl::app::CommandRegistrar registrar{"ident", [](CLI::App& root) {
   add_number(id, "--max-order", a->max_order, "largest na (arx, armax) or nf (oe, bj) for --compare",
              {.min = 1, .max = 10})
       ->capture_default_str();
-  add_number(id, "--max-nb", a->max_nb, "largest nb for --compare", {.min = 0, .max = 10})->capture_default_str();
+  add_number(id, "--max-nb", a->max_nb, "largest nb for --compare", {.min = 0, .max = 10})
+      ->capture_default_str();
   id->add_flag("--json", a->json, "print the result as JSON");
   id->callback([a] { run_identify(*a); });
 }};

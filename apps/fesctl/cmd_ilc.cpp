@@ -11,13 +11,13 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
 #include "fesctl/ilc/convergence.hpp"
 #include "fesctl/ilc/learning_matrices.hpp"
 #include "fesctl/ilc/lifted_model.hpp"
-#include "json_document.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/poly/polynomial.hpp"
+#include "finite_output.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -56,8 +56,9 @@ void run_analyze(const AnalyzeArgs& a) {
         fmt::format("--lambda-max = {} is below --lambda-min = {}", a.lambda_max, a.lambda_min));
   }
   if ((a.lambda_max - a.lambda_min) / a.lambda_step > kMaxLambdaGrid) {
-    throw std::invalid_argument(fmt::format("--lambda-step = {}: the grid [{}, {}] would have more than {} points",
-                                            a.lambda_step, a.lambda_min, a.lambda_max, kMaxLambdaGrid));
+    throw std::invalid_argument(
+        fmt::format("--lambda-step = {}: the grid [{}, {}] would have more than {} points", a.lambda_step,
+                    a.lambda_min, a.lambda_max, kMaxLambdaGrid));
   }
   const model::TransferFunction G(parse("--num", a.num), parse("--den", a.den), a.nk, a.Ts_s);
   const int phi = a.phase_lead.value_or(ilc::relative_degree(G));
@@ -65,10 +66,11 @@ void run_analyze(const AnalyzeArgs& a) {
   // A phase lead past the plant's response leaves nothing to learn from: P = 0 and every
   // lambda gives gamma = 1, which would rank lambda = 0 as "fastest".
   if (P.isZero(0.0)) {
-    throw std::invalid_argument(fmt::format(
-        "--phase-lead-samples = {}: the lifted plant over --pass-length-samples = {} is zero (the lead is past "
-        "the plant's response; the relative degree is {}), so no learning gain can be judged",
-        phi, a.pass_length, ilc::relative_degree(G)));
+    throw std::invalid_argument(
+        fmt::format("--phase-lead-samples = {}: the lifted plant over --pass-length-samples = {} is zero "
+                    "(the lead is past "
+                    "the plant's response; the relative degree is {}), so no learning gain can be judged",
+                    phi, a.pass_length, ilc::relative_degree(G)));
   }
   const ilc::LambdaSweep sweep =
       ilc::sweep_diagonal_gain(P, ilc::lambda_grid(a.lambda_min, a.lambda_max, a.lambda_step));
@@ -136,9 +138,12 @@ const fesctl::app::CommandRegistrar registrar{"ilc", [](CLI::App& root) {
   add_number(analyze, "--pass-length-samples,--pass-length", args->pass_length,
              "maximum pass length n_bar in samples", {.min = 1, .max = kMaxPassLength})
       ->capture_default_str();
-  add_number(analyze, "--lambda-min", args->lambda_min, "first lambda of the grid", kGain)->capture_default_str();
-  add_number(analyze, "--lambda-max", args->lambda_max, "last lambda of the grid", kGain)->capture_default_str();
-  add_number(analyze, "--lambda-step", args->lambda_step, "lambda grid step", {.min = 0, .max = 1e6, .min_open = true})
+  add_number(analyze, "--lambda-min", args->lambda_min, "first lambda of the grid", kGain)
+      ->capture_default_str();
+  add_number(analyze, "--lambda-max", args->lambda_max, "last lambda of the grid", kGain)
+      ->capture_default_str();
+  add_number(analyze, "--lambda-step", args->lambda_step, "lambda grid step",
+             {.min = 0, .max = 1e6, .min_open = true})
       ->capture_default_str();
   add_number(analyze, "--l1", args->l1, "L_inv diagonal l1", kGain);
   add_number(analyze, "--l2", args->l2, "L_inv subdiagonal l2", kGain);

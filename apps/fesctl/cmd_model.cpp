@@ -17,23 +17,23 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
-#include "fesctl/design/closed_loop.hpp"
 #include "design_json.hpp"
-#include "json_document.hpp"
+#include "fesctl/design/closed_loop.hpp"
 #include "fesctl/model/frequency_response.hpp"
 #include "fesctl/model/step_info.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/poly/polynomial.hpp"
+#include "finite_output.hpp"
+#include "json_document.hpp"
 
 namespace {
 
 using fesctl::app::add_number;
+using fesctl::app::json_document;
 using fesctl::app::kMaxDelaySamples;
 using fesctl::app::kMaxPoints;
 using fesctl::app::kMaxSamples;
 using fesctl::app::kSampleTimeBounds_s;
-using fesctl::app::json_document;
 using fesctl::model::TransferFunction;
 using fesctl::poly::Complex;
 using fesctl::poly::Polynomial;
@@ -251,7 +251,8 @@ const fesctl::app::CommandRegistrar registrar{"model", [](CLI::App& root) {
   auto bode_args = std::make_shared<ModelArgs>();
   CLI::App* bode = model->add_subcommand("bode", "frequency response (dB, unwrapped phase) up to pi/Ts (CSV or JSON)");
   add_model_options(bode, *bode_args);
-  add_number(bode, "--points", bode_args->points, "number of log-spaced frequencies", {.min = 2, .max = kMaxPoints})
+  add_number(bode, "--points", bode_args->points, "number of log-spaced frequencies",
+             {.min = 2, .max = kMaxPoints})
       ->capture_default_str();
   add_number(bode, "--omega-min-rad-s,--omega-min", bode_args->omega_min_rad_s, "lowest frequency in rad/s",
              {.min = 0, .min_open = true})

@@ -1,21 +1,21 @@
 // fesctl session <name> FILE --out DIR [--devices SPEC] [--seed K] [--json] [--quiet]
 // [--no-plots]: every registered session (src/sessions/session_registry.cpp) with the
 // shared options and exit codes, and `fesctl session list [--json]`.
-#include <optional>
 #include <atomic>
 #include <csignal>
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
 #include "finite_output.hpp"
 #include "session_command.hpp"
-#include "fesctl/sessions/common/session_definition.hpp"
 
 namespace {
 
@@ -71,7 +71,8 @@ void add_session(CLI::App& parent, const SessionDefinition& session) {
                   "Devices: sim (the virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
                   "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1")
       ->capture_default_str();
-  fesctl::app::add_number(cmd, "--seed", args->seed, "Overrides the file's seed (simulated noise, test signals)",
+  fesctl::app::add_number(cmd, "--seed", args->seed,
+                          "Overrides the file's seed (simulated noise, test signals)",
                           {.min = 0, .max = 1.8e19});
   cmd->add_flag("--json", args->json, "Print summary.json on stdout instead of progress");
   cmd->add_flag("--quiet", args->quiet, "No progress; print only the report (or summary) path");

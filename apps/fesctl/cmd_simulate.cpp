@@ -5,28 +5,28 @@
 //
 // Open-loop runs of the virtual FES cyclist (rider + trike + cycle trainer, plants/) with
 // its crank-angle stimulation pattern (stim/), recorded at the 50 ms control rate.
-#include <chrono>
-#include <algorithm>
-#include <utility>
-#include <limits>
 #include <fmt/format.h>
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
-#include "finite_output.hpp"
 #include "fesctl/ident/prbs.hpp"
 #include "fesctl/plants/cycling_run.hpp"
-#include "json_document.hpp"
 #include "fesctl/plants/subject_file.hpp"
+#include "finite_output.hpp"
+#include "json_document.hpp"
 
 namespace {
 
@@ -99,16 +99,18 @@ void run_cycling(const CyclingArgs& a) {
   for (const auto& ch : subject.pattern.channels) limit_us = std::min(limit_us, ch.limits.max_pulse_width_us);
   const double widest_us = prbs ? *a.prbs_mean_us + *a.prbs_amplitude_us : *a.pulse_width_us;
   if (widest_us > limit_us) {
-    throw std::invalid_argument(fmt::format("{} = {} us exceeds the subject's pulse-width limit of {} us",
-                                            prbs ? "--prbs-mean-us + --prbs-amplitude-us" : "--pulse-width-us",
-                                            widest_us, limit_us));
+    throw std::invalid_argument(
+        fmt::format("{} = {} us exceeds the subject's pulse-width limit of {} us",
+                    prbs ? "--prbs-mean-us + --prbs-amplitude-us" : "--pulse-width-us", widest_us, limit_us));
   }
   const auto start = std::chrono::steady_clock::now();
   const plants::CyclingRecord record =
       plants::simulate_cycling(subject, options, [&widths](std::size_t k) { return widths[k]; });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (const auto& [name, column] : {std::pair{"cadence_rpm", &record.cadence_rpm}, {"crank_angle_rad", &record.crank_angle_rad},
-                                     {"active_torque_Nm", &record.active_torque_Nm}, {"trainer_power_W", &record.trainer_power_W}}) {
+  for (const auto& [name, column] : {std::pair{"cadence_rpm", &record.cadence_rpm},
+                                     {"crank_angle_rad", &record.crank_angle_rad},
+                                     {"active_torque_Nm", &record.active_torque_Nm},
+                                     {"trainer_power_W", &record.trainer_power_W}}) {
     fesctl::app::require_finite_samples(*column, fmt::format("simulate cycling: {}", name));
   }
   if (!a.out.empty()) {
@@ -160,7 +162,8 @@ const fesctl::app::CommandRegistrar registrar{"simulate", [](CLI::App& root) {
       ->capture_default_str();
   using fesctl::app::add_number;
   // A day of cycling at 50 ms is 1.7 million samples; longer runs are refused at once.
-  add_number(cycling, "--duration-s", a->duration_s, "simulated time in s", {.min = 0, .max = 86400, .min_open = true})
+  add_number(cycling, "--duration-s", a->duration_s, "simulated time in s",
+             {.min = 0, .max = 86400, .min_open = true})
       ->capture_default_str();
   add_number(cycling, "--seed", a->seed, "seed of the subject's noise (>= 0)", {.min = 0, .max = 1.8e19})
       ->capture_default_str();
@@ -168,7 +171,8 @@ const fesctl::app::CommandRegistrar registrar{"simulate", [](CLI::App& root) {
   // Pulse widths: the subject's channels' limit is checked once the subject is read.
   add_number(cycling, "--pulse-width-us", a->pulse_width_us, "constant common pulse width in us",
              {.min = 0, .max = 1000});
-  add_number(cycling, "--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us", {.min = 0, .max = 1000});
+  add_number(cycling, "--prbs-mean-us", a->prbs_mean_us, "PRBS mean pulse width M in us",
+             {.min = 0, .max = 1000});
   add_number(cycling, "--prbs-amplitude-us", a->prbs_amplitude_us, "PRBS amplitude A in us (levels M-A, M+A)",
              {.min = 0, .max = 1000, .min_open = true});
   add_number(cycling, "--prbs-hold-samples,--prbs-hold", a->prbs_hold,

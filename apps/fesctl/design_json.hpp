@@ -34,7 +34,8 @@ inline nlohmann::json to_json(const design::Margins& m) {
 /// "(0.96, 3.1)" — the plant-gain factors for which the loop stays stable.
 inline std::string gain_interval_text(const design::Margins& m) {
   if (std::isnan(m.gain_lower)) return "none (unstable at the nominal gain)";
-  const std::string upper = std::isfinite(m.gain_upper) ? fmt::format("{:.4g}", m.gain_upper) : std::string("inf");
+  const std::string upper =
+      std::isfinite(m.gain_upper) ? fmt::format("{:.4g}", m.gain_upper) : std::string("inf");
   return fmt::format("({:.4g}, {}) x plant gain, {} open-loop unstable pole{}", m.gain_lower, upper,
                      m.open_loop_unstable_poles, m.open_loop_unstable_poles == 1 ? "" : "s");
 }

@@ -20,7 +20,8 @@ namespace fesctl::app {
 
 /// The path ("points[3].phase_deg") of the first non-finite number in j; "" when all are finite.
 inline std::string first_non_finite(const nlohmann::json& j, const std::string& path = "") {
-  if (j.is_number_float()) return std::isfinite(j.get<double>()) ? std::string() : (path.empty() ? "value" : path);
+  if (j.is_number_float())
+    return std::isfinite(j.get<double>()) ? std::string() : (path.empty() ? "value" : path);
   if (j.is_object()) {
     for (const auto& [key, value] : j.items()) {
       std::string found = first_non_finite(value, path.empty() ? key : path + "." + key);
@@ -56,7 +57,8 @@ inline void require_finite_samples(std::span<const double> v, const std::string&
 
 /// Prints j (indent as nlohmann::json::dump) after require_finite(j, its command).
 inline void print_json(const nlohmann::json& j, int indent = 2) {
-  require_finite(j, j.contains("command") && j["command"].is_string() ? j["command"].get<std::string>() : "output");
+  require_finite(
+      j, j.contains("command") && j["command"].is_string() ? j["command"].get<std::string>() : "output");
   std::cout << j.dump(indent) << '\n';
 }
 

@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
               << "': a size, count or duration in its options or files is too large\n";
     return 1;
   } catch (const std::length_error& e) {
-    std::cerr << "fesctl: error: a size is too large running '" << command_line(argc, argv) << "' (" << e.what()
-              << ")\n";
+    std::cerr << "fesctl: error: a size is too large running '" << command_line(argc, argv) << "' ("
+              << e.what() << ")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "fesctl: error: " << e.what() << '\n';

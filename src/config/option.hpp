@@ -107,7 +107,10 @@ struct Option {
   Option&& below(double hi) && { bounds.max = hi; bounds.max_open = true; return std::move(*this); }
   Option&& scaled(double file_per_struct) && { scale = file_per_struct; return std::move(*this); }
   Option&& required() && { is_required = true; return std::move(*this); }
-  Option&& at_most_items(std::size_t n) && { max_items = n; return std::move(*this); }
+  Option&& at_most_items(std::size_t n) && {
+    max_items = n;
+    return std::move(*this);
+  }
   Option&& unlimited_when_absent() && { infinite_means_absent = true; return std::move(*this); }
   Option&& default_from(std::function<T()> f, const char* text) && {
     fallback = std::move(f);

@@ -1,8 +1,8 @@
 #include "fesctl/design/closed_loop.hpp"
 
-#include <functional>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 
@@ -163,7 +163,8 @@ GainInterval ClosedLoop::gain_interval() const {
     return BS.evaluate(q_inv) / AR.evaluate(q_inv);
   };
   GainInterval out;
-  for (const poly::Complex& r : AR.trimmed(1e-14).roots()) out.open_loop_unstable_poles += std::abs(r) >= kRho ? 1 : 0;
+  for (const poly::Complex& r : AR.trimmed(1e-14).roots())
+    out.open_loop_unstable_poles += std::abs(r) >= kRho ? 1 : 0;
 
   // Negative-real-axis crossings of L over theta in [0, pi] (L is real at both ends).
   constexpr int kGrid = 4096;
@@ -185,7 +186,10 @@ GainInterval ClosedLoop::gain_interval() const {
     const bool a_negative = Lg[i].imag() < 0.0;
     for (int it = 0; it < 60; ++it) {
       const double c = 0.5 * (a + b);
-      if ((L(c).imag() < 0.0) == a_negative) a = c; else b = c;
+      if ((L(c).imag() < 0.0) == a_negative)
+        a = c;
+      else
+        b = c;
     }
     const poly::Complex lc = L(0.5 * (a + b));
     // a sign change through a pole of L is no crossing
@@ -206,7 +210,8 @@ GainInterval ClosedLoop::gain_interval() const {
       const poly::Complex fm = F(tm);
       return segment(t0, tm, f0, fm, depth + 1) + segment(tm, t1, fm, f1, depth + 1);
     };
-    for (int i = 0; i < kGrid; ++i) total += segment(theta[i], theta[i + 1], 1.0 + k * Lg[i], 1.0 + k * Lg[i + 1], 0);
+    for (int i = 0; i < kGrid; ++i)
+      total += segment(theta[i], theta[i + 1], 1.0 + k * Lg[i], 1.0 + k * Lg[i + 1], 0);
     return static_cast<int>(std::lround(total / kPi));
   };
   auto stable_at = [&](double k) { return winding(k) == out.open_loop_unstable_poles; };

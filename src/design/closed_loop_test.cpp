@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <string>
-#include <vector>
-#include <utility>
 #include <limits>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace fesctl::design {
 namespace {
@@ -16,7 +16,8 @@ namespace {
 // characteristic polynomial A R + k q^-nk B S on a logarithmic scan of k, each boundary
 // refined by bisection on "all roots inside the unit circle". Returns the interval that
 // holds k = 1 (NaN, NaN when the loop is unstable there).
-std::pair<double, double> scanned_gain_interval(const model::TransferFunction& plant, const RstPolynomials& rst) {
+std::pair<double, double> scanned_gain_interval(const model::TransferFunction& plant,
+                                                const RstPolynomials& rst) {
   const poly::Polynomial AR = plant.A() * rst.R;
   const poly::Polynomial BS = plant.delayed_numerator() * rst.S;
   auto stable = [&](double k) {
@@ -36,10 +37,16 @@ std::pair<double, double> scanned_gain_interval(const model::TransferFunction& p
   };
   double lower = 0.0, upper = std::numeric_limits<double>::infinity();
   for (double k = 1.0; k > 1e-6; k /= 1.01) {
-    if (!stable(k / 1.01)) { lower = edge(k, k / 1.01); break; }
+    if (!stable(k / 1.01)) {
+      lower = edge(k, k / 1.01);
+      break;
+    }
   }
   for (double k = 1.0; k < 1e6; k *= 1.01) {
-    if (!stable(k * 1.01)) { upper = edge(k, k * 1.01); break; }
+    if (!stable(k * 1.01)) {
+      upper = edge(k, k * 1.01);
+      break;
+    }
   }
   return {lower, upper};
 }
@@ -82,8 +89,10 @@ TEST(GainInterval, AgreesWithAScanOfTheClosedLoopPoles) {
   const std::vector<Case> cases = {
       {poly::Polynomial{0.2}, poly::Polynomial{1.0, -0.9}, 3, poly::Polynomial{1.0}, poly::Polynomial{1.0}},
       {poly::Polynomial{1.0}, poly::Polynomial{1.0, -1.5}, 1, poly::Polynomial{1.0}, poly::Polynomial{1.0}},
-      {poly::Polynomial{0.3, 0.1}, poly::Polynomial{1.0, -2.2, 1.17}, 1, poly::Polynomial{1.0}, poly::Polynomial{2.0, -1.2}},
-      {poly::Polynomial{0.1}, poly::Polynomial{1.0, -1.2}, 2, poly::Polynomial{1.0, -1.0}, poly::Polynomial{3.0, -2.5}},
+      {poly::Polynomial{0.3, 0.1}, poly::Polynomial{1.0, -2.2, 1.17}, 1, poly::Polynomial{1.0},
+       poly::Polynomial{2.0, -1.2}},
+      {poly::Polynomial{0.1}, poly::Polynomial{1.0, -1.2}, 2, poly::Polynomial{1.0, -1.0},
+       poly::Polynomial{3.0, -2.5}},
       {poly::Polynomial{0.05, 0.04}, poly::Polynomial{1.0, -1.6, 0.8}, 2, poly::Polynomial{1.0, -1.0},
        poly::Polynomial{1.5, -1.2}},
   };

@@ -46,8 +46,12 @@ struct RepetitiveSpec {
   /// The [repetitive] table of a design file (config/option.hpp).
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(period_samples).required().at_least(2).at_most(100000).in_unit("samples").doc(
-        "period N of the disturbance, e.g. floor(1/(cadence_rev_s Ts)) (5.33)"));
+    a->Visit(FESCTL_NVP(period_samples)
+                 .required()
+                 .at_least(2)
+                 .at_most(100000)
+                 .in_unit("samples")
+                 .doc("period N of the disturbance, e.g. floor(1/(cadence_rev_s Ts)) (5.33)"));
     a->Visit(FESCTL_NVP(gain).above(0).below(2).doc("learning gain k_r (2.61)"));
     a->Visit(FESCTL_NVP(q_filter)
                  .one_of({{"unity", QFilter::unity}, {"fir3", QFilter::fir3}})

@@ -35,8 +35,12 @@ struct DesignFile {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(description).doc("free text"));
     a->Table("plant", "q^-nk B / A", [&](auto& t) {
-      t.Visit(FESCTL_NVP(num).required().at_most_items(kMaxCoefficients).doc("B, lowest power of q^-1 first"));
-      t.Visit(FESCTL_NVP(den).required().at_most_items(kMaxCoefficients).doc("A, lowest power of q^-1 first (normalised to a_0 = 1)"));
+      t.Visit(
+          FESCTL_NVP(num).required().at_most_items(kMaxCoefficients).doc("B, lowest power of q^-1 first"));
+      t.Visit(FESCTL_NVP(den)
+                  .required()
+                  .at_most_items(kMaxCoefficients)
+                  .doc("A, lowest power of q^-1 first (normalised to a_0 = 1)"));
       t.Visit(FESCTL_NVP(nk).required().at_least(0).at_most(1000).in_unit("samples").doc("dead time"));
       t.Visit(FESCTL_NVP(Ts_s).required().above(0).at_most(3600).in_unit("s").doc("sample time"));
       t.Visit(FESCTL_NVP(disturbance).doc("disturbance denominator D of (2.4), to check (C2)"));

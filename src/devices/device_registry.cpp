@@ -148,7 +148,8 @@ DeviceSpec DeviceRegistry::parse(const std::string& text) const {
       int times = 0;
       for (const auto& other : given) times += other.first == key ? 1 : 0;
       if (times > 1) {  // which one was meant? refused rather than the last one winning
-        throw std::invalid_argument(fmt::format("--devices '{}': option '{}' of {} is given twice", text, key, name));
+        throw std::invalid_argument(
+            fmt::format("--devices '{}': option '{}' of {} is given twice", text, key, name));
       }
     }
     // canonical: the kind's order, defaults left out

@@ -58,14 +58,26 @@ void DeviceSpec::check_stimulation_limits(const std::vector<StimulationLimit>& l
       double most = 0.0;
       const char* unit = "";
       switch (l.quantity) {
-        case Q::current_mA: most = r.max_current_mA; unit = " mA"; break;
-        case Q::pulse_width_us: most = r.max_pulse_width_us; unit = " us"; break;
-        case Q::frequency_Hz: most = r.max_frequency_Hz; unit = " Hz"; break;
-        case Q::channel_count: most = r.channels; unit = " channels"; break;
+        case Q::current_mA:
+          most = r.max_current_mA;
+          unit = " mA";
+          break;
+        case Q::pulse_width_us:
+          most = r.max_pulse_width_us;
+          unit = " us";
+          break;
+        case Q::frequency_Hz:
+          most = r.max_frequency_Hz;
+          unit = " Hz";
+          break;
+        case Q::channel_count:
+          most = r.channels;
+          unit = " channels";
+          break;
       }
       if (!(l.value >= 0.0 && l.value <= most)) {
-        throw std::invalid_argument(fmt::format("{} = {}{} is outside the {}'s range 0-{}{} (--devices {})", l.key,
-                                                l.value, unit, r.device, most, unit, p.text()));
+        throw std::invalid_argument(fmt::format("{} = {}{} is outside the {}'s range 0-{}{} (--devices {})",
+                                                l.key, l.value, unit, r.device, most, unit, p.text()));
       }
     }
   }

@@ -1,8 +1,8 @@
 #include "fesctl/devices/serial_port.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <poll.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
@@ -48,7 +48,8 @@ SerialPort::SerialPort(const std::string& path, const SerialSettings& s) : path_
   fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
     if (errno == EBUSY) {
-      throw std::runtime_error(fmt::format("serial port {} is busy: another program holds it exclusively", path));
+      throw std::runtime_error(
+          fmt::format("serial port {} is busy: another program holds it exclusively", path));
     }
     throw std::runtime_error(
         fmt::format("cannot open serial port {}: {}", path, std::strerror(errno)));
@@ -58,7 +59,8 @@ SerialPort::SerialPort(const std::string& path, const SerialSettings& s) : path_
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
     ::close(fd_);
     fd_ = -1;
-    throw std::runtime_error(fmt::format("serial port {} is busy: another program has it open and locked", path));
+    throw std::runtime_error(
+        fmt::format("serial port {} is busy: another program has it open and locked", path));
   }
 
   termios tio{};

@@ -13,8 +13,7 @@ StimulatorRange sm2_stimulator_range() {
 
 StimulatorRange sm1_stimulator_range() {
   // the shortest main period of the ScienceMode1 channel list is 3 ms (thesis §5.5.1)
-  return {"RehaStim", sm1::kMaxCurrent_mA, sm1::kMaxPulseWidth_us, 1000.0 / 3.0,
-          stim::kMaxStimChannels};
+  return {"RehaStim", sm1::kMaxCurrent_mA, sm1::kMaxPulseWidth_us, 1000.0 / 3.0, stim::kMaxStimChannels};
 }
 
 }  // namespace fesctl::devices

@@ -8,8 +8,8 @@
 namespace fesctl::devices {
 
 struct StimulatorRange {
-  std::string device;             ///< "RehaStim2", for messages
-  double max_current_mA = 0.0;    ///< currents 0 .. max_current_mA
+  std::string device;           ///< "RehaStim2", for messages
+  double max_current_mA = 0.0;  ///< currents 0 .. max_current_mA
   double max_pulse_width_us = 0.0;
   double max_frequency_Hz = 0.0;  ///< 1 / the shortest main period t1
   int channels = 0;               ///< channels 1 .. channels

@@ -1,11 +1,11 @@
 #include "fesctl/ident/dataset_csv.hpp"
 
-#include <string_view>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -161,10 +161,12 @@ Dataset dataset_from_csv_text(const std::string& text, const CsvColumns& columns
   }
   // One column as both signals would "fit" perfectly, the time column as a signal is a ramp.
   if (columns.input == columns.output) {
-    throw std::invalid_argument(fmt::format("{}: input and output are the same column '{}'", source_name, columns.input));
+    throw std::invalid_argument(
+        fmt::format("{}: input and output are the same column '{}'", source_name, columns.input));
   }
   if (!columns.time.empty() && (columns.input == columns.time || columns.output == columns.time)) {
-    throw std::invalid_argument(fmt::format("{}: the time column '{}' cannot be the {}", source_name, columns.time,
+    throw std::invalid_argument(fmt::format("{}: the time column '{}' cannot be the {}", source_name,
+                                            columns.time,
                                             columns.input == columns.time ? "input" : "output"));
   }
   const std::size_t n = table.data[static_cast<std::size_t>(iu)].size();

@@ -36,8 +36,8 @@ void require_variation(const std::vector<double>& x, const SignalInfo& info, con
   const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
   const double scale = std::max(std::abs(*lo), std::abs(*hi));
   if (!(*hi - *lo > 1e-12 * scale)) {
-    throw std::invalid_argument(fmt::format("{} '{}' is constant ({}) over the data: no excitation, nothing to identify",
-                                            role, info.name, *lo));
+    throw std::invalid_argument(fmt::format(
+        "{} '{}' is constant ({}) over the data: no excitation, nothing to identify", role, info.name, *lo));
   }
 }
 

@@ -165,8 +165,9 @@ Polynomial Polynomial::parse(const std::string& text) {
   }
   if (separator_pending) throw empty_field();
   if (tokens.size() > kMaxParsedCoefficients) {
-    throw std::invalid_argument("polynomial \"" + text.substr(0, 40) + "...\": " + std::to_string(tokens.size()) +
-                                " coefficients, at most " + std::to_string(kMaxParsedCoefficients));
+    throw std::invalid_argument("polynomial \"" + text.substr(0, 40) +
+                                "...\": " + std::to_string(tokens.size()) + " coefficients, at most " +
+                                std::to_string(kMaxParsedCoefficients));
   }
   std::vector<double> c;
   for (const std::string& t : tokens) {

@@ -10,8 +10,8 @@
 //
 // Design and identification code may allocate and throw; bad input (empty coefficient
 // list, NaN/Inf) throws std::invalid_argument naming the value.
-#include <cstddef>
 #include <complex>
+#include <cstddef>
 #include <initializer_list>
 #include <string>
 #include <vector>

@@ -17,8 +17,8 @@
 // Real-time contract: everything except the constructor and check_configuration allocates
 // nothing and throws nothing.
 #include <array>
-#include <string_view>
 #include <span>
+#include <string_view>
 
 #include "fesctl/devices/ergometer.hpp"
 #include "fesctl/devices/stimulator.hpp"

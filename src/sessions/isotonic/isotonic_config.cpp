@@ -72,12 +72,13 @@ void IsotonicConfig::validate() const {
     stim::Side side{};
     if (!stim::muscle_from_name(c.muscle, group, side)) {
       throw std::invalid_argument(fmt::format(
-          "{}.muscle = \"{}\": not a muscle group (e.g. right_quadriceps, left_hamstrings, right_gluteus)", key, c.muscle));
+          "{}.muscle = \"{}\": not a muscle group (e.g. right_quadriceps, left_hamstrings, right_gluteus)",
+          key, c.muscle));
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (stimulation.channels[j].muscle == c.muscle) {
-        throw std::invalid_argument(fmt::format("{}.muscle = \"{}\": stimulation.channel[{}] already stimulates it",
-                                                key, c.muscle, j));
+        throw std::invalid_argument(fmt::format(
+            "{}.muscle = \"{}\": stimulation.channel[{}] already stimulates it", key, c.muscle, j));
       }
     }
     if (c.current_mA > safety.max_current_mA) {

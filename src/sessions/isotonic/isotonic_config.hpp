@@ -73,14 +73,22 @@ struct PrbsSettings {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(duration_s).above(0).at_most(3600).in_unit("s").doc("length of Test PRBS (open loop)"));
+    a->Visit(
+        FESCTL_NVP(duration_s).above(0).at_most(3600).in_unit("s").doc("length of Test PRBS (open loop)"));
     a->Visit(FESCTL_NVP(mean_us).in_unit("us")
                  .doc("PRBS mean pulse width; mean +- amplitude within [0, safety.max_pulse_width_us]"));
     a->Visit(FESCTL_NVP(amplitude_us).above(0).in_unit("us").doc("+- around the mean"));
     a->Visit(FESCTL_NVP(register_bits).at_least(3).at_most(16).doc("maximal-length sequence of 2^n - 1 bits"));
-    a->Visit(FESCTL_NVP(bit_samples).at_least(1).at_most(10000).in_unit("samples").doc("samples per PRBS bit (~ the rise time)"));
+    a->Visit(FESCTL_NVP(bit_samples)
+                 .at_least(1)
+                 .at_most(10000)
+                 .in_unit("samples")
+                 .doc("samples per PRBS bit (~ the rise time)"));
     a->Visit(FESCTL_NVP(resistance).at_least(0).doc("constant trainer resistance, factor of the nominal"));
-    a->Visit(FESCTL_NVP(trim_start_s).at_least(0).at_most(3600).in_unit("s")
+    a->Visit(FESCTL_NVP(trim_start_s)
+                 .at_least(0)
+                 .at_most(3600)
+                 .in_unit("s")
                  .doc("start-up transient cut before identification; below duration_s / 2"));
   }
 };
@@ -111,8 +119,10 @@ struct DesignSettings {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(rho).above(0).doc("control weight of J = E{y^2 + rho u^2} (seed 000 Table 2)"));
-    a->Visit(FESCTL_NVP(t_obs_s).above(0).at_most(600).in_unit("s").doc("rise time of the observer polynomial C"));
-    a->Visit(FESCTL_NVP(t_rF_s).above(0).at_most(600).in_unit("s").doc("rise time of the reference model A_m"));
+    a->Visit(
+        FESCTL_NVP(t_obs_s).above(0).at_most(600).in_unit("s").doc("rise time of the observer polynomial C"));
+    a->Visit(
+        FESCTL_NVP(t_rF_s).above(0).at_most(600).in_unit("s").doc("rise time of the reference model A_m"));
     a->Visit(FESCTL_NVP(sd_cadence_rpm).above(0).in_unit("rpm")
                  .doc("S_d notch (6.1) at this cadence; below the Nyquist frequency"));
     a->Visit(FESCTL_NVP(min_gain_margin).at_least(1).doc("smallest accepted gain margin, absolute (2 = 6 dB)"));
@@ -213,7 +223,10 @@ struct IsotonicConfig {
                   .doc("lowest stimulation frequency"));
       t.Visit(config::option("max_frequency_Hz", &safety.max_frequency_Hz).at_most(100).in_unit("Hz")
                   .doc("highest stimulation frequency, at least min_frequency_Hz"));
-      t.Visit(config::option("stale_timeout_s", &safety.stale_timeout_s).above(0).at_most(10).in_unit("s")
+      t.Visit(config::option("stale_timeout_s", &safety.stale_timeout_s)
+                  .above(0)
+                  .at_most(10)
+                  .in_unit("s")
                   .doc("stop when no crank sample arrived for this long"));
       t.Visit(config::option("min_cadence_rpm", &safety.min_cadence_rpm).at_least(0).in_unit("rpm")
                   .doc("slower counts as a stalled crank"));

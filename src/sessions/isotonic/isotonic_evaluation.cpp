@@ -117,7 +117,8 @@ TrialOutcome trial_outcome(const TrialRecord& rec) {
   o.stop_reason = std::string(runtime::to_string(rec.loop.stop_reason));
   o.stop_time_s = rec.loop.stop_time_s;
   for (const runtime::StopEvent& e : rec.loop.stop_events) {
-    o.stop_events.push_back({e.t_s, std::string(runtime::to_string(e.reason)), e.value, std::string(e.detail())});
+    o.stop_events.push_back(
+        {e.t_s, std::string(runtime::to_string(e.reason)), e.value, std::string(e.detail())});
   }
   o.pulse_width_clamps = rec.loop.clamp_count;
   o.ticks = rec.loop.ticks;

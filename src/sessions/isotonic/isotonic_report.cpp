@@ -94,7 +94,8 @@ void add_error_rows(std::vector<std::pair<std::string, std::string>>& kv, const 
 std::string end_text(const TrialOutcome& o) {
   if (o.completed) return "completed";
   for (const TrialOutcome::Event& e : o.stop_events) {
-    if (e.reason == o.stop_reason && !e.detail.empty()) return "stopped: " + o.stop_reason + " (" + e.detail + ")";
+    if (e.reason == o.stop_reason && !e.detail.empty())
+      return "stopped: " + o.stop_reason + " (" + e.detail + ")";
   }
   return "stopped: " + o.stop_reason;
 }

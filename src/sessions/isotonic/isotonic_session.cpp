@@ -31,8 +31,8 @@ std::string stop_text(const TrialRecord& r) {
   for (const runtime::StopEvent& e : r.loop.stop_events) {
     if (e.reason == r.loop.stop_reason && !e.detail().empty()) detail = fmt::format(" ({})", e.detail());
   }
-  return fmt::format("STOPPED at {:.2f} s: {}{}{}", r.loop.stop_time_s, runtime::to_string(r.loop.stop_reason), detail,
-                     spin);
+  return fmt::format("STOPPED at {:.2f} s: {}{}{}", r.loop.stop_time_s,
+                     runtime::to_string(r.loop.stop_reason), detail, spin);
 }
 
 double mean_of(const std::vector<double>& x) {
@@ -119,10 +119,11 @@ std::vector<devices::StimulationLimit> stimulation_limits(const IsotonicConfig& 
       {"safety.max_pulse_width_us", config.safety.max_pulse_width_us, Q::pulse_width_us},
       {"safety.max_frequency_Hz", config.safety.max_frequency_Hz, Q::frequency_Hz},
       {"stimulation.frequency_Hz", config.stimulation.frequency_Hz, Q::frequency_Hz},
-      {"stimulation.channel (entries)", static_cast<double>(config.stimulation.channels.size()), Q::channel_count}};
+      {"stimulation.channel (entries)", static_cast<double>(config.stimulation.channels.size()),
+       Q::channel_count}};
   for (std::size_t i = 0; i < config.stimulation.channels.size(); ++i) {
-    limits.push_back({fmt::format("stimulation.channel[{}].current_mA", i + 1), config.stimulation.channels[i].current_mA,
-                      Q::current_mA});
+    limits.push_back({fmt::format("stimulation.channel[{}].current_mA", i + 1),
+                      config.stimulation.channels[i].current_mA, Q::current_mA});
   }
   return limits;
 }
