@@ -49,6 +49,38 @@ TEST(DeviceSpec, ErrorsNameTheOffendingPart) {
             std::string::npos);
 }
 
+TEST(DeviceSpec, RefusesAnOptionGivenTwiceAndNonDecimalValues) {
+  EXPECT_NE(error_of("rehastim2:/dev/x,watchdog_ms=150,watchdog_ms=200").find("'watchdog_ms' of rehastim2 is given twice"),
+            std::string::npos);
+  for (const char* v : {"nan", "inf", "0x96", ""}) {
+    EXPECT_NE(error_of(std::string("rehastim2:/dev/x,watchdog_ms=") + v).find("is not a number"), std::string::npos) << v;
+  }
+}
+
+TEST(DeviceSpec, ChecksLimitsAgainstTheStimulatorsRange) {
+  // RehaStim2: 0-130 mA, 0-500 us, 125 Hz, 8 channels (sm2_messages.hpp); the simulated
+  // stimulator declares no range, so nothing is refused for it.
+  using Q = StimulationLimit::Quantity;
+  const DeviceSpec rs2 = parse_device_spec("rehastim2:/dev/ttyUSB0");
+  EXPECT_NO_THROW(rs2.check_stimulation_limits({{"safety.max_current_mA", 130, Q::current_mA},
+                                                {"safety.max_pulse_width_us", 500, Q::pulse_width_us},
+                                                {"stimulation.frequency_Hz", 125, Q::frequency_Hz},
+                                                {"stimulation.channel (entries)", 8, Q::channel_count}}));
+  try {
+    rs2.check_stimulation_limits({{"safety.max_current_mA", 140, Q::current_mA}});
+    FAIL() << "140 mA accepted for a RehaStim2";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("safety.max_current_mA = 140 mA is outside the RehaStim2's range 0-130 mA"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(rs2.check_stimulation_limits({{"x", 501, Q::pulse_width_us}}), std::invalid_argument);
+  EXPECT_THROW(rs2.check_stimulation_limits({{"x", 9, Q::channel_count}}), std::invalid_argument);
+  const DeviceSpec rs1 = parse_device_spec("rehastim1:/dev/ttyUSB0");
+  EXPECT_THROW(rs1.check_stimulation_limits({{"x", 128, Q::current_mA}}), std::invalid_argument);  // 0-126 mA
+  EXPECT_NO_THROW(parse_device_spec("sim").check_stimulation_limits({{"x", 140, Q::current_mA}}));
+}
+
 TEST(DeviceSpec, JoinsARehaStimAndAMotomedWithPlus) {
   const DeviceSpec s = parse_device_spec("rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1");
   EXPECT_EQ(s.kind, DeviceKind::rehastim1);

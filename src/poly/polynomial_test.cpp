@@ -56,6 +56,18 @@ TEST(Polynomial, ParseNamesBadToken) {
   EXPECT_THAT(message_of([] { Polynomial::parse("[]"); }), HasSubstr("no coefficients"));
 }
 
+TEST(Polynomial, ParseRefusesWhatItWouldOtherwiseReinterpret) {
+  // "1,,2" is not [1, 2], "0x1p5" is not 32, and a list too long to be typed is refused.
+  EXPECT_THAT(message_of([] { Polynomial::parse("1,,2"); }), HasSubstr("empty coefficient"));
+  EXPECT_THAT(message_of([] { Polynomial::parse("1, 2,"); }), HasSubstr("empty coefficient"));
+  EXPECT_THAT(message_of([] { Polynomial::parse(",1"); }), HasSubstr("empty coefficient"));
+  EXPECT_THAT(message_of([] { Polynomial::parse("1 0x1p5"); }), HasSubstr("\"0x1p5\""));
+  std::string many;
+  for (std::size_t i = 0; i <= Polynomial::kMaxParsedCoefficients; ++i) many += "1 ";
+  EXPECT_THAT(message_of([&many] { Polynomial::parse(many); }), HasSubstr("at most 200"));
+  EXPECT_EQ(Polynomial::parse("[1; -0.5]").coeffs(), (std::vector<double>{1.0, -0.5}));
+}
+
 TEST(Polynomial, DegreeTrimsExactTrailingZeros) {
   const Polynomial p{1.0, 2.0, 0.0, 0.0};
   EXPECT_EQ(p.size(), 4);
