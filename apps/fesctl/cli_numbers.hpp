@@ -120,7 +120,8 @@ CLI::Validator number_check(const NumberBounds& bounds) {
 template <class T>
 CLI::Option* add_number(CLI::App* cmd, const std::string& names, T& value, const std::string& description,
                         const NumberBounds& bounds) {
-  return cmd->add_option(names, value, description)->check(number_check<T>(bounds));
+  // transform, not check: a whole number in exponent form is rewritten before conversion
+  return cmd->add_option(names, value, description)->transform(number_check<T>(bounds));
 }
 
 /// add_option for a path: "" is refused.

@@ -40,6 +40,9 @@ void CyclistParameters::validate() const {
   if (cadence_window_s / sensor_period_s > 64.5) {
     fail(where, "cadence_window_s", cadence_window_s, "at most 64 sensor periods");
   }
+  if (integration_step_s < 1e-5) {  // finer steps only make every run take minutes
+    fail(where, "integration_step_s", integration_step_s, "at least 1e-5 s");
+  }
   if (sensor_period_s < integration_step_s) {
     fail(where, "sensor_period_s", sensor_period_s, ">= integration_step_s");
   }

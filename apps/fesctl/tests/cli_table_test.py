@@ -66,7 +66,19 @@ def lookup(doc, key):
 
 
 def unescape(text):
-    return text.encode("latin-1", "backslashreplace").decode("unicode_escape").encode("latin-1").decode("utf-8", "surrogateescape")
+    """\\n, \\t and \\xNN (bytes, read as UTF-8); every other backslash stays (\\1 in @edit)."""
+    out = bytearray()
+    i = 0
+    while i < len(text):
+        if text.startswith("\\n", i):
+            out += b"\n"; i += 2
+        elif text.startswith("\\t", i):
+            out += b"\t"; i += 2
+        elif re.match(r"\\x[0-9a-fA-F]{2}", text[i:i + 4]):
+            out.append(int(text[i + 2:i + 4], 16)); i += 4
+        else:
+            out += text[i].encode("utf-8"); i += 1
+    return out.decode("utf-8", "surrogateescape")
 
 
 def run_setup(fesctl, setup):
