@@ -52,7 +52,8 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   std::signal(SIGTERM, on_stop_signal);
   const fesctl::sessions::SessionOutcome out = session.run(request);
   if (a.json) {
-    fesctl::app::print_json(out.document);  // the text of summary.json
+    // the text of summary.json as the session wrote it (its numbers are the session's to check)
+    std::cout << out.document.dump(2) << '\n';
   } else if (a.quiet) {
     std::cout << (out.report_path.empty() ? out.summary_path : out.report_path) << '\n';
   }
