@@ -36,6 +36,8 @@ import subprocess
 import sys
 import tempfile
 
+# the hostile table (--group): no command may run longer; the grammar table keeps 120 s
+# for its sanitizer runs of whole identifications
 CASE_TIMEOUT_S = 10
 NON_FINITE = re.compile(r"(?<![A-Za-z_])[-+]?(nan|inf|infinity)(?![A-Za-z_])", re.IGNORECASE)
 
@@ -221,6 +223,8 @@ def main():
     if len(sys.argv) != 5:
         raise SystemExit("usage: cli_table_test.py FESCTL VERSION TABLE ROW | --group PREFIX [--strict]")
     fesctl, version, table, row = sys.argv[1:]
+    global CASE_TIMEOUT_S
+    CASE_TIMEOUT_S = 120
     rows = read_rows(table)
     if row not in rows:
         raise SystemExit(f"no row {row!r} in {table}")
