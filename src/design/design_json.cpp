@@ -31,7 +31,11 @@ nlohmann::json to_json(const Margins& m) {
           {"w_gain_crossover_rad_s", m.w_gain_crossover_rad_s},
           {"delay_s", finite_or_null(m.delay_s)},
           {"max_sensitivity", m.max_sensitivity},
-          {"w_max_sensitivity_rad_s", m.w_max_sensitivity_rad_s}};
+          {"w_max_sensitivity_rad_s", m.w_max_sensitivity_rad_s},
+          // null: unbounded (upper) or the loop is unstable at the nominal gain (both)
+          {"gain_lower", std::isnan(m.gain_lower) ? nlohmann::json(nullptr) : nlohmann::json(m.gain_lower)},
+          {"gain_upper", finite_or_null(m.gain_upper)},
+          {"open_loop_unstable_poles", m.open_loop_unstable_poles}};
 }
 
 nlohmann::json design_to_json(const DesignProblem& problem, const Design& d,

@@ -12,7 +12,8 @@
 namespace fesctl::design {
 
 /// "gain", "w_phase_crossover_rad_s", "phase_deg", "w_gain_crossover_rad_s", "delay_s",
-/// "max_sensitivity", "w_max_sensitivity_rad_s" (2.16)-(2.20); shared by `fesctl design`
+/// "max_sensitivity", "w_max_sensitivity_rad_s" (2.16)-(2.20), and the plant-gain interval
+/// "gain_lower", "gain_upper", "open_loop_unstable_poles" (Nyquist); shared by `fesctl design`
 /// ("margins") and `fesctl model margins`.
 nlohmann::json to_json(const Margins& m);
 

@@ -1,6 +1,7 @@
 #include "fesctl/ilc/convergence_analysis.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "fesctl/ilc/learning_matrices.hpp"
 #include "fesctl/ilc/lifted_model.hpp"
@@ -16,6 +17,15 @@ ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G,
   a.relative_degree = relative_degree(G);
   a.phase_lead = options.phase_lead.value_or(a.relative_degree);
   const Eigen::MatrixXd P = lifted_matrix(G, options.pass_length, a.phase_lead);
+  // A phase lead past the plant's response leaves nothing to learn from: P = 0 and every
+  // lambda gives gamma = 1, which would rank lambda = 0 as "fastest".
+  if (P.isZero(0.0)) {
+    throw std::invalid_argument(
+        "--phase-lead-samples = " + std::to_string(a.phase_lead) + ": the lifted plant over "
+        "--pass-length-samples = " + std::to_string(options.pass_length) +
+        " is zero (the lead is past the plant's response; the relative degree is " +
+        std::to_string(a.relative_degree) + "), so no learning gain can be judged");
+  }
   a.sweep = sweep_diagonal_gain(P, lambda_grid(options.lambda_min, options.lambda_max, options.lambda_step));
   a.diagonal = design_diagonal_gain(P);
   if (options.l1) {
