@@ -57,6 +57,8 @@ void write_bode(const design::Design& d, const std::string& path) {
                        std::abs(f.T), std::abs(f.W), std::abs(f.Sv), std::abs(f.Wv), std::abs(f.Tr), std::abs(hr),
                        std::abs(f.L), std::arg(f.L) * 180.0 / std::numbers::pi);
   }
+  out.close();  // a full disk shows when the buffer is written out
+  if (!out) throw std::runtime_error("--bode: writing '" + path + "' failed (disk full or I/O error)");
 }
 
 nlohmann::json to_json(const design::DesignProblem& prob, const design::Design& d, const DesignArgs& a) {

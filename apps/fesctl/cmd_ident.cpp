@@ -57,6 +57,7 @@ void run_prbs(const PrbsArgs& a) {
   if (!f) throw std::invalid_argument(fmt::format("--out: cannot write '{}'", a.out));
   f << "t_s," << (a.unit.empty() ? a.name : fmt::format("{} [{}]", a.name, a.unit)) << "\n";
   for (std::size_t k = 0; k < u.size(); ++k) f << fmt::format("{},{}\n", static_cast<double>(k) * a.Ts_s, u[k]);
+  f.close();  // a full disk shows when the buffer is written out
   if (!f) throw std::runtime_error(fmt::format("--out: writing '{}' failed", a.out));
   const ident::SpectrumCheck s = ident::check_spectrum(u, a.Ts_s, a.options.hold_samples, a.bandwidth_rad_s,
                                                        std::min<int>(512, static_cast<int>(u.size())));

@@ -1,6 +1,7 @@
-// fesctl session <name> FILE --out DIR [--devices SPEC] [--seed K] [--json] [--quiet]
-// [--no-plots]: every registered session (src/sessions/session_registry.cpp) with the
-// shared options and exit codes, and `fesctl session list [--json]`.
+// fesctl session <name> FILE --out DIR [--replace] [--devices SPEC] [--seed K] [--json]
+// [--quiet] [--no-plots]: every registered session (src/sessions/session_registry.cpp) with
+// the shared options and exit codes, and `fesctl session list [--json]`. --out holds one
+// run: a folder that is not empty is refused unless --replace (sessions/common/output_folder.hpp).
 #include <atomic>
 #include <csignal>
 #include <cstdint>
@@ -12,6 +13,7 @@
 
 #include "command_registry.hpp"
 #include "session_command.hpp"
+#include "fesctl/sessions/common/output_folder.hpp"
 #include "fesctl/sessions/common/session_definition.hpp"
 
 namespace {
@@ -33,6 +35,7 @@ struct SharedArgs {
   bool json = false;
   bool quiet = false;
   bool no_plots = false;
+  bool replace = false;
 };
 
 void run_session(const SessionDefinition& session, const SharedArgs& a) {
@@ -45,6 +48,7 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   request.plots = !a.no_plots;
   request.stop_flag = &g_operator_stop;
   request.command = "session " + session.name;
+  fesctl::sessions::prepare_output_folder(a.out_dir, a.replace);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   const fesctl::sessions::SessionOutcome out = session.run(request);
@@ -63,7 +67,10 @@ void add_session(CLI::App& parent, const SessionDefinition& session) {
   cmd->add_option("config", args->config_path, "Session file (TOML), e.g. examples/*.toml")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Output directory (created)")->required();
+  cmd->add_option("--out", args->out_dir, "Output directory (created; holds one run: refused when not empty, see --replace)")
+      ->required();
+  cmd->add_flag("--replace", args->replace,
+                "Remove the previous run in --out (a folder with its session.log or summary.json) before this one");
   cmd->add_option("--devices", args->devices,
                   "Devices: sim (the virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
                   "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1")

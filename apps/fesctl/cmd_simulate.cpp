@@ -96,6 +96,8 @@ void run_cycling(const CyclingArgs& a) {
     std::ofstream file(a.out);
     if (!file) throw std::invalid_argument("--out: cannot write '" + a.out + "'");
     plants::write_cycling_csv(record, file);
+    file.close();  // a full disk shows when the buffer is written out
+    if (!file) throw std::runtime_error("--out: writing '" + a.out + "' failed (disk full or I/O error)");
   } else if (!a.json) {
     plants::write_cycling_csv(record, std::cout);
   }

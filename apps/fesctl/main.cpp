@@ -1,5 +1,12 @@
 // fesctl: identification, design and real-time control of FES neuroprostheses.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -30,9 +37,56 @@ std::string unknown_subcommand(CLI::App& root, int argc, char** argv) {
   return {};
 }
 
+// A closed standard output (`fesctl ... >&-`) would make the first file fesctl opens fd 1,
+// and the answers would land in it. Fd 1 is parked on /dev/full instead, which refuses
+// every write, so that output is reported as not written (finish_output) and nothing else.
+bool park_closed_stdout() {
+  if (fcntl(STDOUT_FILENO, F_GETFD) != -1 || errno != EBADF) return false;
+  const int fd = open("/dev/full", O_WRONLY | O_CLOEXEC);
+  if (fd >= 0 && fd != STDOUT_FILENO) {
+    dup2(fd, STDOUT_FILENO);
+    close(fd);
+  }
+  return true;
+}
+
+bool g_stdout_closed = false;  // set once at the start of main, before any thread
+
+// Where standard output goes, for the message when it cannot be written ("standard output
+// (/path/file)", "standard output (closed)").
+std::string stdout_name() {
+  if (g_stdout_closed) return "standard output (closed)";
+  std::array<char, 4096> target{};
+  const ssize_t n = readlink("/proc/self/fd/1", target.data(), target.size() - 1);
+  if (n <= 0) return "standard output (closed)";
+  return "standard output ('" + std::string(target.data(), static_cast<std::size_t>(n)) + "')";
+}
+
+// Output that was not written is an error, not exit 0: a full disk, a closed stdout. Every
+// answer goes through std::cout, which writes into C's stdout; flushing and closing it
+// reports what the kernel refused.
+int finish_output(int code) {
+  std::cout.flush();
+  const bool stream_failed = !std::cout;
+  errno = 0;
+  const bool flush_failed = std::fflush(stdout) != 0 || std::ferror(stdout) != 0;
+  const int flush_errno = errno;
+  const std::string name = stdout_name();  // before fclose, while fd 1 still names it
+  errno = 0;
+  const bool close_failed = std::fclose(stdout) != 0;
+  const int err = g_stdout_closed ? 0 : (flush_failed ? flush_errno : errno);
+  if (stream_failed || flush_failed || close_failed) {
+    std::cerr << "fesctl: error: cannot write " << name << (err != 0 ? std::string(": ") + std::strerror(err) : "")
+              << '\n';
+    return code == 0 ? 1 : code;
+  }
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  g_stdout_closed = park_closed_stdout();
   CLI::App app{"fesctl: model-based control of functional electrical stimulation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "fesctl " + std::string(fesctl::kVersion));
@@ -49,10 +103,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; every command-line error (unknown flag, missing or bad
     // value) exits 1 like any other bad input (README "Exit codes"), not CLI11's 100-114.
-    return app.exit(e) == 0 ? 0 : 1;
+    return finish_output(app.exit(e) == 0 ? 0 : 1);
   } catch (const std::exception& e) {
     std::cerr << "fesctl: error: " << e.what() << '\n';
-    return 1;
+    return finish_output(1);
   }
-  return fesctl::app::exit_code();
+  return finish_output(fesctl::app::exit_code());
 }

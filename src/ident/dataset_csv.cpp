@@ -216,6 +216,7 @@ void write_csv(const Dataset& data, const std::string& path) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   if (!f) throw std::invalid_argument(fmt::format("csv: cannot write '{}'", path));
   f << dataset_to_csv_text(data);
+  f.close();  // a full disk shows when the buffer is written out
   if (!f) throw std::runtime_error(fmt::format("csv: writing '{}' failed", path));
 }
 

@@ -120,6 +120,7 @@ std::string HtmlReport::html() const {
 void HtmlReport::write(const std::string& path) const {
   std::ofstream out(path, std::ios::binary);
   out << html();
+  out.close();  // a full disk shows when the buffer is written out
   if (!out) throw std::runtime_error(fmt::format("cannot write report '{}'", path));
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // What a session registers (src/sessions/session_registry.cpp lists one line per session)
-// and what the shared command line `fesctl session <name> FILE --out DIR [--devices SPEC]
-// [--seed K] [--json] [--quiet] [--no-plots]` hands it (apps/fesctl/cmd_session.cpp).
+// and what the shared command line `fesctl session <name> FILE --out DIR [--replace]
+// [--devices SPEC] [--seed K] [--json] [--quiet] [--no-plots]` hands it
+// (apps/fesctl/cmd_session.cpp). The command line prepares --out before the session runs
+// (output_folder.hpp: a non-empty folder is refused unless --replace).
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -20,6 +22,8 @@ enum class SessionExit : int {
   ok = 0,
   bad_input = 1,        ///< bad configuration or devices: nothing was stimulated (an exception)
   design_refused = 2,   ///< a design failed its margins, no closed-loop trial was run
+  model_refused = 2,    ///< the identified model did not converge or fits below the file's
+                        ///< identification.min_fit_percent (model_acceptance.hpp); no design
   trial_stopped = 3,    ///< the safety supervisor stopped a trial
   operator_stop = 130,  ///< Ctrl-C / SIGTERM
 };

@@ -17,8 +17,10 @@ void SessionHeader::add_to(nlohmann::json& document) const {
 
 void write_summary(const nlohmann::json& document, const std::string& path) {
   std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot open '" + path + "' for writing");
   f << document.dump(2) << '\n';
-  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  f.close();  // a full disk shows only when the buffer is written out
+  if (!f) throw std::runtime_error("cannot write '" + path + "' (disk full or I/O error)");
 }
 
 }  // namespace fesctl::sessions

@@ -17,6 +17,7 @@
 #include "fesctl/config/option.hpp"
 #include "fesctl/plants/foot_model.hpp"
 #include "fesctl/plants/foot_swing_geometry.hpp"
+#include "fesctl/sessions/common/model_acceptance.hpp"
 
 namespace fesctl::sessions {
 
@@ -62,6 +63,9 @@ struct DropFootIdentification {
   int nb = 1;                ///< ... with b_0, b_1 ...
   int nk_min = 6;            ///< ... and a delay searched in [nk_min, nk_max]
   int nk_max = 14;
+  /// The model's simulation fit on the identification record must reach this, or the
+  /// session stops before design (model_acceptance.hpp).
+  double min_fit_percent = kDefaultMinFitPercent;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -74,6 +78,9 @@ struct DropFootIdentification {
     a->Visit(FESCTL_NVP(nb).at_least(0).at_most(5).doc("numerator order of (7): b_0 .. b_nb"));
     a->Visit(FESCTL_NVP(nk_min).at_least(0).at_most(40).in_unit("samples").doc("smallest delay searched"));
     a->Visit(FESCTL_NVP(nk_max).at_least(0).at_most(40).in_unit("samples").doc("largest delay searched, at least nk_min"));
+    a->Visit(FESCTL_NVP(min_fit_percent).at_least(0).at_most(100).in_unit("%")
+                 .doc("smallest accepted fit of the model on the identification record (all profiles); below it, or "
+                      "when the estimator did not converge, the session stops before design (exit 2)"));
   }
 };
 

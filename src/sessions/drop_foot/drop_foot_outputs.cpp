@@ -27,7 +27,12 @@ nlohmann::json summary_json(const DropFootResult& r, const DropFootConfig& c, co
   j["config"] = drop_foot_config_to_json(c);  // the effective configuration, after command-line overrides
   j["first_full_stride"] = r.first_full_stride();
   j["model"] = {{"num", r.model.num}, {"den", r.model.den}, {"nk", r.model.nk},
-                {"fit_percent", r.model.fit_percent}, {"samples", r.model.samples}};
+                {"fit_percent", r.model.fit_percent}, {"samples", r.model.samples},
+                {"converged", r.model.converged}, {"termination", ident::to_string(r.model.termination)},
+                {"acceptance", r.model.acceptance.to_json()}};
+  j["model_accepted"] = r.model.acceptance.accepted;
+  j["stages"] = r.stages.to_json();
+  j["all_tests_completed"] = r.stages.all_tests_completed();
   const DropFootDesign& d = r.design;
   j["design"] = {{"learning_matrix", d.learning_matrix}, {"lambda", d.lambda}, {"l1", d.l1},
                  {"l2", d.l2}, {"phase_lead", d.phase_lead}, {"gamma", d.gamma},
@@ -141,9 +146,11 @@ DropFootOutputs write_drop_foot_outputs(const DropFootResult& result, const Drop
     for (const DropFootStride& s : result.strides)
       csv << fmt::format("{},{},{:.6f},{:.6f},{:.6f}\n", s.stride, s.pass_length,
                          s.error_l1_measured, s.error_l1_mpl, s.fatigue);
+    csv.close();  // a full disk shows when the buffer is written out
+    if (!csv) throw std::runtime_error("cannot write " + out_dir + "/strides.csv (disk full or I/O error)");
   }
   DropFootOutputs out;
-  if (plots && report::gnuplot_available()) {
+  if (plots && !result.strides.empty() && report::gnuplot_available()) {
     for (const report::Figure& f : figures(result, config)) {
       for (const char* format : {"svg", "png"}) {
         const std::string path = (fs::path(out_dir) / (f.name + "." + format)).string();

@@ -56,6 +56,16 @@ SessionOutcome run_drop_foot(const SessionRequest& request, const DropFootOverri
   const DropFootIdentified& m = result.model;
   log.line(fmt::format("identified G = q^-{} ({}) / ({}), fit {:.1f} % on {} samples", m.nk, fmt::join(m.num, " "),
                        fmt::join(m.den, " "), m.fit_percent, m.samples));
+  if (!m.acceptance.accepted) {
+    log.line("REFUSED: " + m.acceptance.refusal + "; no design, no learning strides");
+    log.line("wrote " + request.out_dir + "/summary.json");
+    SessionOutcome refused;
+    refused.document = outputs.document;
+    refused.summary_path = request.out_dir + "/summary.json";
+    refused.exit = SessionExit::model_refused;
+    refused.message = "error: the identified model was refused: " + m.acceptance.refusal + "; see " + refused.summary_path;
+    return refused;
+  }
   const DropFootDesign& d = result.design;
   log.line(fmt::format(
       "design: {} L (lambda {}, l1 {}, l2 {}), phase lead {}, gamma = {:.4f} "

@@ -117,9 +117,15 @@ DropFootIdentified identify(SimulatedFootWorld& world, FootRig& rig, const DropF
       best.den = id.method == "arx" ? e.model.A.coeffs() : e.model.F.coeffs();
       best.nk = nk;
       best.fit_percent = e.fit_percent;
+      best.converged = e.converged;
+      best.termination = e.termination;
+      best.termination_detail = e.termination_detail;
     }
   }
   best.samples = static_cast<int>(data.size());
+  best.acceptance = judge_model(best.converged, best.termination, best.termination_detail, best.fit_percent,
+                                "identification record (all profiles)", id.min_fit_percent,
+                                fmt::format("the identified model (nk = {})", best.nk));
   return best;
 }
 
@@ -151,6 +157,14 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::st
 
   // 1. identification from typical profiles (§4)
   result.model = identify(world, rig, c, rng);
+  result.stages.completed("identification_profiles", true);
+  if (!result.model.acceptance.accepted) {
+    result.stages.record("identification", false, StageStatus::refused, result.model.acceptance.refusal);
+    result.stages.not_run("design", false, "the identified model was refused");
+    result.stages.not_run("learning", true, "the identified model was refused");
+    return result;
+  }
+  result.stages.completed("identification", false);
   const model::TransferFunction G(poly::Polynomial(result.model.num),
                                   poly::Polynomial(result.model.den), result.model.nk, Ts);
 
@@ -196,6 +210,8 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::st
                                                     : ilc::QEdge::truncated;
     Q = ilc::zero_phase_q_filter(n, q);
   }
+
+  result.stages.completed("design", false);
 
   // 3. learning strides from the trapezoid first profile (§3, §5)
   const std::vector<double> first = trapezoid(c.first_profile, n, Ts);
@@ -246,6 +262,7 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::st
     s.fatigue = world.foot().fatigue();
     result.strides.push_back(std::move(s));
   }
+  result.stages.completed("learning", true);
   return result;
 }
 

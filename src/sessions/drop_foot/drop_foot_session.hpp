@@ -18,7 +18,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/ident/estimate.hpp"
+#include "fesctl/sessions/common/model_acceptance.hpp"
 #include "fesctl/sessions/common/session_document.hpp"
+#include "fesctl/sessions/common/session_stages.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_config.hpp"
 
 namespace fesctl::sessions {
@@ -27,8 +30,13 @@ struct DropFootIdentified {
   std::vector<double> num;  ///< B, lowest power of q^-1 first
   std::vector<double> den;  ///< A, a_0 = 1
   int nk = 0;
-  double fit_percent = 0.0;
+  double fit_percent = 0.0;  ///< simulation fit on the identification record (all profiles)
   int samples = 0;
+  bool converged = false;    ///< ident::Estimate::converged of the chosen delay's estimate
+  ident::Termination termination = ident::Termination::iteration_limit;
+  std::string termination_detail;
+  /// converged and fit_percent >= identification.min_fit_percent; refused: no design, no learning
+  ModelAcceptance acceptance;
 };
 
 struct DropFootDesign {
@@ -62,6 +70,8 @@ struct DropFootResult {
   std::vector<double> reference;          ///< r(1..n_bar)
   std::vector<double> toe_contact_curve;  ///< c(1..n_bar)
   std::vector<DropFootStride> strides;
+  /// What ran and what did not: identification profiles, identification, design, learning.
+  SessionStages stages;
   /// First stride (1-based) that reaches the full pass length, 0 if none.
   int first_full_stride() const;
 };
@@ -70,7 +80,8 @@ struct DropFootResult {
 /// when loop_log_dir is not empty its ticks are journalled to
 /// <loop_log_dir>/stride_NN.csv, otherwise no files are written. Throws
 /// std::invalid_argument on a bad configuration and std::runtime_error when
-/// identification or design fails or the supervisor stops a stride.
+/// identification or design fails or the supervisor stops a stride. A model that is
+/// refused (model.acceptance) ends the session before design: no strides, and `stages` says so.
 DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::string& loop_log_dir = "");
 
 struct DropFootOutputs {

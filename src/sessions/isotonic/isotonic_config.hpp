@@ -23,6 +23,7 @@
 #include "fesctl/config/option.hpp"
 #include "fesctl/runtime/safety_supervisor.hpp"
 #include "fesctl/runtime/step_schedule.hpp"
+#include "fesctl/sessions/common/model_acceptance.hpp"
 #include "fesctl/sessions/common/step_list_codec.hpp"
 
 namespace fesctl::sessions {
@@ -89,6 +90,9 @@ struct IdentificationSettings {
   int max_den_order = 3;  ///< deg F = 1..max compared (seed 000 Bild 9)
   int num_coeffs = 1;     ///< coefficients of B (seed 000 Table 2: B = b_0)
   int max_delay = 10;     ///< nk searched by correlation in 1..max_delay
+  /// The chosen model's simulation fit on the validation part (last 30 %) must reach this,
+  /// or the session stops before design (model_acceptance.hpp).
+  double min_fit_percent = kDefaultMinFitPercent;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -96,6 +100,9 @@ struct IdentificationSettings {
     a->Visit(FESCTL_NVP(num_coeffs).at_least(1).at_most(4).doc("coefficients of B (seed 000 Table 2: B = b_0)"));
     a->Visit(FESCTL_NVP(max_delay).at_least(1).at_most(40).in_unit("samples")
                  .doc("nk searched by correlation in 1..max_delay"));
+    a->Visit(FESCTL_NVP(min_fit_percent).at_least(0).at_most(100).in_unit("%")
+                 .doc("smallest accepted validation fit of the chosen model; below it, or when the estimator did "
+                      "not converge, the session stops before design (exit 2)"));
   }
 };
 

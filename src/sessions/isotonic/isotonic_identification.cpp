@@ -33,9 +33,11 @@ nlohmann::json IdentificationResult::to_json() const {
   nlohmann::json cands = nlohmann::json::array();
   for (const CandidateModel& c : candidates) {
     cands.push_back({{"den_degree", c.den_degree}, {"B", c.B}, {"F", c.F}, {"fit_validation_percent", c.fit_validation_percent},
-                     {"fit_estimation_percent", c.fit_estimation_percent}});
+                     {"fit_estimation_percent", c.fit_estimation_percent},
+                     {"converged", c.converged}, {"termination", ident::to_string(c.termination)}});
   }
   model["candidates"] = cands;
+  model["acceptance"] = acceptance.to_json();
   return model;
 }
 
@@ -133,6 +135,9 @@ IdentificationResult identify_cadence_model(const TrialRecord& prbs, const Isoto
     c.F = it->estimate.model.F.coeffs();
     c.fit_validation_percent = it->validation.fit_percent;
     c.fit_estimation_percent = it->estimate.fit_percent;
+    c.converged = it->estimate.converged;
+    c.termination = it->estimate.termination;
+    c.termination_detail = it->estimate.termination_detail;
     // Bild 9: the deterministic model response to the whole record, trend restored
     const std::vector<double> x = it->estimate.model.simulate(d.data.u());
     c.response.resize(N);
@@ -145,6 +150,9 @@ IdentificationResult identify_cadence_model(const TrialRecord& prbs, const Isoto
     if (r.candidates[i].den_degree == best_na) r.chosen = i;
   }
   const CandidateModel& m = r.candidates[r.chosen];
+  r.acceptance = judge_model(m.converged, m.termination, m.termination_detail, m.fit_validation_percent,
+                             "validation data (the last 30 % of Test PRBS)", config.identification.min_fit_percent,
+                             fmt::format("the identified model (deg F = {}, nk = {})", m.den_degree, m.nk));
   r.plant = model::TransferFunction(poly::Polynomial(m.B), poly::Polynomial(m.F), m.nk, Ts);
   if (!r.plant.is_stable()) {
     throw std::runtime_error(fmt::format("the identified model (deg F = {}) is unstable", m.den_degree));

@@ -28,7 +28,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/ident/estimate.hpp"
 #include "fesctl/model/transfer_function.hpp"
+#include "fesctl/sessions/common/model_acceptance.hpp"
 #include "fesctl/sessions/isotonic/isotonic_config.hpp"
 #include "fesctl/sessions/common/trial_record.hpp"
 
@@ -41,6 +43,9 @@ struct CandidateModel {
   std::vector<double> B, F;       ///< lowest power first
   double fit_validation_percent = 0.0;
   double fit_estimation_percent = 0.0;
+  bool converged = false;  ///< the estimator reached a minimum (ident::Estimate::converged)
+  ident::Termination termination = ident::Termination::iteration_limit;
+  std::string termination_detail;
   std::vector<double> response;   ///< simulated cadence over the whole record, trend restored
 };
 
@@ -51,6 +56,9 @@ struct IdentificationResult {
   double delay_bound = 0.0;
   std::vector<CandidateModel> candidates;  ///< deg F = 1..max, in that order
   std::size_t chosen = 0;                  ///< index into candidates
+  /// Whether the chosen model may be designed on: converged, validation fit at least
+  /// identification.min_fit_percent. Refused: the session stops before design.
+  ModelAcceptance acceptance;
   model::TransferFunction plant{poly::Polynomial{1.0}, poly::Polynomial{1.0}, 1, 1.0};
   double dc_gain_rpm_per_us = 0.0;
   double time_constant_s = 0.0;  ///< of the dominant (slowest) pole: -Ts / ln|p|
@@ -68,7 +76,8 @@ struct IdentificationResult {
 std::vector<double> prbs_pulse_widths_us(const IsotonicConfig& config);
 
 /// Throws std::runtime_error when no model can be identified (e.g. the PRBS test stopped
-/// early), naming the reason.
+/// early), naming the reason. A model that can be estimated but not accepted is returned
+/// with acceptance.accepted = false and the reason.
 IdentificationResult identify_cadence_model(const TrialRecord& prbs, const IsotonicConfig& config);
 
 }  // namespace fesctl::sessions

@@ -28,6 +28,9 @@ SessionOutcome run_isotonic(const SessionRequest& request) {
   } else if (!r.prbs_completed) {
     out.exit = SessionExit::trial_stopped;
     out.message = "error: Test PRBS was stopped (" + r.prbs_stop_reason + "), nothing to identify; see " + r.summary_path;
+  } else if (!r.model_accepted) {
+    out.exit = SessionExit::model_refused;
+    out.message = "error: the identified model was refused: " + r.model_refusal + "; see " + r.summary_path;
   } else if (!r.design_accepted) {
     out.exit = SessionExit::design_refused;
     out.message = "error: the controller design failed its margins: " + r.design_refusal;

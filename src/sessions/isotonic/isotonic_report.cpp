@@ -104,10 +104,12 @@ std::string write_isotonic_report(const IsotonicSummary& sum, const IsotonicTria
       "sample time {} s. Test PRBS → identification → LQG design (R_d = Δ, S_d at {} rpm) → Tests CT and DR, "
       "and the same tests with a controller designed without S_d.",
       sum.devices, cfg.seed, cfg.Ts_s(), cfg.design.sd_cadence_rpm));
-  if (!sum.design_accepted) html.warning("The controller design failed its margins; no closed-loop test was run.");
   const auto stop_reasons = sum.stop_reasons();
-  for (const auto& [trial, reason] : stop_reasons) {
-    if (reason != "end_of_test") html.warning(fmt::format("Test {} stopped early: {}", trial, reason));
+  // what did not run, or did not complete, and why (the summary's "stages")
+  for (const StageRecord& s : sum.stages.stages()) {
+    if (s.status != StageStatus::completed) {
+      html.warning(fmt::format("{} {}: {}", s.is_test ? "Test " + s.stage : s.stage, to_string(s.status), s.detail));
+    }
   }
   std::string figures_failed;
   const auto figure = [&](const Figure& f, const std::string& caption) {

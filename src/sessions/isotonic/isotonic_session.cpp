@@ -212,8 +212,10 @@ json IsotonicSummary::to_json() const {
   json stops = json::object();
   for (const auto& [trial, reason] : stop_reasons()) stops[trial] = reason;
   j["stop_reasons"] = stops;
+  j["model_accepted"] = model_accepted;
   j["design_accepted"] = design_accepted;
-  j["all_tests_completed"] = all_trials_completed;
+  j["stages"] = stages.to_json();
+  j["all_tests_completed"] = all_trials_completed && stages.all_tests_completed();
   if (simulation) {
     j["simulation"] = {{"mean_muscle_fitness_at_end", simulation->mean_muscle_fitness_at_end},
                        {"simulated_time_s", simulation->simulated_time_s}};
@@ -262,8 +264,33 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   summary.seed = config.seed;
   summary.Ts_s = Ts;
   summary.config = config;
+  // Every planned stage is recorded; what is not reached keeps the reason given here.
+  SessionStages& stages = summary.stages;
+  const std::vector<std::pair<std::string, bool>> planned = [&] {
+    std::vector<std::pair<std::string, bool>> p{{"prbs", true}, {"identification", false}, {"design", false}, {"ct", true},
+                                                {"dr", true}};
+    if (config.compare_without_sd) {
+      p.emplace_back("design_without_sd", false);
+      p.emplace_back("ct_without_sd", true);
+      p.emplace_back("dr_without_sd", true);
+    }
+    return p;
+  }();
+  const auto not_run_from = [&](const std::string& first, const std::string& why) {
+    bool from = false;
+    for (const auto& [stage, is_test] : planned) {
+      from = from || stage == first;
+      if (from) stages.not_run(stage, is_test, why);
+    }
+  };
+  const auto trial_stage = [&](const std::string& stage, const TrialRecord& r) {
+    stages.record(stage, true, r.loop.completed() ? StageStatus::completed : StageStatus::stopped,
+                  r.loop.completed() ? "" : stop_text(r));
+  };
+  not_run_from("prbs", "the session ended before it");
   const auto finish = [&] {
     result.prbs_stop_reason = summary.prbs.stop_reason;
+    result.model_accepted = summary.model_accepted;
     result.design_accepted = summary.design_accepted;
     result.all_trials_completed = summary.all_trials_completed;
     result.document = summary.to_json();
@@ -283,6 +310,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   trials.prbs = rig.run_trial("prbs", prbs_command, runtime::StepSchedule(0.0), runtime::StepSchedule(config.prbs.resistance),
                               config.prbs.duration_s);
   summary.prbs = trial_outcome(trials.prbs);
+  trial_stage("prbs", trials.prbs);
   summary.timing.emplace_back("prbs", trial_timing(trials.prbs));
   log.line(fmt::format("      {} ({:.2f} s wall), mean cadence {:.1f} rpm", stop_text(trials.prbs), trials.prbs.wall_time_s,
                        mean_of(trials.prbs.cadence_rpm)));
@@ -292,6 +320,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   if (operator_stopped() || !trials.prbs.loop.completed()) {
     // Nothing to identify from: write what there is and stop.
     log.line(fmt::format("      Test PRBS did not complete ({}): session ended", stop_text(trials.prbs)));
+    not_run_from("identification", operator_stopped() ? "operator stop" : "Test PRBS was stopped: nothing to identify");
     return finish();
   }
   result.prbs_completed = true;
@@ -304,6 +333,17 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   log.line(fmt::format("      model: q^-{} {} / ({}), DC gain {:.3f} rpm/us, time constant {:.2f} s, rise time {:.2f} s", id.nk,
                        id.plant.B().to_string(), id.plant.A().to_string(), id.dc_gain_rpm_per_us, id.time_constant_s,
                        id.rise_time_s));
+  summary.model_accepted = id.acceptance.accepted;
+  if (!id.acceptance.accepted) {
+    // No controller is designed on a model that did not converge or does not fit.
+    result.model_refusal = id.acceptance.refusal;
+    log.line("      REFUSED: " + id.acceptance.refusal + "; no design, no closed-loop test");
+    stages.record("identification", false, StageStatus::refused, id.acceptance.refusal);
+    not_run_from("design", "the identified model was refused");
+    summary.all_trials_completed = trials.prbs.loop.completed();
+    return finish();
+  }
+  stages.completed("identification", false);
 
   // 3. design
   log.line(fmt::format("[3/6] LQG design: rho = {}, t_obs = {} s, t_rF = {} s, R_d = Delta, S_d at {} rpm ({:.2f} rad/s)",
@@ -315,6 +355,21 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   if (summary.without_sd) log.line(controller_line(*summary.without_sd));
   summary.design_accepted = ctl.accepted;
   result.design_refusal = ctl.refusal;
+  if (ctl.accepted) {
+    stages.completed("design", false);
+  } else {
+    stages.record("design", false, StageStatus::refused, ctl.refusal);
+    not_run_from("ct", "the design with S_d was refused");
+  }
+  if (summary.without_sd) {
+    if (summary.without_sd->accepted) {
+      stages.completed("design_without_sd", false);
+    } else {
+      stages.record("design_without_sd", false, StageStatus::refused, summary.without_sd->refusal);
+      stages.not_run("ct_without_sd", true, "the design without S_d was refused");
+      stages.not_run("dr_without_sd", true, "the design without S_d was refused");
+    }
+  }
 
   bool all_completed = trials.prbs.loop.completed();
   if (ctl.accepted) {
@@ -327,6 +382,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                                 config.ct.duration_s);
     const TrackingEvaluation& ct = summary.ct.emplace(evaluate_tracking(*trials.ct, config));
     summary.timing.emplace_back("ct", trial_timing(*trials.ct));
+    trial_stage("ct", *trials.ct);
     log.line(fmt::format("      {}; rise time {:.2f} s (t_rF = {} s), RMS error {:.2f} rpm, pulse width {:.0f}..{:.0f} us",
                          stop_text(*trials.ct), ct.rise_time_s, config.design.t_rF_s, ct.rms_error_rpm,
                          ct.pulse_width_range_us.first, ct.pulse_width_range_us.second));
@@ -334,6 +390,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
     const double rd = config.dr.reference_rpm;
     if (operator_stopped()) {
       log.line("      operator stop: no further test");
+      not_run_from("dr", "operator stop");
       all_completed = false;
     } else {
       log.line(fmt::format("[5/6] Test DR: {:.0f} s at {} rpm, resistance steps", config.dr.duration_s, rd));
@@ -341,6 +398,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                                   config.dr.resistance, config.dr.duration_s);
       const RejectionEvaluation& dr = summary.dr.emplace(evaluate_rejection(*trials.dr, config));
       summary.timing.emplace_back("dr", trial_timing(*trials.dr));
+      trial_stage("dr", *trials.dr);
       const RippleEvaluation& ripple = summary.ripple_with_sd.emplace(evaluate_ripple(*trials.dr, config));
       log.line(fmt::format("      {}; max deviation {:.2f} rpm; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
                            stop_text(*trials.dr), dr.max_deviation_rpm, ripple.cadence_rpm, ripple.pulse_width_us));
@@ -348,7 +406,10 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
     }
     // 6. the comparison without S_d
     if (operator_stopped()) {
-      // nothing more
+      if (config.compare_without_sd) {
+        stages.not_run("ct_without_sd", true, "operator stop");
+        stages.not_run("dr_without_sd", true, "operator stop");
+      }
     } else if (summary.without_sd && summary.without_sd->accepted) {
       log.line("[6/6] Tests CT and DR with the controller designed without S_d");
       const CadenceController& c2 = *summary.without_sd;
@@ -357,18 +418,21 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                                              config.ct.duration_s);
       summary.ct_without_sd = evaluate_tracking(*trials.ct_without_sd, config);
       summary.timing.emplace_back("ct_without_sd", trial_timing(*trials.ct_without_sd));
+      trial_stage("ct_without_sd", *trials.ct_without_sd);
       all_completed = all_completed && trials.ct_without_sd->loop.completed();
       if (!operator_stopped()) {
         trials.dr_without_sd = run_closed_loop(rig, "dr_without_sd", c2, steady_pulse_width(id, config, rd), rd,
                                                runtime::StepSchedule(rd), config.dr.resistance, config.dr.duration_s);
         summary.dr_without_sd = evaluate_rejection(*trials.dr_without_sd, config);
         summary.timing.emplace_back("dr_without_sd", trial_timing(*trials.dr_without_sd));
+        trial_stage("dr_without_sd", *trials.dr_without_sd);
         const RippleEvaluation& ripple = summary.ripple_without_sd.emplace(evaluate_ripple(*trials.dr_without_sd, config));
         log.line(fmt::format("      CT {}, DR {}; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
                              stop_text(*trials.ct_without_sd), stop_text(*trials.dr_without_sd), ripple.cadence_rpm,
                              ripple.pulse_width_us));
         all_completed = all_completed && trials.dr_without_sd->loop.completed();
       } else {
+        stages.not_run("dr_without_sd", true, "operator stop");
         all_completed = false;
       }
     } else if (summary.without_sd) {

@@ -26,6 +26,7 @@
 #include "fesctl/sessions/common/cycling_rig.hpp"
 #include "fesctl/sessions/common/session_devices.hpp"
 #include "fesctl/sessions/common/session_document.hpp"
+#include "fesctl/sessions/common/session_stages.hpp"
 #include "fesctl/sessions/common/trial_record.hpp"
 #include "fesctl/sessions/isotonic/isotonic_config.hpp"
 #include "fesctl/sessions/isotonic/isotonic_design.hpp"
@@ -71,8 +72,12 @@ struct IsotonicSummary {
   std::optional<RejectionEvaluation> dr, dr_without_sd;
   bool ripple_evaluated = false;  ///< the design was accepted: "ripple" is reported
   std::optional<RippleEvaluation> ripple_with_sd, ripple_without_sd;
+  bool model_accepted = false;
   bool design_accepted = false;
-  bool all_trials_completed = false;
+  bool all_trials_completed = false;  ///< no trial that ran was stopped
+  /// What ran and what did not, and why; "all_tests_completed" is true only when every
+  /// planned test ran to its end.
+  SessionStages stages;
   struct SimulationState {
     double mean_muscle_fitness_at_end = 0.0, simulated_time_s = 0.0;
   };
@@ -96,6 +101,8 @@ struct IsotonicSessionResult {
   std::string summary_path, report_path, log_path;
   bool prbs_completed = false;   ///< false: the session ended before identification
   std::string prbs_stop_reason;  ///< how Test PRBS ended ("end_of_test" when completed)
+  bool model_accepted = false;
+  std::string model_refusal;     ///< why the identified model was refused (model_acceptance.hpp)
   bool design_accepted = false;
   std::string design_refusal;    ///< why the design with S_d failed its margins
   bool all_trials_completed = false;
