@@ -23,6 +23,13 @@ foreach(cli_case IN ITEMS prbs_stopped unknown_key bad_devices hardware_needs_ch
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 
+# The result tables of README.md and docs/*.md are what the code computes now
+# (scripts/result-tables.py runs the sessions and designs behind them, about 4 s).
+add_test(NAME docs.result_tables
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/result-tables.py --fesctl $<TARGET_FILE:fesctl> --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.result_tables PROPERTIES LABELS integration)
+
 # One CTest case per row of tests/cli_cases.txt (cli.table.<row>): help, a good call, bad flags
 # and values, exit codes and the JSON shape of every subcommand (tests/cli_table_test.py).
 set(cli_table ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_cases.txt)
