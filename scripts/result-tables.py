@@ -122,8 +122,8 @@ def table_isotonic_results(runs):
 
     rows = [
         ("model", lambda d: poly_model(d["model"]["B"], d["model"]["F"], d["model"]["nk"])),
-        ("validation fit (identification.min_fit_percent = 50)",
-         lambda d: f"{f(d['model']['acceptance']['fit_percent'], 1)} %"),
+        ("validation fit (accepted from identification.min_fit_percent)",
+         lambda d: f"{f(d['model']['acceptance']['fit_percent'], 1)} % (≥ {d['model']['acceptance']['min_fit_percent']:g} %)"),
         ("DC gain, τ, rise time", lambda d: f"{f(d['model']['dc_gain'], 3)} rpm/µs, {f(d['model']['time_constant_s'], 2)} s, "
                                          f"{f(d['model']['rise_time_s'], 2)} s"),
         ("margins with S_d (gain, phase, max\\|S\\|)", lambda d: margins(d["margins"])),

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 FESCTL_TARGETS=fesctl scripts/build.sh build  # only what the main job needs
 out=${1:-runs/isotonic}
-build/apps/fesctl/fesctl session isotonic-cadence examples/isotonic_cadence.toml --out "$out"
+build/apps/fesctl/fesctl session isotonic-cadence examples/isotonic_cadence.toml --out "$out" --replace  # a previous run in $out is replaced
 echo
 echo "Report: $(cd "$out" && pwd)/report.html"
 echo "Numbers: $(cd "$out" && pwd)/summary.json"

@@ -17,7 +17,8 @@ fesctl_sanitize(fesctl)
 
 # Exit codes and messages of the command line (tests/cli_test.sh).
 if(FESCTL_BUILD_TESTS)
-foreach(cli_case IN ITEMS prbs_stopped unknown_key bad_devices hardware_needs_channels motomed_spin_up_limit)
+foreach(cli_case IN ITEMS prbs_stopped unknown_key bad_devices hardware_needs_channels motomed_spin_up_limit
+                         model_refused design_refused)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:fesctl> ${cli_case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -5,7 +5,9 @@ Usage: cli_table_test.py FESCTL VERSION TABLE ROW   (run from the source root; c
 
 Each row of TABLE (cli_cases.txt) is `name | exit code | command | checks`:
   command  fesctl's arguments, split like a shell would (shlex); {tmp} is a fresh folder of
-           the row; several commands are separated by ' ;; ', all but the last must exit 0
+           the row; several commands are separated by ' ;; ', all but the last must exit 0;
+           the last one may start with STDOUT=PATH (its standard output goes to PATH, e.g.
+           /dev/full) or STDOUT=closed (it runs with standard output closed)
   checks   separated by ' ; ':
              out~REGEX / err~REGEX   stdout / stderr matches (re.search, multi-line)
              json=COMMAND            stdout is one JSON object whose fesctl_version is VERSION
@@ -58,7 +60,20 @@ def run_row(fesctl, version, code, command, checks, tmp):
         if p.returncode != 0:
             return f"setup command exited {p.returncode}: fesctl {shlex.join(setup)}\n{p.stdout}{p.stderr}"
     args = commands[-1]
-    p = subprocess.run([fesctl] + args, capture_output=True, text=True, timeout=120)
+    stdout_to = None
+    if args and args[0].startswith("STDOUT="):
+        stdout_to = args.pop(0)[len("STDOUT="):]
+    if stdout_to is None:
+        p = subprocess.run([fesctl] + args, capture_output=True, text=True, timeout=120)
+    elif stdout_to == "closed":
+        # the shell's `>&-`: fd 1 is not open in the child
+        p = subprocess.run(["/bin/sh", "-c", 'exec "$@" >&-', "sh", fesctl] + args, stdout=None,
+                           stderr=subprocess.PIPE, text=True, timeout=120)
+        p.stdout = ""
+    else:
+        with open(stdout_to, "w") as target:
+            p = subprocess.run([fesctl] + args, stdout=target, stderr=subprocess.PIPE, text=True, timeout=120)
+        p.stdout = ""
     where = (f"command: fesctl {shlex.join(args)}\nexit code: {p.returncode}\n"
              f"--- stdout ---\n{p.stdout[:3000]}\n--- stderr ---\n{p.stderr[:3000]}")
     failures = []

@@ -22,6 +22,14 @@ expect() {
   echo "ok: $* -> $got, $(head -c 200 "$work/err")"
 }
 
+# summary_says FILE PYTHON-EXPRESSION: the expression over the summary document d is true.
+summary_says() {
+  if ! python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); sys.exit(0 if eval(sys.argv[2]) else 1)' "$1" "$2"; then
+    echo "FAIL: $1 does not satisfy: $2"; head -c 3000 "$1"; exit 1
+  fi
+  echo "ok: $1: $2"
+}
+
 example=examples/isotonic_cadence.toml
 case "$case_name" in
   prbs_stopped)
@@ -47,6 +55,25 @@ case "$case_name" in
         -e 's/^initial_cadence_rpm = 50 .*/initial_cadence_rpm = 70/' "$example" >"$work/fast.toml"
     expect 1 'initial_cadence_rpm = 70: the MOTOmed' -- \
       "$fesctl" session isotonic-cadence "$work/fast.toml" --out "$work/run" --devices rehastim2:/dev/nonexistent
+    ;;
+  model_refused)
+    # a validation fit threshold above what the virtual cyclist's model reaches (about 69 %):
+    # exit 2 naming fit and threshold, no design, and the summary says what did not run
+    sed 's/^num_coeffs = 1/num_coeffs = 1\nmin_fit_percent = 90/' "$example" >"$work/strict.toml"
+    expect 2 'model refused.*validation data.*to [0-9.]+ %, below identification.min_fit_percent = 90 %' -- \
+      "$fesctl" session isotonic-cadence "$work/strict.toml" --out "$work/run" --no-plots --quiet
+    summary_says "$work/run/summary.json" 'd["model_accepted"] is False and d["all_tests_completed"] is False and "controller" not in d and [s["status"] for s in d["stages"]][:4] == ["completed", "refused", "not_run", "not_run"]'
+    sed 's/^nk_max.*/&\nmin_fit_percent = 99/' examples/drop_foot.toml >"$work/strict_foot.toml"
+    expect 2 'model refused, no learning.*identification record.*below identification.min_fit_percent = 99 %' -- \
+      "$fesctl" session drop-foot-ilc "$work/strict_foot.toml" --out "$work/foot" --no-plots --quiet
+    summary_says "$work/foot/summary.json" 'd["model_accepted"] is False and d["all_tests_completed"] is False and d["strides"] == []'
+    ;;
+  design_refused)
+    # margins no design reaches: exit 2, only Test PRBS ran, and the summary does not claim all tests
+    sed 's/^min_gain_margin = .*/min_gain_margin = 20/' "$example" >"$work/margins.toml"
+    expect 2 'design failed its margins: gain margin .* < design.min_gain_margin = 20' -- \
+      "$fesctl" session isotonic-cadence "$work/margins.toml" --out "$work/run" --no-plots --quiet
+    summary_says "$work/run/summary.json" 'd["all_tests_completed"] is False and d["design_accepted"] is False and {s["stage"]: s["status"] for s in d["stages"]}["ct"] == "not_run"'
     ;;
   *)
     echo "unknown case $case_name"; exit 2 ;;

@@ -12,10 +12,13 @@
 
 namespace fesctl::sessions {
 
-/// Default of every session's `identification.min_fit_percent`: a model whose simulated
-/// output misses more than half of the measured output's variation around its mean
-/// (fit = 100 (1 - |y - y_hat| / |y - mean y|)) is not a model to design a controller on.
-inline constexpr double kDefaultMinFitPercent = 50.0;
+/// Default of every session's `identification.min_fit_percent`, fit = 100 (1 - |y - y_hat| /
+/// |y - mean y|): below 30 % the model's simulated output explains less than half of the
+/// measured output's variance (1 - 0.7^2 = 0.51), and a controller designed on it is a guess.
+/// The example sessions reach 69 % (S1, S2, 240 s PRBS) and 88 % (drop foot); a short 60-80 s
+/// PRBS on S1 gives 35-65 %, so 30 % refuses what failed (the -140 % of a stalled fit, the 0.3 %
+/// of a drop-foot model) without refusing short test runs.
+inline constexpr double kDefaultMinFitPercent = 30.0;
 
 struct ModelAcceptance {
   bool converged = false;

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -71,6 +73,42 @@ TEST(IsotonicSession, S1EndToEnd) {
     EXPECT_TRUE(fs::exists(d / f)) << f;
   }
   for (const char* k : {"prbs", "ct", "dr", "ct_without_sd", "dr_without_sd"}) EXPECT_EQ(s["stop_reasons"][k], "end_of_test") << k;
+}
+
+TEST(IsotonicSession, RefusesAModelBelowTheFitThresholdBeforeDesign) {
+  // The same short S1 session once accepted and once with a threshold just above the fit
+  // it reaches: the second stops after identification and records why (docs/sessions.md).
+  IsotonicConfig c = short_config("S1");
+  c.compare_without_sd = false;
+  c.ct.duration_s = 12.0;
+  c.dr.duration_s = 8.0;
+  c.ct.reference_rpm = runtime::StepSchedule(50.0, {{5.0, 55.0}});
+  c.dr.resistance = runtime::StepSchedule(c.dr.resistance.initial(), {});
+  const IsotonicSessionResult accepted = run(c, "fit_accepted");
+  ASSERT_TRUE(accepted.model_accepted);
+  const double fit = accepted.document["model"]["acceptance"]["fit_percent"].get<double>();
+  EXPECT_TRUE(accepted.document["all_tests_completed"].get<bool>());
+
+  c.identification.min_fit_percent = fit + 0.01;
+  const IsotonicSessionResult r = run(c, "fit_refused");
+  const nlohmann::json& s = r.document;
+  EXPECT_FALSE(r.model_accepted);
+  EXPECT_FALSE(r.design_accepted);
+  EXPECT_NE(r.model_refusal.find("below identification.min_fit_percent"), std::string::npos) << r.model_refusal;
+  EXPECT_FALSE(s["model_accepted"].get<bool>());
+  EXPECT_FALSE(s["all_tests_completed"].get<bool>());
+  EXPECT_FALSE(s.contains("controller"));
+  EXPECT_FALSE(s.contains("ct"));
+  EXPECT_NEAR(s["model"]["acceptance"]["fit_percent"].get<double>(), fit, 1e-12);  // same seed, same model
+  std::map<std::string, std::string> status;
+  for (const nlohmann::json& st : s["stages"]) status[st["stage"].get<std::string>()] = st["status"].get<std::string>();
+  EXPECT_EQ(status["prbs"], "completed");
+  EXPECT_EQ(status["identification"], "refused");
+  EXPECT_EQ(status["design"], "not_run");
+  EXPECT_EQ(status["ct"], "not_run");
+  EXPECT_EQ(status["dr"], "not_run");
+  EXPECT_EQ(status.count("ct_without_sd"), 0u);  // not planned: compare_without_sd = false
+  EXPECT_FALSE(fs::exists(fs::path(r.summary_path).parent_path() / "logs/ct.csv"));
 }
 
 TEST(IsotonicSession, S2EndToEnd) {
