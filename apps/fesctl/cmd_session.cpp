@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.hpp"
-#include "session_command.hpp"
 #include "fesctl/sessions/common/output_folder.hpp"
 #include "fesctl/sessions/common/session_definition.hpp"
+#include "session_command.hpp"
 
 namespace {
 
@@ -67,10 +67,12 @@ void add_session(CLI::App& parent, const SessionDefinition& session) {
   cmd->add_option("config", args->config_path, "Session file (TOML), e.g. examples/*.toml")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out_dir, "Output directory (created; holds one run: refused when not empty, see --replace)")
+  cmd->add_option("--out", args->out_dir,
+                  "Output directory (created; holds one run: refused when not empty, see --replace)")
       ->required();
-  cmd->add_flag("--replace", args->replace,
-                "Remove the previous run in --out (a folder with its session.log or summary.json) before this one");
+  cmd->add_flag(
+      "--replace", args->replace,
+      "Remove the previous run in --out (a folder with its session.log or summary.json) before this one");
   cmd->add_option("--devices", args->devices,
                   "Devices: sim (the virtual subject of the file) or e.g. rehastim2:/dev/ttyUSB0, "
                   "rehastim1:/dev/ttyUSB0+motomed:/dev/ttyUSB1")

@@ -76,8 +76,8 @@ int finish_output(int code) {
   const bool close_failed = std::fclose(stdout) != 0;
   const int err = g_stdout_closed ? 0 : (flush_failed ? flush_errno : errno);
   if (stream_failed || flush_failed || close_failed) {
-    std::cerr << "fesctl: error: cannot write " << name << (err != 0 ? std::string(": ") + std::strerror(err) : "")
-              << '\n';
+    std::cerr << "fesctl: error: cannot write " << name
+              << (err != 0 ? std::string(": ") + std::strerror(err) : "") << '\n';
     return code == 0 ? 1 : code;
   }
   return code;

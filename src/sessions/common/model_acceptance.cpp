@@ -19,9 +19,9 @@ nlohmann::json ModelAcceptance::to_json() const {
   return j;
 }
 
-ModelAcceptance judge_model(bool converged, ident::Termination termination, const std::string& termination_detail,
-                            double fit_percent, const std::string& fit_on, double min_fit_percent,
-                            const std::string& what) {
+ModelAcceptance judge_model(bool converged, ident::Termination termination,
+                            const std::string& termination_detail, double fit_percent,
+                            const std::string& fit_on, double min_fit_percent, const std::string& what) {
   ModelAcceptance a;
   a.converged = converged;
   a.termination = ident::to_string(termination);
@@ -32,8 +32,8 @@ ModelAcceptance judge_model(bool converged, ident::Termination termination, cons
   if (!converged) {
     a.refusal = fmt::format("{} did not converge ({}: {})", what, a.termination, a.termination_detail);
   } else if (!(fit_percent >= min_fit_percent)) {  // a NaN fit is refused too
-    a.refusal = fmt::format("{} fits the {} to {:.1f} %, below identification.min_fit_percent = {} %", what, fit_on,
-                            fit_percent, min_fit_percent);
+    a.refusal = fmt::format("{} fits the {} to {:.1f} %, below identification.min_fit_percent = {} %", what,
+                            fit_on, fit_percent, min_fit_percent);
   }
   a.accepted = a.refusal.empty();
   return a;

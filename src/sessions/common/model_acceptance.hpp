@@ -28,14 +28,14 @@ struct ModelAcceptance {
   std::string fit_on;              ///< which data: "validation data (last 30 %)", ...
   double min_fit_percent = 0.0;    ///< the session file's threshold
   bool accepted = false;
-  std::string refusal;             ///< why not accepted; names the fit and the threshold
+  std::string refusal;  ///< why not accepted; names the fit and the threshold
   nlohmann::json to_json() const;
 };
 
 /// Judges an estimate (converged, how it stopped) with the fit `fit_percent` obtained on
 /// `fit_on`. `what` names the model in the refusal ("the identified model (deg F = 1)").
-ModelAcceptance judge_model(bool converged, ident::Termination termination, const std::string& termination_detail,
-                            double fit_percent, const std::string& fit_on, double min_fit_percent,
-                            const std::string& what);
+ModelAcceptance judge_model(bool converged, ident::Termination termination,
+                            const std::string& termination_detail, double fit_percent,
+                            const std::string& fit_on, double min_fit_percent, const std::string& what);
 
 }  // namespace fesctl::sessions

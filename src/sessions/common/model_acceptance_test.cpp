@@ -13,15 +13,16 @@ namespace {
 using ident::Termination;
 
 TEST(ModelAcceptance, AcceptsAConvergedModelAtOrAboveTheThreshold) {
-  const ModelAcceptance a = judge_model(true, Termination::converged, "ok", 50.0, "validation data", 50.0, "the model");
+  const ModelAcceptance a =
+      judge_model(true, Termination::converged, "ok", 50.0, "validation data", 50.0, "the model");
   EXPECT_TRUE(a.accepted);  // the threshold itself is accepted (fit >= min)
   EXPECT_TRUE(a.refusal.empty());
   EXPECT_TRUE(judge_model(true, Termination::closed_form, "", 88.1, "record", 50.0, "m").accepted);
 }
 
 TEST(ModelAcceptance, RefusesAFitBelowTheThresholdNamingFitAndThreshold) {
-  const ModelAcceptance a =
-      judge_model(true, Termination::converged, "ok", 49.94, "validation data (the last 30 %)", 50.0, "the model");
+  const ModelAcceptance a = judge_model(true, Termination::converged, "ok", 49.94,
+                                        "validation data (the last 30 %)", 50.0, "the model");
   EXPECT_FALSE(a.accepted);
   EXPECT_NE(a.refusal.find("49.9 %"), std::string::npos) << a.refusal;
   EXPECT_NE(a.refusal.find("identification.min_fit_percent = 50 %"), std::string::npos) << a.refusal;
@@ -42,7 +43,8 @@ TEST(ModelAcceptance, RefusesEveryTerminationButConvergedAndClosedFormWhateverTh
   // the estimator says converged = false for these (ident/estimate.hpp)
   for (Termination t : {Termination::stalled, Termination::at_bound, Termination::iteration_limit,
                         Termination::unidentifiable}) {
-    const ModelAcceptance a = judge_model(false, t, "a root of F has |z| = 0.999", 99.0, "v", 50.0, "the model");
+    const ModelAcceptance a =
+        judge_model(false, t, "a root of F has |z| = 0.999", 99.0, "v", 50.0, "the model");
     EXPECT_FALSE(a.accepted) << ident::to_string(t);
     EXPECT_NE(a.refusal.find("did not converge"), std::string::npos) << a.refusal;
     EXPECT_NE(a.refusal.find(ident::to_string(t)), std::string::npos) << a.refusal;
@@ -55,8 +57,8 @@ TEST(ModelAcceptance, AcceptedExactlyWhenConvergedAndFitReachesThreshold) {
   for (double fit = -20.0; fit <= 100.0; fit += 7.5) {
     for (double min = 0.0; min <= 100.0; min += 12.5) {
       for (bool converged : {true, false}) {
-        const ModelAcceptance a = judge_model(converged, converged ? Termination::converged : Termination::stalled, "",
-                                              fit, "v", min, "m");
+        const ModelAcceptance a = judge_model(
+            converged, converged ? Termination::converged : Termination::stalled, "", fit, "v", min, "m");
         EXPECT_EQ(a.accepted, converged && fit >= min) << fit << " " << min << " " << converged;
         EXPECT_EQ(a.refusal.empty(), a.accepted);
       }

@@ -18,14 +18,16 @@ void prepare_output_folder(const std::string& out_dir, bool replace) {
   }
   if (fs::is_directory(st) && !fs::is_empty(dir, ec)) {
     if (!replace) {
-      throw std::invalid_argument("--out " + out_dir +
-                                  ": the folder is not empty (an output folder holds one run); give --replace to "
-                                  "replace the previous run, or choose another folder");
+      throw std::invalid_argument(
+          "--out " + out_dir +
+          ": the folder is not empty (an output folder holds one run); give --replace to "
+          "replace the previous run, or choose another folder");
     }
     if (!fs::exists(dir / "session.log") && !fs::exists(dir / "summary.json")) {
-      throw std::invalid_argument("--out " + out_dir +
-                                  " --replace: the folder holds no previous run (no session.log or summary.json); "
-                                  "not removing its contents");
+      throw std::invalid_argument(
+          "--out " + out_dir +
+          " --replace: the folder holds no previous run (no session.log or summary.json); "
+          "not removing its contents");
     }
     for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
       fs::remove_all(e.path(), ec);

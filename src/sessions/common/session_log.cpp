@@ -4,7 +4,8 @@
 
 namespace fesctl::sessions {
 
-SessionLog::SessionLog(const std::string& path, std::ostream* terminal) : path_(path), file_(path), terminal_(terminal) {
+SessionLog::SessionLog(const std::string& path, std::ostream* terminal)
+    : path_(path), file_(path), terminal_(terminal) {
   if (!file_) throw std::invalid_argument("cannot write '" + path + "'");
 }
 

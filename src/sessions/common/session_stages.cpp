@@ -6,17 +6,23 @@ namespace fesctl::sessions {
 
 const char* to_string(StageStatus s) {
   switch (s) {
-    case StageStatus::completed: return "completed";
-    case StageStatus::stopped: return "stopped";
-    case StageStatus::refused: return "refused";
-    case StageStatus::not_run: return "not_run";
+    case StageStatus::completed:
+      return "completed";
+    case StageStatus::stopped:
+      return "stopped";
+    case StageStatus::refused:
+      return "refused";
+    case StageStatus::not_run:
+      return "not_run";
   }
   return "not_run";
 }
 
-void SessionStages::record(const std::string& stage, bool is_test, StageStatus status, const std::string& detail) {
+void SessionStages::record(const std::string& stage, bool is_test, StageStatus status,
+                           const std::string& detail) {
   StageRecord r{stage, is_test, status, detail};
-  const auto it = std::find_if(stages_.begin(), stages_.end(), [&](const StageRecord& s) { return s.stage == stage; });
+  const auto it =
+      std::find_if(stages_.begin(), stages_.end(), [&](const StageRecord& s) { return s.stage == stage; });
   if (it != stages_.end()) {
     *it = std::move(r);
   } else {

@@ -15,7 +15,7 @@ enum class StageStatus { completed, stopped, refused, not_run };
 const char* to_string(StageStatus s);
 
 struct StageRecord {
-  std::string stage;  ///< e.g. "prbs", "identification", "design", "ct"
+  std::string stage;     ///< e.g. "prbs", "identification", "design", "ct"
   bool is_test = false;  ///< a trial on the rig (counts for all_tests_completed)
   StageStatus status = StageStatus::not_run;
   std::string detail;  ///< why stopped, refused or not run ("" when completed)

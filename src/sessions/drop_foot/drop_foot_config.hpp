@@ -78,8 +78,12 @@ struct DropFootIdentification {
     a->Visit(FESCTL_NVP(nb).at_least(0).at_most(5).doc("numerator order of (7): b_0 .. b_nb"));
     a->Visit(FESCTL_NVP(nk_min).at_least(0).at_most(40).in_unit("samples").doc("smallest delay searched"));
     a->Visit(FESCTL_NVP(nk_max).at_least(0).at_most(40).in_unit("samples").doc("largest delay searched, at least nk_min"));
-    a->Visit(FESCTL_NVP(min_fit_percent).at_least(0).at_most(100).in_unit("%")
-                 .doc("smallest accepted fit of the model on the identification record (all profiles); below it, or "
+    a->Visit(FESCTL_NVP(min_fit_percent)
+                 .at_least(0)
+                 .at_most(100)
+                 .in_unit("%")
+                 .doc("smallest accepted fit of the model on the identification record (all profiles); below "
+                      "it, or "
                       "when the estimator did not converge, the session stops before design (exit 2)"));
   }
 };

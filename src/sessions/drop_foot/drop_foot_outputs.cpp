@@ -26,9 +26,13 @@ nlohmann::json summary_json(const DropFootResult& r, const DropFootConfig& c, co
   j["first_profile_level"] = c.first_profile.level;
   j["config"] = drop_foot_config_to_json(c);  // the effective configuration, after command-line overrides
   j["first_full_stride"] = r.first_full_stride();
-  j["model"] = {{"num", r.model.num}, {"den", r.model.den}, {"nk", r.model.nk},
-                {"fit_percent", r.model.fit_percent}, {"samples", r.model.samples},
-                {"converged", r.model.converged}, {"termination", ident::to_string(r.model.termination)},
+  j["model"] = {{"num", r.model.num},
+                {"den", r.model.den},
+                {"nk", r.model.nk},
+                {"fit_percent", r.model.fit_percent},
+                {"samples", r.model.samples},
+                {"converged", r.model.converged},
+                {"termination", ident::to_string(r.model.termination)},
                 {"acceptance", r.model.acceptance.to_json()}};
   j["model_accepted"] = r.model.acceptance.accepted;
   j["stages"] = r.stages.to_json();

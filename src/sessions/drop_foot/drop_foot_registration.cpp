@@ -63,7 +63,8 @@ SessionOutcome run_drop_foot(const SessionRequest& request, const DropFootOverri
     refused.document = outputs.document;
     refused.summary_path = request.out_dir + "/summary.json";
     refused.exit = SessionExit::model_refused;
-    refused.message = "error: model refused, no learning: " + m.acceptance.refusal + "; see " + refused.summary_path;
+    refused.message =
+        "error: model refused, no learning: " + m.acceptance.refusal + "; see " + refused.summary_path;
     return refused;
   }
   const DropFootDesign& d = result.design;

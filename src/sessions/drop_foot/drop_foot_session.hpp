@@ -32,7 +32,7 @@ struct DropFootIdentified {
   int nk = 0;
   double fit_percent = 0.0;  ///< simulation fit on the identification record (all profiles)
   int samples = 0;
-  bool converged = false;    ///< ident::Estimate::converged of the chosen delay's estimate
+  bool converged = false;  ///< ident::Estimate::converged of the chosen delay's estimate
   ident::Termination termination = ident::Termination::iteration_limit;
   std::string termination_detail;
   /// converged and fit_percent >= identification.min_fit_percent; refused: no design, no learning

@@ -100,9 +100,13 @@ struct IdentificationSettings {
     a->Visit(FESCTL_NVP(num_coeffs).at_least(1).at_most(4).doc("coefficients of B (seed 000 Table 2: B = b_0)"));
     a->Visit(FESCTL_NVP(max_delay).at_least(1).at_most(40).in_unit("samples")
                  .doc("nk searched by correlation in 1..max_delay"));
-    a->Visit(FESCTL_NVP(min_fit_percent).at_least(0).at_most(100).in_unit("%")
-                 .doc("smallest accepted validation fit of the chosen model; below it, or when the estimator did "
-                      "not converge, the session stops before design (exit 2)"));
+    a->Visit(
+        FESCTL_NVP(min_fit_percent)
+            .at_least(0)
+            .at_most(100)
+            .in_unit("%")
+            .doc("smallest accepted validation fit of the chosen model; below it, or when the estimator did "
+                 "not converge, the session stops before design (exit 2)"));
   }
 };
 

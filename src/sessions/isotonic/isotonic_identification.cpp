@@ -32,9 +32,13 @@ nlohmann::json IdentificationResult::to_json() const {
   model["delay_bound"] = delay_bound;
   nlohmann::json cands = nlohmann::json::array();
   for (const CandidateModel& c : candidates) {
-    cands.push_back({{"den_degree", c.den_degree}, {"B", c.B}, {"F", c.F}, {"fit_validation_percent", c.fit_validation_percent},
+    cands.push_back({{"den_degree", c.den_degree},
+                     {"B", c.B},
+                     {"F", c.F},
+                     {"fit_validation_percent", c.fit_validation_percent},
                      {"fit_estimation_percent", c.fit_estimation_percent},
-                     {"converged", c.converged}, {"termination", ident::to_string(c.termination)}});
+                     {"converged", c.converged},
+                     {"termination", ident::to_string(c.termination)}});
   }
   model["candidates"] = cands;
   model["acceptance"] = acceptance.to_json();
@@ -150,9 +154,10 @@ IdentificationResult identify_cadence_model(const TrialRecord& prbs, const Isoto
     if (r.candidates[i].den_degree == best_na) r.chosen = i;
   }
   const CandidateModel& m = r.candidates[r.chosen];
-  r.acceptance = judge_model(m.converged, m.termination, m.termination_detail, m.fit_validation_percent,
-                             "validation data (the last 30 % of Test PRBS)", config.identification.min_fit_percent,
-                             fmt::format("the identified model (deg F = {}, nk = {})", m.den_degree, m.nk));
+  r.acceptance =
+      judge_model(m.converged, m.termination, m.termination_detail, m.fit_validation_percent,
+                  "validation data (the last 30 % of Test PRBS)", config.identification.min_fit_percent,
+                  fmt::format("the identified model (deg F = {}, nk = {})", m.den_degree, m.nk));
   r.plant = model::TransferFunction(poly::Polynomial(m.B), poly::Polynomial(m.F), m.nk, Ts);
   if (!r.plant.is_stable()) {
     throw std::runtime_error(fmt::format("the identified model (deg F = {}) is unstable", m.den_degree));

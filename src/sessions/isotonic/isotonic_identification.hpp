@@ -31,8 +31,8 @@
 #include "fesctl/ident/estimate.hpp"
 #include "fesctl/model/transfer_function.hpp"
 #include "fesctl/sessions/common/model_acceptance.hpp"
-#include "fesctl/sessions/isotonic/isotonic_config.hpp"
 #include "fesctl/sessions/common/trial_record.hpp"
+#include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
 namespace fesctl::sessions {
 

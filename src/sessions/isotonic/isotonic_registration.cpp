@@ -30,7 +30,8 @@ SessionOutcome run_isotonic(const SessionRequest& request) {
     out.message = "error: Test PRBS was stopped (" + r.prbs_stop_reason + "), nothing to identify; see " + r.summary_path;
   } else if (!r.model_accepted) {
     out.exit = SessionExit::model_refused;
-    out.message = "error: model refused, no controller designed: " + r.model_refusal + "; see " + r.summary_path;
+    out.message =
+        "error: model refused, no controller designed: " + r.model_refusal + "; see " + r.summary_path;
   } else if (!r.design_accepted) {
     out.exit = SessionExit::design_refused;
     out.message = "error: the controller design failed its margins: " + r.design_refusal;

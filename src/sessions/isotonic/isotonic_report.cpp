@@ -108,7 +108,8 @@ std::string write_isotonic_report(const IsotonicSummary& sum, const IsotonicTria
   // what did not run, or did not complete, and why (the summary's "stages")
   for (const StageRecord& s : sum.stages.stages()) {
     if (s.status != StageStatus::completed) {
-      html.warning(fmt::format("{} {}: {}", s.is_test ? "Test " + s.stage : s.stage, to_string(s.status), s.detail));
+      html.warning(
+          fmt::format("{} {}: {}", s.is_test ? "Test " + s.stage : s.stage, to_string(s.status), s.detail));
     }
   }
   std::string figures_failed;

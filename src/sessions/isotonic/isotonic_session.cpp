@@ -267,8 +267,8 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   // Every planned stage is recorded; what is not reached keeps the reason given here.
   SessionStages& stages = summary.stages;
   const std::vector<std::pair<std::string, bool>> planned = [&] {
-    std::vector<std::pair<std::string, bool>> p{{"prbs", true}, {"identification", false}, {"design", false}, {"ct", true},
-                                                {"dr", true}};
+    std::vector<std::pair<std::string, bool>> p{
+        {"prbs", true}, {"identification", false}, {"design", false}, {"ct", true}, {"dr", true}};
     if (config.compare_without_sd) {
       p.emplace_back("design_without_sd", false);
       p.emplace_back("ct_without_sd", true);
@@ -320,7 +320,8 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   if (operator_stopped() || !trials.prbs.loop.completed()) {
     // Nothing to identify from: write what there is and stop.
     log.line(fmt::format("      Test PRBS did not complete ({}): session ended", stop_text(trials.prbs)));
-    not_run_from("identification", operator_stopped() ? "operator stop" : "Test PRBS was stopped: nothing to identify");
+    not_run_from("identification",
+                 operator_stopped() ? "operator stop" : "Test PRBS was stopped: nothing to identify");
     return finish();
   }
   result.prbs_completed = true;

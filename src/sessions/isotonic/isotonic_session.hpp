@@ -102,7 +102,7 @@ struct IsotonicSessionResult {
   bool prbs_completed = false;   ///< false: the session ended before identification
   std::string prbs_stop_reason;  ///< how Test PRBS ended ("end_of_test" when completed)
   bool model_accepted = false;
-  std::string model_refusal;     ///< why the identified model was refused (model_acceptance.hpp)
+  std::string model_refusal;  ///< why the identified model was refused (model_acceptance.hpp)
   bool design_accepted = false;
   std::string design_refusal;    ///< why the design with S_d failed its margins
   bool all_trials_completed = false;

@@ -94,14 +94,16 @@ TEST(IsotonicSession, RefusesAModelBelowTheFitThresholdBeforeDesign) {
   const nlohmann::json& s = r.document;
   EXPECT_FALSE(r.model_accepted);
   EXPECT_FALSE(r.design_accepted);
-  EXPECT_NE(r.model_refusal.find("below identification.min_fit_percent"), std::string::npos) << r.model_refusal;
+  EXPECT_NE(r.model_refusal.find("below identification.min_fit_percent"), std::string::npos)
+      << r.model_refusal;
   EXPECT_FALSE(s["model_accepted"].get<bool>());
   EXPECT_FALSE(s["all_tests_completed"].get<bool>());
   EXPECT_FALSE(s.contains("controller"));
   EXPECT_FALSE(s.contains("ct"));
   EXPECT_NEAR(s["model"]["acceptance"]["fit_percent"].get<double>(), fit, 1e-12);  // same seed, same model
   std::map<std::string, std::string> status;
-  for (const nlohmann::json& st : s["stages"]) status[st["stage"].get<std::string>()] = st["status"].get<std::string>();
+  for (const nlohmann::json& st : s["stages"])
+    status[st["stage"].get<std::string>()] = st["status"].get<std::string>();
   EXPECT_EQ(status["prbs"], "completed");
   EXPECT_EQ(status["identification"], "refused");
   EXPECT_EQ(status["design"], "not_run");
