@@ -62,7 +62,7 @@ case "$case_name" in
     sed 's/^num_coeffs = 1/num_coeffs = 1\nmin_fit_percent = 90/' "$example" >"$work/strict.toml"
     expect 2 'model refused.*validation data.*to [0-9.]+ %, below identification.min_fit_percent = 90 %' -- \
       "$fesctl" session isotonic-cadence "$work/strict.toml" --out "$work/run" --no-plots --quiet
-    summary_says "$work/run/summary.json" 'd["model_accepted"] is False and d["all_tests_completed"] is False and "controller" not in d and [s["status"] for s in d["stages"]][:4] == ["completed", "refused", "not_run", "not_run"]'
+    summary_says "$work/run/summary.json" 'd["model_accepted"] is False and d["all_tests_completed"] is False and "controller" not in d and [s["status"] for s in d["stages"]] == ["completed", "refused"] + ["not_run"] * 6'
     sed 's/^nk_max.*/&\nmin_fit_percent = 99/' examples/drop_foot.toml >"$work/strict_foot.toml"
     expect 2 'model refused, no learning.*identification record.*below identification.min_fit_percent = 99 %' -- \
       "$fesctl" session drop-foot-ilc "$work/strict_foot.toml" --out "$work/foot" --no-plots --quiet
@@ -73,7 +73,7 @@ case "$case_name" in
     sed 's/^min_gain_margin = .*/min_gain_margin = 20/' "$example" >"$work/margins.toml"
     expect 2 'design failed its margins: gain margin .* < design.min_gain_margin = 20' -- \
       "$fesctl" session isotonic-cadence "$work/margins.toml" --out "$work/run" --no-plots --quiet
-    summary_says "$work/run/summary.json" 'd["all_tests_completed"] is False and d["design_accepted"] is False and {s["stage"]: s["status"] for s in d["stages"]}["ct"] == "not_run"'
+    summary_says "$work/run/summary.json" 'd["all_tests_completed"] is False and d["design_accepted"] is False and [(s["stage"], s["status"]) for s in d["stages"]] == [("prbs", "completed"), ("identification", "completed"), ("design", "refused"), ("design_without_sd", "refused"), ("ct", "not_run"), ("dr", "not_run"), ("ct_without_sd", "not_run"), ("dr_without_sd", "not_run")]'
     ;;
   *)
     echo "unknown case $case_name"; exit 2 ;;

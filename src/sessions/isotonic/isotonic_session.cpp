@@ -267,10 +267,12 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
   // Every planned stage is recorded; what is not reached keeps the reason given here.
   SessionStages& stages = summary.stages;
   const std::vector<std::pair<std::string, bool>> planned = [&] {
-    std::vector<std::pair<std::string, bool>> p{
-        {"prbs", true}, {"identification", false}, {"design", false}, {"ct", true}, {"dr", true}};
+    // both designs come before the tests: "not run from ct on" leaves the designs' records
+    std::vector<std::pair<std::string, bool>> p{{"prbs", true}, {"identification", false}, {"design", false}};
+    if (config.compare_without_sd) p.emplace_back("design_without_sd", false);
+    p.emplace_back("ct", true);
+    p.emplace_back("dr", true);
     if (config.compare_without_sd) {
-      p.emplace_back("design_without_sd", false);
       p.emplace_back("ct_without_sd", true);
       p.emplace_back("dr_without_sd", true);
     }
