@@ -13,6 +13,8 @@ Each row of TABLE (cli_cases.txt) is `name | exit code | command | checks`:
              @write PATH TEXT              write TEXT (\\n, \\t and \\xNN escapes) to PATH
              @edit SRC DST REGEX REPLACEMENT
                                            copy SRC to DST with REGEX replaced (re.sub, multi-line)
+           the last one may start with STDOUT=PATH (its standard output goes to PATH, e.g.
+           /dev/full) or STDOUT=closed (it runs with standard output closed)
   checks   separated by ' ; ':
              out~REGEX / err~REGEX   stdout / stderr matches (re.search, multi-line)
              json=COMMAND            stdout is one JSON object whose fesctl_version is VERSION
@@ -119,9 +121,23 @@ def run_row(fesctl, version, code, command, checks, tmp, strict=False):
         if error:
             return error
     args = commands[-1]
+    stdout_to = None
+    if args and args[0].startswith("STDOUT="):
+        stdout_to = args.pop(0)[len("STDOUT="):]
     try:
-        p = subprocess.run([fesctl] + args, capture_output=True, text=True, timeout=CASE_TIMEOUT_S,
-                           errors="replace")
+        if stdout_to is None:
+            p = subprocess.run([fesctl] + args, capture_output=True, text=True, timeout=CASE_TIMEOUT_S,
+                               errors="replace")
+        elif stdout_to == "closed":
+            # the shell's `>&-`: fd 1 is not open in the child
+            p = subprocess.run(["/bin/sh", "-c", 'exec "$@" >&-', "sh", fesctl] + args, stdout=None,
+                               stderr=subprocess.PIPE, text=True, timeout=CASE_TIMEOUT_S, errors="replace")
+            p.stdout = ""
+        else:
+            with open(stdout_to, "w") as target:
+                p = subprocess.run([fesctl] + args, stdout=target, stderr=subprocess.PIPE, text=True,
+                                   timeout=CASE_TIMEOUT_S, errors="replace")
+            p.stdout = ""
     except subprocess.TimeoutExpired:
         return f"FAIL: ran longer than {CASE_TIMEOUT_S} s: fesctl {shlex.join(args)}"
     where = (f"command: fesctl {shlex.join(args)}\nexit code: {p.returncode}\n"
