@@ -13,4 +13,18 @@ bool make_current_thread_realtime(int priority) noexcept {
   return pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
 }
 
+ScopedRealtime::ScopedRealtime(int priority) noexcept {
+  sched_param old{};
+  if (pthread_getschedparam(pthread_self(), &old_policy_, &old) != 0) return;
+  old_priority_ = old.sched_priority;
+  active_ = make_current_thread_realtime(priority);
+}
+
+ScopedRealtime::~ScopedRealtime() {
+  if (!active_) return;
+  sched_param old{};
+  old.sched_priority = old_priority_;
+  pthread_setschedparam(pthread_self(), old_policy_, &old);
+}
+
 }  // namespace fesctl::base

@@ -7,4 +7,22 @@ namespace fesctl::base {
 
 bool make_current_thread_realtime(int priority) noexcept;
 
+/// SCHED_FIFO at `priority` for the calling thread while the object lives (the runtime loop
+/// during a test), then the thread's previous policy and priority again, so that the
+/// analysis after a test does not run at real-time priority. active() says whether the
+/// kernel allowed it.
+class ScopedRealtime {
+ public:
+  explicit ScopedRealtime(int priority) noexcept;
+  ~ScopedRealtime();
+  ScopedRealtime(const ScopedRealtime&) = delete;
+  ScopedRealtime& operator=(const ScopedRealtime&) = delete;
+  bool active() const noexcept { return active_; }
+
+ private:
+  bool active_ = false;
+  int old_policy_ = 0;
+  int old_priority_ = 0;
+};
+
 }  // namespace fesctl::base

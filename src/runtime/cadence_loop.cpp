@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "fesctl/base/realtime_thread.hpp"
+
 namespace fesctl::runtime {
 
 namespace {
@@ -38,6 +40,10 @@ void LoopOptions::validate() const {
     throw std::invalid_argument(fmt::format("LoopOptions.channel_count = {} must be in [1, {}]",
                                             channel_count, devices::kMaxStimChannels));
   }
+  if (realtime_priority < 0 || realtime_priority > 99) {
+    throw std::invalid_argument(
+        fmt::format("LoopOptions.realtime_priority = {} must be in [0, 99]", realtime_priority));
+  }
 }
 
 CadenceLoop::CadenceLoop(LoopDevices devices, Clock& clock, PulsePattern& pattern,
@@ -60,6 +66,7 @@ std::vector<std::string> CadenceLoop::channel_names(int channel_count) {
 void CadenceLoop::begin(double t0_s, TimingStatistics& timing) noexcept {
   t0_s_ = t0_s;
   k_ = 0;
+  next_controller_k_ = 0;
   w_us_ = 0.0;
   revolutions_ = 0;
   timing_ = &timing;
@@ -69,9 +76,16 @@ void CadenceLoop::begin(double t0_s, TimingStatistics& timing) noexcept {
 
 bool CadenceLoop::tick(TrialProgram& test, SafetySupervisor& supervisor,
                        SignalRecorder* recorder) noexcept {
-  const double deadline_s = t0_s_ + static_cast<double>(k_) * options_.stim_period_s;
+  double deadline_s = t0_s_ + static_cast<double>(k_) * options_.stim_period_s;
   clock_.sleep_until(deadline_s);
   const double lateness_s = clock_.simulated() ? 0.0 : clock_.now_s() - deadline_s;
+  // Missed-tick policy (header): a whole period or more late -> skip to the latest boundary.
+  if (lateness_s >= options_.stim_period_s) {
+    const auto missed = static_cast<std::int64_t>(std::floor(lateness_s / options_.stim_period_s));
+    k_ += missed;
+    deadline_s = t0_s_ + static_cast<double>(k_) * options_.stim_period_s;
+    if (timing_ != nullptr) timing_->add_missed(missed);
+  }
   const auto work_start = std::chrono::steady_clock::now();
   const double t = deadline_s - t0_s_;
 
@@ -91,9 +105,14 @@ bool CadenceLoop::tick(TrialProgram& test, SafetySupervisor& supervisor,
   const bool revolution = k_ > 0 && sample.valid && last_angle_rad_ - sample.angle_rad > M_PI;
   if (revolution) ++revolutions_;
   if (sample.valid) last_angle_rad_ = sample.angle_rad;
+  // Every controller_every-th tick: the first tick at or past each controller period (a
+  // skipped tick does not skip the controller).
   const bool controller_due = options_.controller_trigger == ControllerTrigger::each_revolution
                                   ? (k_ == 0 || revolution)
-                                  : k_ % options_.controller_every == 0;
+                                  : k_ >= next_controller_k_;
+  if (controller_due) {
+    next_controller_k_ = (k_ / options_.controller_every + 1) * options_.controller_every;
+  }
   if (controller_due) {
     CommandInputs in;
     in.t_s = t;
@@ -167,11 +186,16 @@ LoopResult CadenceLoop::run(TrialProgram& test, SafetySupervisor& supervisor,
   LoopResult result;
   result.timing = TimingStatistics(options_.stim_period_s);
   devices_.stimulator.start(config);
-  begin(clock_.now_s(), result.timing);
-  while (tick(test, supervisor, recorder)) {
+  {
+    // Real-time priority only for the ticks; the simulated clock needs none.
+    const base::ScopedRealtime realtime(clock_.simulated() ? 0 : options_.realtime_priority);
+    result.realtime = realtime.active();
+    begin(clock_.now_s(), result.timing);
+    while (tick(test, supervisor, recorder)) {
+    }
   }
   devices_.stimulator.stop();
-  result.ticks = k_;
+  result.ticks = k_ - result.timing.missed_ticks();  // ticks run (skipped ones excluded)
   result.duration_s = static_cast<double>(k_ - 1) * options_.stim_period_s;
   result.stop_reason = supervisor.stop_reason();
   result.stop_time_s = supervisor.stop_time_s();

@@ -16,7 +16,20 @@
 //   5. pattern decision at the stimulation rate: per-channel pulses from crank angle,
 //      cadence and w; the supervisor's final limits; update() -- or stop() once latched;
 //   6. the trainer resistance from the test's schedule;
-//   7. record one row; time the tick's work (steady_clock) and its wake-up lateness.
+//   7. record one row (handed to the recorder's own thread; the loop never writes a file);
+//      time the tick's work (steady_clock) and its wake-up lateness.
+//
+// Missed ticks: a tick that wakes a whole period or more after its deadline (the machine
+// was busy) does not replay the ticks it missed back to back, which would send a burst of
+// stale pattern decisions to the stimulator: it skips to the latest tick boundary that has
+// passed, counts the skipped ticks (TimingStatistics::missed_ticks, in every session
+// summary's timing) and carries on from there. Rows of skipped ticks are absent from the
+// log (their times are missing from t_s); the controller runs at the first tick at or past
+// each of its periods. With a simulated clock nothing is ever late.
+//
+// Real-time priority: run() raises its thread to SCHED_FIFO at LoopOptions::realtime_priority
+// for the test where the kernel allows it (LoopResult::realtime says whether it did; the
+// sessions log it) and restores the thread's previous scheduling afterwards.
 //
 // The loop cannot tell a simulated device from hardware. Real-time contract: tick()
 // allocates nothing and throws nothing (tested with an allocation counter).
@@ -49,6 +62,9 @@ struct LoopOptions {
   /// checked every tick like request_operator_stop().
   const std::atomic<bool>* stop_flag = nullptr;
   ControllerTrigger controller_trigger = ControllerTrigger::every_n_ticks;
+  /// SCHED_FIFO priority of the loop thread during run() (0: normal scheduling); below the
+  /// port threads' 40, which keep the devices' watchdogs.
+  int realtime_priority = 30;
   void validate() const;        ///< throws std::invalid_argument naming the field
 };
 
@@ -74,6 +90,7 @@ struct LoopResult {
   std::vector<StopEvent> stop_events;   ///< every reason the supervisor saw
   long clamp_count = 0;
   TimingStatistics timing;
+  bool realtime = false;  ///< the loop thread ran at SCHED_FIFO (see LoopOptions::realtime_priority)
   bool completed() const { return stop_reason == StopReason::end_of_test; }
 };
 
@@ -113,6 +130,7 @@ class CadenceLoop {
   TimingStatistics* timing_ = nullptr;
   double t0_s_ = 0.0;
   std::int64_t k_ = 0;
+  std::int64_t next_controller_k_ = 0;
   double w_us_ = 0.0;
   double last_angle_rad_ = 0.0;
   long revolutions_ = 0;

@@ -327,3 +327,59 @@ TEST(RstCommand, StepsTheControllerWithReferenceAndCadence) {
 
 }  // namespace
 }  // namespace fesctl::runtime
+
+namespace fesctl::runtime {
+namespace {
+
+/// A wall clock stand-in (simulated() == false) that wakes exactly on time except for one
+/// deadline, where it wakes `late_s` after it: a machine that was busy once.
+class OnceLateClock final : public Clock {
+ public:
+  OnceLateClock(double late_at_s, double late_s) : late_at_s_(late_at_s), late_s_(late_s) {}
+  double now_s() const noexcept override { return t_s_; }
+  void sleep_until(double t_s) noexcept override {
+    if (t_s <= t_s_) return;
+    t_s_ = std::abs(t_s - late_at_s_) < 1e-9 ? t_s + late_s_ : t_s;
+  }
+  bool simulated() const noexcept override { return false; }
+
+ private:
+  double t_s_ = 0.0;
+  double late_at_s_;
+  double late_s_;
+};
+
+// By hand: period 50 ms, the tick due at 0.15 s wakes 120 ms late (at 0.27 s). 120 / 50 =
+// 2.4 whole periods: the ticks due at 0.15 and 0.20 s are skipped (2 missed), the loop
+// carries on with the tick due at 0.25 s (20 ms late) and then 0.30, 0.35, ... on time. A
+// replaying loop would instead run 0.15, 0.20, 0.25 back to back at 0.27 s.
+TEST(CadenceLoop, ATickLateByWholePeriodsSkipsToTheNextBoundaryAndCountsTheMissedTicks) {
+  Rig rig;
+  rig.options.controller_every = 4;  // controller due at k = 0, 4, 8: k = 4 is skipped
+  OnceLateClock clock(0.15, 0.12);
+  CadenceLoop loop({rig.stim, rig.erg}, clock, rig.pattern, rig.options);
+  CountingCommand cmd(200.0);
+  const StepSchedule ref(50.0), res(1.0);
+  TrialProgram test{cmd, ref, res, 0.5};
+  SafetySupervisor sup{SafetyLimits{}};
+  RecorderOptions ro;
+  ro.csv_path = (fesctl::test::fresh_output_dir("loop_missed") / "loop.csv").string();
+  ro.capacity_rows = 100;
+  SignalRecorder rec(CadenceLoop::channel_names(2), ro);
+  const std::vector<double> currents = {80.0, 80.0};
+  const LoopResult r = loop.run(test, sup, config_2ch(), currents, &rec);
+  EXPECT_TRUE(r.completed());
+  EXPECT_EQ(r.timing.missed_ticks(), 2);
+  EXPECT_EQ(r.ticks, 9);  // 11 boundaries 0 .. 0.5 s, 2 skipped
+  const auto t = rec.column("t_s");
+  ASSERT_EQ(t.size(), 9u);
+  const double want[] = {0.0, 0.05, 0.10, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50};
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(t[i], want[i], 1e-9) << i;
+  // The late tick's own lateness (120 ms) is what the statistics keep.
+  EXPECT_NEAR(r.timing.lateness_s().max, 0.12, 1e-9);
+  // Controller at k = 0, at k = 5 (the first tick past the skipped k = 4) and at k = 8.
+  EXPECT_EQ(cmd.calls, 3);
+}
+
+}  // namespace
+}  // namespace fesctl::runtime

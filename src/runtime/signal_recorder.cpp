@@ -1,6 +1,8 @@
 #include "fesctl/runtime/signal_recorder.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -33,12 +35,22 @@ void RecorderOptions::validate() const {
     throw std::invalid_argument(
         fmt::format("RecorderOptions.flush_interval_s = {} must be > 0", flush_interval_s));
   }
+  if (ring_rows < 1 || ring_rows > (std::size_t{1} << 20)) {
+    throw std::invalid_argument(
+        fmt::format("RecorderOptions.ring_rows = {} must be in [1, 1048576]", ring_rows));
+  }
 }
 
 SignalRecorder::SignalRecorder(std::vector<std::string> channels, RecorderOptions options)
-    : channels_(std::move(channels)), options_(std::move(options)) {
+    : channels_(std::move(channels)),
+      options_(std::move(options)),
+      ring_(std::clamp<std::size_t>(options_.ring_rows, 1, std::size_t{1} << 20)) {
   options_.validate();
   if (channels_.empty()) throw std::invalid_argument("SignalRecorder: no channels");
+  if (channels_.size() > kMaxRecorderChannels) {
+    throw std::invalid_argument(fmt::format("SignalRecorder: {} channels, at most {}",
+                                            channels_.size(), kMaxRecorderChannels));
+  }
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     if (!is_identifier(channels_[i])) {
       throw std::invalid_argument(
@@ -66,6 +78,7 @@ SignalRecorder::SignalRecorder(std::vector<std::string> channels, RecorderOption
   }
   header += '\n';
   if (std::fputs(header.c_str(), csv_) < 0 || std::fflush(csv_) != 0) io_error_ = true;
+  writer_ = std::thread([this] { write_loop(); });
 }
 
 SignalRecorder::~SignalRecorder() {
@@ -78,17 +91,46 @@ SignalRecorder::~SignalRecorder() {
 
 void SignalRecorder::append(std::span<const double> row) noexcept {
   if (closed_ || row.size() != channels_.size()) {
-    io_error_ = true;
+    size_error_.store(true, std::memory_order_relaxed);
     return;
   }
+  std::copy(row.begin(), row.end(), pending_.values.begin());
+  ring_.try_push(pending_);  // full: counted by the ring (ring_dropped_rows())
+}
+
+void SignalRecorder::write_loop() noexcept {
+  // Idle polling (2 ms) rather than a condition variable: append() must not take a lock or
+  // make a system call to wake the writer.
+  using std::chrono::steady_clock;
+  steady_clock::time_point last_flush = steady_clock::now();
+  const auto interval = std::chrono::duration_cast<steady_clock::duration>(
+      std::chrono::duration<double>(options_.flush_interval_s));
+  Row row;
+  for (;;) {
+    const bool quitting = quit_.load(std::memory_order_acquire);
+    bool any = false;
+    while (ring_.try_pop(row)) {
+      write_row(row);
+      any = true;
+    }
+    const steady_clock::time_point now = steady_clock::now();
+    if (unflushed_ && now - last_flush >= interval) flush_file();
+    if (!unflushed_) last_flush = now;
+    if (quitting) return;
+    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+void SignalRecorder::write_row(const Row& r) noexcept {
+  const std::span<const double> row(r.values.data(), channels_.size());
   char* p = line_.data();
   char* const end = line_.data() + line_.size();
   for (std::size_t i = 0; i < row.size(); ++i) {
     if (i) *p++ = ',';
     const double x = row[i];
     if (std::isfinite(x)) {
-      const std::to_chars_result r = std::to_chars(p, end - 1, x);
-      p = r.ptr;
+      const std::to_chars_result res = std::to_chars(p, end - 1, x);
+      p = res.ptr;
     } else {  // to_chars spells these "nan"/"inf"; keep the reader simple and explicit
       const char* s = std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
       while (*s) *p++ = *s++;
@@ -97,35 +139,81 @@ void SignalRecorder::append(std::span<const double> row) noexcept {
   *p++ = '\n';
   if (std::fwrite(line_.data(), 1, static_cast<std::size_t>(p - line_.data()), csv_) !=
       static_cast<std::size_t>(p - line_.data())) {
-    io_error_ = true;
+    io_error_.store(true, std::memory_order_relaxed);
   }
-  if (rows_ < options_.capacity_rows) {
+  unflushed_ = true;
+  const std::size_t n = rows_.load(std::memory_order_relaxed);
+  if (n < options_.capacity_rows) {
     for (std::size_t i = 0; i < row.size(); ++i) columns_[i].push_back(row[i]);
   } else {
-    ++dropped_rows_;
+    dropped_rows_.fetch_add(1, std::memory_order_relaxed);
   }
-  ++rows_;
+  rows_.store(n + 1, std::memory_order_release);
   const double t = row[0];
   if (std::isfinite(t) && t - last_flush_t_ >= options_.flush_interval_s) {
-    flush();
+    flush_file();
     last_flush_t_ = t;
   }
 }
 
-void SignalRecorder::flush() noexcept {
+void SignalRecorder::flush_file() noexcept {
   if (csv_ == nullptr) return;
-  if (std::fflush(csv_) != 0) io_error_ = true;
-  ++flush_count_;
+  if (std::fflush(csv_) != 0) io_error_.store(true, std::memory_order_relaxed);
+  unflushed_ = false;
+  flush_count_.fetch_add(1, std::memory_order_release);
+}
+
+void SignalRecorder::wait_written() const noexcept {
+  // Every row the ring accepted has been written once popped() catches up with pushed()
+  // (the writer pops a row only after writing the previous one; rows_ is stored after the
+  // write, so also wait for it).
+  const std::uint64_t target = ring_.pushed();
+  while (ring_.popped() < target || rows_.load(std::memory_order_acquire) < target) {
+    if (!writer_.joinable()) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+void SignalRecorder::flush() noexcept {
+  wait_written();
+  if (csv_ == nullptr) return;
+  // The writer may flush too; stdio locks the FILE, and the count is atomic.
+  if (std::fflush(csv_) != 0) io_error_.store(true, std::memory_order_relaxed);
+  flush_count_.fetch_add(1, std::memory_order_release);
+}
+
+std::size_t SignalRecorder::rows() const noexcept {
+  wait_written();
+  return rows_.load(std::memory_order_acquire);
+}
+
+std::size_t SignalRecorder::dropped_rows() const noexcept {
+  wait_written();
+  return dropped_rows_.load(std::memory_order_acquire);
+}
+
+std::size_t SignalRecorder::flush_count() const noexcept {
+  wait_written();
+  return flush_count_.load(std::memory_order_acquire);
+}
+
+bool SignalRecorder::io_error() const noexcept {
+  wait_written();
+  return io_error_.load(std::memory_order_acquire) || size_error_.load(std::memory_order_relaxed);
 }
 
 void SignalRecorder::close() {
   if (closed_) return;
   closed_ = true;
+  if (writer_.joinable()) {  // the writer takes the rows still in the ring, then ends
+    quit_.store(true, std::memory_order_release);
+    writer_.join();
+  }
   if (csv_ != nullptr) {
     if (std::fclose(csv_) != 0) io_error_ = true;
     csv_ = nullptr;
   }
-  if (io_error_) throw std::runtime_error(fmt::format("write error on log file '{}'", options_.csv_path));
+  if (io_error_ || size_error_) throw std::runtime_error(fmt::format("write error on log file '{}'", options_.csv_path));
   if (!options_.mat_path.empty()) write_mat_file(options_.mat_path, channels_, columns_);
 }
 
@@ -138,7 +226,10 @@ std::size_t SignalRecorder::index_of(std::string_view name) const {
 
 std::span<const double> SignalRecorder::column(std::string_view name) const {
   const std::vector<double>& c = columns_[index_of(name)];
-  return {c.data(), c.size()};
+  // The writer appends within the reserved capacity (data() never moves); read only the
+  // rows it has published.
+  const std::size_t n = std::min(rows(), options_.capacity_rows);
+  return {c.data(), n};
 }
 
 void write_mat_file(const std::string& path, const std::vector<std::string>& names,

@@ -1,25 +1,42 @@
 #pragma once
 // The session recorder: every signal of a run, row by row, as it happens.
 //
+//  * Two threads: append() (the loop thread) copies the row into a preallocated lock-free
+//    ring (base/spsc_ring.hpp) and returns; the recorder's own writer thread takes rows out,
+//    formats and writes them and does every fflush, so the loop never waits for a file. A
+//    row that finds the ring full (the writer was held up for ring_rows rows) is dropped
+//    from the journal and counted (ring_dropped_rows(); the sessions report it in their
+//    summary and log). A dropped row never blocks the loop.
 //  * CSV journal (crash-safe): the header is written and flushed at construction; rows are
 //    appended to a stdio buffer allocated at construction and fflush()ed whenever the row
 //    time (column 0, seconds) has advanced by flush_interval_s (default 1 s) since the last
-//    flush, so a crash of the process loses at most the last second. (fflush hands the
-//    data to the kernel; it survives a process crash, not a power cut.)
+//    flush, and also after flush_interval_s of wall time with rows unflushed, so a crash of
+//    the process loses at most the last second (plus the rows still in the ring: the
+//    writer takes them within a few ms). (fflush hands the data to the kernel; it survives
+//    a process crash, not a power cut.)
 //  * In memory: columns with a capacity reserved at construction, for the analysis that
 //    follows a test and for the MAT file. Rows beyond the capacity still go to the CSV and
 //    are counted in dropped_rows().
 //  * MAT (MATLAB level 5, via matio): written by close(), one n x 1 double variable per
 //    channel. After a crash, recover_mat_from_csv() turns the journal into a MAT file.
 //
-// Real-time contract: append() allocates nothing and throws nothing (numbers are
-// formatted with std::to_chars into a preallocated line buffer); I/O errors are latched
-// in io_error().
+// Real-time contract: append() allocates nothing, takes no lock, waits for nothing and
+// throws nothing; the writer thread allocates nothing either after its first write
+// (numbers are formatted with std::to_chars into a preallocated line buffer). I/O errors
+// are latched in io_error(). The accessors below that report rows (rows(), column(),
+// dropped_rows(), flush_count(), io_error()) first wait until the writer has taken every
+// row appended so far; call them after the loop, not from it.
+#include <array>
+#include <atomic>
 #include <cstdio>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
+
+#include "fesctl/base/spsc_ring.hpp"
 
 namespace fesctl::runtime {
 
@@ -28,12 +45,17 @@ struct RecorderOptions {
   std::string mat_path;           ///< empty: no MAT file
   double flush_interval_s = 1.0;  ///< in units of column 0 (session time)
   std::size_t capacity_rows = 0;  ///< rows kept in memory (and in the MAT file)
+  /// Rows the loop -> writer ring holds (4096: 3.4 min at 20 Hz of a stalled disk).
+  std::size_t ring_rows = 4096;
   void validate() const;          ///< throws std::invalid_argument naming the field
 };
 
+/// Most channels a recorder row holds (a ring slot is a fixed-size row).
+inline constexpr std::size_t kMaxRecorderChannels = 32;
+
 class SignalRecorder {
  public:
-  /// channels[0] is the time column. Names must be MATLAB identifiers
+  /// channels[0] is the time column, at most kMaxRecorderChannels of them. Names must be MATLAB identifiers
   /// ([A-Za-z][A-Za-z0-9_]*, unique). Throws std::invalid_argument on a bad name and
   /// std::runtime_error when the CSV file cannot be created.
   SignalRecorder(std::vector<std::string> channels, RecorderOptions options);
@@ -42,8 +64,12 @@ class SignalRecorder {
   SignalRecorder& operator=(const SignalRecorder&) = delete;
 
   /// One row, row.size() == channel_count() (a wrong size is counted as an I/O error).
+  /// Hands the row to the writer thread; never waits (a full ring drops and counts it).
   void append(std::span<const double> row) noexcept;
-  /// Forces the CSV buffer out now.
+  /// Waits until the writer has written every row appended so far (not flushed: the
+  /// journal's flush rule is unchanged).
+  void wait_written() const noexcept;
+  /// Waits for the writer, then forces the CSV buffer out now.
   void flush() noexcept;
   /// Flushes and closes the CSV, writes the MAT file. Throws std::runtime_error naming the
   /// path on failure. Idempotent.
@@ -55,24 +81,42 @@ class SignalRecorder {
   std::size_t index_of(std::string_view name) const;
   /// The in-memory column (first rows(), up to the capacity).
   std::span<const double> column(std::string_view name) const;
-  std::size_t rows() const noexcept { return rows_; }
-  std::size_t dropped_rows() const noexcept { return dropped_rows_; }
-  std::size_t flush_count() const noexcept { return flush_count_; }
-  bool io_error() const noexcept { return io_error_; }
+  /// Rows written (journal), after wait_written().
+  std::size_t rows() const noexcept;
+  /// Rows written to the journal but beyond capacity_rows (not in memory or the MAT file).
+  std::size_t dropped_rows() const noexcept;
+  /// Rows append() could not hand over because the ring was full (in no file at all).
+  std::size_t ring_dropped_rows() const noexcept { return static_cast<std::size_t>(ring_.dropped()); }
+  std::size_t flush_count() const noexcept;
+  bool io_error() const noexcept;
   const RecorderOptions& options() const noexcept { return options_; }
 
  private:
+  struct Row {
+    std::array<double, kMaxRecorderChannels> values;
+  };
+  void write_loop() noexcept;
+  void write_row(const Row& row) noexcept;
+  void flush_file() noexcept;
+
   std::vector<std::string> channels_;
   RecorderOptions options_;
   std::FILE* csv_ = nullptr;
   std::vector<char> stdio_buffer_;
   std::vector<char> line_;
   std::vector<std::vector<double>> columns_;
-  std::size_t rows_ = 0;
-  std::size_t dropped_rows_ = 0;
-  std::size_t flush_count_ = 0;
+  base::SpscRing<Row> ring_;
+  Row pending_{};                     ///< append()'s staging row (loop thread)
+  // --- the writer thread's, published through atomics ---
+  std::atomic<std::size_t> rows_{0};
+  std::atomic<std::size_t> dropped_rows_{0};
+  std::atomic<std::size_t> flush_count_{0};
+  std::atomic<bool> io_error_{false};
+  std::atomic<bool> size_error_{false};  ///< append() got a row of the wrong size
   double last_flush_t_ = 0.0;
-  bool io_error_ = false;
+  bool unflushed_ = false;
+  std::atomic<bool> quit_{false};
+  std::thread writer_;
   bool closed_ = false;
 };
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -78,6 +79,7 @@ TEST(SignalRecorder, FileIsReadableWhileOpenUpToTheLastSecond) {
     const double row[2] = {0.05 * k, static_cast<double>(k)};
     rec.append(row);
   }
+  rec.wait_written();  // the writer thread has taken every row (flushed by its own rule)
   std::vector<std::string> names;
   std::vector<std::vector<double>> cols;
   read_csv_journal(opt.csv_path, names, cols);
@@ -88,9 +90,11 @@ TEST(SignalRecorder, FileIsReadableWhileOpenUpToTheLastSecond) {
   EXPECT_GE(rec.flush_count(), 3u);
 }
 
+// The rows come in real time (100 Hz, as a loop would append them): the writer thread
+// takes each within milliseconds, so what a crash loses is the unflushed last second.
 TEST(SignalRecorder, AProcessCrashLosesAtMostTheLastSecond) {
   const std::string csv = temp_path("crash.csv");
-  const double crash_t_s = 4.37;
+  const double crash_t_s = 2.37;
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -100,6 +104,7 @@ TEST(SignalRecorder, AProcessCrashLosesAtMostTheLastSecond) {
     for (int k = 0; 0.01 * k <= crash_t_s; ++k) {
       const double row[2] = {0.01 * k, 2.0 * k};
       rec.append(row);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::abort();  // no destructor, no stdio flush: what a segfault would leave behind
   }
@@ -187,13 +192,55 @@ TEST(SignalRecorder, AppendAllocatesNothing) {
   SignalRecorder rec({"t_s", "a", "b", "c"}, opt);
   const double first[4] = {0.0, 1.0, 2.0, 3.0};
   rec.append(first);  // stdio may set up its state lazily on the first write
-  fesctl::testing::AllocationCounter counter;
+  rec.wait_written();
+  fesctl::testing::AllocationCounter counter;  // counts the writer thread too
   for (int k = 1; k < 500; ++k) {  // includes 24 flushes
     const double row[4] = {0.05 * k, std::sqrt(k), -1.0 / k, 1e300 * k};
     rec.append(row);
   }
+  rec.wait_written();  // the writer's formatting, writes and flushes are inside the count
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_FALSE(rec.io_error());
+  EXPECT_EQ(rec.rows(), 500u);
+}
+
+// The loop never waits for the writer: 20000 rows appended at once into a ring of 4 rows
+// (the writer polls every 2 ms, so most find the ring full). Every row is either in the
+// journal or counted as dropped, and the journal's rows are in order.
+TEST(SignalRecorder, AFullRingDropsAndCountsRowsInsteadOfWaiting) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("ring_full.csv");
+  opt.capacity_rows = 20000;
+  opt.ring_rows = 4;
+  constexpr std::size_t kRows = 20000;
+  SignalRecorder rec({"t_s", "k"}, opt);
+  for (std::size_t k = 0; k < kRows; ++k) {
+    const double row[2] = {0.05 * static_cast<double>(k), static_cast<double>(k)};
+    rec.append(row);
+  }
+  EXPECT_GT(rec.ring_dropped_rows(), 0u);
+  EXPECT_EQ(rec.rows() + rec.ring_dropped_rows(), kRows);
+  rec.close();
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(opt.csv_path, names, cols);
+  ASSERT_EQ(cols[1].size(), kRows - rec.ring_dropped_rows());
+  for (std::size_t i = 1; i < cols[1].size(); ++i) ASSERT_LT(cols[1][i - 1], cols[1][i]) << i;
+}
+
+TEST(SignalRecorder, RejectsAZeroRingAndTooManyChannels) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("ring_bad.csv");
+  opt.ring_rows = 0;
+  EXPECT_THROW(SignalRecorder({"t_s"}, opt), std::invalid_argument);
+  opt.ring_rows = 8;
+  std::vector<std::string> many;
+  for (std::size_t i = 0; i <= kMaxRecorderChannels; ++i) {
+    std::string name(1, 'c');
+    name += std::to_string(i);
+    many.push_back(name);
+  }
+  EXPECT_THROW(SignalRecorder(many, opt), std::invalid_argument);
 }
 
 }  // namespace
