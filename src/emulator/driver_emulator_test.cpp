@@ -413,3 +413,151 @@ TEST(Rehastim1OverPty, PulledLinkLatchesLinkLost) {
 
 }  // namespace
 }  // namespace fesctl::emulator
+
+namespace fesctl::devices {
+// The drivers' port threads hold their mutex while they write to the port; holding it here
+// stands for a port thread stuck inside a write (a stalled link: up to ack_timeout_ms,
+// 100 ms, per attempt), for as long as the test likes.
+struct Rehastim2DriverTestAccess {
+  static base::PiMutex& port_mutex(Rehastim2Driver& d) { return d.mutex_; }
+};
+struct Rehastim1StimulatorTestAccess {
+  static base::PiMutex& port_mutex(Rehastim1Stimulator& s) { return s.mutex_; }
+};
+}  // namespace fesctl::devices
+
+namespace fesctl::emulator {
+namespace {
+
+using namespace std::chrono_literals;
+using test_support::wait_for;
+
+// Runs `calls` on a thread of its own (the loop's) while the port thread's mutex is held for
+// at least 200 ms, and says whether every call returned while it was still held. No timing
+// threshold: a call that took the mutex could not return before it is released (the test
+// then waits 2 s for it, a liveness bound, and fails). Also counts the calls' allocations.
+template <class Calls>
+bool returns_while_port_is_blocked(base::PiMutex& port_mutex, Calls calls, std::size_t& allocations) {
+  std::atomic<bool> done{false};
+  std::unique_lock held(port_mutex);
+  const auto held_since = std::chrono::steady_clock::now();
+  std::thread loop([&] {
+    fesctl::testing::AllocationCounter counter;
+    calls();
+    allocations = counter.count_this_thread();
+    done = true;
+  });
+  const bool returned = wait_for([&] { return done.load(); }, 2000ms);
+  std::this_thread::sleep_until(held_since + 200ms);  // the port thread stays blocked 200 ms
+  const bool returned_while_held = returned && done.load();
+  held.unlock();
+  loop.join();
+  return returned_while_held;
+}
+
+TEST(Rehastim2OverPty, TheLoopsCallsNeverWaitForABlockedPortThread) {
+  Rehastim2DeviceOptions o;
+  o.motomed = true;
+  Rehastim2Emulator emu("", Rehastim2Device{o});
+  auto drv = std::make_shared<devices::Rehastim2Driver>(emu.port());
+  ASSERT_TRUE(drv->wait_connected(3000ms));
+  devices::Rehastim2Stimulator stim(drv);
+  devices::MotomedErgometer ergo(drv);
+  stim.start(two_channels());
+  ergo.set_mode(devices::ErgometerMode::passive);
+  ergo.set_motor_cadence_rpm(20.0);
+  ASSERT_TRUE(wait_for([&] { return ergo.read().valid; }));
+  std::size_t allocations = 1;
+  const bool returned = returns_while_port_is_blocked(
+      devices::Rehastim2DriverTestAccess::port_mutex(*drv),
+      [&] {
+        auto p = pulses(20.0, 100.0);
+        for (int k = 0; k < 10; ++k) {  // ten ticks of what the loop calls
+          p[1].pulse_width_us = 100.0 + k;
+          (void)ergo.read();
+          (void)stim.status();
+          (void)ergo.faulted();
+          stim.update(p);
+          ergo.set_resistance(k % 3);
+        }
+      },
+      allocations);
+  EXPECT_TRUE(returned) << "update()/status()/read() waited for the port thread";
+  EXPECT_EQ(allocations, 0u);
+  // Once the port thread runs again it sends the newest pulses it was handed.
+  EXPECT_TRUE(wait_for([&] {
+    return emu.with_device([](Rehastim2Device& d, double) {
+      return d.mode() == sm2::StimulationMode::started && d.pulses().channels[1].pulse_width_us == 109;
+    });
+  }));
+  EXPECT_EQ(drv->diagnostics().updates_dropped, 0u);  // 10 updates fit the 16-entry ring
+  // stop() does not wait either, and takes effect at once in status().
+  std::size_t stop_allocations = 1;
+  EXPECT_TRUE(returns_while_port_is_blocked(
+      devices::Rehastim2DriverTestAccess::port_mutex(*drv),
+      [&] {
+        stim.stop();
+        EXPECT_FALSE(stim.status().running);
+      },
+      stop_allocations));
+  EXPECT_EQ(stop_allocations, 0u);
+  EXPECT_TRUE(wait_for([&] {
+    return emu.with_device([](Rehastim2Device& d, double) { return d.mode() == sm2::StimulationMode::start; });
+  }));
+  EXPECT_EQ(stim.status().fault, devices::StimulatorFault::none);
+}
+
+// A full ring is counted, never waited on: 40 updates while the port thread is blocked, 16
+// fit, 24 are dropped (by hand: the ring holds 16), and the newest accepted one is sent.
+TEST(Rehastim2OverPty, AFullCommandRingIsCountedNotWaitedOn) {
+  Rehastim2Emulator emu("", Rehastim2Device{});
+  devices::Rehastim2Driver drv(emu.port());
+  ASSERT_TRUE(drv.wait_connected(3000ms));
+  drv.start(two_channels());
+  std::size_t allocations = 1;
+  EXPECT_TRUE(returns_while_port_is_blocked(
+      devices::Rehastim2DriverTestAccess::port_mutex(drv),
+      [&] {
+        auto p = pulses(20.0, 100.0);
+        for (int k = 0; k < 40; ++k) {
+          p[0].pulse_width_us = 100.0 + k;
+          drv.update(p);
+        }
+      },
+      allocations));
+  EXPECT_EQ(drv.diagnostics().updates_dropped, 24u);
+  EXPECT_TRUE(wait_for([&] {
+    return emu.with_device([](Rehastim2Device& d, double) { return d.pulses().channels[0].pulse_width_us == 115; });
+  }));
+  drv.stop();
+}
+
+TEST(Rehastim1OverPty, TheLoopsCallsNeverWaitForABlockedPortThread) {
+  Rehastim1Emulator emu("", Rehastim1Device{});
+  devices::Rehastim1Stimulator stim(emu.port());
+  devices::ChannelListConfig c;
+  c.active[0] = c.active[1] = true;
+  c.main_period_ms = 50.0;
+  c.group_period_ms = 8.0;
+  stim.start(c);
+  std::size_t allocations = 1;
+  EXPECT_TRUE(returns_while_port_is_blocked(
+      devices::Rehastim1StimulatorTestAccess::port_mutex(stim),
+      [&] {
+        auto p = pulses(20.0, 150.0);
+        for (int k = 0; k < 10; ++k) {
+          p[1].pulse_width_us = 150.0 + k;
+          (void)stim.status();
+          stim.update(p);
+        }
+      },
+      allocations));
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(wait_for([&] {
+    return emu.with_device([](Rehastim1Device& d, double) { return d.pulses().channels[1].pulse_width_us == 159; });
+  }));
+  stim.stop();
+}
+
+}  // namespace
+}  // namespace fesctl::emulator

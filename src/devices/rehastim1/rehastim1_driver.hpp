@@ -11,6 +11,13 @@
 // max_missed_acks unanswered commands; a NACK (bit 0 clear) latches device_error.
 // NOTE: the device itself keeps stimulating when the PC stops talking to it; the driver
 // sends Stop on stop(), on any fault and on destruction.
+//
+// Threads: update(), stop() and status() take no lock and never wait for the port thread
+// (which holds its mutex while it writes to the port): pulses go out through a lock-free
+// ring (a full ring drops the update and counts it in Rehastim1Diagnostics::updates_dropped),
+// stop() and a limit violation through atomic flags, and the port thread publishes the
+// status through a latest-value buffer. They are for one control thread (the loop's).
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -21,7 +28,9 @@
 #include <thread>
 
 #include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/base/latest_value.hpp"
 #include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/base/spsc_ring.hpp"
 #include "fesctl/devices/serial_port.hpp"
 #include "fesctl/devices/rehastim1/sm1_codec.hpp"
 #include "fesctl/devices/stimulator.hpp"
@@ -42,6 +51,7 @@ struct Rehastim1Diagnostics {
   std::uint64_t nacks = 0;
   std::uint64_t missed_acks = 0;
   std::uint64_t stray_bytes = 0;
+  std::uint64_t updates_dropped = 0;  ///< update() found the loop -> port ring full
   GapStatistics tx_gaps{};
   bool low_latency = false;
   bool realtime = false;
@@ -60,10 +70,12 @@ class Rehastim1Stimulator final : public Stimulator {
   Rehastim1Diagnostics diagnostics() const;
 
  private:
+  friend struct Rehastim1StimulatorTestAccess;  // holds mutex_ to stand for a blocked port thread
   using Clock = std::chrono::steady_clock;
   enum class Wait : std::uint8_t { none, init, update, stop };
   void run() noexcept;
   void wake() noexcept;
+  void apply_loop_inputs() noexcept;  ///< under mutex_: what the loop handed over
   void service(Clock::time_point now) noexcept;
   void on_byte(std::uint8_t b) noexcept;
   bool send(std::span<const std::uint8_t> bytes, Wait wait, Clock::time_point now) noexcept;
@@ -97,6 +109,18 @@ class Rehastim1Stimulator final : public Stimulator {
   Clock::time_point last_tx_{};
   bool any_tx_ = false;
   Rehastim1Diagnostics diag_{};
+  std::uint64_t stop_serial_seen_ = 0;
+  bool loop_fault_applied_ = false;
+
+  // --- the lock-free hand-off with the control (loop) thread ---
+  base::SpscRing<sm1::Update> pulses_in_{16};     ///< loop -> port
+  std::atomic<std::uint64_t> stop_serial_{0};     ///< stop() calls (loop -> port)
+  std::atomic<std::uint8_t> active_mask_in_{0};   ///< set by start()
+  std::atomic<int> max_mode_in_{0};               ///< set by start()
+  std::atomic<bool> loop_stopped_{false};         ///< stop() since the last start()
+  std::atomic<bool> loop_fault_{false};           ///< update() saw pulses outside the limits
+  std::array<char, 128> loop_fault_detail_{};     ///< written before loop_fault_ is set
+  mutable base::LatestValue<StimulatorStatus> status_out_;  ///< port -> loop
 };
 
 }  // namespace fesctl::devices

@@ -147,6 +147,8 @@ void Rehastim2Driver::run() noexcept {
       latch(StimulatorFault::link_lost, "%s", port_->error());
       fail_start(port_->error());
       motomed_fault_ = true;
+      apply_loop_inputs();
+      publish();
       cv_.notify_all();
       continue;
     }
@@ -155,11 +157,53 @@ void Rehastim2Driver::run() noexcept {
         handle(sm2::decode(decoder_.frame()), now);
       }
     }
+    apply_loop_inputs();
     if (connected_) {
       check_pending(now);
       service(now);
     }
+    publish();
   }
+}
+
+void Rehastim2Driver::apply_loop_inputs() noexcept {
+  if (loop_fault_.load(std::memory_order_acquire) && !loop_fault_applied_) {
+    loop_fault_applied_ = true;
+    latch(StimulatorFault::limit_violation, "%s", loop_fault_detail_.data());
+  }
+  const std::uint64_t stops = stop_serial_.load(std::memory_order_acquire);
+  if (stops != stop_serial_seen_) {
+    stop_serial_seen_ = stops;
+    status_.running = false;
+    pulses_dirty_ = false;
+    init_request_.reset();
+    if (connected_ && (mode_ != sm2::StimulationMode::start ||
+                       (pending_.phase != Phase::none && mode_after(pending_.command)))) {
+      // Abandon a pending stimulation command and stop at once.
+      if (pending_.phase != Phase::none && !is_motomed_command(pending_.command)) {
+        pending_.phase = Phase::none;
+        pending_.attempts = 0;
+      }
+      stop_request_ = true;
+    }
+  }
+  // Pulses: the newest wins (they were sent at most once per main period before as well).
+  sm2::StartChannelList next;
+  while (pulses_in_.try_pop(next)) {
+    if (status_.running) {
+      pulses_ = next;
+      pulses_dirty_ = true;
+    }
+  }
+  if (motomed_in_.writes() != motomed_writes_seen_) {
+    motomed_writes_seen_ = motomed_in_.writes();
+    motomed_desired_ = motomed_in_.read();
+  }
+}
+
+void Rehastim2Driver::publish() noexcept {
+  status_out_.write(status_);
+  motomed_fault_out_.store(motomed_fault_, std::memory_order_release);
 }
 
 Rehastim2Driver::Clock::time_point Rehastim2Driver::next_deadline(
@@ -371,6 +415,7 @@ void Rehastim2Driver::handle(const sm2::Decoded& d, Clock::time_point now) noexc
     crank_.power_W = crank_.torque_Nm * av->speed_rpm * 2.0 * kPi / 60.0;
     crank_.valid = true;
     ++crank_.sequence;
+    crank_out_.write(crank_);
     return;
   }
   if (std::get_if<sm2::MotomedModeAck>(&d.message) != nullptr) return;
@@ -593,6 +638,11 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
         "RehaStim2 on {}: no Init received within {} ms (is the device in ScienceMode2?){}{}",
         port_->path(), options_.handshake_timeout_ms, port_->ok() ? "" : "; ", port_->error()));
   }
+  // What the loop handed over before this start() (a stop(), old pulses) applies first.
+  apply_loop_inputs();
+  loop_fault_.store(false, std::memory_order_relaxed);
+  loop_fault_applied_ = false;
+  loop_stopped_.store(false, std::memory_order_relaxed);
   // Re-arm: clear a latched fault; bring the device back to start mode first.
   status_.fault = StimulatorFault::none;
   status_.fault_detail[0] = '\0';
@@ -611,6 +661,8 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
   main_period_ms_ = config.main_period_ms;
   active_mask_ = codes.active_mask;
   max_mode_ = config.max_pulse_mode;
+  active_mask_in_.store(codes.active_mask, std::memory_order_relaxed);
+  max_mode_in_.store(static_cast<int>(config.max_pulse_mode), std::memory_order_relaxed);
   pulses_ = sm2::StartChannelList{};
   pulses_.count = static_cast<std::uint8_t>(codes.active_count);
   pulses_dirty_ = false;
@@ -624,6 +676,7 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
     init_request_.reset();
     start_error_ = "timed out waiting for InitChannelListModeAck";
   }
+  publish();
   if (start_state_ != StartState::ok) {
     start_state_ = StartState::idle;
     throw std::runtime_error(fmt::format("RehaStim2 on {}: {}", port_->path(), start_error_));
@@ -632,21 +685,24 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
 }
 
 void Rehastim2Driver::update(std::span<const ChannelPulse> pulses) noexcept {
-  std::lock_guard lock(mutex_);
-  if (!status_.running) return;
+  // Lock-free (header): validate and encode here, hand the list to the port thread.
+  if (!status().running) return;
+  const auto active_mask = active_mask_in_.load(std::memory_order_relaxed);
+  const int max_mode = max_mode_in_.load(std::memory_order_relaxed);
   sm2::StartChannelList next;
   std::size_t slot = 0;
   for (int ch = 0; ch < kMaxStimChannels; ++ch) {
-    if ((active_mask_ & (1u << ch)) == 0) continue;
+    if ((active_mask & (1u << ch)) == 0) continue;
     ChannelPulse p{};
     if (static_cast<std::size_t>(ch) < pulses.size()) p = pulses[static_cast<std::size_t>(ch)];
     if (!(p.current_mA >= 0.0 && p.current_mA <= sm2::kMaxCurrent_mA) ||
         !(p.pulse_width_us >= 0.0 && p.pulse_width_us <= sm2::kMaxPulseWidth_us) ||
-        static_cast<int>(p.mode) > static_cast<int>(max_mode_)) {
-      latch(StimulatorFault::limit_violation,
-            "channel %d: %.1f mA / %.1f us / mode %d outside 0..130 mA, 0..500 us, mode <= %d",
-            ch + 1, p.current_mA, p.pulse_width_us, static_cast<int>(p.mode),
-            static_cast<int>(max_mode_));
+        static_cast<int>(p.mode) > max_mode) {
+      std::snprintf(loop_fault_detail_.data(), loop_fault_detail_.size(),
+                    "channel %d: %.1f mA / %.1f us / mode %d outside 0..130 mA, 0..500 us, mode <= %d",
+                    ch + 1, p.current_mA, p.pulse_width_us, static_cast<int>(p.mode), max_mode);
+      loop_fault_.store(true, std::memory_order_release);  // status() shows it at once
+      wake();
       return;
     }
     // Device resolution: 2 mA current steps, 1 us pulse-width steps.
@@ -656,31 +712,29 @@ void Rehastim2Driver::update(std::span<const ChannelPulse> pulses) noexcept {
     ++slot;
   }
   next.count = static_cast<std::uint8_t>(slot);
-  pulses_ = next;
-  pulses_dirty_ = true;
+  pulses_in_.try_push(next);  // full: counted (diagnostics().updates_dropped), never waited on
   wake();
 }
 
 void Rehastim2Driver::stop() noexcept {
-  std::lock_guard lock(mutex_);
-  status_.running = false;
-  pulses_dirty_ = false;
-  init_request_.reset();
-  if (connected_ && (mode_ != sm2::StimulationMode::start ||
-                     (pending_.phase != Phase::none && mode_after(pending_.command)))) {
-    // Abandon a pending stimulation command and stop at once.
-    if (pending_.phase != Phase::none && !is_motomed_command(pending_.command)) {
-      pending_.phase = Phase::none;
-      pending_.attempts = 0;
-    }
-    stop_request_ = true;
-  }
+  loop_stopped_.store(true, std::memory_order_relaxed);
+  stop_serial_.fetch_add(1, std::memory_order_release);
   wake();
 }
 
 StimulatorStatus Rehastim2Driver::status() const noexcept {
-  std::lock_guard lock(mutex_);
-  return status_;
+  StimulatorStatus s = status_out_.read();
+  // What the loop itself did since the port thread last published: a limit violation
+  // latches at once, a stop() stops at once.
+  if (loop_fault_.load(std::memory_order_acquire)) {
+    s.running = false;
+    if (s.fault == StimulatorFault::none) {
+      s.fault = StimulatorFault::limit_violation;
+      s.fault_detail = loop_fault_detail_;
+    }
+  }
+  if (loop_stopped_.load(std::memory_order_relaxed)) s.running = false;
+  return s;
 }
 
 std::optional<sm2::StimulationMode> Rehastim2Driver::query_stimulation_mode(
@@ -698,49 +752,46 @@ std::optional<sm2::StimulationMode> Rehastim2Driver::query_stimulation_mode(
   return query_answer_;
 }
 
-CrankSample Rehastim2Driver::crank() const noexcept {
-  std::lock_guard lock(mutex_);
-  return crank_;
-}
+CrankSample Rehastim2Driver::crank() const noexcept { return crank_out_.read(); }
 
 void Rehastim2Driver::set_motomed(ErgometerMode mode, int gear, int speed) noexcept {
-  std::lock_guard lock(mutex_);
-  motomed_desired_.requested = true;
-  motomed_desired_.mode = mode;
-  motomed_desired_.gear = std::clamp(gear, 0, 20);
-  motomed_desired_.speed_rpm = std::clamp(speed, 0, static_cast<int>(kMotomedMaxSpeed_rpm));
+  motomed_request_.requested = true;
+  motomed_request_.mode = mode;
+  motomed_request_.gear = std::clamp(gear, 0, 20);
+  motomed_request_.speed_rpm = std::clamp(speed, 0, static_cast<int>(kMotomedMaxSpeed_rpm));
+  motomed_in_.write(motomed_request_);
   wake();
 }
 
 void Rehastim2Driver::set_motomed_gear(int gear) noexcept {
-  std::lock_guard lock(mutex_);
-  motomed_desired_.requested = true;
-  motomed_desired_.gear = std::clamp(gear, 0, 20);
+  motomed_request_.requested = true;
+  motomed_request_.gear = std::clamp(gear, 0, 20);
+  motomed_in_.write(motomed_request_);
   wake();
 }
 
 void Rehastim2Driver::set_motomed_mode(ErgometerMode mode) noexcept {
-  std::lock_guard lock(mutex_);
-  motomed_desired_.requested = true;
-  motomed_desired_.mode = mode;
+  motomed_request_.requested = true;
+  motomed_request_.mode = mode;
+  motomed_in_.write(motomed_request_);
   wake();
 }
 
 void Rehastim2Driver::set_motomed_speed(int speed) noexcept {
-  std::lock_guard lock(mutex_);
-  motomed_desired_.requested = true;
-  motomed_desired_.speed_rpm = std::clamp(speed, 0, static_cast<int>(kMotomedMaxSpeed_rpm));
+  motomed_request_.requested = true;
+  motomed_request_.speed_rpm = std::clamp(speed, 0, static_cast<int>(kMotomedMaxSpeed_rpm));
+  motomed_in_.write(motomed_request_);
   wake();
 }
 
 bool Rehastim2Driver::motomed_faulted() const noexcept {
-  std::lock_guard lock(mutex_);
-  return motomed_fault_;
+  return motomed_fault_out_.load(std::memory_order_acquire);
 }
 
 Rehastim2Diagnostics Rehastim2Driver::diagnostics() const {
   std::lock_guard lock(mutex_);
   Rehastim2Diagnostics d = diag_;
+  d.updates_dropped = pulses_in_.dropped();
   d.connected = connected_;
   d.mode = mode_;
   d.decoder = decoder_.counters();

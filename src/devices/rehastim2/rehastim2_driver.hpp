@@ -15,6 +15,18 @@
 // MotomedError), a renewed Init (the device's watchdog expired), an unanswered command or
 // a vanished port latch a StimulatorFault with a text saying why; stimulation is stopped
 // and stays off until start() is called again.
+//
+// Threads: the loop-facing calls -- update(), stop(), status(), crank(), set_motomed*(),
+// motomed_faulted() -- take no lock and never wait for the port thread, which may be
+// inside a write to the port (up to ack_timeout_ms on a stalled link) holding its own
+// mutex. Pulses go out through a lock-free ring (base/spsc_ring.hpp; a full ring drops the
+// update and counts it in Rehastim2Diagnostics::updates_dropped -- the next one supersedes
+// it), stop() and a limit violation through atomic flags, the MOTOmed settings through a
+// latest-value buffer; the port thread publishes the stimulator status and the crank sample
+// through latest-value buffers (base/latest_value.hpp) that the loop reads without waiting.
+// These calls are for one control thread (the loop's): each buffer has one reader and one
+// writer. start(), query_stimulation_mode(), wait_connected() and diagnostics() do take
+// the port thread's mutex and may wait; they are not for the loop's steady state.
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -29,7 +41,9 @@
 
 #include "fesctl/devices/ergometer.hpp"
 #include "fesctl/devices/gap_statistics.hpp"
+#include "fesctl/base/latest_value.hpp"
 #include "fesctl/base/pi_mutex.hpp"
+#include "fesctl/base/spsc_ring.hpp"
 #include "fesctl/devices/serial_port.hpp"
 #include "fesctl/devices/rehastim2/sm2_frame.hpp"
 #include "fesctl/devices/rehastim2/sm2_messages.hpp"
@@ -64,6 +78,7 @@ struct Rehastim2Diagnostics {
   std::uint64_t resends = 0;
   std::uint64_t stale_acks = 0;
   std::uint64_t actual_values = 0;
+  std::uint64_t updates_dropped = 0;  ///< update() found the loop -> port ring full
   bool low_latency = false;
   bool realtime = false;  ///< the port thread runs SCHED_FIFO
 };
@@ -99,6 +114,7 @@ class Rehastim2Driver {
   Rehastim2Diagnostics diagnostics() const;
 
  private:
+  friend struct Rehastim2DriverTestAccess;  // holds mutex_ to stand for a blocked port thread
   using Clock = std::chrono::steady_clock;
   enum class Phase : std::uint8_t { none, await_ack, await_mode };
   struct Pending {
@@ -120,6 +136,8 @@ class Rehastim2Driver {
 
   void run() noexcept;
   void wake() noexcept;
+  void apply_loop_inputs() noexcept;  ///< under mutex_: what the loop handed over
+  void publish() noexcept;            ///< under mutex_: status for the loop
   void handle(const sm2::Decoded& d, Clock::time_point now) noexcept;
   void handle_ack(const sm2::ResultPacket& ack, std::uint8_t pn, Clock::time_point now) noexcept;
   void command_done(Clock::time_point now) noexcept;
@@ -175,6 +193,25 @@ class Rehastim2Driver {
   bool motomed_fault_ = false;
   CrankSample crank_{};
   Rehastim2Diagnostics diag_{};
+  std::uint64_t stop_serial_seen_ = 0;
+  bool loop_fault_applied_ = false;
+  std::uint64_t motomed_writes_seen_ = 0;
+
+  // --- the lock-free hand-off with the control (loop) thread ---
+  base::SpscRing<sm2::StartChannelList> pulses_in_{16};  ///< loop -> port
+  std::atomic<std::uint64_t> stop_serial_{0};            ///< stop() calls (loop -> port)
+  base::LatestValue<MotomedState> motomed_in_;           ///< loop -> port
+  MotomedState motomed_request_{};                       ///< the loop's copy
+  std::atomic<std::uint8_t> active_mask_in_{0};          ///< set by start()
+  std::atomic<int> max_mode_in_{0};                      ///< set by start()
+  std::atomic<bool> loop_stopped_{false};  ///< stop() since the last start()
+  /// update() found pulses outside the limits (latched until start()); the detail is
+  /// written before the flag is set and read after it.
+  std::atomic<bool> loop_fault_{false};
+  std::array<char, 128> loop_fault_detail_{};
+  mutable base::LatestValue<StimulatorStatus> status_out_;  ///< port -> loop
+  mutable base::LatestValue<CrankSample> crank_out_;        ///< port -> loop
+  std::atomic<bool> motomed_fault_out_{false};              ///< port -> loop
 };
 
 /// devices::Stimulator over a (shared) RehaStim2 driver.

@@ -87,6 +87,7 @@ TrialRecord CyclingRig::run_trial(const std::string& name, runtime::IntensityCom
   runtime::TrialProgram program{command, reference_rpm, resistance, duration_s};
   rec.loop = loop_->run(program, supervisor, channel_config_, currents_mA_, &recorder);
   recorder.close();
+  rec.log_rows_dropped = recorder.ring_dropped_rows();
 
   const auto copy = [&](const char* channel) {
     const auto c = recorder.column(channel);

@@ -24,6 +24,15 @@ namespace {
 
 using nlohmann::json;
 
+// The loop's timing on a wall clock: whether it got real-time priority (and if not, that
+// it ran with normal scheduling), tick lateness, missed ticks, log rows dropped.
+std::string timing_text(const TrialTiming& t) {
+  return fmt::format(
+      "      loop: {}; tick lateness p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} missed ticks; {} log rows dropped",
+      t.loop_realtime ? "SCHED_FIFO" : "SCHED_FIFO not permitted, normal scheduling", t.tick_lateness_p50_us,
+      t.tick_lateness_p99_us, t.tick_lateness_max_us, t.missed_ticks, t.log_rows_dropped);
+}
+
 std::string stop_text(const TrialRecord& r) {
   const std::string spin = r.spun_up ? "" : fmt::format(" (the motor had not brought the crank up to speed in {:.1f} s)", r.spin_up_s);
   if (r.loop.completed()) return "completed" + spin;
@@ -151,6 +160,12 @@ json TrialTiming::to_json() const {
             {"tick_compute_mean_us", tick_compute_mean_us},
             {"tick_compute_max_us", tick_compute_max_us},
             {"overruns", overruns},
+            {"tick_lateness_p50_us", tick_lateness_p50_us},
+            {"tick_lateness_p99_us", tick_lateness_p99_us},
+            {"tick_lateness_max_us", tick_lateness_max_us},
+            {"missed_ticks", missed_ticks},
+            {"loop_realtime", loop_realtime},
+            {"log_rows_dropped", log_rows_dropped},
             {"wall_time_s", wall_time_s},
             {"speed_vs_real_time", speed_vs_real_time}};
   if (spin_up) {
@@ -167,6 +182,12 @@ TrialTiming trial_timing(const TrialRecord& r) {
   timing.tick_compute_mean_us = t.compute_s().mean * 1e6;
   timing.tick_compute_max_us = t.compute_s().max * 1e6;
   timing.overruns = static_cast<long>(t.overruns());
+  timing.tick_lateness_p50_us = t.lateness_p50_s() * 1e6;
+  timing.tick_lateness_p99_us = t.lateness_p99_s() * 1e6;
+  timing.tick_lateness_max_us = t.lateness_s().max * 1e6;
+  timing.missed_ticks = t.missed_ticks();
+  timing.loop_realtime = r.loop.realtime;
+  timing.log_rows_dropped = r.log_rows_dropped;
   timing.wall_time_s = r.wall_time_s;
   timing.speed_vs_real_time = r.wall_time_s > 0 ? r.loop.duration_s / r.wall_time_s : 0.0;
   if (r.spin_up_s > 0.0) timing.spin_up = std::make_pair(r.spin_up_s, r.spun_up);  // the motor spun the crank up first
@@ -284,6 +305,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                               config.prbs.duration_s);
   summary.prbs = trial_outcome(trials.prbs);
   summary.timing.emplace_back("prbs", trial_timing(trials.prbs));
+  if (!rig.simulated()) log.line(timing_text(summary.timing.back().second));
   log.line(fmt::format("      {} ({:.2f} s wall), mean cadence {:.1f} rpm", stop_text(trials.prbs), trials.prbs.wall_time_s,
                        mean_of(trials.prbs.cadence_rpm)));
 
@@ -327,6 +349,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                                 config.ct.duration_s);
     const TrackingEvaluation& ct = summary.ct.emplace(evaluate_tracking(*trials.ct, config));
     summary.timing.emplace_back("ct", trial_timing(*trials.ct));
+    if (!rig.simulated()) log.line(timing_text(summary.timing.back().second));
     log.line(fmt::format("      {}; rise time {:.2f} s (t_rF = {} s), RMS error {:.2f} rpm, pulse width {:.0f}..{:.0f} us",
                          stop_text(*trials.ct), ct.rise_time_s, config.design.t_rF_s, ct.rms_error_rpm,
                          ct.pulse_width_range_us.first, ct.pulse_width_range_us.second));
@@ -341,6 +364,7 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                                   config.dr.resistance, config.dr.duration_s);
       const RejectionEvaluation& dr = summary.dr.emplace(evaluate_rejection(*trials.dr, config));
       summary.timing.emplace_back("dr", trial_timing(*trials.dr));
+      if (!rig.simulated()) log.line(timing_text(summary.timing.back().second));
       const RippleEvaluation& ripple = summary.ripple_with_sd.emplace(evaluate_ripple(*trials.dr, config));
       log.line(fmt::format("      {}; max deviation {:.2f} rpm; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
                            stop_text(*trials.dr), dr.max_deviation_rpm, ripple.cadence_rpm, ripple.pulse_width_us));
@@ -357,12 +381,14 @@ IsotonicSessionResult run_isotonic_session(IsotonicConfig config, SessionDevices
                                              config.ct.duration_s);
       summary.ct_without_sd = evaluate_tracking(*trials.ct_without_sd, config);
       summary.timing.emplace_back("ct_without_sd", trial_timing(*trials.ct_without_sd));
+      if (!rig.simulated()) log.line(timing_text(summary.timing.back().second));
       all_completed = all_completed && trials.ct_without_sd->loop.completed();
       if (!operator_stopped()) {
         trials.dr_without_sd = run_closed_loop(rig, "dr_without_sd", c2, steady_pulse_width(id, config, rd), rd,
                                                runtime::StepSchedule(rd), config.dr.resistance, config.dr.duration_s);
         summary.dr_without_sd = evaluate_rejection(*trials.dr_without_sd, config);
         summary.timing.emplace_back("dr_without_sd", trial_timing(*trials.dr_without_sd));
+        if (!rig.simulated()) log.line(timing_text(summary.timing.back().second));
         const RippleEvaluation& ripple = summary.ripple_without_sd.emplace(evaluate_ripple(*trials.dr_without_sd, config));
         log.line(fmt::format("      CT {}, DR {}; ripple at the cadence frequency: cadence {:.2f} rpm, pulse width {:.2f} us",
                              stop_text(*trials.ct_without_sd), stop_text(*trials.dr_without_sd), ripple.cadence_rpm,

@@ -50,6 +50,11 @@ struct TrialTiming {
   std::int64_t ticks = 0;
   double tick_compute_mean_us = 0.0, tick_compute_max_us = 0.0;
   long overruns = 0;
+  /// Wake-up lateness of the ticks (wall clock only; 0 in simulation): p50, p99, maximum.
+  double tick_lateness_p50_us = 0.0, tick_lateness_p99_us = 0.0, tick_lateness_max_us = 0.0;
+  std::int64_t missed_ticks = 0;     ///< ticks skipped by the missed-tick policy (runtime)
+  bool loop_realtime = false;        ///< the loop thread ran at SCHED_FIFO
+  std::size_t log_rows_dropped = 0;  ///< rows the recorder's ring refused (not in the journal)
   double wall_time_s = 0.0, speed_vs_real_time = 0.0;
   std::optional<std::pair<double, bool>> spin_up;  ///< hardware: (spin_up_s, spun_up)
   nlohmann::json to_json() const;

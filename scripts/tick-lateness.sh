@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# scripts/tick-lateness.sh [DURATION_S] [HOGS] [OUT_DIR]: tick lateness of the runtime loop
+# in real time through the RehaStim2 driver and the byte-exact RehaStim2 + MOTOmed emulator
+# (--devices emulated-rehastim2): the isotonic cadence session of examples/tick_lateness.toml
+# with a Test PRBS of DURATION_S seconds (default 600), while HOGS busy loops (default 0)
+# compete for the CPUs. Prints the machine, the load, and the PRBS trial's timing from
+# summary.json: tick lateness p50 / p99 / max, missed ticks, whether the loop ran at
+# SCHED_FIFO, log rows dropped. Needs build/apps/fesctl/fesctl (or FESCTL=path).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+duration_s="${1:-600}"
+hogs="${2:-0}"
+out="${3:-runs/tick-lateness-${duration_s}s-${hogs}hogs}"
+fesctl="${FESCTL:-build/apps/fesctl/fesctl}"
+mkdir -p "$out"
+sed "s/^duration_s = 600 /duration_s = ${duration_s} /" examples/tick_lateness.toml > "$out/session.toml"
+hog_pids=()
+stop_hogs() { for p in "${hog_pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
+trap stop_hogs EXIT
+for ((i = 0; i < hogs; i++)); do
+  (while :; do :; done) &
+  hog_pids+=("$!")
+done
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+"$fesctl" session isotonic-cadence "$out/session.toml" --devices emulated-rehastim2 --out "$out" >"$out/stdout.txt" 2>&1 || true
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+stop_hogs
+/usr/bin/python3 - "$out/summary.json" "$duration_s" "$hogs" "$load_before" "$load_after" <<'PY'
+import json, os, subprocess, sys
+summary, duration, hogs, before, after = sys.argv[1:]
+t = json.load(open(summary))["timing"]["prbs"]
+model = next((l.split(":", 1)[1].strip() for l in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()
+              if l.startswith("Model name")), "?")
+print(f"machine: {os.cpu_count()} CPUs ({model}); load average before {before}, after {after}")
+print(f"Test PRBS {duration} s through emulated-rehastim2, {hogs} CPU hogs: {t['ticks']} ticks, "
+      f"loop {'SCHED_FIFO' if t['loop_realtime'] else 'normal scheduling'}")
+print(f"tick lateness p50 {t['tick_lateness_p50_us']:.0f} us, p99 {t['tick_lateness_p99_us']:.0f} us, "
+      f"max {t['tick_lateness_max_us']:.0f} us; missed ticks {t['missed_ticks']}; overruns {t['overruns']}; "
+      f"log rows dropped {t['log_rows_dropped']}; tick work mean {t['tick_compute_mean_us']:.1f} us, "
+      f"max {t['tick_compute_max_us']:.0f} us")
+PY
