@@ -22,7 +22,7 @@ for ((i = 0; i < hogs; i++)); do
   hog_pids+=("$!")
 done
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
-"$fesctl" session isotonic-cadence "$out/session.toml" --devices emulated-rehastim2 --out "$out" >"$out/stdout.txt" 2>&1 || true
+"$fesctl" session isotonic-cadence "$out/session.toml" --devices emulated-rehastim2,rider=S1 --out "$out" >"$out/stdout.txt" 2>&1 || true
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 stop_hogs
 /usr/bin/python3 - "$out/summary.json" "$duration_s" "$hogs" "$load_before" "$load_after" <<'PY'

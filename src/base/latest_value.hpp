@@ -28,8 +28,8 @@ class LatestValue {
   /// Writer: publishes `value` as the newest.
   void write(const T& value) noexcept {
     buffers_[back_] = value;
-    const std::uint8_t old = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh),
-                                              std::memory_order_acq_rel);
+    const std::uint8_t old =
+        middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = old & kIndex;
     writes_.fetch_add(1, std::memory_order_relaxed);
   }
@@ -50,7 +50,7 @@ class LatestValue {
   static constexpr std::uint8_t kIndex = 0x3;
   static constexpr std::uint8_t kFresh = 0x4;  ///< middle holds a value the reader has not taken
   std::array<T, 3> buffers_;
-  alignas(64) std::uint8_t back_ = 0;   ///< writer's
+  alignas(64) std::uint8_t back_ = 0;  ///< writer's
   alignas(64) std::atomic<std::uint8_t> middle_{1};
   alignas(64) std::uint8_t front_ = 2;  ///< reader's
   std::atomic<std::uint64_t> writes_{0};

@@ -502,7 +502,8 @@ TEST(Rehastim2OverPty, TheLoopsCallsNeverWaitForABlockedPortThread) {
       stop_allocations));
   EXPECT_EQ(stop_allocations, 0u);
   EXPECT_TRUE(wait_for([&] {
-    return emu.with_device([](Rehastim2Device& d, double) { return d.mode() == sm2::StimulationMode::start; });
+    return emu.with_device(
+        [](Rehastim2Device& d, double) { return d.mode() == sm2::StimulationMode::start; });
   }));
   EXPECT_EQ(stim.status().fault, devices::StimulatorFault::none);
 }
@@ -527,7 +528,8 @@ TEST(Rehastim2OverPty, AFullCommandRingIsCountedNotWaitedOn) {
       allocations));
   EXPECT_EQ(drv.diagnostics().updates_dropped, 24u);
   EXPECT_TRUE(wait_for([&] {
-    return emu.with_device([](Rehastim2Device& d, double) { return d.pulses().channels[0].pulse_width_us == 115; });
+    return emu.with_device(
+        [](Rehastim2Device& d, double) { return d.pulses().channels[0].pulse_width_us == 115; });
   }));
   drv.stop();
 }
@@ -554,7 +556,8 @@ TEST(Rehastim1OverPty, TheLoopsCallsNeverWaitForABlockedPortThread) {
       allocations));
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(wait_for([&] {
-    return emu.with_device([](Rehastim1Device& d, double) { return d.pulses().channels[1].pulse_width_us == 159; });
+    return emu.with_device(
+        [](Rehastim1Device& d, double) { return d.pulses().channels[1].pulse_width_us == 159; });
   }));
   stim.stop();
 }

@@ -191,8 +191,7 @@ LoopResult CadenceLoop::run(TrialProgram& test, SafetySupervisor& supervisor,
     const base::ScopedRealtime realtime(clock_.simulated() ? 0 : options_.realtime_priority);
     result.realtime = realtime.active();
     begin(clock_.now_s(), result.timing);
-    while (tick(test, supervisor, recorder)) {
-    }
+    while (tick(test, supervisor, recorder)) {}
   }
   devices_.stimulator.stop();
   result.ticks = k_ - result.timing.missed_ticks();  // ticks run (skipped ones excluded)

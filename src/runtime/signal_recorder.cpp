@@ -48,8 +48,8 @@ SignalRecorder::SignalRecorder(std::vector<std::string> channels, RecorderOption
   options_.validate();
   if (channels_.empty()) throw std::invalid_argument("SignalRecorder: no channels");
   if (channels_.size() > kMaxRecorderChannels) {
-    throw std::invalid_argument(fmt::format("SignalRecorder: {} channels, at most {}",
-                                            channels_.size(), kMaxRecorderChannels));
+    throw std::invalid_argument(
+        fmt::format("SignalRecorder: {} channels, at most {}", channels_.size(), kMaxRecorderChannels));
   }
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     if (!is_identifier(channels_[i])) {
@@ -213,7 +213,8 @@ void SignalRecorder::close() {
     if (std::fclose(csv_) != 0) io_error_ = true;
     csv_ = nullptr;
   }
-  if (io_error_ || size_error_) throw std::runtime_error(fmt::format("write error on log file '{}'", options_.csv_path));
+  if (io_error_ || size_error_)
+    throw std::runtime_error(fmt::format("write error on log file '{}'", options_.csv_path));
   if (!options_.mat_path.empty()) write_mat_file(options_.mat_path, channels_, columns_);
 }
 

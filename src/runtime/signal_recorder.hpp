@@ -106,7 +106,7 @@ class SignalRecorder {
   std::vector<char> line_;
   std::vector<std::vector<double>> columns_;
   base::SpscRing<Row> ring_;
-  Row pending_{};                     ///< append()'s staging row (loop thread)
+  Row pending_{};  ///< append()'s staging row (loop thread)
   // --- the writer thread's, published through atomics ---
   std::atomic<std::size_t> rows_{0};
   std::atomic<std::size_t> dropped_rows_{0};

@@ -29,8 +29,8 @@ void LogHistogram::add(double x_s) noexcept {
 
 double LogHistogram::quantile(double q) const noexcept {
   if (count_ == 0) return 0.0;
-  const auto rank = std::max<std::int64_t>(
-      1, static_cast<std::int64_t>(std::ceil(q * static_cast<double>(count_))));
+  const auto rank =
+      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(q * static_cast<double>(count_))));
   std::int64_t seen = 0;
   for (int b = 0; b < kBins; ++b) {
     seen += bins_[static_cast<std::size_t>(b)];

@@ -27,12 +27,12 @@
 #include <string>
 #include <thread>
 
-#include "fesctl/devices/gap_statistics.hpp"
 #include "fesctl/base/latest_value.hpp"
 #include "fesctl/base/pi_mutex.hpp"
 #include "fesctl/base/spsc_ring.hpp"
-#include "fesctl/devices/serial_port.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
 #include "fesctl/devices/rehastim1/sm1_codec.hpp"
+#include "fesctl/devices/serial_port.hpp"
 #include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
@@ -113,13 +113,13 @@ class Rehastim1Stimulator final : public Stimulator {
   bool loop_fault_applied_ = false;
 
   // --- the lock-free hand-off with the control (loop) thread ---
-  base::SpscRing<sm1::Update> pulses_in_{16};     ///< loop -> port
-  std::atomic<std::uint64_t> stop_serial_{0};     ///< stop() calls (loop -> port)
-  std::atomic<std::uint8_t> active_mask_in_{0};   ///< set by start()
-  std::atomic<int> max_mode_in_{0};               ///< set by start()
-  std::atomic<bool> loop_stopped_{false};         ///< stop() since the last start()
-  std::atomic<bool> loop_fault_{false};           ///< update() saw pulses outside the limits
-  std::array<char, 128> loop_fault_detail_{};     ///< written before loop_fault_ is set
+  base::SpscRing<sm1::Update> pulses_in_{16};               ///< loop -> port
+  std::atomic<std::uint64_t> stop_serial_{0};               ///< stop() calls (loop -> port)
+  std::atomic<std::uint8_t> active_mask_in_{0};             ///< set by start()
+  std::atomic<int> max_mode_in_{0};                         ///< set by start()
+  std::atomic<bool> loop_stopped_{false};                   ///< stop() since the last start()
+  std::atomic<bool> loop_fault_{false};                     ///< update() saw pulses outside the limits
+  std::array<char, 128> loop_fault_detail_{};               ///< written before loop_fault_ is set
   mutable base::LatestValue<StimulatorStatus> status_out_;  ///< port -> loop
 };
 

@@ -39,14 +39,14 @@
 #include <string>
 #include <thread>
 
-#include "fesctl/devices/ergometer.hpp"
-#include "fesctl/devices/gap_statistics.hpp"
 #include "fesctl/base/latest_value.hpp"
 #include "fesctl/base/pi_mutex.hpp"
 #include "fesctl/base/spsc_ring.hpp"
-#include "fesctl/devices/serial_port.hpp"
+#include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/gap_statistics.hpp"
 #include "fesctl/devices/rehastim2/sm2_frame.hpp"
 #include "fesctl/devices/rehastim2/sm2_messages.hpp"
+#include "fesctl/devices/serial_port.hpp"
 #include "fesctl/devices/stimulator.hpp"
 
 namespace fesctl::devices {
@@ -204,7 +204,7 @@ class Rehastim2Driver {
   MotomedState motomed_request_{};                       ///< the loop's copy
   std::atomic<std::uint8_t> active_mask_in_{0};          ///< set by start()
   std::atomic<int> max_mode_in_{0};                      ///< set by start()
-  std::atomic<bool> loop_stopped_{false};  ///< stop() since the last start()
+  std::atomic<bool> loop_stopped_{false};                ///< stop() since the last start()
   /// update() found pulses outside the limits (latched until start()); the detail is
   /// written before the flag is set and read after it.
   std::atomic<bool> loop_fault_{false};

@@ -28,7 +28,8 @@ using nlohmann::json;
 // it ran with normal scheduling), tick lateness, missed ticks, log rows dropped.
 std::string timing_text(const TrialTiming& t) {
   return fmt::format(
-      "      loop: {}; tick lateness p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} missed ticks; {} log rows dropped",
+      "      loop: {}; tick lateness p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} missed ticks; {} log "
+      "rows dropped",
       t.loop_realtime ? "SCHED_FIFO" : "SCHED_FIFO not permitted, normal scheduling", t.tick_lateness_p50_us,
       t.tick_lateness_p99_us, t.tick_lateness_max_us, t.missed_ticks, t.log_rows_dropped);
 }
