@@ -1,6 +1,7 @@
 #pragma once
 // A priority-inheritance mutex (PTHREAD_PRIO_INHERIT). The driver's port thread runs
-// SCHED_FIFO; the runtime calls update()/status() from ordinary threads. With a plain
+// SCHED_FIFO; start(), diagnostics() and the mode query reach its state from ordinary
+// threads (the loop's calls do not: they go through lock-free hand-offs). With a plain
 // mutex an ordinary thread preempted while holding the lock stalls the port thread for as
 // long as the scheduler ignores it (measured: 250+ ms on a loaded 2-core machine, longer
 // than the watchdog period). With priority inheritance the holder is boosted until it

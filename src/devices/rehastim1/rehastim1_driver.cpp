@@ -285,7 +285,7 @@ void Rehastim1Stimulator::start(const ChannelListConfig& config) {
   max_mode_ = config.max_pulse_mode;
   active_mask_in_.store(codes.active_mask, std::memory_order_relaxed);
   max_mode_in_.store(static_cast<int>(config.max_pulse_mode), std::memory_order_relaxed);
-  main_period_ms_ = config.one_shot ? config.main_period_ms : config.main_period_ms;
+  main_period_ms_ = config.main_period_ms;
   update_ = sm1::Update{};
   update_.count = static_cast<std::uint8_t>(codes.active_count);
   init_pending_ = true;
