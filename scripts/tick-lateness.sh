@@ -5,7 +5,8 @@
 # with a Test PRBS of DURATION_S seconds (default 600), while HOGS busy loops (default 0)
 # compete for the CPUs. Prints the machine, the load, and the PRBS trial's timing from
 # summary.json: tick lateness p50 / p99 / max, missed ticks, whether the loop ran at
-# SCHED_FIFO, log rows dropped. Needs build/apps/fesctl/fesctl (or FESCTL=path).
+# SCHED_FIFO, log rows dropped, and whether the trial completed or the safety supervisor
+# stopped it. Needs build/apps/fesctl/fesctl (or FESCTL=path).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 duration_s="${1:-600}"
@@ -28,12 +29,14 @@ stop_hogs
 /usr/bin/python3 - "$out/summary.json" "$duration_s" "$hogs" "$load_before" "$load_after" <<'PY'
 import json, os, subprocess, sys
 summary, duration, hogs, before, after = sys.argv[1:]
-t = json.load(open(summary))["timing"]["prbs"]
+doc = json.load(open(summary))
+t, prbs = doc["timing"]["prbs"], doc["prbs"]
 model = next((l.split(":", 1)[1].strip() for l in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()
               if l.startswith("Model name")), "?")
 print(f"machine: {os.cpu_count()} CPUs ({model}); load average before {before}, after {after}")
 print(f"Test PRBS {duration} s through emulated-rehastim2, {hogs} CPU hogs: {t['ticks']} ticks, "
-      f"loop {'SCHED_FIFO' if t['loop_realtime'] else 'normal scheduling'}")
+      f"loop {'SCHED_FIFO' if t['loop_realtime'] else 'normal scheduling'}; "
+      + ("completed" if prbs["completed"] else f"STOPPED at {prbs['stop_time_s']:.2f} s: {prbs['stop_reason']}"))
 print(f"tick lateness p50 {t['tick_lateness_p50_us']:.0f} us, p99 {t['tick_lateness_p99_us']:.0f} us, "
       f"max {t['tick_lateness_max_us']:.0f} us; missed ticks {t['missed_ticks']}; overruns {t['overruns']}; "
       f"log rows dropped {t['log_rows_dropped']}; tick work mean {t['tick_compute_mean_us']:.1f} us, "
