@@ -51,7 +51,9 @@ TEST(LatestValue, TwoThreadsReadWholeRecordsThatNeverGoBackwards) {
   constexpr std::uint64_t kWrites = 200000;
   LatestValue<Record> v;
   std::atomic<bool> done{false};
+  std::atomic<bool> reading{false};
   std::thread writer([&] {
+    while (!reading.load()) std::this_thread::yield();  // overlap the two threads
     for (std::uint64_t i = 1; i <= kWrites; ++i) v.write(Record{i, i, i, i});
     done = true;
   });
@@ -59,13 +61,14 @@ TEST(LatestValue, TwoThreadsReadWholeRecordsThatNeverGoBackwards) {
   bool whole = true;
   bool monotonic = true;
   std::uint64_t reads = 0;
-  while (!done.load()) {
+  reading = true;
+  do {
     const Record r = v.read();
     whole = whole && r.a == r.b && r.b == r.c && r.c == r.d;
     monotonic = monotonic && r.a >= last;
     last = r.a;
     ++reads;
-  }
+  } while (!done.load());
   writer.join();
   EXPECT_TRUE(whole);
   EXPECT_TRUE(monotonic);
