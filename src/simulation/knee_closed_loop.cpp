@@ -9,7 +9,8 @@ namespace fesctl::simulation {
 
 KneeLoopRecord run_knee_closed_loop(plants::VirtualKnee& knee, control::Rst& controller,
                                     std::span<const double> reference,
-                                    std::span<const double> external_moment_Nm) {
+                                    std::span<const double> external_moment_Nm,
+                                    const std::function<void(const KneeLoopRecord&)>& after_sample) {
   if (reference.empty() ||
       (!external_moment_Nm.empty() && external_moment_Nm.size() != reference.size())) {
     std::ostringstream os;
@@ -38,6 +39,7 @@ KneeLoopRecord run_knee_closed_loop(plants::VirtualKnee& knee, control::Rst& con
     rec.angle.push_back(y);
     rec.pulse_width_us.push_back(knee.applied_pulse_width_us());
     rec.external_moment_Nm.push_back(m);
+    if (after_sample) after_sample(rec);
   }
   return rec;
 }

@@ -4,6 +4,7 @@
 // pulse width at Ts = 100 ms, with optional pushes/lifts of the shank. The controller comes
 // from the design module (a session designs it from the identified model); this file only
 // runs the loop and measures the result.
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -24,9 +25,12 @@ struct KneeLoopRecord {
 /// Settles the knee at the equilibrium of reference[0] (fitness as it is), resets the
 /// controller bumplessly there and runs the loop over the reference. Throws
 /// std::invalid_argument when the lengths differ or reference[0] cannot be held.
+/// after_sample, when given, sees the record after each sample (a session journals the run
+/// as it goes).
 KneeLoopRecord run_knee_closed_loop(plants::VirtualKnee& knee, control::Rst& controller,
                                     std::span<const double> reference,
-                                    std::span<const double> external_moment_Nm = {});
+                                    std::span<const double> external_moment_Nm = {},
+                                    const std::function<void(const KneeLoopRecord&)>& after_sample = {});
 
 /// Oscillation of the angle over [begin_s, end_s): peak-to-peak, and the ratio of the
 /// second half's peak-to-peak to the first half's (> 1: growing).
