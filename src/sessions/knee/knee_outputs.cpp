@@ -62,7 +62,7 @@ report::Figure loop_figure(const std::string& name, const std::string& title, co
   report::Panel angle;
   angle.title = title;
   angle.ylabel = "knee angle Theta";
-  angle.y_range = std::make_pair(0.0, 1.05);
+  if (!with_moment) angle.y_range = std::make_pair(0.0, 1.05);  // a fallen shank goes below 0
   angle.series.push_back(series("r", t, r.reference, kRed, "steps", true));
   if (desired) angle.series.push_back(series("y_m", t, *desired, kGrey, "lines", true));
   angle.series.push_back(series("y", t, r.angle, kBlue));
@@ -70,14 +70,13 @@ report::Figure loop_figure(const std::string& name, const std::string& title, co
   pw.ylabel = "pulse width u [us]";
   pw.xlabel = with_moment ? "" : "time [s]";
   pw.series.push_back(series("u", t, r.pulse_width_us, kGreen, "steps"));
-  report::Figure f{name, {angle, pw}, 900, 520};
+  report::Figure f{name, {angle, pw}, 900, 300};
   if (with_moment) {
     report::Panel m;
     m.ylabel = "external moment [N m]";
     m.xlabel = "time [s]";
     m.series.push_back(series("M_ext (< 0 push, > 0 lift)", t, r.external_moment_Nm, kGrey, "steps"));
     f.panels.push_back(m);
-    f.height_px = 680;
   }
   return f;
 }
@@ -104,7 +103,7 @@ std::vector<report::Figure> figures(const KneeSessionResult& r) {
   y.series.push_back(series(fmt::format("ARX 2/0/2 simulated (validation fit {:.1f} %)", r.model.fit_validation_percent),
                             r.model.t_s, r.model.angle_simulated, kRed, "lines", true));
   y.x_markers.push_back(static_cast<double>(r.model.estimation_samples) * (r.model.t_s.size() > 1 ? r.model.t_s[1] : 0.1));
-  out.push_back({"identification", {u, y}, 900, 520});
+  out.push_back({"identification", {u, y}, 900, 300});
 
   out.push_back(loop_figure("fig4_tracking_c1", "Fig. 4: C1, tracking", r.tracking.run, &r.tracking.desired, false));
   out.push_back(loop_figure("fig5_disturbance_c1", "Fig. 5: C1, pushes and lifts of the shank, saturation",
