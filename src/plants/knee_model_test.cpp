@@ -19,8 +19,8 @@ namespace {
 const std::complex<double> kPole14{0.605, std::sqrt(0.41 - 0.605 * 0.605)};
 constexpr double kGain14 = 0.0005534 / 0.2;
 
-KneeParameters noiseless() {
-  KneeParameters p = knee_preset("IFAC2000");
+KneeParameters noiseless(const char* preset = "IFAC2000") {
+  KneeParameters p = knee_preset(preset);
   p.angle_noise_std = 0.0;
   p.fatigue_time_constant_s = 0.0;
   return p;
@@ -52,6 +52,31 @@ TEST(KneeModel, GainRisesAndDampingFallsTowardsLowExtension) {
   // Near full extension the poles become real (overdamped), §3.
   const KneeLinearisation extended = linearise_knee(noiseless(), 0.85);
   EXPECT_NEAR(extended.dominant_poles[0].imag(), 0.0, 1e-9);
+}
+
+// The second calibration (docs/knee.md, "Two calibrations"): the same linearisation at 0.7, the
+// gain rise towards 0.3 with nearly steady time constants (the fit targeted a ratio of 5.0,
+// omega_n -20 %, zeta 0.80 in continuous time; the sampled plant's numbers are printed).
+TEST(KneeModel, SteadyCalibrationKeepsModel14AndTheTimeConstants) {
+  const KneeLinearisation high = linearise_knee(noiseless("IFAC2000-steady"), 0.7);
+  const KneeLinearisation low = linearise_knee(noiseless("IFAC2000-steady"), 0.3);
+  const KneeLinearisation extended = linearise_knee(noiseless("IFAC2000-steady"), 0.85);
+  const double ratio = low.plant.dc_gain() / high.plant.dc_gain();
+  std::cout << "IFAC2000-steady: Theta 0.7 pw " << high.pulse_width_us << " us, poles " << high.dominant_poles[0]
+            << ", gain " << high.plant.dc_gain() << ", zeta " << high.damping_ratio << ", w_n "
+            << high.natural_frequency_rad_s << "; Theta 0.3 pw " << low.pulse_width_us << " us, poles "
+            << low.dominant_poles[0] << ", gain ratio " << ratio << ", zeta " << low.damping_ratio << ", w_n "
+            << low.natural_frequency_rad_s << "; Theta 0.85 poles " << extended.dominant_poles[0] << ", "
+            << extended.dominant_poles[1] << "; static angle at 500 us "
+            << knee_static_angle(noiseless("IFAC2000-steady"), 500.0) << "\n";
+  EXPECT_NEAR(high.pulse_width_us, 150.0, 1.0);
+  EXPECT_LT(std::abs(high.dominant_poles[0] - kPole14), 0.002);
+  EXPECT_NEAR(high.plant.dc_gain() / kGain14, 1.0, 0.005);
+  EXPECT_GE(ratio, 4.9);
+  EXPECT_LE(ratio, 15.0);
+  EXPECT_GT(low.natural_frequency_rad_s, 0.75 * high.natural_frequency_rad_s);
+  EXPECT_GT(std::abs(low.dominant_poles[0].imag()), 0.0);  // complex: underdamped
+  EXPECT_NEAR(extended.dominant_poles[0].imag(), 0.0, 1e-9);  // real near full extension
 }
 
 // Second method for the poles: the activation is a cascade into the pendulum, so the dominant

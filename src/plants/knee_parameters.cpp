@@ -74,7 +74,26 @@ KneeParameters knee_preset(const std::string& name) {
     p.name = name;
     return p;
   }
-  throw std::invalid_argument("knee preset '" + name + "': unknown (known: IFAC2000)");
+  if (name == "IFAC2000-steady") {
+    // The same linearisation at Theta = 0.7 (model (14)); towards Theta = 0.3 the gain rises
+    // 5 times with nearly steady time constants (docs/knee.md, "Two calibrations").
+    KneeParameters p;
+    p.name = name;
+    p.inertia_kgm2 = 0.34623;
+    p.gravity_moment_Nm = 5.281;
+    p.elastic_moment_Nm = 0.31062;
+    p.passive_exponent_per_rad = 10.675;
+    p.viscous_Nms = 1.8444;
+    p.extension_viscous_Nms = 19.413;
+    p.max_moment_Nm = 56.315;
+    p.threshold_charge_nC = 4208.6;
+    p.saturation_charge_nC = 13585.0;
+    p.optimal_angle = -0.07547;
+    p.moment_angle_width = 0.70337;
+    p.max_shortening_velocity_rad_s = 4.2374;
+    return p;
+  }
+  throw std::invalid_argument("knee preset '" + name + "': unknown (known: IFAC2000, IFAC2000-steady)");
 }
 
 }  // namespace fesctl::plants

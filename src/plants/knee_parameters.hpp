@@ -57,8 +57,11 @@ struct KneeParameters {
   void validate() const;
 };
 
-/// The subject of seed 003's experiments, calibrated to model (14) at Theta = 0.7, 150 us
-/// ("IFAC2000"); throws naming the name otherwise.
+/// The subject of seed 003's experiments, calibrated to model (14) at Theta = 0.7, 150 us:
+/// "IFAC2000" (towards Theta = 0.3 the gain rises 5.5 times from a falling stiffness, so the
+/// natural frequency halves) or "IFAC2000-steady" (the gain rises 5 times from the recruitment
+/// and moment-angle curves with nearly steady time constants, as the paper assumes; docs/knee.md).
+/// Throws naming the name otherwise.
 KneeParameters knee_preset(const std::string& name);
 
 }  // namespace fesctl::plants

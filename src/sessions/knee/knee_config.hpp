@@ -5,9 +5,11 @@
 // ARX na = 2, nb = 0, nk = 2, and Table 1's design parameters of C1-C3 (C3: k_p = 0.5 and the
 // upper pulse-width limit 250 us of Fig. 7).
 //
-// The virtual knee's choices are explicit here (docs/knee.md "Where the virtual knee differs"):
-// C1 tracks over Theta 0.55-0.9 on the virtual knee (the paper: 0.3-0.9), so tracking.steps
-// stay in that range, and C2/C3 are compared at low_extension.angle = 0.45 (the paper: 0.3).
+// The virtual knee is a choice of the file (docs/knee.md, "Two calibrations"): the default
+// "IFAC2000-steady" keeps its time constants nearly steady towards low extension, as the paper
+// assumes, and shows the paper's behaviour over its range (C1 tracks over Theta 0.3-0.9, C2
+// unstable and C3 stable at 0.3). On "IFAC2000" (gain rise with a halved natural frequency) C1
+// holds only 0.55-0.9: there tracking.steps must stay in that range and low_extension.angle = 0.45.
 //
 // The keys are declared once, in the Serialize members below (config/option.hpp): they drive
 // the reader, the bounds check of a config built in code, the TOML and JSON writers (the
@@ -74,8 +76,9 @@ struct KneeControllerSettings {
 };
 
 struct KneeTrackingTest {  ///< Fig. 4: C1, reference steps
-  double duration_s = 43.0;
-  runtime::StepSchedule reference{0.6, {{3.0, 0.7}, {11.0, 0.9}, {19.0, 0.6}, {27.0, 0.55}, {35.0, 0.8}}};
+  double duration_s = 51.0;
+  runtime::StepSchedule reference{0.6, {{3.0, 0.7}, {11.0, 0.9}, {19.0, 0.5}, {27.0, 0.3}, {35.0, 0.4}, {43.0, 0.8}}};
+  double hold_window_s = 3.0;  ///< each hold is judged over its last seconds
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -84,8 +87,10 @@ struct KneeTrackingTest {  ///< Fig. 4: C1, reference steps
     std::vector<runtime::Step> steps = reference.steps();
     a->Visit(config::option("initial_angle", &initial_angle).above(0).below(1).doc("reference before the first step"));
     a->Visit(config::option("steps", &steps).in_unit("s, Theta")
-                 .doc("reference steps [time_s, angle]; the virtual knee: C1 holds 0.55-0.9 (docs/knee.md)"));
+                 .doc("reference steps [time_s, angle] (Fig. 4: 0.3-0.9; on knee \"IFAC2000\" C1 holds 0.55-0.9)"));
     reference = runtime::StepSchedule(initial_angle, std::move(steps));
+    a->Visit(FESCTL_NVP(hold_window_s).above(0).at_most(60).in_unit("s")
+                 .doc("each hold's RMS error and peak-to-peak over its last seconds"));
   }
 };
 
@@ -93,8 +98,8 @@ struct KneeDisturbanceTest {  ///< Fig. 5: C1 at a constant reference, pushes an
   double duration_s = 30.0;
   double angle = 0.7;
   /// < 0 pushes the shank down, > 0 lifts it: pushes at 4 and 13 s, lifts at 7.5 and 18 s
-  /// (Fig. 5); at 20-21 s a lift of 8 N m: released, the shank falls faster than the muscle
-  /// catches it and the pulse width saturates at 500 us (saturation and recovery, Fig. 5 at 20 s).
+  /// (Fig. 5); at 20-21 s a lift of 8 N m that saturates the pulse width (at 0 us on the
+  /// default knee; on "IFAC2000" at 500 us when the released shank falls), then recovery.
   runtime::StepSchedule external_moment_Nm{
       0.0, {{4.0, -2.0}, {5.5, 0.0}, {7.5, 2.0}, {9.0, 0.0}, {13.0, -2.0}, {14.5, 0.0},
             {18.0, 2.0}, {19.5, 0.0}, {20.0, 8.0}, {21.0, 0.0}}};
@@ -114,7 +119,7 @@ struct KneeDisturbanceTest {  ///< Fig. 5: C1 at a constant reference, pushes an
 };
 
 struct KneeLowExtensionTest {  ///< Figs. 6-7: C2 and C3 at low extension
-  double angle = 0.45;           ///< the paper: 0.3; the virtual knee: docs/knee.md
+  double angle = 0.3;            ///< §4 (on knee "IFAC2000": 0.45, docs/knee.md)
   double start_s = 3.0;          ///< held at Theta^s before the step down
   double duration_s = 30.0;
   double judge_window_s = 10.0;  ///< the last seconds judge stability
@@ -123,7 +128,7 @@ struct KneeLowExtensionTest {  ///< Figs. 6-7: C2 and C3 at low extension
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(angle).above(0).below(1)
-                 .doc("low-extension reference (paper 0.3; the virtual knee 0.45, docs/knee.md)"));
+                 .doc("low-extension reference (§4: 0.3; on knee \"IFAC2000\" 0.45, docs/knee.md)"));
     a->Visit(FESCTL_NVP(start_s).at_least(0).at_most(60).in_unit("s").doc("held at Theta^s before the step down"));
     a->Visit(FESCTL_NVP(duration_s).at_least(2).at_most(600).in_unit("s").doc("length of each run, above start_s + judge_window_s"));
     a->Visit(FESCTL_NVP(judge_window_s).at_least(0.5).at_most(600).in_unit("s").doc("the last seconds judge stability"));
@@ -134,7 +139,7 @@ struct KneeLowExtensionTest {  ///< Figs. 6-7: C2 and C3 at low extension
 
 struct KneeSessionConfig {
   std::uint64_t seed = 3;
-  std::string knee = "IFAC2000";  ///< plants::knee_preset
+  std::string knee = "IFAC2000-steady";  ///< plants::knee_preset
   KneeRampSettings ramp;
   KneePrbsSettings prbs;
   KneeControllerSettings c1;
@@ -150,7 +155,7 @@ struct KneeSessionConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(seed).doc("seeds the virtual knee's goniometer noise; same seed, same numbers"));
-    a->Visit(FESCTL_NVP(knee).doc("virtual knee preset (plants/knee_parameters.hpp): \"IFAC2000\""));
+    a->Visit(FESCTL_NVP(knee).doc("virtual knee preset (plants/knee_parameters.hpp, docs/knee.md): \"IFAC2000-steady\" or \"IFAC2000\""));
     a->Visit(FESCTL_NVP(ramp).doc("static ramp and operating point (§2.1)"));
     a->Visit(FESCTL_NVP(prbs).doc("identification experiment and ARX (§2.1, §4)"));
     a->Visit(FESCTL_NVP(c1).doc("controller C1 (Table 1)"));

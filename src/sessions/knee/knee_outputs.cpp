@@ -164,6 +164,9 @@ void write_report(const KneeSessionResult& r, const std::vector<std::string>& sv
   h.table({"", "t_r A_o [s]", "t_r A_m [s]", "k_p", "u_max [us]", "g_m", "phi_m [deg]", "g_m (14)", "phi_m (14) [deg]"},
           rows);
   h.heading("4. Closed-loop tests on the virtual knee");
+  rows.clear();
+  for (const KneeHold& k : r.tracking.holds) rows.push_back({num(k.angle), num(k.rms_error), num(k.peak_to_peak)});
+  h.table({"C1 hold at Theta", "RMS of r - y (end of hold)", "peak-to-peak"}, rows);
   h.key_values({{"C1 tracking: RMS of y_m - y", num(r.tracking.rms_error)},
                 {"C1 disturbances: largest |r - y|", num(r.disturbance.largest_deviation)},
                 {"C1 disturbances: saturated samples", std::to_string(r.disturbance.saturated_samples)},
@@ -228,8 +231,17 @@ nlohmann::json KneeControllerDesign::to_json() const {
           {"stable_model14", stable_model14}};
 }
 
+nlohmann::json KneeHold::to_json() const {
+  return {{"angle", angle}, {"rms_error", rms_error}, {"peak_to_peak", peak_to_peak}};
+}
+
 nlohmann::json KneeTrackingResult::to_json() const {
-  return {{"rms_error", rms_error}, {"max_abs_error", max_abs_error}, {"saturated_samples", run.saturated_samples}};
+  nlohmann::json h = nlohmann::json::array();
+  for (const KneeHold& k : holds) h.push_back(k.to_json());
+  return {{"rms_error", rms_error},
+          {"max_abs_error", max_abs_error},
+          {"saturated_samples", run.saturated_samples},
+          {"holds", h}};
 }
 
 nlohmann::json KneeDisturbanceResult::to_json() const {

@@ -45,6 +45,10 @@ SessionOutcome run_knee(const SessionRequest& request) {
   for (const KneeControllerDesign& d : result.designs)
     log.line(fmt::format("{}: gain margin {:.2f} (on (14) {:.2f}), phase margin {:.1f} deg (on (14) {:.1f})", d.name,
                          d.margins.gain, d.margins_model14.gain, d.margins.phase_deg, d.margins_model14.phase_deg));
+  std::string holds;
+  for (const KneeHold& h : result.tracking.holds)
+    holds += fmt::format("{}{:g}: {:.4f} / {:.3f}", holds.empty() ? "" : ", ", h.angle, h.rms_error, h.peak_to_peak);
+  log.line("C1 holds (Theta: RMS error / peak-to-peak over the last seconds): " + holds);
   log.line(fmt::format("C1 tracking: RMS error {:.4f}; disturbances: largest deviation {:.3f}, {} saturated samples",
                        result.tracking.rms_error, result.disturbance.largest_deviation,
                        result.disturbance.saturated_samples));

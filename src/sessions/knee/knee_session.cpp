@@ -289,6 +289,18 @@ KneeSessionResult run_knee_session(const KneeSessionConfig& config, const std::s
       t.max_abs_error = std::max(t.max_abs_error, std::abs(e));
     }
     t.rms_error = std::sqrt(sum / static_cast<double>(r.size()));
+    std::vector<double> ends;  // each hold ends at the next step or at the end of the test
+    for (const runtime::Step& s : c.tracking.reference.steps()) ends.push_back(s.t_s);
+    ends.push_back(c.tracking.duration_s);
+    double begin = 0.0;
+    for (double end : ends) {
+      const double from = std::max(begin, end - c.tracking.hold_window_s);
+      if (end - from >= 4.0 * p.Ts_s) {
+        const simulation::KneeOscillation o = simulation::knee_oscillation(t.run, from, end);
+        t.holds.push_back({c.tracking.reference.value_at(from), o.rms_error, o.peak_to_peak});
+      }
+      begin = end;
+    }
   }
 
   // 4b. disturbance test of C1 (Fig. 5)

@@ -78,8 +78,16 @@ struct KneeControllerDesign {
   nlohmann::json to_json() const;
 };
 
+struct KneeHold {  ///< one reference level of the tracking test, judged over its last seconds
+  double angle = 0.0;
+  double rms_error = 0.0;  ///< RMS of r - y
+  double peak_to_peak = 0.0;
+  nlohmann::json to_json() const;
+};
+
 struct KneeTrackingResult {
   simulation::KneeLoopRecord run;
+  std::vector<KneeHold> holds;
   std::vector<double> desired;  ///< y_m: the nominal loop's response to r (identified model)
   double rms_error = 0.0;       ///< RMS of y_m - y over the test
   double max_abs_error = 0.0;

@@ -25,15 +25,16 @@
 namespace fesctl::sessions {
 namespace {
 
-// The default experiments (examples/knee.toml) with shorter ramp, tracking and runs.
+// The default experiments (examples/knee.toml, knee "IFAC2000-steady") with shorter ramp,
+// tracking and runs.
 constexpr const char* kShortSession = R"(
 seed = 3
 [ramp]
 duration_s = 30.0
 [tracking]
-duration_s = 24.0
+duration_s = 35.0
 initial_angle = 0.6
-steps = [[3.0, 0.7], [9.0, 0.9], [15.0, 0.6], [20.0, 0.8]]
+steps = [[3.0, 0.7], [9.0, 0.9], [15.0, 0.5], [21.0, 0.3], [30.0, 0.8]]
 [disturbance]
 duration_s = 14.0
 moment_steps = [[2.0, -2.0], [3.5, 0.0], [5.0, 8.0], [6.0, 0.0]]
@@ -143,9 +144,17 @@ TEST_F(KneeSession, MarginsOnModel14AreOctavesAndEqualOnTheIdentifiedModel) {
   }
 }
 
-TEST_F(KneeSession, C1TracksAndRejectsPushesLiftsAndSaturation) {
+TEST_F(KneeSession, C1TracksOver03To09AndRejectsPushesLiftsAndSaturation) {
   const nlohmann::json& j = doc();
-  EXPECT_LT(number(j["tracking"]["rms_error"]), 0.04);
+  EXPECT_LT(number(j["tracking"]["rms_error"]), 0.05);
+  // every hold, 0.3 included (§4: "works very well in the range 0.3 ... 0.9"), is held over
+  // its last 3 s; at 0.3, the edge of C1's range (unstable below, §4), a decaying ringing is
+  // left (peak-to-peak about 0.05 here, C2 at 0.3: about 0.15 and sustained)
+  ASSERT_EQ(j["tracking"]["holds"].size(), 6u);
+  for (const auto& h : j["tracking"]["holds"]) {
+    EXPECT_LT(number(h["rms_error"]), 0.02) << h.dump();
+    EXPECT_LT(number(h["peak_to_peak"]), number(h["angle"]) < 0.35 ? 0.08 : 0.03) << h.dump();
+  }
   EXPECT_GT(number(j["disturbance"]["saturated_samples"]), 0.0);  // the lift's fall saturates u
   EXPECT_LT(number(j["disturbance"]["final_error"]), 0.02);       // ... and the loop comes back
 }
