@@ -62,12 +62,12 @@ TEST(KneeModel, SteadyCalibrationKeepsModel14AndTheTimeConstants) {
   const KneeLinearisation low = linearise_knee(noiseless("IFAC2000-steady"), 0.3);
   const KneeLinearisation extended = linearise_knee(noiseless("IFAC2000-steady"), 0.85);
   const double ratio = low.plant.dc_gain() / high.plant.dc_gain();
-  std::cout << "IFAC2000-steady: Theta 0.7 pw " << high.pulse_width_us << " us, poles " << high.dominant_poles[0]
-            << ", gain " << high.plant.dc_gain() << ", zeta " << high.damping_ratio << ", w_n "
-            << high.natural_frequency_rad_s << "; Theta 0.3 pw " << low.pulse_width_us << " us, poles "
-            << low.dominant_poles[0] << ", gain ratio " << ratio << ", zeta " << low.damping_ratio << ", w_n "
-            << low.natural_frequency_rad_s << "; Theta 0.85 poles " << extended.dominant_poles[0] << ", "
-            << extended.dominant_poles[1] << "; static angle at 500 us "
+  std::cout << "IFAC2000-steady: Theta 0.7 pw " << high.pulse_width_us << " us, poles "
+            << high.dominant_poles[0] << ", gain " << high.plant.dc_gain() << ", zeta " << high.damping_ratio
+            << ", w_n " << high.natural_frequency_rad_s << "; Theta 0.3 pw " << low.pulse_width_us
+            << " us, poles " << low.dominant_poles[0] << ", gain ratio " << ratio << ", zeta "
+            << low.damping_ratio << ", w_n " << low.natural_frequency_rad_s << "; Theta 0.85 poles "
+            << extended.dominant_poles[0] << ", " << extended.dominant_poles[1] << "; static angle at 500 us "
             << knee_static_angle(noiseless("IFAC2000-steady"), 500.0) << "\n";
   EXPECT_NEAR(high.pulse_width_us, 150.0, 1.0);
   EXPECT_LT(std::abs(high.dominant_poles[0] - kPole14), 0.002);
@@ -75,7 +75,7 @@ TEST(KneeModel, SteadyCalibrationKeepsModel14AndTheTimeConstants) {
   EXPECT_GE(ratio, 4.9);
   EXPECT_LE(ratio, 15.0);
   EXPECT_GT(low.natural_frequency_rad_s, 0.75 * high.natural_frequency_rad_s);
-  EXPECT_GT(std::abs(low.dominant_poles[0].imag()), 0.0);  // complex: underdamped
+  EXPECT_GT(std::abs(low.dominant_poles[0].imag()), 0.0);     // complex: underdamped
   EXPECT_NEAR(extended.dominant_poles[0].imag(), 0.0, 1e-9);  // real near full extension
 }
 

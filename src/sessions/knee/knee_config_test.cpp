@@ -21,7 +21,8 @@ std::string error_of(const std::string& toml) {
 }
 
 TEST(KneeConfig, TheExampleFileHoldsTheDefaults) {
-  EXPECT_EQ(format_knee_config(load_knee_config("examples/knee.toml")), format_knee_config(KneeSessionConfig{}));
+  EXPECT_EQ(format_knee_config(load_knee_config("examples/knee.toml")),
+            format_knee_config(KneeSessionConfig{}));
 }
 
 TEST(KneeConfig, ControllerDefaultsAreTheDesignFilesOfTable1) {
@@ -50,7 +51,8 @@ TEST(KneeConfig, RejectsUnknownKeysAndBadValuesByName) {
   EXPECT_NE(error_of("knee = \"X\"\n").find("'X'"), std::string::npos);
   EXPECT_NE(error_of("[tracking]\nduration_s = 10\nsteps = [[12.0, 0.5]]\n").find("tracking.steps[0]"),
             std::string::npos);
-  EXPECT_NE(error_of("[low_extension]\nduration_s = 5\n").find("low_extension.duration_s"), std::string::npos);
+  EXPECT_NE(error_of("[low_extension]\nduration_s = 5\n").find("low_extension.duration_s"),
+            std::string::npos);
 }
 
 TEST(KneeConfig, TheKeyTableOfTheDocsIsGenerated) {

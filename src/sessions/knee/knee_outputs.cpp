@@ -56,8 +56,9 @@ constexpr const char* kGreen = "#2e8b57";
 constexpr const char* kGrey = "#555555";
 
 /// Angle above pulse width (and the external moment when given), as the paper's figures.
-report::Figure loop_figure(const std::string& name, const std::string& title, const simulation::KneeLoopRecord& r,
-                           const std::vector<double>* desired, bool with_moment) {
+report::Figure loop_figure(const std::string& name, const std::string& title,
+                           const simulation::KneeLoopRecord& r, const std::vector<double>* desired,
+                           bool with_moment) {
   const std::vector<double> t = times(r.angle.size(), r.Ts_s);
   report::Panel angle;
   angle.title = title;
@@ -84,12 +85,14 @@ report::Figure loop_figure(const std::string& name, const std::string& title, co
 std::vector<report::Figure> figures(const KneeSessionResult& r) {
   std::vector<report::Figure> out;
   report::Panel ramp;
-  ramp.title = fmt::format("Static ramp at {} mA and the knee's static curve; operating point {:.3g} us at Theta {:.2g}",
-                           r.ramp.current_mA, r.ramp.operating_pulse_width_us, r.ramp.operating_angle);
+  ramp.title = fmt::format(
+      "Static ramp at {} mA and the knee's static curve; operating point {:.3g} us at Theta {:.2g}",
+      r.ramp.current_mA, r.ramp.operating_pulse_width_us, r.ramp.operating_angle);
   ramp.xlabel = "pulse width [us]";
   ramp.ylabel = "knee angle Theta";
   ramp.series.push_back(series("ramp (measured)", r.ramp.pulse_width_us, r.ramp.angle, kBlue));
-  ramp.series.push_back(series("static curve", r.ramp.static_pulse_width_us, r.ramp.static_angle, kRed, "lines", true));
+  ramp.series.push_back(
+      series("static curve", r.ramp.static_pulse_width_us, r.ramp.static_angle, kRed, "lines", true));
   out.push_back({"ramp", {ramp}, 900, 420});
 
   report::Panel u;
@@ -100,22 +103,26 @@ std::vector<report::Figure> figures(const KneeSessionResult& r) {
   y.ylabel = "knee angle Theta";
   y.xlabel = "time [s]";
   y.series.push_back(series("measured", r.model.t_s, r.model.angle, kBlue));
-  y.series.push_back(series(fmt::format("ARX 2/0/2 simulated (validation fit {:.1f} %)", r.model.fit_validation_percent),
-                            r.model.t_s, r.model.angle_simulated, kRed, "lines", true));
-  y.x_markers.push_back(static_cast<double>(r.model.estimation_samples) * (r.model.t_s.size() > 1 ? r.model.t_s[1] : 0.1));
+  y.series.push_back(
+      series(fmt::format("ARX 2/0/2 simulated (validation fit {:.1f} %)", r.model.fit_validation_percent),
+             r.model.t_s, r.model.angle_simulated, kRed, "lines", true));
+  y.x_markers.push_back(static_cast<double>(r.model.estimation_samples) *
+                        (r.model.t_s.size() > 1 ? r.model.t_s[1] : 0.1));
   out.push_back({"identification", {u, y}, 900, 300});
 
-  out.push_back(loop_figure("fig4_tracking_c1", "Fig. 4: C1, tracking", r.tracking.run, &r.tracking.desired, false));
+  out.push_back(
+      loop_figure("fig4_tracking_c1", "Fig. 4: C1, tracking", r.tracking.run, &r.tracking.desired, false));
   out.push_back(loop_figure("fig5_disturbance_c1", "Fig. 5: C1, pushes and lifts of the shank, saturation",
                             r.disturbance.run, nullptr, true));
   out.push_back(loop_figure("fig6_low_extension_c2",
                             fmt::format("Fig. 6: C2 at Theta = {:g} ({})", r.low_extension_angle,
                                         r.low_c2.stable ? "stable" : "not stable"),
                             r.low_c2.run, nullptr, false));
-  out.push_back(loop_figure("fig7_low_extension_c3",
-                            fmt::format("Fig. 7: C3 (k_p = {:g}) at Theta = {:g} ({})", r.designs[2].settings.gain_scale,
-                                        r.low_extension_angle, r.low_c3.stable ? "stable" : "not stable"),
-                            r.low_c3.run, nullptr, false));
+  out.push_back(loop_figure(
+      "fig7_low_extension_c3",
+      fmt::format("Fig. 7: C3 (k_p = {:g}) at Theta = {:g} ({})", r.designs[2].settings.gain_scale,
+                  r.low_extension_angle, r.low_c3.stable ? "stable" : "not stable"),
+      r.low_c3.run, nullptr, false));
   return out;
 }
 
@@ -124,7 +131,8 @@ std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) :
 std::string poly_text(const std::vector<double>& c) {
   std::string s;
   for (std::size_t i = 0; i < c.size(); ++i)
-    s += i == 0 ? fmt::format("{:.6g}", c[i]) : fmt::format(" {} {:.6g} q^-{}", c[i] < 0 ? "-" : "+", std::abs(c[i]), i);
+    s += i == 0 ? fmt::format("{:.6g}", c[i])
+                : fmt::format(" {} {:.6g} q^-{}", c[i] < 0 ? "-" : "+", std::abs(c[i]), i);
   return s;
 }
 
@@ -143,36 +151,41 @@ void write_report(const KneeSessionResult& r, const std::vector<std::string>& sv
                                                 r.ramp.operating_pulse_width_us)},
                 {"static angle at 500 us", num(r.ramp.angle_at_max_pulse_width)}});
   h.heading("2. Identification (ARX na = 2, nb = 0, nk = 2)");
-  h.preformatted(fmt::format("A = {}\nB = {} (nk = {})\npoles {}\nDC gain {:.6g} per us\n"
-                             "fit: estimation {:.1f} %, validation {:.1f} %\n"
-                             "model (14): A = 1 - 1.21 q^-1 + 0.41 q^-2, B = 0.0005534, poles 0.605 +- 0.2097j, gain 0.002767\n"
-                             "plant linearised at Theta {:g}: poles {}, DC gain {:.6g}",
-                             poly_text(r.model.A), poly_text(r.model.B), r.model.nk, poles_text(r.model.poles),
-                             r.model.dc_gain, r.model.fit_estimation_percent, r.model.fit_validation_percent,
-                             r.linearisation.angle, poles_text(r.linearisation.poles), r.linearisation.dc_gain));
+  h.preformatted(fmt::format(
+      "A = {}\nB = {} (nk = {})\npoles {}\nDC gain {:.6g} per us\n"
+      "fit: estimation {:.1f} %, validation {:.1f} %\n"
+      "model (14): A = 1 - 1.21 q^-1 + 0.41 q^-2, B = 0.0005534, poles 0.605 +- 0.2097j, gain 0.002767\n"
+      "plant linearised at Theta {:g}: poles {}, DC gain {:.6g}",
+      poly_text(r.model.A), poly_text(r.model.B), r.model.nk, poles_text(r.model.poles), r.model.dc_gain,
+      r.model.fit_estimation_percent, r.model.fit_validation_percent, r.linearisation.angle,
+      poles_text(r.linearisation.poles), r.linearisation.dc_gain));
   std::vector<std::vector<std::string>> rows;
   for (const KneeOrderCandidate& o : r.model.order_comparison)
     rows.push_back({std::to_string(o.na), std::to_string(o.nb), std::to_string(o.nk),
-                    fmt::format("{:.1f}", o.fit_validation_percent), fmt::format("{:.3g}", o.loss_estimation)});
+                    fmt::format("{:.1f}", o.fit_validation_percent),
+                    fmt::format("{:.3g}", o.loss_estimation)});
   h.table({"na", "nb", "nk", "validation fit [%]", "estimation loss"}, rows);
   h.heading("3. Designs (Table 1) on the identified model and on model (14)");
   rows.clear();
   for (const KneeControllerDesign& d : r.designs)
     rows.push_back({d.name, num(d.settings.closed_loop_rise_time_s), num(d.settings.reference_rise_time_s),
-                    num(d.settings.gain_scale), num(d.settings.u_max_us), num(d.margins.gain), num(d.margins.phase_deg),
-                    num(d.margins_model14.gain), num(d.margins_model14.phase_deg)});
-  h.table({"", "t_r A_o [s]", "t_r A_m [s]", "k_p", "u_max [us]", "g_m", "phi_m [deg]", "g_m (14)", "phi_m (14) [deg]"},
+                    num(d.settings.gain_scale), num(d.settings.u_max_us), num(d.margins.gain),
+                    num(d.margins.phase_deg), num(d.margins_model14.gain), num(d.margins_model14.phase_deg)});
+  h.table({"", "t_r A_o [s]", "t_r A_m [s]", "k_p", "u_max [us]", "g_m", "phi_m [deg]", "g_m (14)",
+           "phi_m (14) [deg]"},
           rows);
   h.heading("4. Closed-loop tests on the virtual knee");
   rows.clear();
-  for (const KneeHold& k : r.tracking.holds) rows.push_back({num(k.angle), num(k.rms_error), num(k.peak_to_peak)});
+  for (const KneeHold& k : r.tracking.holds)
+    rows.push_back({num(k.angle), num(k.rms_error), num(k.peak_to_peak)});
   h.table({"C1 hold at Theta", "RMS of r - y (end of hold)", "peak-to-peak"}, rows);
   h.key_values({{"C1 tracking: RMS of y_m - y", num(r.tracking.rms_error)},
                 {"C1 disturbances: largest |r - y|", num(r.disturbance.largest_deviation)},
                 {"C1 disturbances: saturated samples", std::to_string(r.disturbance.saturated_samples)},
                 {"C1 disturbances: final |r - y|", num(r.disturbance.final_error)},
                 {fmt::format("C2 at Theta {:g}", r.low_extension_angle),
-                 fmt::format("{}, peak-to-peak {}", r.low_c2.stable ? "stable" : "not stable", num(r.low_c2.peak_to_peak))},
+                 fmt::format("{}, peak-to-peak {}", r.low_c2.stable ? "stable" : "not stable",
+                             num(r.low_c2.peak_to_peak))},
                 {fmt::format("C3 at Theta {:g}", r.low_extension_angle),
                  fmt::format("{}, peak-to-peak {}, RMS error {}", r.low_c3.stable ? "stable" : "not stable",
                              num(r.low_c3.peak_to_peak), num(r.low_c3.rms_error))}});
@@ -192,7 +205,10 @@ nlohmann::json KneeRampResult::to_json() const {
 }
 
 nlohmann::json KneeOrderCandidate::to_json() const {
-  return {{"na", na}, {"nb", nb}, {"nk", nk}, {"fit_validation_percent", fit_validation_percent},
+  return {{"na", na},
+          {"nb", nb},
+          {"nk", nk},
+          {"fit_validation_percent", fit_validation_percent},
           {"loss_estimation", loss_estimation}};
 }
 

@@ -22,8 +22,8 @@ std::string pole_pair(const std::vector<std::complex<double>>& z) {
 
 SessionOutcome run_knee(const SessionRequest& request) {
   if (request.devices != "sim") {
-    throw std::invalid_argument(
-        fmt::format("--devices {}: the knee session runs on the virtual knee only (--devices sim)", request.devices));
+    throw std::invalid_argument(fmt::format(
+        "--devices {}: the knee session runs on the virtual knee only (--devices sim)", request.devices));
   }
   KneeSessionConfig config = load_knee_config(request.config_path);
   if (request.seed) config.seed = *request.seed;
@@ -36,26 +36,30 @@ SessionOutcome run_knee(const SessionRequest& request) {
 
   const KneeIdentifiedModel& m = result.model;
   log.line(fmt::format("operating point: Theta {:g} at {:.1f} us ({} mA); static angle at 500 us {:.3f}",
-                       result.ramp.operating_angle, result.ramp.operating_pulse_width_us, result.ramp.current_mA,
-                       result.ramp.angle_at_max_pulse_width));
-  log.line(fmt::format("ARX 2/0/2: b0 {:.6g}, a1 {:.4f}, a2 {:.4f}; poles {}; DC gain {:.6f}/us; validation fit {:.1f} %",
-                       m.B[0], m.A[1], m.A[2], pole_pair(m.poles), m.dc_gain, m.fit_validation_percent));
-  log.line(fmt::format("plant linearised at {:g}: poles {}; DC gain {:.6f}/us (model (14): 0.6050 +0.2097j, 0.002767)",
-                       result.linearisation.angle, pole_pair(result.linearisation.poles), result.linearisation.dc_gain));
+                       result.ramp.operating_angle, result.ramp.operating_pulse_width_us,
+                       result.ramp.current_mA, result.ramp.angle_at_max_pulse_width));
+  log.line(fmt::format(
+      "ARX 2/0/2: b0 {:.6g}, a1 {:.4f}, a2 {:.4f}; poles {}; DC gain {:.6f}/us; validation fit {:.1f} %",
+      m.B[0], m.A[1], m.A[2], pole_pair(m.poles), m.dc_gain, m.fit_validation_percent));
+  log.line(fmt::format(
+      "plant linearised at {:g}: poles {}; DC gain {:.6f}/us (model (14): 0.6050 +0.2097j, 0.002767)",
+      result.linearisation.angle, pole_pair(result.linearisation.poles), result.linearisation.dc_gain));
   for (const KneeControllerDesign& d : result.designs)
-    log.line(fmt::format("{}: gain margin {:.2f} (on (14) {:.2f}), phase margin {:.1f} deg (on (14) {:.1f})", d.name,
-                         d.margins.gain, d.margins_model14.gain, d.margins.phase_deg, d.margins_model14.phase_deg));
+    log.line(fmt::format("{}: gain margin {:.2f} (on (14) {:.2f}), phase margin {:.1f} deg (on (14) {:.1f})",
+                         d.name, d.margins.gain, d.margins_model14.gain, d.margins.phase_deg,
+                         d.margins_model14.phase_deg));
   std::string holds;
   for (const KneeHold& h : result.tracking.holds)
-    holds += fmt::format("{}{:g}: {:.4f} / {:.3f}", holds.empty() ? "" : ", ", h.angle, h.rms_error, h.peak_to_peak);
+    holds += fmt::format("{}{:g}: {:.4f} / {:.3f}", holds.empty() ? "" : ", ", h.angle, h.rms_error,
+                         h.peak_to_peak);
   log.line("C1 holds (Theta: RMS error / peak-to-peak over the last seconds): " + holds);
-  log.line(fmt::format("C1 tracking: RMS error {:.4f}; disturbances: largest deviation {:.3f}, {} saturated samples",
-                       result.tracking.rms_error, result.disturbance.largest_deviation,
-                       result.disturbance.saturated_samples));
-  log.line(fmt::format("low extension Theta {:g}: C2 {} (peak-to-peak {:.3f}), C3 {} (peak-to-peak {:.3f}, RMS {:.4f})",
-                       result.low_extension_angle, result.low_c2.stable ? "stable" : "not stable",
-                       result.low_c2.peak_to_peak, result.low_c3.stable ? "stable" : "not stable",
-                       result.low_c3.peak_to_peak, result.low_c3.rms_error));
+  log.line(fmt::format(
+      "C1 tracking: RMS error {:.4f}; disturbances: largest deviation {:.3f}, {} saturated samples",
+      result.tracking.rms_error, result.disturbance.largest_deviation, result.disturbance.saturated_samples));
+  log.line(fmt::format(
+      "low extension Theta {:g}: C2 {} (peak-to-peak {:.3f}), C3 {} (peak-to-peak {:.3f}, RMS {:.4f})",
+      result.low_extension_angle, result.low_c2.stable ? "stable" : "not stable", result.low_c2.peak_to_peak,
+      result.low_c3.stable ? "stable" : "not stable", result.low_c3.peak_to_peak, result.low_c3.rms_error));
   log.line("wrote " + request.out_dir + "/summary.json, " + result.report_path);
 
   SessionOutcome out;

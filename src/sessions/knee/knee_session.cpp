@@ -24,13 +24,16 @@ namespace fesctl::sessions {
 
 namespace {
 
-std::size_t samples_of(double seconds, double Ts_s) { return static_cast<std::size_t>(std::lround(seconds / Ts_s)); }
+std::size_t samples_of(double seconds, double Ts_s) {
+  return static_cast<std::size_t>(std::lround(seconds / Ts_s));
+}
 
 /// A run's journal: one CSV row per sample (t_s, reference, angle, pulse_width_us,
 /// external_moment_Nm), flushed every second of run time.
 class KneeJournal {
  public:
-  KneeJournal(const std::string& dir, const std::string& name, std::size_t rows, std::vector<std::string>& paths) {
+  KneeJournal(const std::string& dir, const std::string& name, std::size_t rows,
+              std::vector<std::string>& paths) {
     if (dir.empty()) return;
     runtime::RecorderOptions o;
     o.csv_path = dir + "/" + name + ".csv";
@@ -90,7 +93,8 @@ ArxFit fit_arx(const std::vector<double>& u, const std::vector<double>& y, std::
   orders.nb = nb;
   orders.nk = nk;
   const ident::Dataset est(std::vector<double>(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(n_est)),
-                           std::vector<double>(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n_est)), Ts_s);
+                           std::vector<double>(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n_est)),
+                           Ts_s);
   ArxFit f{ident::arx(est, orders), {}, 0.0};
   f.simulated = f.estimate.model.simulate(u);
   const std::vector<double> yv(y.begin() + static_cast<std::ptrdiff_t>(n_est), y.end());
@@ -109,7 +113,8 @@ KneeIdentifiedModel identify(const KneeSessionConfig& c, const plants::KneeParam
   plants::VirtualKnee knee(p, c.seed);
   const plants::KneeRecord rec = plants::run_knee_prbs(knee, u_s, ident::prbs(o), s.settle_s);
   const std::size_t n = rec.angle.size();
-  const auto n_est = n - static_cast<std::size_t>(std::lround(s.validation_fraction * static_cast<double>(n)));
+  const auto n_est =
+      n - static_cast<std::size_t>(std::lround(s.validation_fraction * static_cast<double>(n)));
   // detrend with the estimation part's means (the operating point)
   const double mu = mean(rec.pulse_width_us, 0, n_est), my = mean(rec.angle, 0, n_est);
   std::vector<double> u(n), y(n);
@@ -164,8 +169,8 @@ design::DesignSpec table1_spec(const KneeControllerSettings& s) {
 KneeControllerDesign design_knee_controller(const std::string& name, const KneeControllerSettings& s,
                                             const model::TransferFunction& identified) {
   // model (14): 0.0005534 q^-2 / (1 - 1.21 q^-1 + 0.41 q^-2)
-  const model::TransferFunction model14(poly::Polynomial({0.0005534}), poly::Polynomial({1.0, -1.21, 0.41}), 2,
-                                        identified.Ts_s());
+  const model::TransferFunction model14(poly::Polynomial({0.0005534}), poly::Polynomial({1.0, -1.21, 0.41}),
+                                        2, identified.Ts_s());
   const design::DesignSpec spec = table1_spec(s);
   const design::Design on_identified = design::design_controller(identified, spec);
   const design::Design on_model14 = design::design_controller(model14, spec);
@@ -190,8 +195,8 @@ std::vector<double> sampled(const runtime::StepSchedule& s, double duration_s, d
 
 simulation::KneeLoopRecord closed_loop(const plants::KneeParameters& p, const KneeSessionConfig& c,
                                        const design::RstPolynomials& rst, const std::vector<double>& r,
-                                       const std::vector<double>& m, const std::string& dir, const std::string& name,
-                                       std::vector<std::string>& journals) {
+                                       const std::vector<double>& m, const std::string& dir,
+                                       const std::string& name, std::vector<std::string>& journals) {
   plants::VirtualKnee knee(p, c.seed);
   control::Rst controller(rst);
   KneeJournal journal(dir, name, r.size(), journals);
@@ -233,7 +238,8 @@ KneeSessionResult run_knee_session(const KneeSessionConfig& config, const std::s
     plants::VirtualKnee knee(p, c.seed);
     const plants::KneeRecord ramp = plants::run_knee_ramp(knee, c.ramp.duration_s);
     journal_open_loop(journal_dir, "ramp", ramp, result.journals);
-    const plants::KneeOperatingPoint op = plants::knee_operating_point_from_ramp(ramp, c.ramp.operating_angle);
+    const plants::KneeOperatingPoint op =
+        plants::knee_operating_point_from_ramp(ramp, c.ramp.operating_angle);
     KneeRampResult& r = result.ramp;
     r.current_mA = p.current_mA;
     r.operating_angle = op.angle;
@@ -241,7 +247,8 @@ KneeSessionResult run_knee_session(const KneeSessionConfig& config, const std::s
     for (std::size_t k = 0; k < ramp.angle.size(); ++k) r.t_s.push_back(static_cast<double>(k) * ramp.Ts_s);
     r.pulse_width_us = ramp.pulse_width_us;
     r.angle = ramp.angle;
-    for (double pw = 0.0; pw <= p.max_pulse_width_us + 1e-9; pw += 10.0) r.static_pulse_width_us.push_back(pw);
+    for (double pw = 0.0; pw <= p.max_pulse_width_us + 1e-9; pw += 10.0)
+      r.static_pulse_width_us.push_back(pw);
     r.static_angle = plants::knee_static_curve(p, r.static_pulse_width_us);
     r.angle_at_max_pulse_width = r.static_angle.back();
   }
@@ -256,12 +263,9 @@ KneeSessionResult run_knee_session(const KneeSessionConfig& config, const std::s
     journal_open_loop(journal_dir, "prbs", prbs, result.journals);
   }
   const plants::KneeLinearisation lin = plants::linearise_knee(p, c.ramp.operating_angle);
-  result.linearisation = {lin.angle,
-                          lin.pulse_width_us,
-                          {lin.dominant_poles[0], lin.dominant_poles[1]},
-                          lin.plant.dc_gain(),
-                          lin.damping_ratio,
-                          lin.natural_frequency_rad_s};
+  result.linearisation = {
+      lin.angle,           lin.pulse_width_us, {lin.dominant_poles[0], lin.dominant_poles[1]},
+      lin.plant.dc_gain(), lin.damping_ratio,  lin.natural_frequency_rad_s};
 
   // 3. C1-C3 on the identified model (Table 1), margins also on model (14)
   const model::TransferFunction identified(poly::Polynomial(result.model.B), poly::Polynomial(result.model.A),
@@ -277,7 +281,8 @@ KneeSessionResult run_knee_session(const KneeSessionConfig& config, const std::s
     const std::vector<double> r = sampled(c.tracking.reference, c.tracking.duration_s, p.Ts_s);
     t.run = closed_loop(p, c, c1, r, {}, journal_dir, "tracking_c1", result.journals);
     const design::ClosedLoop nominal(identified, c1);
-    const model::TransferFunction Tr(identified.B() * c1.T, nominal.characteristic(), identified.nk(), p.Ts_s);
+    const model::TransferFunction Tr(identified.B() * c1.T, nominal.characteristic(), identified.nk(),
+                                     p.Ts_s);
     std::vector<double> dr(r.size());
     for (std::size_t k = 0; k < r.size(); ++k) dr[k] = r[k] - r[0];
     t.desired = Tr.simulate(dr);
@@ -320,8 +325,10 @@ KneeSessionResult run_knee_session(const KneeSessionConfig& config, const std::s
 
   // 4c. C2 (Fig. 6) and C3 (Fig. 7) at low extension
   result.low_extension_angle = c.low_extension.angle;
-  result.low_c2 = low_extension_run(p, c, result.designs[1].rst, journal_dir, "low_extension_c2", result.journals);
-  result.low_c3 = low_extension_run(p, c, result.designs[2].rst, journal_dir, "low_extension_c3", result.journals);
+  result.low_c2 =
+      low_extension_run(p, c, result.designs[1].rst, journal_dir, "low_extension_c2", result.journals);
+  result.low_c3 =
+      low_extension_run(p, c, result.designs[2].rst, journal_dir, "low_extension_c3", result.journals);
   return result;
 }
 

@@ -19,18 +19,18 @@
 #include <nlohmann/json.hpp>
 
 #include "fesctl/design/closed_loop.hpp"
-#include "fesctl/simulation/knee_closed_loop.hpp"
 #include "fesctl/sessions/common/session_document.hpp"
 #include "fesctl/sessions/knee/knee_config.hpp"
+#include "fesctl/simulation/knee_closed_loop.hpp"
 
 namespace fesctl::sessions {
 
 struct KneeRampResult {
   double current_mA = 0.0;
-  double operating_angle = 0.0;          ///< Theta^s
-  double operating_pulse_width_us = 0.0; ///< u^s from the ramp
-  double angle_at_max_pulse_width = 0.0; ///< the knee's static curve at 500 us
-  std::vector<double> t_s, pulse_width_us, angle;  ///< the ramp as measured
+  double operating_angle = 0.0;                             ///< Theta^s
+  double operating_pulse_width_us = 0.0;                    ///< u^s from the ramp
+  double angle_at_max_pulse_width = 0.0;                    ///< the knee's static curve at 500 us
+  std::vector<double> t_s, pulse_width_us, angle;           ///< the ramp as measured
   std::vector<double> static_pulse_width_us, static_angle;  ///< the knee's static curve
   nlohmann::json to_json() const;
 };
@@ -74,7 +74,7 @@ struct KneeControllerDesign {
   bool stable = false;              ///< nominal loop on the identified model
   design::Margins margins_model14;  ///< the same specification on model (14)
   bool stable_model14 = false;
-  design::RstPolynomials rst;       ///< designed on the identified model
+  design::RstPolynomials rst;  ///< designed on the identified model
   nlohmann::json to_json() const;
 };
 
@@ -98,7 +98,7 @@ struct KneeDisturbanceResult {
   simulation::KneeLoopRecord run;
   double largest_deviation = 0.0;  ///< max |r - y|
   long saturated_samples = 0;
-  double final_error = 0.0;        ///< |r - y| averaged over the last second
+  double final_error = 0.0;  ///< |r - y| averaged over the last second
   nlohmann::json to_json() const;
 };
 

@@ -115,7 +115,8 @@ TEST_F(KneeSession, SummaryHasTheKeysOfTheIssueWithFiniteValues) {
   std::ifstream in(out() / "summary.json");
   EXPECT_EQ(nlohmann::json::parse(in), j);
   EXPECT_TRUE(std::filesystem::exists(out() / "report.html"));
-  for (const char* run : {"ramp", "prbs", "tracking_c1", "disturbance_c1", "low_extension_c2", "low_extension_c3"})
+  for (const char* run :
+       {"ramp", "prbs", "tracking_c1", "disturbance_c1", "low_extension_c2", "low_extension_c3"})
     EXPECT_TRUE(std::filesystem::exists(out() / "logs" / (std::string(run) + ".csv"))) << run;
 }
 
