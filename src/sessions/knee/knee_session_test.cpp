@@ -88,7 +88,7 @@ std::complex<double> upper_pole(const nlohmann::json& poles) {
   return {};
 }
 
-TEST_F(KneeSession, SummaryHasTheKeysOfTheIssueWithFiniteValues) {
+TEST_F(KneeSession, SummaryHasTheDocumentedKeysWithFiniteValues) {
   const nlohmann::json& j = doc();
   for (const char* key : {"A", "B", "nk", "poles", "dc_gain", "fit_validation_percent"})
     EXPECT_TRUE(j["model"].contains(key)) << key;
