@@ -19,6 +19,8 @@
 // Each estimate carries its least-squares standard deviation sigma^2 (A'A)^-1 with
 // sigma^2 = RSS / (n - p). Design/evaluation code: allocates, throws on bad options.
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -45,6 +47,7 @@ struct MotorMomentCalibration {
   double k_ma = 0.0, k_mb = 0.0, M_s = 0.0, k_f = 0.0;
   double k_ma_std = 0.0, k_mb_std = 0.0, M_s_std = 0.0, k_f_std = 0.0;
   double inertia_kgm2 = 0.0, inertia_std_kgm2 = 0.0;  ///< J_c (nuisance; 0 when not fitted)
+  double moment_delay_s = 0.0;  ///< lag of the moment count behind the crank (fitted; 0 when not)
   double residual_std_Nm = 0.0;
   int samples = 0;
 };
@@ -66,16 +69,46 @@ struct CadenceReferenceSetting {
   double achieved_cadence_rpm = 0.0;  ///< true mean cadence with that cad_r
 };
 
+/// Figs. 5.8-5.9: per serial sample of the four runs, the calibrated moment m_M^C* and the
+/// moment the fitted model says the motor gave, -(M_s sign(w) + k_f w + m_L) (+ J_c dw/dt
+/// for the fit that keeps it).
+struct MotorMomentTrace {
+  std::vector<double> t_s, cadence_setting_rpm, measured_Nm, reference_Nm;
+};
+
+/// Fig. 5.10: m_M^C* - M^_s per serial sample of a limit staircase, with the setting.
+struct LimitStaircaseTrace {
+  std::vector<double> t_s, level, moment_minus_compensation_Nm;
+};
+
+/// One t_k step of a calibration run as the journal records it: the device's signals,
+/// the EKF's estimates and the virtual device's truth.
+struct ErgometerCalibrationSample {
+  std::string stage;     ///< moment_minus50rpm, ..., lower_limit, upper_limit, cadence_reference
+  double t_s = 0.0;
+  double setting = 0.0;  ///< cadence (rpm), lb_m / ub_m, or cad_r of the stage
+  int cadence_raw = 0, moment_raw = 0, angle_count = 0;
+  double ekf_angle_deg = 0.0, ekf_cadence_rpm = 0.0, ekf_k_omega = 0.0;
+  double true_angle_deg = 0.0, true_cadence_rpm = 0.0, true_motor_moment_Nm = 0.0;
+  double load_moment_Nm = 0.0, pedalling_torque_Nm = 0.0;
+};
+using CalibrationObserver = std::function<void(const ErgometerCalibrationSample&)>;
+
 struct ErgometerCalibrationResult {
   MotorMomentCalibration motor_moment;                ///< (5.7) with J_c dw/dt kept
   MotorMomentCalibration motor_moment_constant_speed;  ///< (5.8) as printed (dw/dt = 0)
+  MotorMomentTrace motor_moment_trace;                 ///< of motor_moment (not serialised)
+  MotorMomentTrace motor_moment_constant_speed_trace;
+  LimitStaircaseTrace lower_limit_trace, upper_limit_trace;
   MomentLimitCalibration moment_limits;
   StaticCompensationSetting static_compensation;
   CadenceReferenceSetting cadence_reference;
   plants::ErgometerTruth truth;
 };
 
-ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationOptions& options);
+/// on_sample (optional) sees every t_k step of every run, as it runs (the journals).
+ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationOptions& options,
+                                                     const CalibrationObserver& on_sample = {});
 
 nlohmann::json to_json(const ErgometerCalibrationResult& result);
 

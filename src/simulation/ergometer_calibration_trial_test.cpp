@@ -24,7 +24,8 @@ TEST(ErgometerCalibrationTrial, MotorMomentFitUnderTheBuiltInControllerIsBiasedL
   // Under the built-in speed loop the weight makes the speed ripple; (5.8) drops J_c dw/dt
   // and the fitted k_ma comes out low, as the thesis's built-in-controller column does
   // (0.3226 vs 0.3389 N m: -4.8 %). The bias is far beyond the least-squares sigma: the
-  // truth is only recovered at constant speed (the customised controller, not built yet).
+  // built-in loop holds the IR-compensated cadence, not the crank speed, constant, and the
+  // dropped J_c dw/dt is in phase with the weight's moment.
   const MotorMomentCalibration& c = result().motor_moment_constant_speed;
   const plants::ErgometerTruth& t = result().truth;
   const double k_ma_bias = c.k_ma / t.k_ma_Nm - 1.0;
@@ -35,9 +36,30 @@ TEST(ErgometerCalibrationTrial, MotorMomentFitUnderTheBuiltInControllerIsBiasedL
   EXPECT_NEAR(c.M_s, t.static_friction_Nm, 0.1 * std::abs(t.static_friction_Nm));
   EXPECT_GT(c.samples, 3000);
   EXPECT_LT(c.residual_std_Nm, 0.6);  // the thesis's fit: 0.505 / 0.607 N m
-  // Keeping the inertia term (with the EKF's cadence) does not remove the bias either.
+}
+
+TEST(ErgometerCalibrationTrial, MotorMomentFitWithTheCrankAccelerationRecoversTheTrueConstants) {
+  // (5.7) with J_c dw/dt from the revolution harmonics of the absolute angle, the moment
+  // count 10 ms behind the crank. The truth is the virtual device's constants.
   const MotorMomentCalibration& m = result().motor_moment;
-  EXPECT_LE(std::abs(m.k_ma - t.k_ma_Nm), std::abs(c.k_ma - t.k_ma_Nm) + 1e-9);
+  const plants::ErgometerTruth& t = result().truth;
+  EXPECT_LE(std::abs(m.k_ma - t.k_ma_Nm), 2.0 * m.k_ma_std);
+  EXPECT_LE(std::abs(m.k_mb - t.k_mb_Nm), 2.0 * m.k_mb_std);
+  // J_c: the bare crank's 0.3 kg m^2 (ErgometerParameters::crank_inertia_kgm2).
+  EXPECT_LE(std::abs(m.inertia_kgm2 - 0.3), 0.03);
+  // M_s and k_f: the device's friction is M_s w / (|w| + 0.01 rad/s) + k_f w (a smoothed
+  // sign, 0.3 % below M_s at 30 rpm), which (5.7)'s sign(w) cannot represent: M_s comes
+  // out about 0.6 % small and the difference goes into the k_f slope (by hand: -3.97 *
+  // 3.1416 / 3.1516 - 0.0001 * 3.1416 = -3.958 N m at 30 rpm). Tolerance: the friction
+  // moment at each calibration speed within 2 sigma of M_s (the larger of the two
+  // parameter sigmas' contributions), and M_s within 1 % of the truth.
+  for (const double cadence_rpm : {30.0, 50.0}) {
+    const double w = cadence_rpm * 3.14159265358979 / 30.0;
+    const double device = t.static_friction_Nm * w / (w + 0.01) + t.damping_Nms * w;
+    EXPECT_NEAR(m.M_s + m.k_f * w, device, 2.0 * m.M_s_std) << cadence_rpm << " rpm";
+  }
+  EXPECT_NEAR(m.M_s, t.static_friction_Nm, 0.01 * std::abs(t.static_friction_Nm));
+  EXPECT_LT(m.residual_std_Nm, 0.5 * result().motor_moment_constant_speed.residual_std_Nm);
 }
 
 TEST(ErgometerCalibrationTrial, MomentLimitsAreRecoveredInTheUnitsOfTheMomentCalibration) {
@@ -45,7 +67,7 @@ TEST(ErgometerCalibrationTrial, MomentLimitsAreRecoveredInTheUnitsOfTheMomentCal
   // scale k_ma^ / k_ma; rescaled, they match the device's limits within 3 sigma.
   const MomentLimitCalibration& l = result().moment_limits;
   const plants::ErgometerTruth& t = result().truth;
-  const double scale = t.k_ma_Nm / result().motor_moment.k_ma;
+  const double scale = t.k_ma_Nm / result().motor_moment.k_ma;  // ~1 now that k_ma is recovered
   EXPECT_NEAR(l.k_lower_a * scale, t.k_lower_a_Nm, 3.0 * l.k_lower_a_std * scale);
   EXPECT_NEAR(l.k_lower_b, t.k_lower_b_Nm, 3.0 * l.k_lower_b_std);
   EXPECT_NEAR(l.k_upper_a * scale, t.k_upper_a_Nm, 3.0 * l.k_upper_a_std * scale);
