@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "fesctl/devices/ergometer_calibration.hpp"
@@ -97,7 +98,35 @@ struct Rig {
       y.angle_deg = (ergometer.absolute_angle_count() + 0.5) * (360.0 / 256.0);
     }
     ekf.step(y);
+    last_angle_measurement_deg = y.has_angle ? y.angle_deg : std::numeric_limits<double>::quiet_NaN();
+    last_pulse_width_us = pulse_width_us;
   }
+
+  void report(const char* test, const CrankEstimationObserver& on_sample, double active_Nm = kNaN,
+              double active_true_Nm = kNaN) const {
+    if (!on_sample) return;
+    CrankEstimationSample s;
+    s.test = test;
+    s.sensors = sector_disk ? "sector_disk" : "absolute";
+    s.t_s = time_s();
+    s.pulse_width_us = last_pulse_width_us;
+    s.cadence_T_measured_rpm = calibration.sensed_cadence_rpm(ergometer.last_serial_sample().cadence_raw);
+    s.motor_moment_measured_Nm = calibration.motor_moment_Nm(ergometer.last_serial_sample().moment_raw);
+    s.angle_measured_deg = last_angle_measurement_deg;
+    s.angle_deg = ekf.angle_deg();
+    s.angle_true_deg = ergometer.true_angle_deg();
+    s.cadence_rpm = ekf.cadence_rpm();
+    s.cadence_true_rpm = ergometer.true_cadence_rpm();
+    s.k_omega = ekf.k_omega();
+    s.k_omega_true = k_omega_true();
+    s.motor_moment_Nm = ekf.motor_moment_Nm();
+    s.active_torque_Nm = active_Nm;
+    s.active_torque_true_Nm = active_true_Nm;
+    on_sample(s);
+  }
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double last_angle_measurement_deg = kNaN;
+  double last_pulse_width_us = 0.0;
 
   double time_s() const { return ergometer.time_s(); }
   double angle_error_deg() const {
@@ -130,7 +159,8 @@ double mean(const std::vector<double>& v) {
 
 }  // namespace
 
-CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& o, char test, bool sector_disk) {
+CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& o, char test, bool sector_disk,
+                                              const CrankEstimationObserver& on_sample) {
   if (test != 'A' && test != 'B') throw std::invalid_argument(std::string("crank estimation: test ") + test + " is not A or B");
   Rig rig(o, sector_disk);
   rig.ergometer.start(0.0, 0.0);
@@ -159,6 +189,7 @@ CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& o, c
     }
     (void)truth;
     rig.step(pw);
+    rig.report(test == 'A' ? "A" : "B", on_sample);
     const double tn = rig.time_s();
     samples.push_back({tn, rig.angle_error_deg(), rig.ekf.cadence_rpm() - rig.ergometer.true_cadence_rpm(),
                        rig.ergometer.true_cadence_rpm()});
@@ -211,7 +242,8 @@ CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& o, c
   return r;
 }
 
-ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& o) {
+ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& o,
+                                                  const CrankEstimationObserver& on_sample) {
   // Test P and the stimulated cycling after it, with the absolute sensor (§6.4: the work-
   // rate experiments use configuration 2).
   Rig rig(o, false);
@@ -221,6 +253,7 @@ ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& 
   const int passive_steps = static_cast<int>(std::lround(o.passive_duration_s / kEkfStep_s));
   for (int l = 0; l < passive_steps; ++l) {
     rig.step(0.0);
+    rig.report("P", on_sample);
     if (rig.time_s() >= 10.0) {  // after the EKF has converged
       phi.push_back(rig.ekf.angle_deg());
       moment.push_back(rig.ekf.motor_moment_Nm());
@@ -234,6 +267,8 @@ ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& 
   int cn = 0;
   for (int l = 0; l < active_steps; ++l) {
     rig.step(rig.subject.nominal_pulse_width_us);
+    rig.report("P", on_sample, lut.active_torque_Nm(rig.ekf.motor_moment_Nm(), rig.ekf.angle_deg()),
+               rig.ergometer.rider_active_torque_Nm());
     if (l * kEkfStep_s >= 5.0) {
       est.push_back(lut.active_torque_Nm(rig.ekf.motor_moment_Nm(), rig.ekf.angle_deg()));
       tru.push_back(rig.ergometer.rider_active_torque_Nm());
@@ -282,12 +317,12 @@ ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& 
   return r;
 }
 
-CrankEstimationResult run_crank_estimation(const CrankEstimationOptions& o) {
+CrankEstimationResult run_crank_estimation(const CrankEstimationOptions& o, const CrankEstimationObserver& on_sample) {
   CrankEstimationResult r;
   r.subject = o.subject;
   for (const char test : {'A', 'B'})
-    for (const bool sector : {true, false}) r.tests.push_back(run_crank_estimation_test(o, test, sector));
-  r.active_torque = run_active_torque_estimation(o);
+    for (const bool sector : {true, false}) r.tests.push_back(run_crank_estimation_test(o, test, sector, on_sample));
+  r.active_torque = run_active_torque_estimation(o, on_sample);
   return r;
 }
 

@@ -62,15 +62,14 @@ TEST(ErgometerCalibrationTrial, MotorMomentFitWithTheCrankAccelerationRecoversTh
   EXPECT_LT(m.residual_std_Nm, 0.5 * result().motor_moment_constant_speed.residual_std_Nm);
 }
 
-TEST(ErgometerCalibrationTrial, MomentLimitsAreRecoveredInTheUnitsOfTheMomentCalibration) {
-  // The staircases measure the limits with the calibrated moment (5.6), so they carry its
-  // scale k_ma^ / k_ma; rescaled, they match the device's limits within 3 sigma.
+TEST(ErgometerCalibrationTrial, MomentLimitsAreRecoveredWithinTwoSigma) {
+  // The staircases measure the limits with the calibrated moment (5.6); with k_ma
+  // recovered they match the device's limits (5.12)-(5.13) within 2 sigma.
   const MomentLimitCalibration& l = result().moment_limits;
   const plants::ErgometerTruth& t = result().truth;
-  const double scale = t.k_ma_Nm / result().motor_moment.k_ma;  // ~1 now that k_ma is recovered
-  EXPECT_NEAR(l.k_lower_a * scale, t.k_lower_a_Nm, 3.0 * l.k_lower_a_std * scale);
-  EXPECT_NEAR(l.k_lower_b, t.k_lower_b_Nm, 3.0 * l.k_lower_b_std);
-  EXPECT_NEAR(l.k_upper_a * scale, t.k_upper_a_Nm, 3.0 * l.k_upper_a_std * scale);
+  EXPECT_LE(std::abs(l.k_lower_a - t.k_lower_a_Nm), 2.0 * l.k_lower_a_std);
+  EXPECT_LE(std::abs(l.k_lower_b - t.k_lower_b_Nm), 2.0 * l.k_lower_b_std);
+  EXPECT_LE(std::abs(l.k_upper_a - t.k_upper_a_Nm), 2.0 * l.k_upper_a_std);
 }
 
 TEST(ErgometerCalibrationTrial, StaticCompensationAndCadenceReferenceFollowTheirFormulas) {
