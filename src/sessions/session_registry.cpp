@@ -1,6 +1,8 @@
 // The sessions `fesctl session` knows: one line per session folder.
 #include "fesctl/sessions/common/session_definition.hpp"
+#include "fesctl/sessions/crank_estimation/crank_estimation_session.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_registration.hpp"
+#include "fesctl/sessions/ergometer_calibration/ergometer_calibration_session.hpp"
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 
 namespace fesctl::sessions {
@@ -9,6 +11,8 @@ const std::vector<SessionDefinition>& session_registry() {
   static const std::vector<SessionDefinition> sessions = {
       isotonic_cadence_session(),
       drop_foot_ilc_session(),
+      ergometer_calibration_session(),
+      crank_estimation_session(),
   };
   return sessions;
 }
