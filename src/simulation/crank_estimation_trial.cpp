@@ -317,11 +317,13 @@ ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& 
   return r;
 }
 
-CrankEstimationResult run_crank_estimation(const CrankEstimationOptions& o, const CrankEstimationObserver& on_sample) {
+CrankEstimationResult run_crank_estimation(const CrankEstimationOptions& o,
+                                           const CrankEstimationObserver& on_sample) {
   CrankEstimationResult r;
   r.subject = o.subject;
   for (const char test : {'A', 'B'})
-    for (const bool sector : {true, false}) r.tests.push_back(run_crank_estimation_test(o, test, sector, on_sample));
+    for (const bool sector : {true, false})
+      r.tests.push_back(run_crank_estimation_test(o, test, sector, on_sample));
   r.active_torque = run_active_torque_estimation(o, on_sample);
   return r;
 }

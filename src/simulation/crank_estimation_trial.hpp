@@ -89,19 +89,20 @@ struct CrankEstimationSample {
   std::string sensors;  ///< "sector_disk" or "absolute"
   double t_s = 0.0;
   double pulse_width_us = 0.0;
-  double cadence_T_measured_rpm = 0.0;  ///< omega_T* of the last serial sample
+  double cadence_T_measured_rpm = 0.0;    ///< omega_T* of the last serial sample
   double motor_moment_measured_Nm = 0.0;  ///< m_M^C* of the last serial sample
-  double angle_measured_deg = 0.0;      ///< phi* used at this step (NaN: none)
+  double angle_measured_deg = 0.0;        ///< phi* used at this step (NaN: none)
   double angle_deg = 0.0, angle_true_deg = 0.0;
   double cadence_rpm = 0.0, cadence_true_rpm = 0.0;
   double k_omega = 0.0, k_omega_true = 0.0;
-  double motor_moment_Nm = 0.0;  ///< EKF m^_M
+  double motor_moment_Nm = 0.0;                                ///< EKF m^_M
   double active_torque_Nm = 0.0, active_torque_true_Nm = 0.0;  ///< Test P's stimulated part (5.29)
 };
 using CrankEstimationObserver = std::function<void(const CrankEstimationSample&)>;
 
 /// on_sample (optional) sees every t_k step as it runs (the journals).
-CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& options, char test, bool sector_disk,
+CrankEstimationTest run_crank_estimation_test(const CrankEstimationOptions& options, char test,
+                                              bool sector_disk,
                                               const CrankEstimationObserver& on_sample = {});
 ActiveTorqueEstimate run_active_torque_estimation(const CrankEstimationOptions& options,
                                                   const CrankEstimationObserver& on_sample = {});

@@ -121,7 +121,8 @@ struct RevolutionHarmonics {
   }
 };
 
-RevolutionHarmonics fit_revolution_harmonics(const std::vector<double>& t_s, const std::vector<double>& angle_rad) {
+RevolutionHarmonics fit_revolution_harmonics(const std::vector<double>& t_s,
+                                             const std::vector<double>& angle_rad) {
   const auto n = static_cast<Eigen::Index>(t_s.size());
   Eigen::MatrixXd line(n, 2);
   Eigen::VectorXd y(n);
@@ -218,7 +219,8 @@ ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationO
       angle_unwrapped.push_back(a + 2.0 * std::numbers::pi * turns);
       if (serial) {
         const plants::ErgometerSerialSample& s = b.ergometer.last_serial_sample();
-        run.push_back({s.t_s, static_cast<double>(s.moment_raw), b.ekf.cadence_rpm() * kRadSPerRpm, b.ekf.angle_rad()});
+        run.push_back(
+            {s.t_s, static_cast<double>(s.moment_raw), b.ekf.cadence_rpm() * kRadSPerRpm, b.ekf.angle_rad()});
       }
       b.report(stage, cadence, on_sample);
     }
@@ -293,7 +295,8 @@ ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationO
       tr.t_s.push_back(t_row[k]);
       tr.cadence_setting_rpm.push_back(cadence_row[k]);
       tr.measured_Nm.push_back(ls.theta(0) * raw[k] + ls.theta(1));
-      double reference = weight_moment_Nm * std::cos(phik) - ls.theta(2) * (wk > 0.0 ? 1.0 : -1.0) - ls.theta(3) * wk;
+      double reference =
+          weight_moment_Nm * std::cos(phik) - ls.theta(2) * (wk > 0.0 ? 1.0 : -1.0) - ls.theta(3) * wk;
       if (with_inertia) reference += ls.theta(4) * accel[k];
       tr.reference_Nm.push_back(reference);
     }
@@ -322,7 +325,10 @@ ErgometerCalibrationResult run_ergometer_calibration(const ErgometerCalibrationO
     b.run(o.settle_s, cal);
     std::vector<std::pair<double, double>> points;
     for (const int level : levels) {
-      if (lower) b.ergometer.set_lower_limit(level); else b.ergometer.set_upper_limit(level);
+      if (lower)
+        b.ergometer.set_lower_limit(level);
+      else
+        b.ergometer.set_upper_limit(level);
       const int hold = static_cast<int>(std::lround(o.step_hold_s / kStep_s));
       const int average_from = hold - static_cast<int>(std::lround(o.step_average_s / kStep_s));
       double sum = 0.0;
@@ -410,10 +416,18 @@ nlohmann::json to_json(const ErgometerCalibrationResult& r) {
   const MomentLimitCalibration& l = r.moment_limits;
   const plants::ErgometerTruth& t = r.truth;
   auto moment = [](const MotorMomentCalibration& c) {
-    return nlohmann::json{{"k_ma", c.k_ma}, {"k_mb", c.k_mb}, {"M_s", c.M_s}, {"k_f", c.k_f},
-                          {"k_ma_std", c.k_ma_std}, {"k_mb_std", c.k_mb_std}, {"M_s_std", c.M_s_std},
-                          {"k_f_std", c.k_f_std}, {"inertia_kgm2", c.inertia_kgm2},
-                          {"inertia_std_kgm2", c.inertia_std_kgm2}, {"moment_delay_s", c.moment_delay_s}, {"residual_std_Nm", c.residual_std_Nm},
+    return nlohmann::json{{"k_ma", c.k_ma},
+                          {"k_mb", c.k_mb},
+                          {"M_s", c.M_s},
+                          {"k_f", c.k_f},
+                          {"k_ma_std", c.k_ma_std},
+                          {"k_mb_std", c.k_mb_std},
+                          {"M_s_std", c.M_s_std},
+                          {"k_f_std", c.k_f_std},
+                          {"inertia_kgm2", c.inertia_kgm2},
+                          {"inertia_std_kgm2", c.inertia_std_kgm2},
+                          {"moment_delay_s", c.moment_delay_s},
+                          {"residual_std_Nm", c.residual_std_Nm},
                           {"samples", c.samples}};
   };
   return {{"motor_moment", moment(m)},

@@ -84,7 +84,7 @@ struct LimitStaircaseTrace {
 /// One t_k step of a calibration run as the journal records it: the device's signals,
 /// the EKF's estimates and the virtual device's truth.
 struct ErgometerCalibrationSample {
-  std::string stage;     ///< moment_minus50rpm, ..., lower_limit, upper_limit, cadence_reference
+  std::string stage;  ///< moment_minus50rpm, ..., lower_limit, upper_limit, cadence_reference
   double t_s = 0.0;
   double setting = 0.0;  ///< cadence (rpm), lb_m / ub_m, or cad_r of the stage
   int cadence_raw = 0, moment_raw = 0, angle_count = 0;

@@ -33,12 +33,14 @@ simulation::CrankEstimationOptions CrankEstimationConfig::options() const {
 void CrankEstimationConfig::validate() const {
   config::check_options(*this);
   if (test_b_pulse_widths_us.size() != 3)
-    throw std::invalid_argument("test_b_pulse_widths_us has " + std::to_string(test_b_pulse_widths_us.size()) +
+    throw std::invalid_argument("test_b_pulse_widths_us has " +
+                                std::to_string(test_b_pulse_widths_us.size()) +
                                 " values: Test B needs exactly 3 levels");
   (void)plants::subject_preset(subject);  // throws naming an unknown subject
 }
 
-CrankEstimationConfig parse_crank_estimation_config(const std::string& toml_text, const std::string& source_name) {
+CrankEstimationConfig parse_crank_estimation_config(const std::string& toml_text,
+                                                    const std::string& source_name) {
   const toml::table root = config::parse_toml_text(toml_text, source_name);
   CrankEstimationConfig c;
   config::TomlReader r(root, "", source_name);

@@ -32,23 +32,41 @@ struct CrankEstimationConfig {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider preset (\"S1\", \"S2\")"));
     a->Visit(FESCTL_NVP(seed).doc("seeds the virtual rider; --seed overrides"));
-    a->Visit(FESCTL_NVP(test_duration_s).at_least(35).at_most(600).in_unit("s")
+    a->Visit(FESCTL_NVP(test_duration_s)
+                 .at_least(35)
+                 .at_most(600)
+                 .in_unit("s")
                  .doc("Tests A and B (A stimulates 15-32 s; convergence must come 10 s before the end)"));
-    a->Visit(FESCTL_NVP(angle_threshold_deg).above(0).at_most(45).in_unit("deg")
+    a->Visit(FESCTL_NVP(angle_threshold_deg)
+                 .above(0)
+                 .at_most(45)
+                 .in_unit("deg")
                  .doc("converged: the angle error stays below this"));
     a->Visit(FESCTL_NVP(lut_bins).at_least(4).at_most(360).doc("bins of the passive-torque table (5.28)"));
-    a->Visit(FESCTL_NVP(k_omega_random_walk_variance).at_least(-1).at_most(0.01)
+    a->Visit(FESCTL_NVP(k_omega_random_walk_variance)
+                 .at_least(-1)
+                 .at_most(0.01)
                  .doc("R_w's k_omega entry per 5 ms step; negative: the thesis's 0.001"));
-    a->Visit(FESCTL_NVP(passive_duration_s).at_least(15).at_most(600).in_unit("s")
+    a->Visit(FESCTL_NVP(passive_duration_s)
+                 .at_least(15)
+                 .at_most(600)
+                 .in_unit("s")
                  .doc("Test P, passive cycling at 40 rpm (the table from 10 s on)"));
-    a->Visit(FESCTL_NVP(active_duration_s).at_least(10).at_most(600).in_unit("s")
+    a->Visit(FESCTL_NVP(active_duration_s)
+                 .at_least(10)
+                 .at_most(600)
+                 .in_unit("s")
                  .doc("stimulated cycling after Test P (evaluated from 5 s on)"));
-    a->Visit(FESCTL_NVP(test_b_pulse_widths_us).at_least(0).at_most(500).in_unit("us")
+    a->Visit(FESCTL_NVP(test_b_pulse_widths_us)
+                 .at_least(0)
+                 .at_most(500)
+                 .in_unit("us")
                  .doc("Test B's three pulse-width levels (from 6 s, 19 s, 29 s; 3 s ramps)"));
   }
 };
 
-CrankEstimationConfig parse_crank_estimation_config(const std::string& toml_text, const std::string& source_name);
+CrankEstimationConfig parse_crank_estimation_config(const std::string& toml_text,
+                                                    const std::string& source_name);
 CrankEstimationConfig load_crank_estimation_config(const std::string& path);
 nlohmann::json crank_estimation_config_to_json(const CrankEstimationConfig& config);
 /// Markdown table of every key (docs/sessions.md).

@@ -15,8 +15,10 @@ namespace fesctl::sessions {
 namespace {
 
 constexpr const char* kJournalHeader =
-    "t_s,pulse_width_us,cadence_T_measured_rpm,motor_moment_measured_Nm,angle_measured_deg,angle_deg,angle_true_deg,"
-    "cadence_rpm,cadence_true_rpm,k_omega,k_omega_true,motor_moment_Nm,active_torque_Nm,active_torque_true_Nm";
+    "t_s,pulse_width_us,cadence_T_measured_rpm,motor_moment_measured_Nm,angle_measured_deg,angle_deg,angle_"
+    "true_deg,"
+    "cadence_rpm,cadence_true_rpm,k_omega,k_omega_true,motor_moment_Nm,active_torque_Nm,active_torque_true_"
+    "Nm";
 constexpr int kPlotDecimation = 4;  // 200 Hz -> 50 Hz in the figures
 
 std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string(); }
@@ -39,34 +41,42 @@ SessionOutcome run(const SessionRequest& request) {
     if (name != stage) {
       stage = name;
       step = 0;
-      log.line("test " + (s.test == "P" ? std::string("P (passive, then stimulated)") : s.test + ", " + s.sensors));
+      log.line("test " +
+               (s.test == "P" ? std::string("P (passive, then stimulated)") : s.test + ", " + s.sensors));
     }
-    journal.row(name, fmt::format("{:.3f},{:.1f},{},{},{},{},{},{},{},{:.5f},{:.5f},{},{},{}", s.t_s, s.pulse_width_us,
-                                  number(s.cadence_T_measured_rpm), number(s.motor_moment_measured_Nm),
-                                  number(s.angle_measured_deg), number(s.angle_deg), number(s.angle_true_deg),
-                                  number(s.cadence_rpm), number(s.cadence_true_rpm), s.k_omega, s.k_omega_true,
-                                  number(s.motor_moment_Nm), number(s.active_torque_Nm),
-                                  number(s.active_torque_true_Nm)));
+    journal.row(
+        name,
+        fmt::format("{:.3f},{:.1f},{},{},{},{},{},{},{},{:.5f},{:.5f},{},{},{}", s.t_s, s.pulse_width_us,
+                    number(s.cadence_T_measured_rpm), number(s.motor_moment_measured_Nm),
+                    number(s.angle_measured_deg), number(s.angle_deg), number(s.angle_true_deg),
+                    number(s.cadence_rpm), number(s.cadence_true_rpm), s.k_omega, s.k_omega_true,
+                    number(s.motor_moment_Nm), number(s.active_torque_Nm), number(s.active_torque_true_Nm)));
     // Every angle measurement is kept for the figures (the circles of Figs. 5.15/5.17).
     const bool keep = step++ % kPlotDecimation == 0 || std::isfinite(s.angle_measured_deg);
     if (!keep) return;
-    if (s.test == "P") traces.test_p.push_back(s);
-    else if (s.sensors == "sector_disk") (s.test == "A" ? traces.test_a : traces.test_b).push_back(s);
+    if (s.test == "P")
+      traces.test_p.push_back(s);
+    else if (s.sensors == "sector_disk")
+      (s.test == "A" ? traces.test_a : traces.test_b).push_back(s);
   };
-  const simulation::CrankEstimationResult result = simulation::run_crank_estimation(config.options(), on_sample);
+  const simulation::CrankEstimationResult result =
+      simulation::run_crank_estimation(config.options(), on_sample);
 
   for (const simulation::CrankEstimationTest& t : result.tests)
-    log.line(fmt::format("Test {} {:11s}: converged {} at {:.2f} s, angle error max {:.2f} deg rms {:.2f} deg, cadence "
-                         "error rms {:.2f} rpm, k_omega {:.4f} (true {:.4f})",
-                         t.name, t.sensors, t.converged ? "yes" : "NO", t.convergence_time_s,
-                         t.angle_error_deg_max_after_convergence, t.angle_error_deg_rms_after_convergence,
-                         t.cadence_error_rpm_rms, t.k_omega_final, t.k_omega_true));
+    log.line(fmt::format(
+        "Test {} {:11s}: converged {} at {:.2f} s, angle error max {:.2f} deg rms {:.2f} deg, cadence "
+        "error rms {:.2f} rpm, k_omega {:.4f} (true {:.4f})",
+        t.name, t.sensors, t.converged ? "yes" : "NO", t.convergence_time_s,
+        t.angle_error_deg_max_after_convergence, t.angle_error_deg_rms_after_convergence,
+        t.cadence_error_rpm_rms, t.k_omega_final, t.k_omega_true));
   const simulation::ActiveTorqueEstimate& a = result.active_torque;
-  log.line(fmt::format("active torque (5.29), {} bins: rms error {:.2f} N m (true rms {:.2f} N m, correlation {:.2f}); "
-                       "per revolution {:.2f} N m rms over {} cycles",
-                       a.lut_bins, a.rms_error_Nm, a.rms_true_Nm, a.correlation, a.cycle_mean_error_Nm_rms, a.cycles));
+  log.line(fmt::format(
+      "active torque (5.29), {} bins: rms error {:.2f} N m (true rms {:.2f} N m, correlation {:.2f}); "
+      "per revolution {:.2f} N m rms over {} cycles",
+      a.lut_bins, a.rms_error_Nm, a.rms_true_Nm, a.correlation, a.cycle_mean_error_Nm_rms, a.cycles));
 
-  const std::vector<std::string> figures = write_crank_estimation_report(result, traces, request.out_dir, request.plots);
+  const std::vector<std::string> figures =
+      write_crank_estimation_report(result, traces, request.out_dir, request.plots);
   nlohmann::json document;
   SessionHeader{"crank-estimation", request.command}.add_to(document);
   document.update(simulation::to_json(result));
@@ -88,7 +98,8 @@ SessionDefinition crank_estimation_session() {
   SessionDefinition d;
   d.name = "crank-estimation";
   d.description =
-      "Crank-state EKF on the virtual motorised ergometer (thesis 5.4.3-5.4.4): Tests A and B with the sector disk "
+      "Crank-state EKF on the virtual motorised ergometer (thesis 5.4.3-5.4.4): Tests A and B with the "
+      "sector disk "
       "and the absolute sensor, Test P and the active torque; writes summary.json, logs and report.html";
   d.run = run;
   return d;

@@ -23,10 +23,12 @@ const SessionDefinition& definition() {
 
 const SessionOutcome& outcome() {
   static const SessionOutcome o = [] {
-    const std::string dir = (std::filesystem::temp_directory_path() / "fesctl_crank_estimation_test").string();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "fesctl_crank_estimation_test").string();
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    std::ofstream(dir + "/short.toml") << "test_duration_s = 35.0\npassive_duration_s = 15.0\nactive_duration_s = 15.0\n";
+    std::ofstream(dir + "/short.toml")
+        << "test_duration_s = 35.0\npassive_duration_s = 15.0\nactive_duration_s = 15.0\n";
     SessionRequest r;
     r.config_path = dir + "/short.toml";
     r.out_dir = dir + "/out";
@@ -45,9 +47,9 @@ TEST(CrankEstimationSession, SummaryCarriesTheDocumentedKeysWithFiniteValues) {
   for (const nlohmann::json& t : j.at("tests")) {
     EXPECT_TRUE(t.at("name") == "A" || t.at("name") == "B");
     EXPECT_TRUE(t.at("sensors") == "sector_disk" || t.at("sensors") == "absolute");
-    for (const char* k : {"convergence_time_s", "angle_error_deg_max_after_convergence",
-                          "angle_error_deg_rms_after_convergence", "cadence_error_rpm_rms", "k_omega_final",
-                          "k_omega_true"})
+    for (const char* k :
+         {"convergence_time_s", "angle_error_deg_max_after_convergence",
+          "angle_error_deg_rms_after_convergence", "cadence_error_rpm_rms", "k_omega_final", "k_omega_true"})
       EXPECT_TRUE(std::isfinite(t.at(k).get<double>())) << k;
   }
   EXPECT_TRUE(std::isfinite(j.at("active_torque").at("rms_error_Nm").get<double>()));

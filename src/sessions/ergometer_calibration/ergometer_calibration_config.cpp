@@ -21,7 +21,8 @@ namespace {
 std::vector<int> levels(const std::vector<double>& values, const char* key) {
   std::vector<int> out;
   for (const double v : values) {
-    if (v != std::floor(v)) throw std::invalid_argument(fmt::format("{} contains {}: levels are integers", key, v));
+    if (v != std::floor(v))
+      throw std::invalid_argument(fmt::format("{} contains {}: levels are integers", key, v));
     out.push_back(static_cast<int>(v));
   }
   return out;
@@ -49,7 +50,8 @@ void ErgometerCalibrationConfig::validate() const {
   options().validate();  // relations between keys (signs of the speeds, hold > average, ...)
 }
 
-ErgometerCalibrationConfig parse_ergometer_calibration_config(const std::string& toml_text, const std::string& source_name) {
+ErgometerCalibrationConfig parse_ergometer_calibration_config(const std::string& toml_text,
+                                                              const std::string& source_name) {
   const toml::table root = config::parse_toml_text(toml_text, source_name);
   ErgometerCalibrationConfig c;
   config::TomlReader r(root, "", source_name);

@@ -19,8 +19,8 @@ SessionDefinition ergometer_calibration_session();
 
 /// Figs. 5.7-5.10 (svg) and report.html under out_dir; returns the figure paths.
 /// Without gnuplot (or plots = false) the report carries the tables only.
-std::vector<std::string> write_ergometer_calibration_report(const simulation::ErgometerCalibrationResult& result,
-                                                            const ErgometerCalibrationConfig& config,
-                                                            const std::string& out_dir, bool plots);
+std::vector<std::string> write_ergometer_calibration_report(
+    const simulation::ErgometerCalibrationResult& result, const ErgometerCalibrationConfig& config,
+    const std::string& out_dir, bool plots);
 
 }  // namespace fesctl::sessions

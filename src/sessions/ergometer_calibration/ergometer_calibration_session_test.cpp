@@ -22,10 +22,12 @@ const SessionDefinition& definition() {
 
 const SessionOutcome& outcome() {
   static const SessionOutcome o = [] {
-    const std::string dir = (std::filesystem::temp_directory_path() / "fesctl_ergometer_calibration_test").string();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "fesctl_ergometer_calibration_test").string();
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    std::ofstream(dir + "/short.toml") << "record_s = 8.0\nsettle_s = 3.0\nstep_hold_s = 3.0\nstep_average_s = 1.5\n";
+    std::ofstream(dir + "/short.toml")
+        << "record_s = 8.0\nsettle_s = 3.0\nstep_hold_s = 3.0\nstep_average_s = 1.5\n";
     SessionRequest r;
     r.config_path = dir + "/short.toml";
     r.out_dir = dir + "/out";
@@ -40,7 +42,8 @@ TEST(ErgometerCalibrationSession, SummaryCarriesTheDocumentedKeysWithFiniteValue
   const nlohmann::json& j = outcome().document;
   EXPECT_EQ(outcome().exit, SessionExit::ok);
   EXPECT_EQ(j.at("session"), "ergometer-calibration");
-  for (const char* k : {"k_ma", "k_mb", "M_s", "k_f", "residual_std_Nm", "k_ma_std", "k_mb_std", "M_s_std", "k_f_std"})
+  for (const char* k :
+       {"k_ma", "k_mb", "M_s", "k_f", "residual_std_Nm", "k_ma_std", "k_mb_std", "M_s_std", "k_f_std"})
     EXPECT_TRUE(std::isfinite(j.at("motor_moment").at(k).get<double>())) << k;
   for (const char* k : {"k_lower_a", "k_lower_b", "k_upper_a"})
     EXPECT_TRUE(std::isfinite(j.at("moment_limits").at(k).get<double>())) << k;
@@ -52,7 +55,8 @@ TEST(ErgometerCalibrationSession, SummaryCarriesTheDocumentedKeysWithFiniteValue
   EXPECT_EQ(nlohmann::json::parse(f), j);
   EXPECT_TRUE(std::filesystem::exists(outcome().report_path));
   const std::string logs = std::filesystem::path(outcome().summary_path).parent_path().string() + "/logs/";
-  for (const char* stage : {"moment_minus50rpm", "moment_plus30rpm", "lower_limit", "upper_limit", "cadence_reference"})
+  for (const char* stage :
+       {"moment_minus50rpm", "moment_plus30rpm", "lower_limit", "upper_limit", "cadence_reference"})
     EXPECT_GT(std::filesystem::file_size(logs + stage + ".csv"), 1000u) << stage;
 }
 
@@ -85,7 +89,8 @@ TEST(ErgometerCalibrationSession, RejectsUnknownKeysAndBadValuesByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("lower_steps"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(parse_ergometer_calibration_config("cadences_rpm = [30.0, 50.0]\n", "t.toml"), std::invalid_argument);
+  EXPECT_THROW(parse_ergometer_calibration_config("cadences_rpm = [30.0, 50.0]\n", "t.toml"),
+               std::invalid_argument);
 }
 
 TEST(ErgometerCalibrationSession, TheKeyTableOfTheDocsIsGenerated) {
