@@ -8,7 +8,6 @@
 
 #include <fmt/format.h>
 
-#include "fesctl/estimation/crank_ekf.hpp"
 #include "fesctl/report/gnuplot_renderer.hpp"
 #include "fesctl/report/html_report.hpp"
 #include "fesctl/report/plot.hpp"
@@ -86,7 +85,7 @@ Figure angle_figure(const std::string& name, const std::string& title, const Sam
   e.y_range = std::make_pair(-10.0, 10.0);
   e.series.push_back(series(
       "phi^ - phi", s,
-      [](const auto& x) { return estimation::wrap_degrees_signed(x.angle_deg - x.angle_true_deg); },
+      [](const auto& x) { return std::remainder(x.angle_deg - x.angle_true_deg, 360.0); },
       "#1f5fa8"));
   return Figure{name, {a, e}, 900, 560};
 }
