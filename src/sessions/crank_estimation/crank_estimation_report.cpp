@@ -84,8 +84,7 @@ Figure angle_figure(const std::string& name, const std::string& title, const Sam
   e.ylabel = "error [deg]";
   e.y_range = std::make_pair(-10.0, 10.0);
   e.series.push_back(series(
-      "phi^ - phi", s,
-      [](const auto& x) { return std::remainder(x.angle_deg - x.angle_true_deg, 360.0); },
+      "phi^ - phi", s, [](const auto& x) { return std::remainder(x.angle_deg - x.angle_true_deg, 360.0); },
       "#1f5fa8"));
   return Figure{name, {a, e}, 900, 560};
 }
