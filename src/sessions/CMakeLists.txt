@@ -5,7 +5,7 @@
 # into one library.
 fesctl_module(NAME sessions RECURSE
               DEPS fesctl::config fesctl::model fesctl::ident fesctl::design fesctl::control
-                   fesctl::ilc fesctl::stim fesctl::devices fesctl::plants fesctl::simulation
+                   fesctl::ilc fesctl::stim fesctl::devices fesctl::plants fesctl::estimation fesctl::simulation
                    fesctl::runtime fesctl::report
                    fesctl::version PkgConfig::TOMLPP nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11
               TEST_DEPS fesctl::emulator

@@ -2,6 +2,7 @@
 #include "fesctl/sessions/common/session_definition.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_registration.hpp"
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
+#include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 
 namespace fesctl::sessions {
 
@@ -9,6 +10,7 @@ const std::vector<SessionDefinition>& session_registry() {
   static const std::vector<SessionDefinition> sessions = {
       isotonic_cadence_session(),
       drop_foot_ilc_session(),
+      motor_cadence_session(),
   };
   return sessions;
 }

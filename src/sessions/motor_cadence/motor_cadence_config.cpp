@@ -1,0 +1,90 @@
+#include "fesctl/sessions/motor_cadence/motor_cadence_config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "fesctl/config/check_options.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/config/json_write_archive.hpp"
+#include "fesctl/config/toml_read_archive.hpp"
+#include "fesctl/config/toml_reader.hpp"
+
+namespace fesctl::sessions {
+
+namespace {
+
+[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
+  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
+}
+
+}  // namespace
+
+void MotorCadenceConfig::validate() const {
+  if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
+  config::check_options(*this);
+  if (prbs.mean_percent - prbs.amplitude_percent < -100.0 || prbs.mean_percent + prbs.amplitude_percent > 100.0) {
+    bad("prbs.mean_percent", prbs.mean_percent, "mean +- amplitude must stay within [-100, 100] %");
+  }
+  if (prbs.hold_samples * 4 > prbs.samples) bad("prbs.hold_samples", prbs.hold_samples, "must be at most samples / 4");
+  if (prbs.trim_start_s >= 0.5 * prbs.samples * controller_Ts_s()) {
+    bad("prbs.trim_start_s", prbs.trim_start_s, "must be below half of Test PRBS");
+  }
+  const MotorTestC& c = test_c;
+  if (c.repetitive_on_s < c.stimulation_start_s + c.window_s) {
+    bad("test_c.repetitive_on_s", c.repetitive_on_s, "must be at least test_c.stimulation_start_s + test_c.window_s");
+  }
+  if (c.raise_at_s < c.repetitive_on_s + c.window_s) {
+    bad("test_c.raise_at_s", c.raise_at_s, "must be at least test_c.repetitive_on_s + test_c.window_s");
+  }
+  if (c.raise_at_s + c.window_s > c.duration_s) {
+    bad("test_c.raise_at_s", c.raise_at_s, "must be at least test_c.window_s before test_c.duration_s");
+  }
+  for (const auto& [key, pw] : {std::pair{"test_c.pulse_width_us", c.pulse_width_us},
+                                std::pair{"test_c.raised_pulse_width_us", c.raised_pulse_width_us}}) {
+    if (pw > loop.max_pulse_width_us) bad(key, pw, fmt::format("must be at most loop.max_pulse_width_us = {}", loop.max_pulse_width_us));
+  }
+  if (c.reference_rpm >= loop.max_cadence_rpm) bad("test_c.reference_rpm", c.reference_rpm, "must be below loop.max_cadence_rpm");
+}
+
+std::string MotorCadenceConfig::design_path() const {
+  const std::filesystem::path p(design_file);
+  return p.is_absolute() ? p.string() : (std::filesystem::path(source_dir) / p).string();
+}
+
+MotorCadenceConfig parse_motor_cadence_config(const std::string& toml_text, const std::string& source_name) {
+  const toml::table root = config::parse_toml_text(toml_text, source_name);
+  MotorCadenceConfig c;
+  config::TomlReader r(root, "", source_name);
+  config::read_options(r, c);
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", source_name, e.what()));
+  }
+  return c;
+}
+
+MotorCadenceConfig load_motor_cadence_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(fmt::format("cannot read session file '{}'", path));
+  std::ostringstream s;
+  s << in.rdbuf();
+  MotorCadenceConfig c = parse_motor_cadence_config(s.str(), path);
+  c.source_dir = std::filesystem::path(path).parent_path().string();
+  if (c.source_dir.empty()) c.source_dir = ".";
+  return c;
+}
+
+nlohmann::json motor_cadence_config_to_json(const MotorCadenceConfig& config) { return config::options_to_json(config); }
+
+std::string motor_cadence_config_keys_markdown() {
+  return config::markdown_table(config::option_rows<MotorCadenceConfig>());
+}
+
+}  // namespace fesctl::sessions
