@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <stdexcept>
 
@@ -290,6 +291,18 @@ double window_mean(const std::vector<double>& t_s, const std::vector<double>& va
     ++n;
   }
   return n > 0 ? sum / n : 0.0;
+}
+
+void write_trace_csv(const ErgometerTrace& t, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
+  out << "t_s,reference_rpm,cadence_rpm,true_cadence_rpm,duty_percent,pulse_width_us,motor_moment_Nm,active_torque_Nm\n";
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    out << fmt::format("{:.3f},{},{:.4f},{:.4f},{},{},{:.4f},{:.4f}\n", t.t_s[i], t.reference_rpm[i], t.cadence_rpm[i],
+                       t.true_cadence_rpm[i], t.duty_percent[i], t.pulse_width_us[i], t.motor_moment_Nm[i],
+                       t.active_torque_Nm[i]);
+  }
+  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
 }
 
 nlohmann::json timing_to_json(const runtime::TimingStatistics& timing) {

@@ -138,6 +138,10 @@ double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& v
 /// Mean of values[i] for t_s[i] in [from_s, to_s); 0 when the window is empty.
 double window_mean(const std::vector<double>& t_s, const std::vector<double>& values, double from_s, double to_s);
 
+/// Writes the trace as CSV (one row per controller tick); throws std::runtime_error naming
+/// the path when it cannot be written.
+void write_trace_csv(const ErgometerTrace& trace, const std::string& path);
+
 /// Timing of the loop's ticks as summary.json carries it.
 nlohmann::json timing_to_json(const runtime::TimingStatistics& timing);
 

@@ -59,9 +59,9 @@ struct MotorTestC {
   double reference_rpm = 40.0;
   double stimulation_start_s = 5.0;     ///< the quadriceps are stimulated from here
   double repetitive_on_s = 30.0;        ///< the plug-in is switched on here
-  double pulse_width_us = 280.0;
+  double pulse_width_us = 300.0;
   double raise_at_s = 70.0;             ///< the pulse width is raised here (thesis: 70 s)
-  double raised_pulse_width_us = 340.0;
+  double raised_pulse_width_us = 360.0;
   double window_s = 10.0;               ///< the variations are peak to peak over this window
 
   template <class Archive>

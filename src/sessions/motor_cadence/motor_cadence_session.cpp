@@ -1,5 +1,6 @@
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -83,6 +84,10 @@ nlohmann::json MotorTestCResult::to_json() const {
            {{"builtin", cadence_variation_rpm.builtin},
             {"feedback_only", cadence_variation_rpm.feedback_only},
             {"with_repetitive", cadence_variation_rpm.with_repetitive}}},
+          {"periodic_variation_rpm",
+           {{"builtin", periodic_variation_rpm.builtin},
+            {"feedback_only", periodic_variation_rpm.feedback_only},
+            {"with_repetitive", periodic_variation_rpm.with_repetitive}}},
           {"periods_to_10pct_measured", optional_int(periods_to_10pct_measured)},
           {"disturbance_torque_Nm", disturbance_torque_Nm},
           {"with_repetitive_after_raise_rpm", with_repetitive_after_raise_rpm},
@@ -207,17 +212,32 @@ std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int N,
   }
   if (count == 0 || !(baseline > 0.0)) return std::nullopt;
   baseline /= count;
+  // the mean over three consecutive periods, so that one noisy period neither ends nor
+  // fakes the absorption
   std::optional<int> first_below;
   for (std::size_t p = 0; on + (p + 1) * n <= trace.size() && trace.t_s[on + (p + 1) * n - 1] < until_s; ++p) {
-    const double a = amplitude_at(on + p * n);
-    amplitudes.push_back(a);
-    if (a <= 0.1 * baseline) {
-      if (!first_below) first_below = static_cast<int>(p) + 1;
-    } else {
-      first_below.reset();
-    }
+    amplitudes.push_back(amplitude_at(on + p * n));
+    if (p < 2 || first_below) continue;
+    const double smoothed = (amplitudes[p] + amplitudes[p - 1] + amplitudes[p - 2]) / 3.0;
+    if (smoothed <= 0.1 * baseline) first_below = static_cast<int>(p) + 1;
   }
   return first_below;
+}
+
+double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
+                             double from_s, double to_s) {
+  std::size_t i0 = 0;
+  while (i0 < t_s.size() && t_s[i0] < from_s) ++i0;
+  const auto n = static_cast<std::size_t>(period_samples);
+  std::vector<double> mean(n, 0.0);
+  int periods = 0;
+  for (std::size_t i = i0; i + n <= t_s.size() && t_s[i + n - 1] < to_s; i += n) {
+    for (std::size_t k = 0; k < n; ++k) mean[k] += values[i + k];
+    ++periods;
+  }
+  if (periods == 0) return 0.0;
+  const auto [lo, hi] = std::minmax_element(mean.begin(), mean.end());
+  return (*hi - *lo) / periods;
 }
 
 MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult& d, nlohmann::json* timing) {
@@ -262,6 +282,10 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   r.with_repetitive_after_raise_rpm = peak_to_peak(t.t_s, t.cadence_rpm, tc.duration_s - w, tc.duration_s + 1.0);
   r.disturbance_torque_Nm = peak_to_peak(t.t_s, t.active_torque_Nm, on - w, on);
   r.mean_cadence_rpm = window_mean(t.t_s, t.cadence_rpm, raise - w, raise);
+  const int N = d.period_samples;
+  r.periodic_variation_rpm.feedback_only = periodic_peak_to_peak(t.t_s, t.cadence_rpm, N, on - w, on);
+  r.periodic_variation_rpm.with_repetitive = periodic_peak_to_peak(t.t_s, t.cadence_rpm, N, raise - w, raise);
+  r.periodic_variation_rpm.builtin = periodic_peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, N, on - w, on);
   r.periods_to_10pct_measured = measured_periods_to_10pct(t, d.period_samples, on, w, raise, r.periodic_amplitude_rpm);
   return r;
 }
@@ -315,6 +339,11 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
   if (request.stop_flag != nullptr && request.stop_flag->load()) {
     out.exit = SessionExit::operator_stop;
     out.message = "stopped by the operator (summary written)";
+  }
+  std::filesystem::create_directories(request.out_dir + "/logs");
+  if (result.test_c) {
+    write_trace_csv(result.test_c->customised, request.out_dir + "/logs/test_c.csv");
+    if (config.compare_builtin) write_trace_csv(result.test_c->builtin, request.out_dir + "/logs/test_c_builtin.csv");
   }
   out.document = result.to_json();
   write_summary(out.document, out.summary_path);

@@ -69,6 +69,10 @@ struct CadenceVariation {
 
 struct MotorTestCResult {
   CadenceVariation cadence_variation_rpm;
+  /// The same windows, peak to peak of the period-averaged cadence (N samples per period):
+  /// the periodic part the plug-in acts on, without the non-periodic noise (the 1 % duty
+  /// resolution, the EKF's cadence noise).
+  CadenceVariation periodic_variation_rpm;
   std::optional<int> periods_to_10pct_measured;
   /// Peak to peak of the rider's active torque in the window before repetitive_on_s (the
   /// disturbance the controllers face; §5.7: at least 4 N m).
@@ -86,10 +90,15 @@ struct MotorTestCResult {
 /// The measured number of periods: per period of N samples from switch-on, the amplitude
 /// of the cadence error's first and second harmonics (what the design's disturbance
 /// sin(2 pi k/N) + 0.5 sin(4 pi k/N + 1) holds); the first p from which on every period up
-/// to `until_s` is below 10 % of the mean amplitude of the periods in the window before
-/// switch-on. amplitudes receives the per-period values.
+/// the first period p at which the mean amplitude of periods p-2..p is below 10 % of the
+/// mean amplitude of the periods in the window before switch-on (up to `until_s`).
+/// amplitudes receives the per-period values.
 std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int period_samples, double switch_on_s,
                                              double window_s, double until_s, std::vector<double>& amplitudes);
+
+/// Peak to peak of the mean waveform of the whole periods of N samples in [from_s, to_s).
+double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
+                             double from_s, double to_s);
 
 struct MotorCadenceResult {
   SessionHeader header{"motor-cadence", "session motor-cadence"};

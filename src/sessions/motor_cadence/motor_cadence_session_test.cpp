@@ -1,0 +1,167 @@
+#include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "allocation_counter.hpp"
+#include "fesctl/config/docs_archive.hpp"
+#include "fesctl/design/design_spec_toml.hpp"
+#include "fesctl/sessions/motor_cadence/motor_commands.hpp"
+#include "test_output_dir.hpp"
+
+namespace fesctl::sessions {
+namespace {
+
+TEST(MotorCadenceConfig, ReadsTheExampleAndRejectsBadKeysNamingThem) {
+  const MotorCadenceConfig c = load_motor_cadence_config("examples/motor_cadence.toml");
+  EXPECT_EQ(c.prbs.samples, 2000);
+  EXPECT_EQ(c.prbs.hold_samples, 50);
+  EXPECT_DOUBLE_EQ(c.controller_Ts_s(), 0.02);  // 4 ticks of 5 ms
+  EXPECT_EQ(c.design_path(), "examples/design/motor_cadence_repetitive.toml");
+  const auto error_of = [](const std::string& text) {
+    try {
+      parse_motor_cadence_config(text, "t.toml");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error_of("[prbs]\nsampels = 10\n").find("prbs.sampels"), std::string::npos);
+  EXPECT_NE(error_of("[test_c]\nrepetitive_on_s = 8\n").find("test_c.repetitive_on_s = 8"), std::string::npos);
+  EXPECT_NE(error_of("[loop]\ntick_ms = 0\n").find("loop.tick_ms = 0"), std::string::npos);
+}
+
+TEST(MotorCadenceConfig, TheKeyTableOfTheDocsIsGenerated) {
+  EXPECT_EQ(config::check_generated_docs("docs/sessions.md", "motor-cadence-session-keys",
+                                         motor_cadence_config_keys_markdown()),
+            "");
+}
+
+TEST(MotorCadence, ThesisModelDcGainIsItsFormulaNotThePrintedValue) {
+  // by hand: 0.3217 / (1 - 0.4576) = 0.59310; the thesis prints 1.16 rpm/%
+  EXPECT_NEAR(ThesisMotorModel::dc_gain_rpm_per_percent(), 0.59310, 5e-5);
+}
+
+TEST(MotorCadence, MeasuredPeriodsOnAGeometricDecay) {
+  // Synthetic trace: error 2 sin(4 pi k / N) (second harmonic, amplitude 2) before the
+  // switch-on, then amplitude 2 * 0.5^p in period p. By hand: per-period amplitudes relative
+  // to the baseline 1, .5, .25, .125, .0625, ...; three-period means .583 (p = 2), .292,
+  // .146, .0729 (p = 5) <= 0.1 -> the 6th period.
+  const int N = 50;
+  ErgometerTrace t;
+  for (int k = -4 * N; k < 12 * N; ++k) {
+    const int p = k < 0 ? -1 : k / N;
+    const double amplitude = p < 0 ? 2.0 : 2.0 * std::pow(0.5, p);
+    t.t_s.push_back(10.0 + 0.02 * k);
+    t.reference_rpm.push_back(40.0);
+    t.cadence_rpm.push_back(40.0 + amplitude * std::sin(4.0 * std::numbers::pi * k / N));
+  }
+  std::vector<double> a;
+  const std::optional<int> periods = measured_periods_to_10pct(t, N, 10.0, 4.0, 100.0, a);
+  ASSERT_TRUE(periods.has_value());
+  EXPECT_EQ(*periods, 6);
+  ASSERT_GE(a.size(), 3u);
+  EXPECT_NEAR(a[0], 2.0, 1e-9);  // the DFT bin of a whole-period sine is exact
+  EXPECT_NEAR(a[2], 0.5, 1e-9);
+  // no decay after the switch-on: never absorbed
+  for (std::size_t i = 0; i < t.size(); ++i) t.cadence_rpm[i] = 40.0 + 2.0 * std::sin(4.0 * std::numbers::pi * (static_cast<double>(i) - 4 * N) / N);
+  EXPECT_FALSE(measured_periods_to_10pct(t, N, 10.0, 4.0, 100.0, a).has_value());
+}
+
+TEST(MotorCadence, PeriodicPeakToPeakRemovesNonPeriodicNoise) {
+  // sine of amplitude 1 (peak to peak 2) plus +-0.5 alternating per period: the period
+  // means cancel the alternation over an even number of periods -> 2 (by hand)
+  const int N = 40;
+  std::vector<double> t, y;
+  for (int k = 0; k < 4 * N; ++k) {
+    t.push_back(0.02 * k);
+    y.push_back(std::sin(2.0 * std::numbers::pi * k / N) + ((k / N) % 2 == 0 ? 0.5 : -0.5));
+  }
+  EXPECT_NEAR(periodic_peak_to_peak(t, y, N, 0.0, 100.0), 2.0, 1e-3);
+  EXPECT_NEAR(peak_to_peak(t, y, 0.0, 100.0), 3.0, 1e-3);
+}
+
+TEST(ErgometerRig, TickAllocatesNothing) {
+  // the 5 ms loop with EKF, pattern decisions every tick, stimulation and the RST with the
+  // plug-in of the thesis model (5.34) every 4th tick
+  const design::DesignProblem problem = design::load_design_problem("examples/design/motor_cadence_repetitive.toml");
+  const design::Design d = design::design_controller(problem.plant, problem.spec);
+  ErgometerRigSettings s;
+  s.quadriceps_only = true;
+  ErgometerRig rig(s, ergometer_pattern("S1", true));
+  rig.start(0.0, 40.0);
+  rig.duty_cycle_mode();
+  SwitchedRst controller(d.feedback_rst, d.rst, 0.5);
+  controller.reset(40.0 / problem.plant.dc_gain(), 40.0, 40.0);
+  const runtime::StepSchedule pw(300.0);
+  ErgometerPhase phase;
+  phase.duration_s = 3.0;
+  phase.motor = &controller;
+  phase.pulse_width_us = &pw;
+  phase.reference_rpm = 40.0;
+  ErgometerTrace trace;
+  rig.begin(phase, trace);
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(rig.tick(trace));
+  fesctl::testing::AllocationCounter counter;
+  int ticks = 0;
+  while (rig.tick(trace)) ++ticks;
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(ticks, 600 - 20);
+  EXPECT_TRUE(controller.switched());
+  EXPECT_EQ(trace.size(), 150u);  // one row per controller tick (20 ms)
+  EXPECT_EQ(rig.timing().compute_s().count, 600);
+}
+
+TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
+  // The whole example session (Test PRBS 40 s, Test C 100 s and its built-in comparison):
+  // about 2 s here.
+  const std::string out = fesctl::test::fresh_output_dir("motor_cadence_example").string();
+  SessionRequest request;
+  request.config_path = "examples/motor_cadence.toml";
+  request.out_dir = out;
+  request.plots = false;
+  const SessionOutcome o = motor_cadence_session().run(request);
+  ASSERT_EQ(o.exit, SessionExit::ok) << o.message;
+  const nlohmann::json& j = o.document;
+  for (const char* key : {"A", "B", "C", "nk", "dc_gain"}) EXPECT_TRUE(j["model"].contains(key)) << key;
+  // The virtual device's static gain, by hand from its defaults: U / (100 k_v) =
+  // 24 / 200 rad/s = 1.146 rpm per %; the thesis prints 1.16 for (5.34), whose own
+  // coefficients give 0.593.
+  const double gain = j["model"]["dc_gain"].get<double>();
+  EXPECT_NEAR(gain, 1.146, 0.05 * 1.146);
+  EXPECT_NEAR(gain, ThesisMotorModel::printed_dc_gain_rpm_per_percent, 0.15 * 1.16);
+  EXPECT_EQ(j["model"]["nk"].get<int>(), 3);
+  EXPECT_TRUE(j["model"]["converged"].get<bool>());
+  // design: N = floor(1 / (40/60 rev/s * 0.02 s)) = 75 (5.33); 13 periods as the design
+  // module's own test of the thesis model (docs/design.md)
+  EXPECT_EQ(j["design"]["repetitive"]["period_samples"].get<int>(), 75);
+  ASSERT_TRUE(j["design"]["repetitive"]["periods_to_10pct"].is_number());
+  EXPECT_LT(j["design"]["margins"]["max_sensitivity"].get<double>(), 2.0);
+  const nlohmann::json& c = j["test_c"];
+  EXPECT_GE(c["disturbance_torque_Nm"].get<double>(), 4.0);
+  const nlohmann::json& v = c["cadence_variation_rpm"];
+  EXPECT_GT(v["builtin"].get<double>(), 4.0);  // "several rpm" (thesis: about 8)
+  EXPECT_LT(v["with_repetitive"].get<double>(), v["feedback_only"].get<double>());
+  EXPECT_LT(v["feedback_only"].get<double>(), v["builtin"].get<double>());
+  EXPECT_LT(c["periodic_variation_rpm"]["with_repetitive"].get<double>(), 1.0);
+  ASSERT_TRUE(c["periods_to_10pct_measured"].is_number());
+  EXPECT_TRUE(std::filesystem::exists(out + "/logs/test_c.csv"));
+  std::ifstream summary(out + "/summary.json");
+  EXPECT_EQ(nlohmann::json::parse(summary), j);
+}
+
+TEST(MotorCadenceSession, RefusesHardwareDevicesBeforeAnythingRuns) {
+  SessionRequest request;
+  request.config_path = "examples/motor_cadence.toml";
+  request.out_dir = fesctl::test::fresh_output_dir("motor_cadence_hw").string();
+  request.devices = "rehastim2:/dev/null";
+  EXPECT_THROW(motor_cadence_session().run(request), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(request.out_dir + "/summary.json"));
+}
+
+}  // namespace
+}  // namespace fesctl::sessions
