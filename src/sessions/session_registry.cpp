@@ -1,6 +1,7 @@
 // The sessions `fesctl session` knows: one line per session folder.
 #include "fesctl/sessions/common/session_definition.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_registration.hpp"
+#include "fesctl/sessions/ergometer_training/ergometer_training_session.hpp"
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 
@@ -11,6 +12,8 @@ const std::vector<SessionDefinition>& session_registry() {
       isotonic_cadence_session(),
       drop_foot_ilc_session(),
       motor_cadence_session(),
+      ergometer_isokinetic_session(),
+      ergometer_isotonic_session(),
   };
   return sessions;
 }

@@ -99,17 +99,19 @@ void ErgometerRigSettings::validate() const {
 }
 
 void ErgometerTrace::reserve(std::size_t rows) {
-  for (std::vector<double>* v : {&t_s, &reference_rpm, &cadence_rpm, &true_cadence_rpm, &duty_percent, &pulse_width_us,
+  for (std::vector<double>* v : {&t_s, &reference_rpm, &cadence_rpm, &angle_deg, &true_cadence_rpm, &duty_percent, &pulse_width_us,
                                  &motor_moment_Nm, &active_torque_Nm}) {
     v->reserve(v->size() + rows);
   }
 }
 
-stim::PatternSettings ergometer_pattern(const std::string& subject, bool quadriceps_only) {
+stim::PatternSettings ergometer_pattern(const std::string& subject, const std::vector<stim::MuscleGroup>& muscles) {
   stim::PatternSettings p = plants::subject_preset(subject).pattern;
-  if (quadriceps_only) {
-    std::erase_if(p.channels, [](const stim::ChannelSettings& c) { return c.muscle != stim::MuscleGroup::quadriceps; });
-    if (p.channels.empty()) throw std::invalid_argument(fmt::format("subject = '{}': its pattern has no quadriceps", subject));
+  if (!muscles.empty()) {
+    std::erase_if(p.channels, [&](const stim::ChannelSettings& c) {
+      return std::find(muscles.begin(), muscles.end(), c.muscle) == muscles.end();
+    });
+    if (p.channels.empty()) throw std::invalid_argument(fmt::format("subject = '{}': its pattern has none of the muscles asked for", subject));
   }
   return p;
 }
@@ -244,6 +246,7 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
     trace.t_s.push_back(t);
     trace.reference_rpm.push_back(m.phase.reference_rpm);
     trace.cadence_rpm.push_back(cadence);
+    trace.angle_deg.push_back(m.ekf.angle_deg());
     trace.true_cadence_rpm.push_back(m.device.true_cadence_rpm());
     trace.duty_percent.push_back(m.phase.motor != nullptr ? m.duty_percent : std::nan(""));
     trace.pulse_width_us.push_back(m.pulse_width_us);
@@ -296,9 +299,9 @@ double window_mean(const std::vector<double>& t_s, const std::vector<double>& va
 void write_trace_csv(const ErgometerTrace& t, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  out << "t_s,reference_rpm,cadence_rpm,true_cadence_rpm,duty_percent,pulse_width_us,motor_moment_Nm,active_torque_Nm\n";
+  out << "t_s,reference_rpm,cadence_rpm,angle_deg,true_cadence_rpm,duty_percent,pulse_width_us,motor_moment_Nm,active_torque_Nm\n";
   for (std::size_t i = 0; i < t.size(); ++i) {
-    out << fmt::format("{:.3f},{},{:.4f},{:.4f},{},{},{:.4f},{:.4f}\n", t.t_s[i], t.reference_rpm[i], t.cadence_rpm[i],
+    out << fmt::format("{:.3f},{},{:.4f},{:.3f},{:.4f},{},{},{:.4f},{:.4f}\n", t.t_s[i], t.reference_rpm[i], t.cadence_rpm[i], t.angle_deg[i],
                        t.true_cadence_rpm[i], t.duty_percent[i], t.pulse_width_us[i], t.motor_moment_Nm[i],
                        t.active_torque_Nm[i]);
   }

@@ -26,6 +26,7 @@
 // The training-mode sessions (isokinetic, isotonic) use the same rig with the built-in
 // controller, the customised cadence controller with a MotorCommand.
 #include <cstdint>
+#include <optional>
 #include <memory>
 #include <span>
 #include <string>
@@ -47,7 +48,6 @@ struct ErgometerRigSettings {
   int controller_every_ticks = 4; ///< motor controller every 20 ms (§5.7.1)
   int stimulation_every_ticks = 10;  ///< pulses every n ticks: 20 Hz (Table 5.6)
   int onset_ramp_pulses = 2;      ///< §5.5.2
-  bool quadriceps_only = false;   ///< Test C: the hamstrings' currents are zero (§5.7.3)
   double max_pulse_width_us = 500.0;
   double max_cadence_rpm = 90.0;  ///< supervision: |estimated cadence| above stops the phase
   double k_omega_random_walk_variance = 1e-4;  ///< R_w's k_omega entry, as crank_estimation_trial
@@ -73,7 +73,7 @@ struct ErgometerPhase {
 
 /// One row per controller tick (20 ms).
 struct ErgometerTrace {
-  std::vector<double> t_s, reference_rpm, cadence_rpm, true_cadence_rpm, duty_percent, pulse_width_us,
+  std::vector<double> t_s, reference_rpm, cadence_rpm, angle_deg, true_cadence_rpm, duty_percent, pulse_width_us,
       motor_moment_Nm, active_torque_Nm;
   void reserve(std::size_t rows);
   std::size_t size() const { return t_s.size(); }
@@ -130,8 +130,9 @@ class ErgometerRig {
   runtime::TimingStatistics timing_;
 };
 
-/// The subject's pattern for the ergometer (§5.5): only the quadriceps when asked.
-stim::PatternSettings ergometer_pattern(const std::string& subject, bool quadriceps_only);
+/// The subject's pattern for the ergometer (§5.5), only the channels of `muscles` (all when
+/// empty). Throws std::invalid_argument naming the subject when none is left.
+stim::PatternSettings ergometer_pattern(const std::string& subject, const std::vector<stim::MuscleGroup>& muscles = {});
 
 /// Peak to peak of values[i] for t_s[i] in [from_s, to_s); 0 when the window is empty.
 double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, double from_s, double to_s);

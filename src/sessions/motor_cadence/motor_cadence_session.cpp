@@ -19,7 +19,7 @@ namespace fesctl::sessions {
 
 namespace {
 
-ErgometerRigSettings rig_settings(const MotorCadenceConfig& c, bool quadriceps_only) {
+ErgometerRigSettings rig_settings(const MotorCadenceConfig& c) {
   ErgometerRigSettings s;
   s.subject = c.subject;
   s.seed = c.seed;
@@ -27,7 +27,6 @@ ErgometerRigSettings rig_settings(const MotorCadenceConfig& c, bool quadriceps_o
   s.controller_every_ticks = c.loop.controller_every_ticks;
   s.stimulation_every_ticks = c.loop.stimulation_every_ticks;
   s.onset_ramp_pulses = c.loop.onset_ramp_pulses;
-  s.quadriceps_only = quadriceps_only;
   s.max_pulse_width_us = c.loop.max_pulse_width_us;
   s.max_cadence_rpm = c.loop.max_cadence_rpm;
   return s;
@@ -108,7 +107,7 @@ nlohmann::json MotorCadenceResult::to_json() const {
 }
 
 MotorModel run_motor_identification(const MotorCadenceConfig& c) {
-  ErgometerRig rig(rig_settings(c, false), ergometer_pattern(c.subject, false));
+  ErgometerRig rig(rig_settings(c), ergometer_pattern(c.subject));
   rig.start(0.0, c.prbs.initial_cadence_rpm);
   rig.duty_cycle_mode();
   ident::PrbsOptions po;
@@ -246,7 +245,7 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   MotorTestCResult r;
   r.switch_on_s = tc.repetitive_on_s;
   {
-    ErgometerRig rig(rig_settings(c, true), ergometer_pattern(c.subject, true));
+    ErgometerRig rig(rig_settings(c), ergometer_pattern(c.subject, {stim::MuscleGroup::quadriceps}));
     rig.start(0.0, tc.reference_rpm);
     rig.duty_cycle_mode();
     SwitchedRst controller(d.design.feedback_rst, d.design.rst, tc.repetitive_on_s);
@@ -263,7 +262,7 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
     if (timing != nullptr) *timing = timing_to_json(rig.timing());
   }
   if (c.compare_builtin) {
-    ErgometerRig rig(rig_settings(c, true), ergometer_pattern(c.subject, true));
+    ErgometerRig rig(rig_settings(c), ergometer_pattern(c.subject, {stim::MuscleGroup::quadriceps}));
     rig.start(0.0, tc.reference_rpm);
     rig.isokinetic(tc.reference_rpm);
     ErgometerPhase phase;

@@ -91,8 +91,7 @@ TEST(ErgometerRig, TickAllocatesNothing) {
   const design::DesignProblem problem = design::load_design_problem("examples/design/motor_cadence_repetitive.toml");
   const design::Design d = design::design_controller(problem.plant, problem.spec);
   ErgometerRigSettings s;
-  s.quadriceps_only = true;
-  ErgometerRig rig(s, ergometer_pattern("S1", true));
+  ErgometerRig rig(s, ergometer_pattern("S1", {stim::MuscleGroup::quadriceps}));
   rig.start(0.0, 40.0);
   rig.duty_cycle_mode();
   SwitchedRst controller(d.feedback_rst, d.rst, 0.5);

@@ -1,0 +1,59 @@
+#pragma once
+// The training modes with the ergometer's built-in controller (thesis §5.6) on the virtual
+// motorised ergometer, on the 5 ms rig of sessions/common/ergometer_rig.hpp:
+//   ergometer-isokinetic  passive cycling, then stimulation at the manual intensity while
+//                         the motor holds the cadence (Fig. 5.21); the active torque from
+//                         the passive-torque table (5.28)-(5.29);
+//   ergometer-isotonic    base cadence and resisting moment m_R = m_lower + M^_s (5.32),
+//                         steps of m_R and the cadence's answer (Fig. 5.22).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fesctl/sessions/common/ergometer_rig.hpp"
+#include "fesctl/sessions/common/session_definition.hpp"
+#include "fesctl/sessions/common/session_document.hpp"
+#include "fesctl/sessions/ergometer_training/ergometer_training_config.hpp"
+
+namespace fesctl::sessions {
+
+struct IsokineticResult {
+  SessionHeader header{"ergometer-isokinetic", "session ergometer-isokinetic"};
+  nlohmann::json config;
+  double cadence_variation_rpm = 0.0;  ///< peak to peak of the EKF cadence after the passive phase
+  double mean_cadence_rpm = 0.0;
+  double active_torque_Nm = 0.0;       ///< mean of (5.29) from the EKF's moment and angle
+  double active_torque_true_Nm = 0.0;  ///< the rider's muscle torque, same window
+  bool completed = false;
+  std::string stop_reason;
+  nlohmann::json loop_timing;
+  ErgometerTrace trace;
+  std::vector<double> active_torque_estimate_Nm;  ///< per trace row (0 before the table exists)
+  nlohmann::json to_json() const;
+};
+
+struct ResistanceStepAnswer {
+  double t_s = 0.0;
+  double resisting_moment_before_Nm = 0.0, resisting_moment_after_Nm = 0.0;
+  double mean_cadence_before_rpm = 0.0, mean_cadence_after_rpm = 0.0;
+};
+
+struct IsotonicErgometerResult {
+  SessionHeader header{"ergometer-isotonic", "session ergometer-isotonic"};
+  nlohmann::json config;
+  std::vector<ResistanceStepAnswer> steps;
+  bool completed = false;
+  std::string stop_reason;
+  nlohmann::json loop_timing;
+  ErgometerTrace trace;
+  nlohmann::json to_json() const;
+};
+
+IsokineticResult run_isokinetic(const IsokineticConfig& config);
+IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& config);
+
+SessionDefinition ergometer_isokinetic_session();
+SessionDefinition ergometer_isotonic_session();
+
+}  // namespace fesctl::sessions
