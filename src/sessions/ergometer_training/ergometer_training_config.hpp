@@ -71,7 +71,7 @@ struct IsotonicErgometerConfig {
   double base_cadence_rpm = 20.0;         ///< omega_b (Fig. 5.22)
   double static_compensation_Nm = 3.0;    ///< M^_s of (5.32)
   double initial_cadence_rpm = 40.0;
-  double pulse_width_us = 300.0;          ///< the manual intensity
+  double pulse_width_us = 320.0;          ///< the manual intensity (S1: about 40 rpm at m_R = 1.7 N m)
   double duration_s = 80.0;
   /// m_R (5.32) in N m: 1.7 for the first 40 s, then 1 (Fig. 5.22); the motor's lower
   /// limit is m_R - M^_s.

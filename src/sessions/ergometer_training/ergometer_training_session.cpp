@@ -95,8 +95,8 @@ SessionOutcome run_isokinetic_session(const SessionRequest& request) {
                        config.pulse_width_us));
   IsokineticResult r = run_isokinetic(config);
   r.header.command = request.command;
-  log.line(fmt::format("cadence variation {:.2f} rpm, mean {:.2f} rpm, active torque {:.2f} N m (true {:.2f})",
-                       r.cadence_variation_rpm, r.mean_cadence_rpm, r.active_torque_Nm, r.active_torque_true_Nm));
+  log.line(fmt::format("cadence variation {:.2f} rpm (passive {:.2f}), mean {:.2f} rpm, active torque {:.2f} N m (true {:.2f})",
+                       r.cadence_variation_rpm, r.passive_cadence_variation_rpm, r.mean_cadence_rpm, r.active_torque_Nm, r.active_torque_true_Nm));
   write_trace_csv(r.trace, request.out_dir + "/logs/isokinetic.csv");
   report::Figure f;  // Fig. 5.21
   f.name = "fig_5_21_isokinetic";
@@ -148,6 +148,7 @@ nlohmann::json IsokineticResult::to_json() const {
   header.add_to(j);
   j["config"] = config;
   j["cadence_variation_rpm"] = cadence_variation_rpm;
+  j["passive_cadence_variation_rpm"] = passive_cadence_variation_rpm;
   j["mean_cadence_rpm"] = mean_cadence_rpm;
   j["active_torque_Nm"] = active_torque_Nm;
   j["active_torque_true_Nm"] = active_torque_true_Nm;
@@ -206,6 +207,7 @@ IsokineticResult run_isokinetic(const IsokineticConfig& c) {
   }
   const double from = c.passive_s + c.settle_s, to = c.duration_s + 1.0;
   r.cadence_variation_rpm = peak_to_peak(t.t_s, t.cadence_rpm, from, to);
+  r.passive_cadence_variation_rpm = peak_to_peak(t.t_s, t.cadence_rpm, kEkfSettle_s, c.passive_s);
   r.mean_cadence_rpm = window_mean(t.t_s, t.cadence_rpm, from, to);
   r.active_torque_Nm = window_mean(t.t_s, r.active_torque_estimate_Nm, from, to);
   r.active_torque_true_Nm = window_mean(t.t_s, t.active_torque_Nm, from, to);
