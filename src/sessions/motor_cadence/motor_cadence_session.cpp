@@ -88,6 +88,8 @@ nlohmann::json MotorTestCResult::to_json() const {
             {"feedback_only", periodic_variation_rpm.feedback_only},
             {"with_repetitive", periodic_variation_rpm.with_repetitive}}},
           {"periods_to_10pct_measured", optional_int(periods_to_10pct_measured)},
+          {"periodic_amplitude_rpm", periodic_amplitude_rpm},
+          {"nonperiodic_std_rpm", nonperiodic_std_rpm},
           {"disturbance_torque_Nm", disturbance_torque_Nm},
           {"with_repetitive_after_raise_rpm", with_repetitive_after_raise_rpm},
           {"mean_cadence_rpm", mean_cadence_rpm},
@@ -223,20 +225,54 @@ std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int N,
   return first_below;
 }
 
-double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
-                             double from_s, double to_s) {
+namespace {
+
+/// The mean waveform of the whole periods of N samples in [from_s, to_s), the periods
+/// used and the index of the first.
+struct PeriodMean {
+  std::vector<double> mean;
+  int periods = 0;
+  std::size_t first = 0;
+};
+
+PeriodMean period_mean(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
+                       double from_s, double to_s) {
+  PeriodMean r;
   std::size_t i0 = 0;
   while (i0 < t_s.size() && t_s[i0] < from_s) ++i0;
+  r.first = i0;
   const auto n = static_cast<std::size_t>(period_samples);
-  std::vector<double> mean(n, 0.0);
-  int periods = 0;
+  r.mean.assign(n, 0.0);
   for (std::size_t i = i0; i + n <= t_s.size() && t_s[i + n - 1] < to_s; i += n) {
-    for (std::size_t k = 0; k < n; ++k) mean[k] += values[i + k];
-    ++periods;
+    for (std::size_t k = 0; k < n; ++k) r.mean[k] += values[i + k];
+    ++r.periods;
   }
-  if (periods == 0) return 0.0;
-  const auto [lo, hi] = std::minmax_element(mean.begin(), mean.end());
-  return (*hi - *lo) / periods;
+  for (double& x : r.mean) x /= std::max(1, r.periods);
+  return r;
+}
+
+}  // namespace
+
+double nonperiodic_std(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
+                       double from_s, double to_s) {
+  const PeriodMean m = period_mean(t_s, values, period_samples, from_s, to_s);
+  const auto n = static_cast<std::size_t>(period_samples);
+  double s2 = 0.0;
+  for (std::size_t p = 0; p < static_cast<std::size_t>(m.periods); ++p) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = values[m.first + p * n + k] - m.mean[k];
+      s2 += e * e;
+    }
+  }
+  return m.periods > 0 ? std::sqrt(s2 / (static_cast<double>(m.periods) * static_cast<double>(n))) : 0.0;
+}
+
+double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
+                             double from_s, double to_s) {
+  const PeriodMean m = period_mean(t_s, values, period_samples, from_s, to_s);
+  if (m.periods == 0) return 0.0;
+  const auto [lo, hi] = std::minmax_element(m.mean.begin(), m.mean.end());
+  return *hi - *lo;
 }
 
 MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult& d, nlohmann::json* timing) {
@@ -285,6 +321,7 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   r.periodic_variation_rpm.feedback_only = periodic_peak_to_peak(t.t_s, t.cadence_rpm, N, on - w, on);
   r.periodic_variation_rpm.with_repetitive = periodic_peak_to_peak(t.t_s, t.cadence_rpm, N, raise - w, raise);
   r.periodic_variation_rpm.builtin = periodic_peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, N, on - w, on);
+  r.nonperiodic_std_rpm = nonperiodic_std(t.t_s, t.cadence_rpm, N, raise - w, raise);
   r.periods_to_10pct_measured = measured_periods_to_10pct(t, d.period_samples, on, w, raise, r.periodic_amplitude_rpm);
   return r;
 }

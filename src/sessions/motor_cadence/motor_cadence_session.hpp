@@ -80,6 +80,9 @@ struct MotorTestCResult {
   double with_repetitive_after_raise_rpm = 0.0;  ///< the window before the end
   double mean_cadence_rpm = 0.0;                 ///< customised, with the plug-in window
   std::vector<double> periodic_amplitude_rpm;    ///< per period from switch-on (1st + 2nd harmonic)
+  /// Standard deviation of the cadence about its period mean, plug-in window: the
+  /// non-periodic part (the 1 % duty resolution, the EKF's cadence noise).
+  double nonperiodic_std_rpm = 0.0;
   double switch_on_s = 0.0;  ///< when the plug-in was switched on
   bool completed = false;
   std::string stop_reason;
@@ -99,6 +102,10 @@ std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int pe
 /// Peak to peak of the mean waveform of the whole periods of N samples in [from_s, to_s).
 double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
                              double from_s, double to_s);
+
+/// Standard deviation of values about the mean waveform of the same whole periods.
+double nonperiodic_std(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
+                       double from_s, double to_s);
 
 struct MotorCadenceResult {
   SessionHeader header{"motor-cadence", "session motor-cadence"};

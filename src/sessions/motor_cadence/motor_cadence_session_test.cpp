@@ -83,6 +83,8 @@ TEST(MotorCadence, PeriodicPeakToPeakRemovesNonPeriodicNoise) {
   }
   EXPECT_NEAR(periodic_peak_to_peak(t, y, N, 0.0, 100.0), 2.0, 1e-3);
   EXPECT_NEAR(peak_to_peak(t, y, 0.0, 100.0), 3.0, 1e-3);
+  // about the period mean only the alternation is left: +-0.5 -> standard deviation 0.5
+  EXPECT_NEAR(nonperiodic_std(t, y, N, 0.0, 100.0), 0.5, 1e-9);
 }
 
 TEST(ErgometerRig, TickAllocatesNothing) {
