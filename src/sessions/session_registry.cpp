@@ -9,11 +9,8 @@ namespace fesctl::sessions {
 
 const std::vector<SessionDefinition>& session_registry() {
   static const std::vector<SessionDefinition> sessions = {
-      isotonic_cadence_session(),
-      drop_foot_ilc_session(),
-      motor_cadence_session(),
-      ergometer_isokinetic_session(),
-      ergometer_isotonic_session(),
+      isotonic_cadence_session(),     drop_foot_ilc_session(),      motor_cadence_session(),
+      ergometer_isokinetic_session(), ergometer_isotonic_session(),
   };
   return sessions;
 }

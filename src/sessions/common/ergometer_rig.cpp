@@ -34,7 +34,8 @@ constexpr double kAngleCount_deg = 360.0 / 256.0;  // the 8-bit absolute sensor 
 class OneShotStimulator final : public devices::Stimulator {
  public:
   void start(const devices::ChannelListConfig& config) override {
-    if (!config.one_shot) throw std::invalid_argument("ergometer rig: the stimulator runs in one-shot mode only");
+    if (!config.one_shot)
+      throw std::invalid_argument("ergometer rig: the stimulator runs in one-shot mode only");
     config_ = config;
     status_ = {};
     status_.running = true;
@@ -89,7 +90,8 @@ estimation::CrankEkfParameters ekf_parameters(const ErgometerRigSettings& s) {
 void ErgometerRigSettings::validate() const {
   if (!(tick_s > 0.0 && tick_s <= 0.05)) bad("tick_s", tick_s, "must be in (0, 0.05] s");
   if (controller_every_ticks < 1) bad("controller_every_ticks", controller_every_ticks, "must be at least 1");
-  if (stimulation_every_ticks < 1) bad("stimulation_every_ticks", stimulation_every_ticks, "must be at least 1");
+  if (stimulation_every_ticks < 1)
+    bad("stimulation_every_ticks", stimulation_every_ticks, "must be at least 1");
   if (onset_ramp_pulses < 0) bad("onset_ramp_pulses", onset_ramp_pulses, "must be at least 0");
   if (!(max_pulse_width_us > 0.0)) bad("max_pulse_width_us", max_pulse_width_us, "must be greater than 0");
   if (!(max_cadence_rpm > 0.0)) bad("max_cadence_rpm", max_cadence_rpm, "must be greater than 0");
@@ -99,19 +101,22 @@ void ErgometerRigSettings::validate() const {
 }
 
 void ErgometerTrace::reserve(std::size_t rows) {
-  for (std::vector<double>* v : {&t_s, &reference_rpm, &cadence_rpm, &angle_deg, &true_cadence_rpm, &duty_percent, &pulse_width_us,
-                                 &motor_moment_Nm, &active_torque_Nm}) {
+  for (std::vector<double>* v : {&t_s, &reference_rpm, &cadence_rpm, &angle_deg, &true_cadence_rpm,
+                                 &duty_percent, &pulse_width_us, &motor_moment_Nm, &active_torque_Nm}) {
     v->reserve(v->size() + rows);
   }
 }
 
-stim::PatternSettings ergometer_pattern(const std::string& subject, const std::vector<stim::MuscleGroup>& muscles) {
+stim::PatternSettings ergometer_pattern(const std::string& subject,
+                                        const std::vector<stim::MuscleGroup>& muscles) {
   stim::PatternSettings p = plants::subject_preset(subject).pattern;
   if (!muscles.empty()) {
     std::erase_if(p.channels, [&](const stim::ChannelSettings& c) {
       return std::find(muscles.begin(), muscles.end(), c.muscle) == muscles.end();
     });
-    if (p.channels.empty()) throw std::invalid_argument(fmt::format("subject = '{}': its pattern has none of the muscles asked for", subject));
+    if (p.channels.empty())
+      throw std::invalid_argument(
+          fmt::format("subject = '{}': its pattern has none of the muscles asked for", subject));
   }
   return p;
 }
@@ -155,7 +160,8 @@ ErgometerRig::ErgometerRig(const ErgometerRigSettings& settings, stim::PatternSe
   devices::ChannelListConfig config;
   config.one_shot = true;
   config.main_period_ms = 1e3 * settings_.tick_s * settings_.stimulation_every_ticks;
-  for (const stim::ChannelSettings& c : impl_->pattern.settings().channels) config.active[static_cast<std::size_t>(c.channel)] = true;
+  for (const stim::ChannelSettings& c : impl_->pattern.settings().channels)
+    config.active[static_cast<std::size_t>(c.channel)] = true;
   impl_->stimulator.start(config);
 }
 
@@ -186,7 +192,8 @@ void ErgometerRig::isotonic(double base_cadence_rpm, double lower_limit_Nm, doub
 void ErgometerRig::duty_cycle_mode() { impl_->ergometer.set_mode(devices::ErgometerMode::duty_cycle); }
 
 void ErgometerRig::begin(const ErgometerPhase& phase, ErgometerTrace& trace) {
-  if (!(phase.duration_s > 0.0) || !std::isfinite(phase.duration_s)) bad("phase.duration_s", phase.duration_s, "must be > 0");
+  if (!(phase.duration_s > 0.0) || !std::isfinite(phase.duration_s))
+    bad("phase.duration_s", phase.duration_s, "must be > 0");
   Impl& m = *impl_;
   m.phase = phase;
   m.phase_end_s = m.device.time_s() + phase.duration_s;
@@ -233,7 +240,8 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
   }
   // 4. the pattern from the estimated angle and cadence, every tick
   m.pulse_width_us = m.phase.pulse_width_us != nullptr ? m.phase.pulse_width_us->value_at(t) : 0.0;
-  m.pattern.decide(m.ekf.angle_rad(), cadence, std::clamp(m.pulse_width_us, 0.0, settings_.max_pulse_width_us), m.pulses);
+  m.pattern.decide(m.ekf.angle_rad(), cadence,
+                   std::clamp(m.pulse_width_us, 0.0, settings_.max_pulse_width_us), m.pulses);
   m.stimulator.update(m.pulses);
   // 5. the motor controller every controller_every_ticks, from the down-sampled cadence
   const bool controller_tick = m.k % settings_.controller_every_ticks == 0;
@@ -260,8 +268,7 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
 
 ErgometerPhaseResult ErgometerRig::run(const ErgometerPhase& phase, ErgometerTrace& trace) {
   begin(phase, trace);
-  while (tick(trace)) {
-  }
+  while (tick(trace)) {}
   impl_->result.completed = !impl_->stopped;
   return impl_->result;
 }
@@ -270,10 +277,13 @@ double ErgometerRig::time_s() const noexcept { return impl_->device.time_s(); }
 double ErgometerRig::estimated_cadence_rpm() const noexcept { return impl_->ekf.cadence_rpm(); }
 double ErgometerRig::estimated_angle_deg() const noexcept { return impl_->ekf.angle_deg(); }
 double ErgometerRig::true_angle_deg() const noexcept { return impl_->device.true_angle_deg(); }
-const stim::PatternSettings& ErgometerRig::pattern_settings() const noexcept { return impl_->pattern.settings(); }
+const stim::PatternSettings& ErgometerRig::pattern_settings() const noexcept {
+  return impl_->pattern.settings();
+}
 devices::Ergometer& ErgometerRig::ergometer() noexcept { return impl_->ergometer; }
 
-double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, double from_s, double to_s) {
+double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, double from_s,
+                    double to_s) {
   double lo = 0.0, hi = 0.0;
   bool any = false;
   for (std::size_t i = 0; i < t_s.size() && i < values.size(); ++i) {
@@ -285,7 +295,8 @@ double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& v
   return hi - lo;
 }
 
-double window_mean(const std::vector<double>& t_s, const std::vector<double>& values, double from_s, double to_s) {
+double window_mean(const std::vector<double>& t_s, const std::vector<double>& values, double from_s,
+                   double to_s) {
   double sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < t_s.size() && i < values.size(); ++i) {
@@ -299,11 +310,12 @@ double window_mean(const std::vector<double>& t_s, const std::vector<double>& va
 void write_trace_csv(const ErgometerTrace& t, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  out << "t_s,reference_rpm,cadence_rpm,angle_deg,true_cadence_rpm,duty_percent,pulse_width_us,motor_moment_Nm,active_torque_Nm\n";
+  out << "t_s,reference_rpm,cadence_rpm,angle_deg,true_cadence_rpm,duty_percent,pulse_width_us,motor_moment_"
+         "Nm,active_torque_Nm\n";
   for (std::size_t i = 0; i < t.size(); ++i) {
-    out << fmt::format("{:.3f},{},{:.4f},{:.3f},{:.4f},{},{},{:.4f},{:.4f}\n", t.t_s[i], t.reference_rpm[i], t.cadence_rpm[i], t.angle_deg[i],
-                       t.true_cadence_rpm[i], t.duty_percent[i], t.pulse_width_us[i], t.motor_moment_Nm[i],
-                       t.active_torque_Nm[i]);
+    out << fmt::format("{:.3f},{},{:.4f},{:.3f},{:.4f},{},{},{:.4f},{:.4f}\n", t.t_s[i], t.reference_rpm[i],
+                       t.cadence_rpm[i], t.angle_deg[i], t.true_cadence_rpm[i], t.duty_percent[i],
+                       t.pulse_width_us[i], t.motor_moment_Nm[i], t.active_torque_Nm[i]);
   }
   if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
 }

@@ -26,8 +26,8 @@
 // The training-mode sessions (isokinetic, isotonic) use the same rig with the built-in
 // controller, the customised cadence controller with a MotorCommand.
 #include <cstdint>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,14 +42,14 @@
 namespace fesctl::sessions {
 
 struct ErgometerRigSettings {
-  std::string subject = "S1";     ///< virtual rider (plants::subject_preset)
+  std::string subject = "S1";  ///< virtual rider (plants::subject_preset)
   std::uint64_t seed = 1;
-  double tick_s = 0.005;          ///< t_k of the EKF and the pattern checks (§5.5.3)
-  int controller_every_ticks = 4; ///< motor controller every 20 ms (§5.7.1)
+  double tick_s = 0.005;             ///< t_k of the EKF and the pattern checks (§5.5.3)
+  int controller_every_ticks = 4;    ///< motor controller every 20 ms (§5.7.1)
   int stimulation_every_ticks = 10;  ///< pulses every n ticks: 20 Hz (Table 5.6)
-  int onset_ramp_pulses = 2;      ///< §5.5.2
+  int onset_ramp_pulses = 2;         ///< §5.5.2
   double max_pulse_width_us = 500.0;
-  double max_cadence_rpm = 90.0;  ///< supervision: |estimated cadence| above stops the phase
+  double max_cadence_rpm = 90.0;               ///< supervision: |estimated cadence| above stops the phase
   double k_omega_random_walk_variance = 1e-4;  ///< R_w's k_omega entry, as crank_estimation_trial
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
@@ -66,15 +66,15 @@ class MotorCommand {
 /// One phase of a trial: what drives the motor and the pulse width, and how long.
 struct ErgometerPhase {
   double duration_s = 0.0;
-  MotorCommand* motor = nullptr;                 ///< nullptr: the device's built-in controller
+  MotorCommand* motor = nullptr;                          ///< nullptr: the device's built-in controller
   const runtime::StepSchedule* pulse_width_us = nullptr;  ///< nullptr: no stimulation
-  double reference_rpm = 0.0;                    ///< for the motor command and the record
+  double reference_rpm = 0.0;                             ///< for the motor command and the record
 };
 
 /// One row per controller tick (20 ms).
 struct ErgometerTrace {
-  std::vector<double> t_s, reference_rpm, cadence_rpm, angle_deg, true_cadence_rpm, duty_percent, pulse_width_us,
-      motor_moment_Nm, active_torque_Nm;
+  std::vector<double> t_s, reference_rpm, cadence_rpm, angle_deg, true_cadence_rpm, duty_percent,
+      pulse_width_us, motor_moment_Nm, active_torque_Nm;
   void reserve(std::size_t rows);
   std::size_t size() const { return t_s.size(); }
 };
@@ -132,12 +132,15 @@ class ErgometerRig {
 
 /// The subject's pattern for the ergometer (§5.5), only the channels of `muscles` (all when
 /// empty). Throws std::invalid_argument naming the subject when none is left.
-stim::PatternSettings ergometer_pattern(const std::string& subject, const std::vector<stim::MuscleGroup>& muscles = {});
+stim::PatternSettings ergometer_pattern(const std::string& subject,
+                                        const std::vector<stim::MuscleGroup>& muscles = {});
 
 /// Peak to peak of values[i] for t_s[i] in [from_s, to_s); 0 when the window is empty.
-double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, double from_s, double to_s);
+double peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, double from_s,
+                    double to_s);
 /// Mean of values[i] for t_s[i] in [from_s, to_s); 0 when the window is empty.
-double window_mean(const std::vector<double>& t_s, const std::vector<double>& values, double from_s, double to_s);
+double window_mean(const std::vector<double>& t_s, const std::vector<double>& values, double from_s,
+                   double to_s);
 
 /// Writes the trace as CSV (one row per controller tick); throws std::runtime_error naming
 /// the path when it cannot be written.

@@ -16,10 +16,12 @@ namespace fesctl::sessions {
 namespace {
 
 // Table 5.6 stimulates the quadriceps and the hamstrings
-const std::vector<stim::MuscleGroup> kTable56Muscles{stim::MuscleGroup::quadriceps, stim::MuscleGroup::hamstrings};
+const std::vector<stim::MuscleGroup> kTable56Muscles{stim::MuscleGroup::quadriceps,
+                                                     stim::MuscleGroup::hamstrings};
 constexpr double kEkfSettle_s = 5.0;  // the passive-table samples start after the EKF has converged
 
-ErgometerRigSettings rig_settings(const std::string& subject, std::uint64_t seed, const TrainingLoopSettings& l) {
+ErgometerRigSettings rig_settings(const std::string& subject, std::uint64_t seed,
+                                  const TrainingLoopSettings& l) {
   ErgometerRigSettings s;
   s.subject = subject;
   s.seed = seed;
@@ -34,11 +36,13 @@ ErgometerRigSettings rig_settings(const std::string& subject, std::uint64_t seed
 void check_devices(const SessionRequest& request, const std::string& name) {
   if (request.devices != "sim") {
     throw std::invalid_argument(fmt::format(
-        "--devices = '{}': the {} session runs on the virtual motorised ergometer only (--devices sim)", request.devices, name));
+        "--devices = '{}': the {} session runs on the virtual motorised ergometer only (--devices sim)",
+        request.devices, name));
   }
 }
 
-report::Series series(std::string title, const std::vector<double>& x, const std::vector<double>& y, bool dashed = false) {
+report::Series series(std::string title, const std::vector<double>& x, const std::vector<double>& y,
+                      bool dashed = false) {
   report::Series s;
   s.title = std::move(title);
   s.x = x;
@@ -56,8 +60,8 @@ report::Panel panel(std::string title, std::string ylabel, std::vector<report::S
   return p;
 }
 
-std::string write_report(const std::string& title, const report::Figure& figure, const std::string& out_dir, bool plots,
-                         const std::vector<std::pair<std::string, std::string>>& rows) {
+std::string write_report(const std::string& title, const report::Figure& figure, const std::string& out_dir,
+                         bool plots, const std::vector<std::pair<std::string, std::string>>& rows) {
   report::HtmlReport html(title);
   html.key_values(rows);
   if (plots && report::gnuplot_available()) {
@@ -95,15 +99,19 @@ SessionOutcome run_isokinetic_session(const SessionRequest& request) {
                        config.pulse_width_us));
   IsokineticResult r = run_isokinetic(config);
   r.header.command = request.command;
-  log.line(fmt::format("cadence variation {:.2f} rpm (passive {:.2f}), mean {:.2f} rpm, active torque {:.2f} N m (true {:.2f})",
-                       r.cadence_variation_rpm, r.passive_cadence_variation_rpm, r.mean_cadence_rpm, r.active_torque_Nm, r.active_torque_true_Nm));
+  log.line(
+      fmt::format("cadence variation {:.2f} rpm (passive {:.2f}), mean {:.2f} rpm, active torque {:.2f} N m "
+                  "(true {:.2f})",
+                  r.cadence_variation_rpm, r.passive_cadence_variation_rpm, r.mean_cadence_rpm,
+                  r.active_torque_Nm, r.active_torque_true_Nm));
   write_trace_csv(r.trace, request.out_dir + "/logs/isokinetic.csv");
   report::Figure f;  // Fig. 5.21
   f.name = "fig_5_21_isokinetic";
   f.height_px = 800;
   const ErgometerTrace& t = r.trace;
-  f.panels.push_back(panel("cadence (EKF) and reference", "cadence [rpm]",
-                           {series("cadence", t.t_s, t.cadence_rpm), series("reference", t.t_s, t.reference_rpm, true)}));
+  f.panels.push_back(
+      panel("cadence (EKF) and reference", "cadence [rpm]",
+            {series("cadence", t.t_s, t.cadence_rpm), series("reference", t.t_s, t.reference_rpm, true)}));
   f.panels.push_back(panel("pulse width", "pulse width [us]", {series("pw", t.t_s, t.pulse_width_us)}));
   f.panels.push_back(panel("active drive torque: estimated (5.29) and the rider's", "torque [N m]",
                            {series("estimated", t.t_s, r.active_torque_estimate_Nm),
@@ -124,16 +132,18 @@ SessionOutcome run_isotonic_session(const SessionRequest& request) {
   IsotonicErgometerResult r = run_isotonic_ergometer(config);
   r.header.command = request.command;
   for (const ResistanceStepAnswer& s : r.steps) {
-    log.line(fmt::format("m_R {:.2f} -> {:.2f} N m at {} s: mean cadence {:.2f} -> {:.2f} rpm", s.resisting_moment_before_Nm,
-                         s.resisting_moment_after_Nm, s.t_s, s.mean_cadence_before_rpm, s.mean_cadence_after_rpm));
+    log.line(fmt::format("m_R {:.2f} -> {:.2f} N m at {} s: mean cadence {:.2f} -> {:.2f} rpm",
+                         s.resisting_moment_before_Nm, s.resisting_moment_after_Nm, s.t_s,
+                         s.mean_cadence_before_rpm, s.mean_cadence_after_rpm));
   }
   write_trace_csv(r.trace, request.out_dir + "/logs/isotonic.csv");
   report::Figure f;  // Fig. 5.22
   f.name = "fig_5_22_isotonic";
   f.height_px = 800;
   const ErgometerTrace& t = r.trace;
-  f.panels.push_back(panel("cadence (EKF) and base cadence", "cadence [rpm]",
-                           {series("cadence", t.t_s, t.cadence_rpm), series("base", t.t_s, t.reference_rpm, true)}));
+  f.panels.push_back(
+      panel("cadence (EKF) and base cadence", "cadence [rpm]",
+            {series("cadence", t.t_s, t.cadence_rpm), series("base", t.t_s, t.reference_rpm, true)}));
   f.panels.push_back(panel("pulse width", "pulse width [us]", {series("pw", t.t_s, t.pulse_width_us)}));
   f.panels.push_back(panel("motor moment (EKF)", "moment [N m]", {series("m_M", t.t_s, t.motor_moment_Nm)}));
   SessionOutcome out = finish(r.to_json(), request, r.completed, r.stop_reason);
@@ -203,7 +213,8 @@ IsokineticResult run_isokinetic(const IsokineticConfig& c) {
   const auto lut = estimation::PassiveTorqueTable::from_passive_trial(phi, moment, c.lut_bins);  // (5.28)
   r.active_torque_estimate_Nm.assign(t.size(), 0.0);
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t.t_s[i] >= c.passive_s) r.active_torque_estimate_Nm[i] = lut.active_torque_Nm(t.motor_moment_Nm[i], t.angle_deg[i]);
+    if (t.t_s[i] >= c.passive_s)
+      r.active_torque_estimate_Nm[i] = lut.active_torque_Nm(t.motor_moment_Nm[i], t.angle_deg[i]);
   }
   const double from = c.passive_s + c.settle_s, to = c.duration_s + 1.0;
   r.cadence_variation_rpm = peak_to_peak(t.t_s, t.cadence_rpm, from, to);
@@ -243,8 +254,10 @@ IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& c)
     a.t_s = edges[k];
     a.resisting_moment_before_Nm = c.resisting_moment_Nm.value_at(edges[k - 1]);
     a.resisting_moment_after_Nm = c.resisting_moment_Nm.value_at(edges[k]);
-    a.mean_cadence_before_rpm = window_mean(r.trace.t_s, r.trace.cadence_rpm, edges[k - 1] + c.settle_s, edges[k]);
-    a.mean_cadence_after_rpm = window_mean(r.trace.t_s, r.trace.cadence_rpm, edges[k] + c.settle_s, edges[k + 1]);
+    a.mean_cadence_before_rpm =
+        window_mean(r.trace.t_s, r.trace.cadence_rpm, edges[k - 1] + c.settle_s, edges[k]);
+    a.mean_cadence_after_rpm =
+        window_mean(r.trace.t_s, r.trace.cadence_rpm, edges[k] + c.settle_s, edges[k + 1]);
     r.steps.push_back(a);
   }
   return r;
@@ -264,7 +277,8 @@ SessionDefinition ergometer_isotonic_session() {
   SessionDefinition d;
   d.name = "ergometer-isotonic";
   d.description =
-      "Isotonic FES cycling with the ergometer's built-in controller (thesis 5.6.2): base cadence, steps of the "
+      "Isotonic FES cycling with the ergometer's built-in controller (thesis 5.6.2): base cadence, steps of "
+      "the "
       "resisting moment (5.32) and the cadence's answer";
   d.run = run_isotonic_session;
   return d;

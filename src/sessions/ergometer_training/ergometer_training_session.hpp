@@ -21,7 +21,7 @@ namespace fesctl::sessions {
 struct IsokineticResult {
   SessionHeader header{"ergometer-isokinetic", "session ergometer-isokinetic"};
   nlohmann::json config;
-  double cadence_variation_rpm = 0.0;  ///< peak to peak of the EKF cadence after the passive phase
+  double cadence_variation_rpm = 0.0;          ///< peak to peak of the EKF cadence after the passive phase
   double passive_cadence_variation_rpm = 0.0;  ///< the same from 5 s to the end of the passive phase
   double mean_cadence_rpm = 0.0;
   double active_torque_Nm = 0.0;       ///< mean of (5.29) from the EKF's moment and angle

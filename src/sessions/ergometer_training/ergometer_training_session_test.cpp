@@ -34,13 +34,15 @@ TEST(ErgometerTrainingConfig, RejectsBadValuesNamingTheKey) {
     parse_isotonic_ergometer_config("resisting_moment_steps = [[50.0, 1.0]]\nduration_s = 40\n", "t.toml");
     ADD_FAILURE() << "a step after the end accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("resisting_moment_steps[0] time = 50"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("resisting_moment_steps[0] time = 50"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(ErgometerTrainingSession, IsokineticBuiltInControllerVariesSeveralRpmUnderFes) {
   // shortened: 12 s passive, 13 s stimulated (evaluated from 15 s); about 0.2 s here
-  IsokineticConfig c = parse_isokinetic_config("passive_s = 12\nduration_s = 25\nsettle_s = 3\n", "short.toml");
+  IsokineticConfig c =
+      parse_isokinetic_config("passive_s = 12\nduration_s = 25\nsettle_s = 3\n", "short.toml");
   const IsokineticResult r = run_isokinetic(c);
   ASSERT_TRUE(r.completed) << r.stop_reason;
   EXPECT_GT(r.cadence_variation_rpm, 3.0);  // thesis Fig. 5.21: about 8 rpm
@@ -68,7 +70,8 @@ TEST(ErgometerTrainingSession, IsotonicCadenceFallsWhenTheMotorSupportsLess) {
 TEST(ErgometerTrainingSession, RefusesHardwareDevices) {
   for (const SessionDefinition& d : {ergometer_isokinetic_session(), ergometer_isotonic_session()}) {
     SessionRequest request;
-    request.config_path = d.name == "ergometer-isokinetic" ? "examples/ergometer_isokinetic.toml" : "examples/ergometer_isotonic.toml";
+    request.config_path = d.name == "ergometer-isokinetic" ? "examples/ergometer_isokinetic.toml"
+                                                           : "examples/ergometer_isotonic.toml";
     request.out_dir = fesctl::test::fresh_output_dir("training_hw").string();
     request.devices = "rehastim2:/dev/null";
     EXPECT_THROW(d.run(request), std::invalid_argument) << d.name;

@@ -28,16 +28,19 @@ namespace {
 void MotorCadenceConfig::validate() const {
   if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
   config::check_options(*this);
-  if (prbs.mean_percent - prbs.amplitude_percent < -100.0 || prbs.mean_percent + prbs.amplitude_percent > 100.0) {
+  if (prbs.mean_percent - prbs.amplitude_percent < -100.0 ||
+      prbs.mean_percent + prbs.amplitude_percent > 100.0) {
     bad("prbs.mean_percent", prbs.mean_percent, "mean +- amplitude must stay within [-100, 100] %");
   }
-  if (prbs.hold_samples * 4 > prbs.samples) bad("prbs.hold_samples", prbs.hold_samples, "must be at most samples / 4");
+  if (prbs.hold_samples * 4 > prbs.samples)
+    bad("prbs.hold_samples", prbs.hold_samples, "must be at most samples / 4");
   if (prbs.trim_start_s >= 0.5 * prbs.samples * controller_Ts_s()) {
     bad("prbs.trim_start_s", prbs.trim_start_s, "must be below half of Test PRBS");
   }
   const MotorTestC& c = test_c;
   if (c.repetitive_on_s < c.stimulation_start_s + c.window_s) {
-    bad("test_c.repetitive_on_s", c.repetitive_on_s, "must be at least test_c.stimulation_start_s + test_c.window_s");
+    bad("test_c.repetitive_on_s", c.repetitive_on_s,
+        "must be at least test_c.stimulation_start_s + test_c.window_s");
   }
   if (c.raise_at_s < c.repetitive_on_s + c.window_s) {
     bad("test_c.raise_at_s", c.raise_at_s, "must be at least test_c.repetitive_on_s + test_c.window_s");
@@ -47,9 +50,11 @@ void MotorCadenceConfig::validate() const {
   }
   for (const auto& [key, pw] : {std::pair{"test_c.pulse_width_us", c.pulse_width_us},
                                 std::pair{"test_c.raised_pulse_width_us", c.raised_pulse_width_us}}) {
-    if (pw > loop.max_pulse_width_us) bad(key, pw, fmt::format("must be at most loop.max_pulse_width_us = {}", loop.max_pulse_width_us));
+    if (pw > loop.max_pulse_width_us)
+      bad(key, pw, fmt::format("must be at most loop.max_pulse_width_us = {}", loop.max_pulse_width_us));
   }
-  if (c.reference_rpm >= loop.max_cadence_rpm) bad("test_c.reference_rpm", c.reference_rpm, "must be below loop.max_cadence_rpm");
+  if (c.reference_rpm >= loop.max_cadence_rpm)
+    bad("test_c.reference_rpm", c.reference_rpm, "must be below loop.max_cadence_rpm");
 }
 
 std::string MotorCadenceConfig::design_path() const {
@@ -81,7 +86,9 @@ MotorCadenceConfig load_motor_cadence_config(const std::string& path) {
   return c;
 }
 
-nlohmann::json motor_cadence_config_to_json(const MotorCadenceConfig& config) { return config::options_to_json(config); }
+nlohmann::json motor_cadence_config_to_json(const MotorCadenceConfig& config) {
+  return config::options_to_json(config);
+}
 
 std::string motor_cadence_config_keys_markdown() {
   return config::markdown_table(config::option_rows<MotorCadenceConfig>());

@@ -19,23 +19,34 @@
 namespace fesctl::sessions {
 
 struct MotorPrbsSettings {
-  int samples = 2000;            ///< one period of the sequence, at the controller's 20 ms
-  int hold_samples = 50;         ///< each level held at least this long
+  int samples = 2000;     ///< one period of the sequence, at the controller's 20 ms
+  int hold_samples = 50;  ///< each level held at least this long
   double mean_percent = 40.0;
   double amplitude_percent = 10.0;
-  double trim_start_s = 1.0;     ///< cut before identification (§5.7.3)
+  double trim_start_s = 1.0;  ///< cut before identification (§5.7.3)
   double initial_cadence_rpm = 40.0;
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(samples).at_least(100).at_most(100000).in_unit("samples")
-                 .doc("length of Test PRBS at the controller's sample time (thesis: 2000)"));
-    a->Visit(FESCTL_NVP(hold_samples).at_least(1).in_unit("samples").doc("each level held at least this long (thesis: 50)"));
-    a->Visit(FESCTL_NVP(mean_percent).at_least(-100).at_most(100).in_unit("%")
+    a->Visit(FESCTL_NVP(samples).at_least(100).at_most(100000).in_unit("samples").doc(
+        "length of Test PRBS at the controller's sample time (thesis: 2000)"));
+    a->Visit(FESCTL_NVP(hold_samples)
+                 .at_least(1)
+                 .in_unit("samples")
+                 .doc("each level held at least this long (thesis: 50)"));
+    a->Visit(FESCTL_NVP(mean_percent)
+                 .at_least(-100)
+                 .at_most(100)
+                 .in_unit("%")
                  .doc("mean duty cycle; mean +- amplitude within [-100, 100]"));
     a->Visit(FESCTL_NVP(amplitude_percent).above(0).at_most(100).in_unit("%").doc("+- around the mean"));
-    a->Visit(FESCTL_NVP(trim_start_s).at_least(0).in_unit("s").doc("cut before identification (thesis: 1 s)"));
-    a->Visit(FESCTL_NVP(initial_cadence_rpm).at_least(0).at_most(80).in_unit("rpm").doc("the crank's speed at the start"));
+    a->Visit(
+        FESCTL_NVP(trim_start_s).at_least(0).in_unit("s").doc("cut before identification (thesis: 1 s)"));
+    a->Visit(FESCTL_NVP(initial_cadence_rpm)
+                 .at_least(0)
+                 .at_most(80)
+                 .in_unit("rpm")
+                 .doc("the crank's speed at the start"));
   }
 };
 
@@ -57,24 +68,40 @@ struct MotorIdentificationSettings {
 struct MotorTestC {
   double duration_s = 100.0;
   double reference_rpm = 40.0;
-  double stimulation_start_s = 5.0;     ///< the quadriceps are stimulated from here
-  double repetitive_on_s = 30.0;        ///< the plug-in is switched on here
+  double stimulation_start_s = 5.0;  ///< the quadriceps are stimulated from here
+  double repetitive_on_s = 30.0;     ///< the plug-in is switched on here
   double pulse_width_us = 300.0;
-  double raise_at_s = 70.0;             ///< the pulse width is raised here (thesis: 70 s)
+  double raise_at_s = 70.0;  ///< the pulse width is raised here (thesis: 70 s)
   double raised_pulse_width_us = 360.0;
-  double window_s = 10.0;               ///< the variations are peak to peak over this window
+  double window_s = 10.0;  ///< the variations are peak to peak over this window
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(duration_s).above(0).in_unit("s").doc("length of Test C (and of the built-in comparison)"));
-    a->Visit(FESCTL_NVP(reference_rpm).above(5).at_most(80).in_unit("rpm").doc("constant reference; N from (5.33)"));
+    a->Visit(FESCTL_NVP(duration_s)
+                 .above(0)
+                 .in_unit("s")
+                 .doc("length of Test C (and of the built-in comparison)"));
+    a->Visit(FESCTL_NVP(reference_rpm)
+                 .above(5)
+                 .at_most(80)
+                 .in_unit("rpm")
+                 .doc("constant reference; N from (5.33)"));
     a->Visit(FESCTL_NVP(stimulation_start_s).at_least(0).in_unit("s").doc("quadriceps stimulated from here"));
-    a->Visit(FESCTL_NVP(repetitive_on_s).at_least(0).in_unit("s")
+    a->Visit(FESCTL_NVP(repetitive_on_s)
+                 .at_least(0)
+                 .in_unit("s")
                  .doc("the plug-in is switched on here; at least window_s after stimulation_start_s"));
-    a->Visit(FESCTL_NVP(pulse_width_us).above(0).in_unit("us").doc("pulse width until raise_at_s; within the channel limits"));
-    a->Visit(FESCTL_NVP(raise_at_s).at_least(0).in_unit("s").doc("the pulse width is raised here; after repetitive_on_s, before duration_s"));
+    a->Visit(FESCTL_NVP(pulse_width_us)
+                 .above(0)
+                 .in_unit("us")
+                 .doc("pulse width until raise_at_s; within the channel limits"));
+    a->Visit(FESCTL_NVP(raise_at_s)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("the pulse width is raised here; after repetitive_on_s, before duration_s"));
     a->Visit(FESCTL_NVP(raised_pulse_width_us).above(0).in_unit("us").doc("pulse width from raise_at_s"));
-    a->Visit(FESCTL_NVP(window_s).above(0).in_unit("s").doc("the cadence variations are peak to peak over the window_s before each change"));
+    a->Visit(FESCTL_NVP(window_s).above(0).in_unit("s").doc(
+        "the cadence variations are peak to peak over the window_s before each change"));
   }
 };
 
@@ -88,13 +115,24 @@ struct MotorLoopSettings {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(tick_ms).above(0).at_most(50).in_unit("ms").doc("loop tick = EKF step t_k (§5.5.3: 5 ms)"));
-    a->Visit(FESCTL_NVP(controller_every_ticks).at_least(1).at_most(100)
+    a->Visit(FESCTL_NVP(tick_ms).above(0).at_most(50).in_unit("ms").doc(
+        "loop tick = EKF step t_k (§5.5.3: 5 ms)"));
+    a->Visit(FESCTL_NVP(controller_every_ticks)
+                 .at_least(1)
+                 .at_most(100)
                  .doc("motor controller every n ticks (4: 20 ms, the identified model's sample time)"));
-    a->Visit(FESCTL_NVP(stimulation_every_ticks).at_least(1).at_most(200).doc("pulses every n ticks (10: 20 Hz)"));
-    a->Visit(FESCTL_NVP(onset_ramp_pulses).at_least(0).at_most(20).doc("pulse-width ramp at each activation onset (§5.5.2)"));
-    a->Visit(FESCTL_NVP(max_pulse_width_us).above(0).at_most(1000).in_unit("us").doc("largest pulse width sent"));
-    a->Visit(FESCTL_NVP(max_cadence_rpm).above(0).at_most(200).in_unit("rpm")
+    a->Visit(
+        FESCTL_NVP(stimulation_every_ticks).at_least(1).at_most(200).doc("pulses every n ticks (10: 20 Hz)"));
+    a->Visit(FESCTL_NVP(onset_ramp_pulses)
+                 .at_least(0)
+                 .at_most(20)
+                 .doc("pulse-width ramp at each activation onset (§5.5.2)"));
+    a->Visit(
+        FESCTL_NVP(max_pulse_width_us).above(0).at_most(1000).in_unit("us").doc("largest pulse width sent"));
+    a->Visit(FESCTL_NVP(max_cadence_rpm)
+                 .above(0)
+                 .at_most(200)
+                 .in_unit("rpm")
                  .doc("an estimated cadence beyond this stops stimulation and motor"));
   }
 };
@@ -123,11 +161,13 @@ struct MotorCadenceConfig {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider on the virtual motorised ergometer (S1, S2)"));
     a->Visit(FESCTL_NVP(seed).doc("seeds the PRBS phase and the rider's noise; same seed, same numbers"));
-    a->Visit(FESCTL_NVP(design_file).doc("design problem (pole placement + plug-in); relative to this file's folder"));
+    a->Visit(FESCTL_NVP(design_file)
+                 .doc("design problem (pole placement + plug-in); relative to this file's folder"));
     a->Visit(FESCTL_NVP(compare_builtin).doc("also run Test C's disturbance under the built-in controller"));
     a->Visit(FESCTL_NVP(prbs).doc("Test PRBS on the duty cycle, no stimulation"));
     a->Visit(FESCTL_NVP(identification).doc("ARMAX orders of the duty-cycle -> cadence model"));
-    a->Visit(FESCTL_NVP(test_c).doc("Test C: constant reference, quadriceps stimulation, plug-in switched on part-way"));
+    a->Visit(FESCTL_NVP(test_c).doc(
+        "Test C: constant reference, quadriceps stimulation, plug-in switched on part-way"));
     a->Visit(FESCTL_NVP(loop).doc("the 5 ms loop of §5.5.3"));
   }
 };

@@ -23,7 +23,8 @@ report::Series series(std::string title, std::vector<double> x, std::vector<doub
   return s;
 }
 
-report::Panel panel(std::string title, std::string ylabel, std::vector<report::Series> s, std::string xlabel = "t [s]") {
+report::Panel panel(std::string title, std::string ylabel, std::vector<report::Series> s,
+                    std::string xlabel = "t [s]") {
   report::Panel p;
   p.title = std::move(title);
   p.xlabel = std::move(xlabel);
@@ -37,8 +38,9 @@ report::Figure identification_figure(const MotorModel& m) {  // Fig. 5.24
   f.name = "fig_5_24_identification";
   f.height_px = 600;
   f.panels.push_back(panel("Test PRBS: duty cycle", "duty cycle [%]", {series("gamma", m.t_s, m.u_percent)}));
-  f.panels.push_back(panel("cadence: measured (EKF) and simulated model", "cadence [rpm]",
-                           {series("measured", m.t_s, m.y_rpm), series("model", m.t_s, m.y_simulated_rpm, true)}));
+  f.panels.push_back(
+      panel("cadence: measured (EKF) and simulated model", "cadence [rpm]",
+            {series("measured", m.t_s, m.y_rpm), series("model", m.t_s, m.y_simulated_rpm, true)}));
   return f;
 }
 
@@ -79,12 +81,14 @@ report::Figure test_c_figure(const MotorTestCResult& c, double switch_on_s) {  /
   f.height_px = 900;
   std::vector<report::Series> cadence = {series("cadence (EKF)", t.t_s, t.cadence_rpm),
                                          series("reference", t.t_s, t.reference_rpm, true)};
-  if (c.builtin.size() > 0) cadence.push_back(series("built-in controller", c.builtin.t_s, c.builtin.cadence_rpm));
+  if (c.builtin.size() > 0)
+    cadence.push_back(series("built-in controller", c.builtin.t_s, c.builtin.cadence_rpm));
   report::Panel p0 = panel("cadence; plug-in switched on at the marker", "cadence [rpm]", std::move(cadence));
   p0.x_markers = {switch_on_s};
   f.panels.push_back(std::move(p0));
   f.panels.push_back(panel("control signal", "duty cycle [%]", {series("u", t.t_s, t.duty_percent)}));
-  f.panels.push_back(panel("active drive torque (rider)", "torque [N m]", {series("m_A", t.t_s, t.active_torque_Nm)}));
+  f.panels.push_back(
+      panel("active drive torque (rider)", "torque [N m]", {series("m_A", t.t_s, t.active_torque_Nm)}));
   f.panels.push_back(panel("pulse width", "pulse width [us]", {series("pw", t.t_s, t.pulse_width_us)}));
   return f;
 }
@@ -95,18 +99,22 @@ std::string write_motor_cadence_report(const MotorCadenceResult& r, const std::s
   report::HtmlReport html("fesctl motor-cadence");
   html.heading("Identified model (Test PRBS)");
   const MotorModel& m = r.model;
-  html.key_values({{"B", fmt::format("{}", fmt::join(m.B, ", "))},
-                   {"A", fmt::format("{}", fmt::join(m.A, ", "))},
-                   {"nk", std::to_string(m.nk)},
-                   {"DC gain [rpm/%]", fmt::format("{:.3f} ((5.34): 0.593; the thesis prints 1.16)", m.dc_gain)}});
+  html.key_values(
+      {{"B", fmt::format("{}", fmt::join(m.B, ", "))},
+       {"A", fmt::format("{}", fmt::join(m.A, ", "))},
+       {"nk", std::to_string(m.nk)},
+       {"DC gain [rpm/%]", fmt::format("{:.3f} ((5.34): 0.593; the thesis prints 1.16)", m.dc_gain)}});
   std::vector<report::Figure> figures{identification_figure(m)};
   if (r.design) figures.push_back(frequency_figure(*r.design));
   if (r.test_c) {
     const MotorTestCResult& c = *r.test_c;
     html.heading("Test C");
-    html.key_values({{"cadence variation, built-in [rpm]", fmt::format("{:.2f}", c.cadence_variation_rpm.builtin)},
-                     {"cadence variation, feedback only [rpm]", fmt::format("{:.2f}", c.cadence_variation_rpm.feedback_only)},
-                     {"cadence variation, with plug-in [rpm]", fmt::format("{:.2f}", c.cadence_variation_rpm.with_repetitive)}});
+    html.key_values(
+        {{"cadence variation, built-in [rpm]", fmt::format("{:.2f}", c.cadence_variation_rpm.builtin)},
+         {"cadence variation, feedback only [rpm]",
+          fmt::format("{:.2f}", c.cadence_variation_rpm.feedback_only)},
+         {"cadence variation, with plug-in [rpm]",
+          fmt::format("{:.2f}", c.cadence_variation_rpm.with_repetitive)}});
     figures.push_back(test_c_figure(c, c.switch_on_s));
   }
   const bool draw = plots && report::gnuplot_available();

@@ -35,10 +35,13 @@ ErgometerRigSettings rig_settings(const MotorCadenceConfig& c) {
 double relative(double value, double reference) { return (value - reference) / std::abs(reference); }
 
 runtime::StepSchedule test_c_pulse_widths(const MotorTestC& c) {
-  return runtime::StepSchedule(0.0, {{c.stimulation_start_s, c.pulse_width_us}, {c.raise_at_s, c.raised_pulse_width_us}});
+  return runtime::StepSchedule(
+      0.0, {{c.stimulation_start_s, c.pulse_width_us}, {c.raise_at_s, c.raised_pulse_width_us}});
 }
 
-nlohmann::json optional_int(const std::optional<int>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json optional_int(const std::optional<int>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -66,7 +69,8 @@ nlohmann::json MotorDesignResult::to_json() const {
                             {"phase_deg", a.margins.phase_deg},
                             {"delay_s", a.margins.delay_s},
                             {"max_sensitivity", a.margins.max_sensitivity}};
-  if (a.max_sensitivity_with_repetitive) margins["max_sensitivity_with_repetitive"] = *a.max_sensitivity_with_repetitive;
+  if (a.max_sensitivity_with_repetitive)
+    margins["max_sensitivity_with_repetitive"] = *a.max_sensitivity_with_repetitive;
   nlohmann::json rep = {{"period_samples", period_samples},
                         {"periods_to_10pct", optional_int(periods_to_10pct)},
                         {"gain", design.spec.repetitive ? design.spec.repetitive->gain : 0.0}};
@@ -124,10 +128,12 @@ MotorModel run_motor_identification(const MotorCadenceConfig& c) {
   phase.motor = &prbs;
   ErgometerTrace trace;
   const ErgometerPhaseResult run = rig.run(phase, trace);
-  if (!run.completed) throw std::runtime_error("Test PRBS was stopped (" + run.stop_reason + "): nothing to identify");
+  if (!run.completed)
+    throw std::runtime_error("Test PRBS was stopped (" + run.stop_reason + "): nothing to identify");
 
   const double Ts = c.controller_Ts_s();
-  const ident::Dataset data(trace.duty_percent, trace.cadence_rpm, Ts, {"duty_cycle", "%"}, {"cadence", "rpm"});
+  const ident::Dataset data(trace.duty_percent, trace.cadence_rpm, Ts, {"duty_cycle", "%"},
+                            {"cadence", "rpm"});
   ident::IdentifyOptions o;
   o.structure = ident::ModelStructure::armax;
   o.orders.na = c.identification.na;
@@ -164,7 +170,8 @@ MotorModel run_motor_identification(const MotorCadenceConfig& c) {
     u.push_back(trace.duty_percent[i] - id.input_trend.at(static_cast<double>(i - first)));
   }
   const std::vector<double> ys = pm.simulate(u);
-  for (std::size_t i = 0; i < ys.size(); ++i) m.y_simulated_rpm.push_back(ys[i] + id.output_trend.at(static_cast<double>(i)));
+  for (std::size_t i = 0; i < ys.size(); ++i)
+    m.y_simulated_rpm.push_back(ys[i] + id.output_trend.at(static_cast<double>(i)));
   return m;
 }
 
@@ -185,8 +192,9 @@ MotorDesignResult design_motor_controller(const MotorCadenceConfig& c, const Mot
   return r;
 }
 
-std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int N, double switch_on_s, double window_s,
-                                             double until_s, std::vector<double>& amplitudes) {
+std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int N, double switch_on_s,
+                                             double window_s, double until_s,
+                                             std::vector<double>& amplitudes) {
   amplitudes.clear();
   const auto amplitude_at = [&](std::size_t i0) {
     // |first harmonic| and |second harmonic| of e = y - r over one period (DFT bins 1, 2)
@@ -216,7 +224,8 @@ std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int N,
   // the mean over three consecutive periods, so that one noisy period neither ends nor
   // fakes the absorption
   std::optional<int> first_below;
-  for (std::size_t p = 0; on + (p + 1) * n <= trace.size() && trace.t_s[on + (p + 1) * n - 1] < until_s; ++p) {
+  for (std::size_t p = 0; on + (p + 1) * n <= trace.size() && trace.t_s[on + (p + 1) * n - 1] < until_s;
+       ++p) {
     amplitudes.push_back(amplitude_at(on + p * n));
     if (p < 2 || first_below) continue;
     const double smoothed = (amplitudes[p] + amplitudes[p - 1] + amplitudes[p - 2]) / 3.0;
@@ -267,8 +276,8 @@ double nonperiodic_std(const std::vector<double>& t_s, const std::vector<double>
   return m.periods > 0 ? std::sqrt(s2 / (static_cast<double>(m.periods) * static_cast<double>(n))) : 0.0;
 }
 
-double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
-                             double from_s, double to_s) {
+double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values,
+                             int period_samples, double from_s, double to_s) {
   const PeriodMean m = period_mean(t_s, values, period_samples, from_s, to_s);
   if (m.periods == 0) return 0.0;
   const auto [lo, hi] = std::minmax_element(m.mean.begin(), m.mean.end());
@@ -314,15 +323,18 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   r.cadence_variation_rpm.feedback_only = peak_to_peak(t.t_s, t.cadence_rpm, on - w, on);
   r.cadence_variation_rpm.with_repetitive = peak_to_peak(t.t_s, t.cadence_rpm, raise - w, raise);
   r.cadence_variation_rpm.builtin = peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, on - w, on);
-  r.with_repetitive_after_raise_rpm = peak_to_peak(t.t_s, t.cadence_rpm, tc.duration_s - w, tc.duration_s + 1.0);
+  r.with_repetitive_after_raise_rpm =
+      peak_to_peak(t.t_s, t.cadence_rpm, tc.duration_s - w, tc.duration_s + 1.0);
   r.disturbance_torque_Nm = peak_to_peak(t.t_s, t.active_torque_Nm, on - w, on);
   r.mean_cadence_rpm = window_mean(t.t_s, t.cadence_rpm, raise - w, raise);
   const int N = d.period_samples;
   r.periodic_variation_rpm.feedback_only = periodic_peak_to_peak(t.t_s, t.cadence_rpm, N, on - w, on);
   r.periodic_variation_rpm.with_repetitive = periodic_peak_to_peak(t.t_s, t.cadence_rpm, N, raise - w, raise);
-  r.periodic_variation_rpm.builtin = periodic_peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, N, on - w, on);
+  r.periodic_variation_rpm.builtin =
+      periodic_peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, N, on - w, on);
   r.nonperiodic_std_rpm = nonperiodic_std(t.t_s, t.cadence_rpm, N, raise - w, raise);
-  r.periods_to_10pct_measured = measured_periods_to_10pct(t, d.period_samples, on, w, raise, r.periodic_amplitude_rpm);
+  r.periods_to_10pct_measured =
+      measured_periods_to_10pct(t, d.period_samples, on, w, raise, r.periodic_amplitude_rpm);
   return r;
 }
 
@@ -332,9 +344,10 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
   MotorCadenceConfig config = load_motor_cadence_config(request.config_path);
   if (request.seed) config.seed = *request.seed;
   if (request.devices != "sim") {
-    throw std::invalid_argument(fmt::format(
-        "--devices = '{}': the motor-cadence session runs on the virtual motorised ergometer only (--devices sim)",
-        request.devices));
+    throw std::invalid_argument(
+        fmt::format("--devices = '{}': the motor-cadence session runs on the virtual motorised ergometer "
+                    "only (--devices sim)",
+                    request.devices));
   }
   design::load_design_problem(config.design_path());  // every input checked before the first test
   std::filesystem::create_directories(request.out_dir);
@@ -348,9 +361,10 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
   log.line("Test PRBS: duty cycle " + fmt::format("{} +- {} %, {} samples", config.prbs.mean_percent,
                                                   config.prbs.amplitude_percent, config.prbs.samples));
   result.model = run_motor_identification(config);
-  log.line(fmt::format("model: {:.4f} q^-{} / (1 {:+.4f} q^-1), DC gain {:.3f} rpm/% ((5.34): 0.593, printed 1.16)",
-                       result.model.B[0], result.model.nk, result.model.A.size() > 1 ? result.model.A[1] : 0.0,
-                       result.model.dc_gain));
+  log.line(fmt::format(
+      "model: {:.4f} q^-{} / (1 {:+.4f} q^-1), DC gain {:.3f} rpm/% ((5.34): 0.593, printed 1.16)",
+      result.model.B[0], result.model.nk, result.model.A.size() > 1 ? result.model.A[1] : 0.0,
+      result.model.dc_gain));
   result.design.emplace(design_motor_controller(config, result.model));
   const MotorDesignResult& d = *result.design;
   log.line(fmt::format("design: N = {}, periods to 10 % {}, max|S| {:.2f}", d.period_samples,
@@ -362,11 +376,12 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
   } else if (request.stop_flag == nullptr || !request.stop_flag->load()) {
     result.test_c.emplace(run_test_c(config, d, &result.loop_timing));
     const MotorTestCResult& c = *result.test_c;
-    log.line(fmt::format("Test C: cadence variation built-in {:.2f}, feedback {:.2f}, with plug-in {:.2f} rpm; "
-                         "periods to 10 % {}",
-                         c.cadence_variation_rpm.builtin, c.cadence_variation_rpm.feedback_only,
-                         c.cadence_variation_rpm.with_repetitive,
-                         c.periods_to_10pct_measured ? std::to_string(*c.periods_to_10pct_measured) : "never"));
+    log.line(
+        fmt::format("Test C: cadence variation built-in {:.2f}, feedback {:.2f}, with plug-in {:.2f} rpm; "
+                    "periods to 10 % {}",
+                    c.cadence_variation_rpm.builtin, c.cadence_variation_rpm.feedback_only,
+                    c.cadence_variation_rpm.with_repetitive,
+                    c.periods_to_10pct_measured ? std::to_string(*c.periods_to_10pct_measured) : "never"));
     if (!c.completed) {
       out.exit = SessionExit::trial_stopped;
       out.message = "warning: Test C was stopped (" + c.stop_reason + ")";
@@ -379,7 +394,8 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
   std::filesystem::create_directories(request.out_dir + "/logs");
   if (result.test_c) {
     write_trace_csv(result.test_c->customised, request.out_dir + "/logs/test_c.csv");
-    if (config.compare_builtin) write_trace_csv(result.test_c->builtin, request.out_dir + "/logs/test_c_builtin.csv");
+    if (config.compare_builtin)
+      write_trace_csv(result.test_c->builtin, request.out_dir + "/logs/test_c_builtin.csv");
   }
   out.document = result.to_json();
   write_summary(out.document, out.summary_path);
@@ -393,7 +409,8 @@ SessionDefinition motor_cadence_session() {
   SessionDefinition d;
   d.name = "motor-cadence";
   d.description =
-      "Customised motor cadence controller on the virtual motorised ergometer (thesis 5.7): Test PRBS on the duty "
+      "Customised motor cadence controller on the virtual motorised ergometer (thesis 5.7): Test PRBS on the "
+      "duty "
       "cycle, ARMAX, pole placement + plug-in repetitive control, Test C against the built-in controller";
   d.run = run_motor_cadence;
   return d;

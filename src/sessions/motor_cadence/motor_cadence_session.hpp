@@ -55,9 +55,9 @@ struct MotorModel {
 struct MotorDesignResult {
   explicit MotorDesignResult(design::Design d) : design(std::move(d)) {}
   design::Design design;
-  int period_samples = 0;                 ///< N of (5.33)
-  std::optional<int> periods_to_10pct;    ///< the design's prediction (design::periods_to_10pct)
-  std::vector<std::string> violations;    ///< margin_violations; empty: accepted
+  int period_samples = 0;               ///< N of (5.33)
+  std::optional<int> periods_to_10pct;  ///< the design's prediction (design::periods_to_10pct)
+  std::vector<std::string> violations;  ///< margin_violations; empty: accepted
   nlohmann::json to_json() const;
 };
 
@@ -96,12 +96,13 @@ struct MotorTestCResult {
 /// the first period p at which the mean amplitude of periods p-2..p is below 10 % of the
 /// mean amplitude of the periods in the window before switch-on (up to `until_s`).
 /// amplitudes receives the per-period values.
-std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int period_samples, double switch_on_s,
-                                             double window_s, double until_s, std::vector<double>& amplitudes);
+std::optional<int> measured_periods_to_10pct(const ErgometerTrace& trace, int period_samples,
+                                             double switch_on_s, double window_s, double until_s,
+                                             std::vector<double>& amplitudes);
 
 /// Peak to peak of the mean waveform of the whole periods of N samples in [from_s, to_s).
-double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
-                             double from_s, double to_s);
+double periodic_peak_to_peak(const std::vector<double>& t_s, const std::vector<double>& values,
+                             int period_samples, double from_s, double to_s);
 
 /// Standard deviation of values about the mean waveform of the same whole periods.
 double nonperiodic_std(const std::vector<double>& t_s, const std::vector<double>& values, int period_samples,
@@ -119,11 +120,13 @@ struct MotorCadenceResult {
 
 MotorModel run_motor_identification(const MotorCadenceConfig& config);
 MotorDesignResult design_motor_controller(const MotorCadenceConfig& config, const MotorModel& model);
-MotorTestCResult run_test_c(const MotorCadenceConfig& config, const MotorDesignResult& design, nlohmann::json* timing);
+MotorTestCResult run_test_c(const MotorCadenceConfig& config, const MotorDesignResult& design,
+                            nlohmann::json* timing);
 
 /// Figs. 5.24-5.26 into out_dir (svg via gnuplot when installed) and report.html; returns
 /// the report's path.
-std::string write_motor_cadence_report(const MotorCadenceResult& result, const std::string& out_dir, bool plots);
+std::string write_motor_cadence_report(const MotorCadenceResult& result, const std::string& out_dir,
+                                       bool plots);
 
 SessionDefinition motor_cadence_session();
 

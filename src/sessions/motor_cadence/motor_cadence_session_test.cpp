@@ -31,7 +31,8 @@ TEST(MotorCadenceConfig, ReadsTheExampleAndRejectsBadKeysNamingThem) {
     return std::string("accepted");
   };
   EXPECT_NE(error_of("[prbs]\nsampels = 10\n").find("prbs.sampels"), std::string::npos);
-  EXPECT_NE(error_of("[test_c]\nrepetitive_on_s = 8\n").find("test_c.repetitive_on_s = 8"), std::string::npos);
+  EXPECT_NE(error_of("[test_c]\nrepetitive_on_s = 8\n").find("test_c.repetitive_on_s = 8"),
+            std::string::npos);
   EXPECT_NE(error_of("[loop]\ntick_ms = 0\n").find("loop.tick_ms = 0"), std::string::npos);
 }
 
@@ -68,7 +69,8 @@ TEST(MotorCadence, MeasuredPeriodsOnAGeometricDecay) {
   EXPECT_NEAR(a[0], 2.0, 1e-9);  // the DFT bin of a whole-period sine is exact
   EXPECT_NEAR(a[2], 0.5, 1e-9);
   // no decay after the switch-on: never absorbed
-  for (std::size_t i = 0; i < t.size(); ++i) t.cadence_rpm[i] = 40.0 + 2.0 * std::sin(4.0 * std::numbers::pi * (static_cast<double>(i) - 4 * N) / N);
+  for (std::size_t i = 0; i < t.size(); ++i)
+    t.cadence_rpm[i] = 40.0 + 2.0 * std::sin(4.0 * std::numbers::pi * (static_cast<double>(i) - 4 * N) / N);
   EXPECT_FALSE(measured_periods_to_10pct(t, N, 10.0, 4.0, 100.0, a).has_value());
 }
 
@@ -90,7 +92,8 @@ TEST(MotorCadence, PeriodicPeakToPeakRemovesNonPeriodicNoise) {
 TEST(ErgometerRig, TickAllocatesNothing) {
   // the 5 ms loop with EKF, pattern decisions every tick, stimulation and the RST with the
   // plug-in of the thesis model (5.34) every 4th tick
-  const design::DesignProblem problem = design::load_design_problem("examples/design/motor_cadence_repetitive.toml");
+  const design::DesignProblem problem =
+      design::load_design_problem("examples/design/motor_cadence_repetitive.toml");
   const design::Design d = design::design_controller(problem.plant, problem.spec);
   ErgometerRigSettings s;
   ErgometerRig rig(s, ergometer_pattern("S1", {stim::MuscleGroup::quadriceps}));

@@ -33,11 +33,12 @@ class DutySequence final : public MotorCommand {
 /// set_parameters() swaps the coefficients and keeps the histories (bumpless).
 class SwitchedRst final : public MotorCommand {
  public:
-  SwitchedRst(const design::RstPolynomials& feedback, const design::RstPolynomials& with_repetitive, double switch_on_s)
-      : rst_(feedback, std::max({feedback.R.coeffs().size(), feedback.S.coeffs().size(), feedback.T.coeffs().size(),
-                                 feedback.A_aw.coeffs().size(), with_repetitive.R.coeffs().size(),
-                                 with_repetitive.S.coeffs().size(), with_repetitive.T.coeffs().size(),
-                                 with_repetitive.A_aw.coeffs().size()})),
+  SwitchedRst(const design::RstPolynomials& feedback, const design::RstPolynomials& with_repetitive,
+              double switch_on_s)
+      : rst_(feedback, std::max({feedback.R.coeffs().size(), feedback.S.coeffs().size(),
+                                 feedback.T.coeffs().size(), feedback.A_aw.coeffs().size(),
+                                 with_repetitive.R.coeffs().size(), with_repetitive.S.coeffs().size(),
+                                 with_repetitive.T.coeffs().size(), with_repetitive.A_aw.coeffs().size()})),
         with_repetitive_(with_repetitive),
         switch_on_s_(switch_on_s) {}
   /// Starts from a steady state (duty u0 at the reference): no bump at the first sample.
