@@ -8,10 +8,16 @@
 namespace fesctl::sessions {
 
 const std::vector<SessionDefinition>& session_registry() {
+  // one line per session (clang-format would pack them)
+  // clang-format off
   static const std::vector<SessionDefinition> sessions = {
-      isotonic_cadence_session(),     drop_foot_ilc_session(),      motor_cadence_session(),
-      ergometer_isokinetic_session(), ergometer_isotonic_session(),
+      isotonic_cadence_session(),
+      drop_foot_ilc_session(),
+      motor_cadence_session(),
+      ergometer_isokinetic_session(),
+      ergometer_isotonic_session(),
   };
+  // clang-format on
   return sessions;
 }
 
