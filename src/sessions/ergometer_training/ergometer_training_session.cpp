@@ -71,7 +71,7 @@ std::string write_report(const std::string& title, const report::Figure& figure,
   } else {
     html.warning("no figures (gnuplot not installed or --no-plots)");
   }
-  const std::string path = out_dir + "/report.html";
+  std::string path = out_dir + "/report.html";
   html.write(path);
   return path;
 }

@@ -126,7 +126,7 @@ std::string write_motor_cadence_report(const MotorCadenceResult& r, const std::s
     }
   }
   if (!draw) html.warning("no figures (gnuplot not installed or --no-plots)");
-  const std::string path = out_dir + "/report.html";
+  std::string path = out_dir + "/report.html";
   html.write(path);
   return path;
 }
