@@ -3,19 +3,27 @@
 #include "fesctl/sessions/crank_estimation/crank_estimation_session.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_registration.hpp"
 #include "fesctl/sessions/ergometer_calibration/ergometer_calibration_session.hpp"
+#include "fesctl/sessions/ergometer_training/ergometer_training_session.hpp"
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 #include "fesctl/sessions/knee/knee_registration.hpp"
+#include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 
 namespace fesctl::sessions {
 
 const std::vector<SessionDefinition>& session_registry() {
+  // one line per session (clang-format would pack them)
+  // clang-format off
   static const std::vector<SessionDefinition> sessions = {
       isotonic_cadence_session(),
       drop_foot_ilc_session(),
       knee_session(),
       ergometer_calibration_session(),
       crank_estimation_session(),
+      motor_cadence_session(),
+      ergometer_isokinetic_session(),
+      ergometer_isotonic_session(),
   };
+  // clang-format on
   return sessions;
 }
 

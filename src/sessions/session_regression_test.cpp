@@ -168,7 +168,8 @@ TEST(SessionRegistry, ListsEachSessionOnceWithADescription) {
     EXPECT_TRUE(static_cast<bool>(d.run)) << d.name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc", "knee", "ergometer-calibration",
-                                             "crank-estimation"}));
+                                             "crank-estimation", "motor-cadence", "ergometer-isokinetic",
+                                             "ergometer-isotonic"}));
 }
 
 }  // namespace
