@@ -9,6 +9,7 @@ The same design as `fesctl design examples/design/m1_cadence_lqg.toml --json --a
 """
 
 import argparse
+import os
 
 import matplotlib
 
@@ -68,6 +69,7 @@ def main():
     ax_t.set(xlabel="t (s)", title="reference step 40 -> 50 rpm")
     ax_t.legend()
     fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     fig.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
 

@@ -18,6 +18,11 @@ def _trim_leading_zeros(c):
     return c[nonzero[0]:] if nonzero.size else c[-1:]
 
 
+def _trim_trailing_zeros(c):
+    nonzero = np.flatnonzero(c)
+    return c[: nonzero[-1] + 1] if nonzero.size else c[:1]
+
+
 def to_control(self):
     """The model as a python-control ``control.TransferFunction`` in z with dt = Ts (thesis (2.1)).
 
@@ -49,4 +54,5 @@ def from_control(cls, tf):
     nk = (len(a) - 1) - (len(b) - 1)
     if nk < 0:
         raise ValueError(f"from_control: improper transfer function (deg num {len(b) - 1} > deg den {len(a) - 1})")
-    return cls(b, a, nk, float(dt))
+    # In q^-1 the trailing zeros (the z^N padding of to_control) are zero coefficients of higher powers.
+    return cls(_trim_trailing_zeros(b), _trim_trailing_zeros(a), nk, float(dt))

@@ -76,7 +76,7 @@ def test_orders_a_structure_lacks_are_refused(dryer):
         fesctl.identify(u, y, 0.08, structure="oe", na=2)
     with pytest.raises(ValueError, match="nk"):
         fesctl.identify(u, y, 0.08, structure="arx", nk="soon")
-    with pytest.raises(ValueError, match="differ|length|size"):
+    with pytest.raises(ValueError, match="has 10 samples but output .y. has 20"):
         fesctl.identify(u[:10], y[:20], 0.08)
 
 
