@@ -302,7 +302,7 @@ std::string write_isotonic_report(const IsotonicSummary& sum, const IsotonicTria
   html.paragraph("Every signal of every test is in logs/<test>.csv (journalled while the test ran) and logs/<test>.mat; "
                  "the numbers above are in summary.json, the terminal output in session.log.");
   if (!figures_failed.empty()) html.warning("Some figures could not be drawn:\n" + figures_failed);
-  const std::string path = out_dir + "/report.html";
+  std::string path = out_dir + "/report.html";
   html.write(path);
   return path;
 }
