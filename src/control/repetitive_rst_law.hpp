@@ -1,0 +1,60 @@
+#pragma once
+// The RST law of feedback + plug-in repetitive controller (Schauer thesis (2.73)-(2.75)) kept
+// in factored form for the run time (control::RepetitiveRst), instead of the dense products
+// R = R1 A_rc/a0, S = S1 (A_rc + B_rc)/a0, T = T1 (A_rc + B_rc)/a0 that control::Rst runs.
+//
+// With e1 = T1 r - S1 y, A_rc/a0 = (1 - q^-L Q_c) B_p+ (L = N - s_Q) and
+// B_rc/a0 = q^-d F, F = Q_c (k_r/b) A_p B_p-* (d = N - nk - deg B_p- - s_Q) (2.66), the
+// anti-windup law (2.76) A_aw ū = T r - S y + (A_aw - R) u splits into short filters and two
+// delay-line taps:
+//
+//   ū(k) = B_p+ e1(k) + (A_aw - R1 B_p+) u(k) - (A_aw - 1) ū(k) + z1(k - L) + z2(k - d)
+//   z1 = Q_c (R1 B_p+ u - B_p+ e1),   z2 = F e1
+//
+// z1 and z2 do not depend on N, so a law for another N differs only in the delays L and d.
+// Built by prepare_repetitive_rst_law() (design code: allocates, throws); held by value in
+// fixed arrays so that handing a prepared law to the controller allocates nothing.
+#include <array>
+#include <cstddef>
+
+#include "fesctl/design/repetitive.hpp"
+#include "fesctl/design/rst_polynomials.hpp"
+
+namespace fesctl::control {
+
+struct RepetitiveRstLaw {
+  /// Longest short filter a law may hold (coefficients); prepare throws beyond it.
+  static constexpr std::size_t kMaxTaps = 24;
+  using Taps = std::array<double, kMaxTaps>;
+  struct Filter {
+    Taps c{};            ///< c[0] multiplies the newest sample
+    std::size_t n = 0;   ///< number of coefficients used
+    bool operator==(const Filter&) const = default;
+  };
+
+  Filter t1, s1;         ///< e1 = T1 r - S1 y (2.72), (2.71)
+  Filter bp;             ///< B_p+ on e1
+  Filter h;              ///< A_aw - R1 B_p+ on past u (h.c[0] = 0: both monic)
+  Filter a;              ///< A_aw - 1 on past ū (a.c[0] = 0)
+  Filter z1_u, z1_e;     ///< z1 = Q_c R1 B_p+ u - Q_c B_p+ e1
+  Filter z2_e;           ///< z2 = F e1
+  int period_samples = 0;  ///< N
+  int delay_z1 = 1;        ///< L = N - s_Q >= 1
+  int delay_z2 = 0;        ///< d = N - nk - deg B_p- - s_Q >= 0
+  double u_min = 0.0, u_max = 0.0;
+
+  /// True when the filters that produce the stored signals e1, z1, z2 are the same (a law
+  /// for another N of the same loop): the controller then swaps it in by changing delays.
+  bool same_signal_filters(const RepetitiveRstLaw& o) const noexcept {
+    return t1 == o.t1 && s1 == o.s1 && z1_u == o.z1_u && z1_e == o.z1_e && z2_e == o.z2_e;
+  }
+};
+
+/// From the feedback RST (2.70)-(2.72) with its A_aw and limits, and the plug-in designed for
+/// it (design::design_repetitive with R0, S0 of the same design). Throws std::invalid_argument
+/// naming the value when the feedback is invalid (RstPolynomials::validate), a filter is longer
+/// than kMaxTaps, or the plug-in is inconsistent (A_rc[0] != b, B_rc not delayed by d).
+RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& feedback,
+                                            const design::RepetitiveController& rc);
+
+}  // namespace fesctl::control
