@@ -10,13 +10,6 @@ namespace fesctl::control {
 
 namespace {
 
-// sum_i c_i s(k - i), newest at newest[0], older at newest[-i].
-inline double apply(const RepetitiveRstLaw::Filter& f, const double* newest) noexcept {
-  double acc = 0.0;
-  for (std::size_t i = 0; i < f.n; ++i) acc += f.c[i] * newest[-static_cast<std::ptrdiff_t>(i)];
-  return acc;
-}
-
 bool finite(const RepetitiveRstLaw::Filter& f) noexcept {
   if (f.n > RepetitiveRstLaw::kMaxTaps) return false;
   for (std::size_t i = 0; i < f.n; ++i)
@@ -25,8 +18,43 @@ bool finite(const RepetitiveRstLaw::Filter& f) noexcept {
 }
 
 constexpr std::size_t kSignals = 7;
+static_assert(RepetitiveRstLaw::kMaxTaps % 4 == 0, "filters are padded to multiples of 4");
 
 }  // namespace
+
+RepetitiveRst::RunFilter RepetitiveRst::runnable(const RepetitiveRstLaw::Filter& f) noexcept {
+  RunFilter out;
+  if (f.n == 0) return out;
+  out.c0 = f.c[0];
+  out.width = (f.n - 1 + 3) / 4 * 4;
+  for (std::size_t i = 1; i < f.n; ++i) out.rev[out.width - i] = f.c[i];
+  return out;
+}
+
+double RepetitiveRst::past(const RunFilter& f, const double* newest) noexcept {
+  const double* s = newest - static_cast<std::ptrdiff_t>(f.width);  // s[w - i] = s(k - i)
+  const double* c = f.rev.data();
+  double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+  for (std::size_t j = 0; j < f.width; j += 4) {
+    a0 += c[j] * s[j];
+    a1 += c[j + 1] * s[j + 1];
+    a2 += c[j + 2] * s[j + 2];
+    a3 += c[j + 3] * s[j + 3];
+  }
+  return (a0 + a1) + (a2 + a3);
+}
+
+void RepetitiveRst::load(const RepetitiveRstLaw& law) noexcept {
+  law_ = law;
+  t1_ = runnable(law.t1);
+  s1_ = runnable(law.s1);
+  bp_ = runnable(law.bp);
+  h_ = runnable(law.h);
+  a_ = runnable(law.a);
+  z1u_ = runnable(law.z1_u);
+  z1e_ = runnable(law.z1_e);
+  z2e_ = runnable(law.z2_e);
+}
 
 bool RepetitiveRst::usable(const RepetitiveRstLaw& l, int max_period) noexcept {
   for (const auto* f : {&l.t1, &l.s1, &l.bp, &l.h, &l.a, &l.z1_u, &l.z1_e, &l.z2_e})
@@ -60,12 +88,13 @@ RepetitiveRst::RepetitiveRst(const RepetitiveRstLaw& law, int max_period_samples
   e1_ = base + 8 * cap_;
   z1_ = base + 10 * cap_;
   z2_ = base + 12 * cap_;
+  load(law);
 }
 
 bool RepetitiveRst::set_law(const RepetitiveRstLaw& law) noexcept {
   if (!usable(law, max_period_)) return false;
   const bool same = law_.same_signal_filters(law);
-  law_ = law;
+  load(law);
   if (!same) recompute_signals();
   return true;
 }
@@ -76,12 +105,12 @@ void RepetitiveRst::recompute_signals() noexcept {
   const std::size_t T = RepetitiveRstLaw::kMaxTaps;
   for (std::size_t back = cap_ - T; back-- > 0;) {
     const std::size_t slot = (pos_ - back) & mask_;
-    put(e1_, slot, apply(law_.t1, r_ + slot + cap_) - apply(law_.s1, y_ + slot + cap_));
+    put(e1_, slot, apply(t1_, r_ + slot + cap_) - apply(s1_, y_ + slot + cap_));
   }
   for (std::size_t back = cap_ - 2 * T; back-- > 0;) {
     const std::size_t slot = (pos_ - back) & mask_;
-    put(z2_, slot, apply(law_.z2_e, e1_ + slot + cap_));
-    put(z1_, slot, apply(law_.z1_u, u_ + slot + cap_) - apply(law_.z1_e, e1_ + slot + cap_));
+    put(z2_, slot, apply(z2e_, e1_ + slot + cap_));
+    put(z1_, slot, apply(z1u_, u_ + slot + cap_) - apply(z1e_, e1_ + slot + cap_));
   }
 }
 
@@ -110,15 +139,21 @@ double RepetitiveRst::step(double r, double y) noexcept {
   }
   const std::size_t slot = (pos_ + 1) & mask_;
   const std::size_t now = slot + cap_;  // s[now - i] = s(k - i) for i < cap_
+  // Everything from samples k-1 and older first (independent of r(k), y(k)); past u and ū
+  // enter only through h and a (their c_0 = 0).
+  const double e1_past = past(t1_, r_ + now) - past(s1_, y_ + now);
+  const double z2_past = past(z2e_, e1_ + now);
+  const std::size_t L = static_cast<std::size_t>(law_.delay_z1), d = static_cast<std::size_t>(law_.delay_z2);
+  const double v_past = past(bp_, e1_ + now) + past(h_, u_ + now) - past(a_, v_ + now) + z1_[now - L] +
+                        (d > 0 ? z2_[now - d] : 0.0);
+  // The newest samples.
   put(r_, slot, r);
   put(y_, slot, y);
-  const double e1 = apply(law_.t1, r_ + now) - apply(law_.s1, y_ + now);  // (2.70)-(2.72)
+  const double e1 = e1_past + (t1_.c0 * r - s1_.c0 * y);  // e1 = T1 r - S1 y (2.70)-(2.72)
   put(e1_, slot, e1);
-  const double z2 = apply(law_.z2_e, e1_ + now);  // plug-in numerator B_rc (2.66)
+  const double z2 = z2_past + z2e_.c0 * e1;  // plug-in numerator B_rc (2.66)
   put(z2_, slot, z2);
-  // Past u and ū sit at now - i for i >= 1 (h.c[0] = a.c[0] = 0 multiply the stale slot).
-  double v = apply(law_.bp, e1_ + now) + apply(law_.h, u_ + now) - apply(law_.a, v_ + now) +
-             z1_[now - static_cast<std::size_t>(law_.delay_z1)] + z2_[now - static_cast<std::size_t>(law_.delay_z2)];
+  double v = v_past + bp_.c0 * e1 + (d > 0 ? 0.0 : z2);
   if (!std::isfinite(v)) {
     ++rejected_inputs_;
     v = output();
@@ -128,7 +163,7 @@ double RepetitiveRst::step(double r, double y) noexcept {
   if (saturated_) ++saturation_count_;
   put(u_, slot, u);
   put(v_, slot, v);
-  put(z1_, slot, apply(law_.z1_u, u_ + now) - apply(law_.z1_e, e1_ + now));  // (1 - q^-L Q_c) part of A_rc
+  put(z1_, slot, apply(z1u_, u_ + now) - apply(z1e_, e1_ + now));  // (1 - q^-L Q_c) part of A_rc
   pos_ = slot;
   return u;
 }

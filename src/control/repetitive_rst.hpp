@@ -8,17 +8,12 @@
 //
 // Storage: one ring of the signals r, y, u, ū, e1, z1, z2 with capacity a power of two
 // >= N_max + 2 kMaxTaps + 1, each sample written twice (slot and slot + capacity) so that
-// every tap reads a contiguous run backwards without wrapping.
-//
-// Bumpless change of N (or of the whole law), set_law(): the new law takes over at the next
-// step with the signal history the controller has — r, y, u, ū of the past samples — exactly
-// as control::Rst::set_parameters keeps its histories. "Bumpless" means: the first output
-// after the swap is the output the new law gives for the same past, with no re-initialised
-// buffers (so no transient from zeros), and at a steady state y = r, u = u_ss of a loop with
-// integral action and unity gain every N keeps u = u_ss. The law is prepared off the
-// real-time path (prepare_repetitive_rst_law); for another N of the same loop the swap only
-// changes two delays; otherwise the stored e1, z1, z2 are recomputed from the stored r, y,
-// u (O(capacity kMaxTaps), allocation-free).
+// every tap reads a contiguous run backwards without wrapping. Each filter is split into its
+// newest tap c_0 and the taps on past samples; the past taps run reversed and zero-padded to a
+// multiple of 4 in four independent accumulators (the padding multiplies finite stored samples
+// by 0, so it changes nothing). The step first sums everything that does not depend on r(k),
+// y(k) and then adds the few newest-sample terms, so the path from y(k) to u(k) is a handful of
+// operations, not a chain of ~40 dependent additions.
 #include <cstddef>
 #include <vector>
 
@@ -31,6 +26,9 @@ class RepetitiveRst {
   /// Allocates the ring for periods up to max_period_samples (0: the law's N). Throws
   /// std::invalid_argument naming the value when the law does not fit or is not usable.
   explicit RepetitiveRst(const RepetitiveRstLaw& law, int max_period_samples = 0);
+  // The signal pointers point into ring_: a copy would share the original's ring.
+  RepetitiveRst(const RepetitiveRst&) = delete;
+  RepetitiveRst& operator=(const RepetitiveRst&) = delete;
 
   /// One sample: u(k) from r(k) and y(k). noexcept, allocation-free. Non-finite r or y are
   /// counted and the last output is held (the sample leaves no trace in the histories).
@@ -54,6 +52,18 @@ class RepetitiveRst {
   const RepetitiveRstLaw& law() const noexcept { return law_; }
 
  private:
+  /// A filter as the step runs it: c0 and the past taps reversed and zero-padded,
+  /// rev[w - i] = c[i] for i = 1 .. n - 1.
+  struct RunFilter {
+    double c0 = 0.0;
+    RepetitiveRstLaw::Taps rev{};
+    std::size_t width = 0;  // multiple of 4, >= n - 1
+  };
+  static RunFilter runnable(const RepetitiveRstLaw::Filter& f) noexcept;
+  /// sum_{i >= 1} c_i s(k - i), with s(k - i) at newest[-i].
+  static double past(const RunFilter& f, const double* newest) noexcept;
+  static double apply(const RunFilter& f, const double* newest) noexcept { return f.c0 * newest[0] + past(f, newest); }
+  void load(const RepetitiveRstLaw& law) noexcept;
   static bool usable(const RepetitiveRstLaw& law, int max_period) noexcept;
   double at(const double* s, std::size_t back) const noexcept { return s[(pos_ - back) & mask_]; }
   void put(double* s, std::size_t slot, double v) noexcept {
@@ -63,6 +73,7 @@ class RepetitiveRst {
   void recompute_signals() noexcept;
 
   RepetitiveRstLaw law_;
+  RunFilter t1_, s1_, bp_, h_, a_, z1u_, z1e_, z2e_;
   int max_period_;
   std::size_t cap_, mask_;
   std::size_t pos_ = 0;  // slot of the newest sample
