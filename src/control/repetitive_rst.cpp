@@ -49,17 +49,17 @@ void RepetitiveRst::load(const RepetitiveRstLaw& law) noexcept {
   t1_ = runnable(law.t1);
   s1_ = runnable(law.s1);
   bp_ = runnable(law.bp);
-  h_ = runnable(law.h);
+  g_ = runnable(law.g);
   a_ = runnable(law.a);
-  z1u_ = runnable(law.z1_u);
-  z1e_ = runnable(law.z1_e);
   z2e_ = runnable(law.z2_e);
 }
 
 bool RepetitiveRst::usable(const RepetitiveRstLaw& l, int max_period) noexcept {
-  for (const auto* f : {&l.t1, &l.s1, &l.bp, &l.h, &l.a, &l.z1_u, &l.z1_e, &l.z2_e})
+  for (const auto* f : {&l.t1, &l.s1, &l.bp, &l.g, &l.a, &l.qc, &l.z2_e})
     if (!finite(*f)) return false;
-  if ((l.h.n > 0 && l.h.c[0] != 0.0) || (l.a.n > 0 && l.a.c[0] != 0.0)) return false;
+  if (l.a.n > 0 && l.a.c[0] != 0.0) return false;
+  if (l.g.n == 0 || std::abs(l.g.c[0] - 1.0) > 1e-9) return false;  // R monic, as control::Rst
+  if (l.qc.n == 0 || l.qc.n > RepetitiveRstLaw::kMaxTaps / 2) return false;
   if (l.period_samples < 2 || l.period_samples > max_period) return false;
   if (l.delay_z1 < 1 || l.delay_z1 > l.period_samples || l.delay_z2 < 0 || l.delay_z2 > l.delay_z1) return false;
   return !std::isnan(l.u_min) && !std::isnan(l.u_max) && l.u_min < l.u_max;
@@ -77,16 +77,16 @@ RepetitiveRst::RepetitiveRst(const RepetitiveRstLaw& law, int max_period_samples
                                 ", u in [" + std::to_string(law.u_min) + ", " + std::to_string(law.u_max) +
                                 "]) is not usable: non-finite coefficients, bad delays or limits");
   }
-  cap_ = std::bit_ceil(static_cast<std::size_t>(max_period_) + 2 * RepetitiveRstLaw::kMaxTaps + 1);
+  cap_ = std::bit_ceil(static_cast<std::size_t>(max_period_) + 5 * RepetitiveRstLaw::kMaxTaps / 2 + 1);
   mask_ = cap_ - 1;
   ring_.assign(kSignals * 2 * cap_, 0.0);
   double* base = ring_.data();
   r_ = base;
   y_ = base + 2 * cap_;
   u_ = base + 4 * cap_;
-  v_ = base + 6 * cap_;
+  du_ = base + 6 * cap_;
   e1_ = base + 8 * cap_;
-  z1_ = base + 10 * cap_;
+  w_ = base + 10 * cap_;
   z2_ = base + 12 * cap_;
   load(law);
 }
@@ -100,8 +100,9 @@ bool RepetitiveRst::set_law(const RepetitiveRstLaw& law) noexcept {
 }
 
 void RepetitiveRst::recompute_signals() noexcept {
-  // e1 of the samples whose r, y taps are all in the ring, then z1, z2 of those whose e1 taps
-  // are; capacity >= N_max + 2 kMaxTaps + 1 makes every sample a delay tap can reach exact.
+  // e1 of the samples whose r, y taps are all in the ring, then w, z2 of those whose e1 taps
+  // are; capacity >= N_max + 2.5 kMaxTaps + 1 makes every sample a delay tap can reach exact
+  // (Q_c reads w up to kMaxTaps/2 - 1 samples beyond L).
   const std::size_t T = RepetitiveRstLaw::kMaxTaps;
   for (std::size_t back = cap_ - T; back-- > 0;) {
     const std::size_t slot = (pos_ - back) & mask_;
@@ -110,7 +111,7 @@ void RepetitiveRst::recompute_signals() noexcept {
   for (std::size_t back = cap_ - 2 * T; back-- > 0;) {
     const std::size_t slot = (pos_ - back) & mask_;
     put(z2_, slot, apply(z2e_, e1_ + slot + cap_));
-    put(z1_, slot, apply(z1u_, u_ + slot + cap_) - apply(z1e_, e1_ + slot + cap_));
+    put(w_, slot, apply(g_, u_ + slot + cap_) - apply(bp_, e1_ + slot + cap_));
   }
 }
 
@@ -125,10 +126,11 @@ void RepetitiveRst::reset(double u0, double r0, double y0) noexcept {
   std::fill_n(r_, n, r0);
   std::fill_n(y_, n, y0);
   std::fill_n(u_, n, u0);
-  std::fill_n(v_, n, u0);
+  std::fill_n(du_, n, 0.0);
   std::fill_n(e1_, n, e1);
   std::fill_n(z2_, n, sum(law_.z2_e) * e1);
-  std::fill_n(z1_, n, sum(law_.z1_u) * u0 - sum(law_.z1_e) * e1);
+  std::fill_n(w_, n, sum(law_.g) * u0 - sum(law_.bp) * e1);
+  v_last_ = u0;
   saturated_ = false;
 }
 
@@ -139,13 +141,16 @@ double RepetitiveRst::step(double r, double y) noexcept {
   }
   const std::size_t slot = (pos_ + 1) & mask_;
   const std::size_t now = slot + cap_;  // s[now - i] = s(k - i) for i < cap_
-  // Everything from samples k-1 and older first (independent of r(k), y(k)); past u and ū
-  // enter only through h and a (their c_0 = 0).
+  // Everything from samples k-1 and older first (independent of r(k), y(k)).
   const double e1_past = past(t1_, r_ + now) - past(s1_, y_ + now);
   const double z2_past = past(z2e_, e1_ + now);
+  const double w_past_u = past(g_, u_ + now);
+  const double bp_past = past(bp_, e1_ + now);
   const std::size_t L = static_cast<std::size_t>(law_.delay_z1), d = static_cast<std::size_t>(law_.delay_z2);
-  const double v_past = past(bp_, e1_ + now) + past(h_, u_ + now) - past(a_, v_ + now) + z1_[now - L] +
-                        (d > 0 ? z2_[now - d] : 0.0);
+  const double* w_at_L = w_ + now - L;  // Q_c w(k - L): the plug-in's memory of one period
+  double rep = 0.0;
+  for (std::size_t j = 0; j < law_.qc.n; ++j) rep += law_.qc.c[j] * w_at_L[-static_cast<std::ptrdiff_t>(j)];
+  const double v_past = past(a_, du_ + now) + rep + (d > 0 ? z2_[now - d] : 0.0);
   // The newest samples.
   put(r_, slot, r);
   put(y_, slot, y);
@@ -153,7 +158,8 @@ double RepetitiveRst::step(double r, double y) noexcept {
   put(e1_, slot, e1);
   const double z2 = z2_past + z2e_.c0 * e1;  // plug-in numerator B_rc (2.66)
   put(z2_, slot, z2);
-  double v = v_past + bp_.c0 * e1 + (d > 0 ? 0.0 : z2);
+  const double w_past = w_past_u - (bp_past + bp_.c0 * e1);  // w(k) - g_0 u(k)
+  double v = v_past - w_past + (d > 0 ? 0.0 : z2);
   if (!std::isfinite(v)) {
     ++rejected_inputs_;
     v = output();
@@ -162,8 +168,9 @@ double RepetitiveRst::step(double r, double y) noexcept {
   saturated_ = u != v;
   if (saturated_) ++saturation_count_;
   put(u_, slot, u);
-  put(v_, slot, v);
-  put(z1_, slot, apply(z1u_, u_ + now) - apply(z1e_, e1_ + now));  // (1 - q^-L Q_c) part of A_rc
+  put(du_, slot, u - v);
+  put(w_, slot, g_.c0 * u + w_past);
+  v_last_ = v;
   pos_ = slot;
   return u;
 }

@@ -6,8 +6,8 @@
 // polynomials of the same design (to rounding), including saturation and anti-windup
 // (2.76)-(2.77), the input guard, reset() and set_parameters()' bumpless swap.
 //
-// Storage: one ring of the signals r, y, u, ū, e1, z1, z2 with capacity a power of two
-// >= N_max + 2 kMaxTaps + 1, each sample written twice (slot and slot + capacity) so that
+// Storage: one ring of the signals r, y, u, u - ū, e1, w, z2 with capacity a power of two
+// >= N_max + 2.5 kMaxTaps + 1, each sample written twice (slot and slot + capacity) so that
 // every tap reads a contiguous run backwards without wrapping. Each filter is split into its
 // newest tap c_0 and the taps on past samples; the past taps run reversed and zero-padded to a
 // multiple of 4 in four independent accumulators (the padding multiplies finite stored samples
@@ -43,7 +43,7 @@ class RepetitiveRst {
   void reset(double u0 = 0.0, double r0 = 0.0, double y0 = 0.0) noexcept;
 
   double output() const noexcept { return at(u_, 0); }
-  double unsaturated_output() const noexcept { return at(v_, 0); }
+  double unsaturated_output() const noexcept { return v_last_; }
   bool saturated() const noexcept { return saturated_; }
   std::size_t saturation_count() const noexcept { return saturation_count_; }
   std::size_t rejected_input_count() const noexcept { return rejected_inputs_; }
@@ -73,12 +73,13 @@ class RepetitiveRst {
   void recompute_signals() noexcept;
 
   RepetitiveRstLaw law_;
-  RunFilter t1_, s1_, bp_, h_, a_, z1u_, z1e_, z2e_;
+  RunFilter t1_, s1_, bp_, g_, a_, z2e_;
   int max_period_;
   std::size_t cap_, mask_;
   std::size_t pos_ = 0;  // slot of the newest sample
   std::vector<double> ring_;
-  double *r_, *y_, *u_, *v_, *e1_, *z1_, *z2_;  // into ring_, 2 cap_ each
+  double *r_, *y_, *u_, *du_, *e1_, *w_, *z2_;  // into ring_, 2 cap_ each; du = u - ū
+  double v_last_ = 0.0;
   bool saturated_ = false;
   std::size_t saturation_count_ = 0;
   std::size_t rejected_inputs_ = 0;

@@ -56,21 +56,16 @@ RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& fb, co
   std::vector<double> f(rc.B_rc.coeffs().begin() + d, rc.B_rc.coeffs().end());  // B_rc/a0 = q^-d F
   for (double& v : f) v /= a0;
 
-  // A_aw - R1 B_p+ and A_aw - 1, both without their (zero) leading coefficient's effect.
-  const poly::Polynomial h = fb.A_aw - R1_Bp;
-  std::vector<double> a = fb.A_aw.coeffs();
+  std::vector<double> a = fb.A_aw.coeffs();  // A_aw - 1
   a[0] = 0.0;
-  std::vector<double> hc = h.coeffs();
-  hc[0] = 0.0;
 
   RepetitiveRstLaw law;
   law.t1 = filter(fb.T.coeffs(), "T1");
   law.s1 = filter(fb.S.coeffs(), "S1");
   law.bp = filter(rc.B_p_plus.coeffs(), "B_p+");
-  law.h = filter(hc, "A_aw - R1 B_p+");
+  law.g = filter(R1_Bp.coeffs(), "G = R1 B_p+");
   law.a = filter(a, "A_aw - 1");
-  law.z1_u = filter((Qc * R1_Bp).coeffs(), "Q_c R1 B_p+");
-  law.z1_e = filter((Qc * rc.B_p_plus).coeffs(), "Q_c B_p+");
+  law.qc = filter(Qc.coeffs(), "Q_c");
   law.z2_e = filter(f, "F = B_rc q^d / a0");
   law.period_samples = N;
   law.delay_z1 = N - s_q;

@@ -5,15 +5,14 @@
 //
 // With e1 = T1 r - S1 y, A_rc/a0 = (1 - q^-L Q_c) B_p+ (L = N - s_Q) and
 // B_rc/a0 = q^-d F, F = Q_c (k_r/b) A_p B_p-* (d = N - nk - deg B_p- - s_Q) (2.66), the
-// anti-windup law (2.76) A_aw ū = T r - S y + (A_aw - R) u splits into short filters and two
-// delay-line taps:
+// anti-windup law (2.76) A_aw ū = T r - S y + (A_aw - R) u, R = R1 A_rc/a0, becomes
 //
-//   ū(k) = B_p+ e1(k) + (A_aw - R1 B_p+) u(k) - (A_aw - 1) ū(k) + z1(k - L) + z2(k - d)
-//   z1 = Q_c (R1 B_p+ u - B_p+ e1),   z2 = F e1
+//   w = G u - B_p+ e1   (G = R1 B_p+, monic: the feedback part of R u - T r + S y)
+//   ū(k) = sum_{i>=1} a_i (u - ū)(k - i) - (w(k) - u(k)) + Q_c w(k - L) + z2(k - d),  z2 = F e1
 //
-// z1 and z2 do not depend on N, so a law for another N differs only in the delays L and d.
-// Built by prepare_repetitive_rst_law() (design code: allocates, throws); held by value in
-// fixed arrays so that handing a prepared law to the controller allocates nothing.
+// where a_i are the coefficients of A_aw (a_0 = 1) and w(k) - u(k) uses only past u. u - ū is
+// zero while the output does not saturate. G, B_p+, F and Q_c do not depend on N, so a law
+// for another N of the same loop differs only in the delays L and d.
 #include <array>
 #include <cstddef>
 
@@ -34,19 +33,19 @@ struct RepetitiveRstLaw {
 
   Filter t1, s1;         ///< e1 = T1 r - S1 y (2.72), (2.71)
   Filter bp;             ///< B_p+ on e1
-  Filter h;              ///< A_aw - R1 B_p+ on past u (h.c[0] = 0: both monic)
-  Filter a;              ///< A_aw - 1 on past ū (a.c[0] = 0)
-  Filter z1_u, z1_e;     ///< z1 = Q_c R1 B_p+ u - Q_c B_p+ e1
+  Filter g;              ///< G = R1 B_p+ on u (g.c[0] = 1)
+  Filter a;              ///< A_aw - 1 on u - ū (a.c[0] = 0)
+  Filter qc;             ///< Q_c on w at delay L
   Filter z2_e;           ///< z2 = F e1
   int period_samples = 0;  ///< N
   int delay_z1 = 1;        ///< L = N - s_Q >= 1
   int delay_z2 = 0;        ///< d = N - nk - deg B_p- - s_Q >= 0
   double u_min = 0.0, u_max = 0.0;
 
-  /// True when the filters that produce the stored signals e1, z1, z2 are the same (a law
-  /// for another N of the same loop): the controller then swaps it in by changing delays.
+  /// True when the filters that produce the stored signals e1, w, z2 are the same (a law for
+  /// another N of the same loop): the controller then swaps it in by changing delays.
   bool same_signal_filters(const RepetitiveRstLaw& o) const noexcept {
-    return t1 == o.t1 && s1 == o.s1 && z1_u == o.z1_u && z1_e == o.z1_e && z2_e == o.z2_e;
+    return t1 == o.t1 && s1 == o.s1 && bp == o.bp && g == o.g && z2_e == o.z2_e;
   }
 };
 

@@ -137,7 +137,7 @@ TEST(RepetitiveRst, MotorExampleIsADelayLineAndShortFilters) {
   EXPECT_EQ(std::max({d.rst.R.size(), d.rst.S.size(), d.rst.T.size()}), 82);
   EXPECT_EQ(law.delay_z1, 74);
   EXPECT_EQ(law.delay_z2, 75 - 3 - d.repetitive->B_p_minus.degree() - 1);
-  for (const auto* f : {&law.t1, &law.s1, &law.bp, &law.h, &law.a, &law.z1_u, &law.z1_e, &law.z2_e})
+  for (const auto* f : {&law.t1, &law.s1, &law.bp, &law.g, &law.a, &law.qc, &law.z2_e})
     EXPECT_LE(f->n, 12u);
   Rst dense(d.rst);
   RepetitiveRst fast(law);
