@@ -61,21 +61,24 @@ bool RepetitiveRst::usable(const RepetitiveRstLaw& l, int max_period) noexcept {
   if (l.g.n == 0 || std::abs(l.g.c[0] - 1.0) > 1e-9) return false;  // R monic, as control::Rst
   if (l.qc.n == 0 || l.qc.n > RepetitiveRstLaw::kMaxTaps / 2) return false;
   if (l.period_samples < 2 || l.period_samples > max_period) return false;
-  if (l.delay_z1 < 1 || l.delay_z1 > l.period_samples || l.delay_z2 < 0 || l.delay_z2 > l.delay_z1) return false;
+  if (l.delay_z1 < 1 || l.delay_z1 > l.period_samples || l.delay_z2 < 0 || l.delay_z2 > l.delay_z1)
+    return false;
   return !std::isnan(l.u_min) && !std::isnan(l.u_max) && l.u_min < l.u_max;
 }
 
 RepetitiveRst::RepetitiveRst(const RepetitiveRstLaw& law, int max_period_samples)
     : law_(law), max_period_(max_period_samples == 0 ? law.period_samples : max_period_samples) {
   if (max_period_samples != 0 && max_period_samples < law.period_samples) {
-    throw std::invalid_argument("RepetitiveRst: max_period_samples = " + std::to_string(max_period_samples) +
-                                " is smaller than the law's period_samples = " + std::to_string(law.period_samples));
+    throw std::invalid_argument(
+        "RepetitiveRst: max_period_samples = " + std::to_string(max_period_samples) +
+        " is smaller than the law's period_samples = " + std::to_string(law.period_samples));
   }
   if (!usable(law, max_period_)) {
-    throw std::invalid_argument("RepetitiveRst: the law (period_samples = " + std::to_string(law.period_samples) +
-                                ", delays " + std::to_string(law.delay_z1) + "/" + std::to_string(law.delay_z2) +
-                                ", u in [" + std::to_string(law.u_min) + ", " + std::to_string(law.u_max) +
-                                "]) is not usable: non-finite coefficients, bad delays or limits");
+    throw std::invalid_argument(
+        "RepetitiveRst: the law (period_samples = " + std::to_string(law.period_samples) + ", delays " +
+        std::to_string(law.delay_z1) + "/" + std::to_string(law.delay_z2) + ", u in [" +
+        std::to_string(law.u_min) + ", " + std::to_string(law.u_max) +
+        "]) is not usable: non-finite coefficients, bad delays or limits");
   }
   cap_ = std::bit_ceil(static_cast<std::size_t>(max_period_) + 5 * RepetitiveRstLaw::kMaxTaps / 2 + 1);
   mask_ = cap_ - 1;

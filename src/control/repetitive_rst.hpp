@@ -62,7 +62,9 @@ class RepetitiveRst {
   static RunFilter runnable(const RepetitiveRstLaw::Filter& f) noexcept;
   /// sum_{i >= 1} c_i s(k - i), with s(k - i) at newest[-i].
   static double past(const RunFilter& f, const double* newest) noexcept;
-  static double apply(const RunFilter& f, const double* newest) noexcept { return f.c0 * newest[0] + past(f, newest); }
+  static double apply(const RunFilter& f, const double* newest) noexcept {
+    return f.c0 * newest[0] + past(f, newest);
+  }
   void load(const RepetitiveRstLaw& law) noexcept;
   static bool usable(const RepetitiveRstLaw& law, int max_period) noexcept;
   double at(const double* s, std::size_t back) const noexcept { return s[(pos_ - back) & mask_]; }

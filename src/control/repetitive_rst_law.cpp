@@ -18,8 +18,8 @@ int q_shift(design::QFilter q) { return q == design::QFilter::fir3 ? 1 : 0; }
 
 RepetitiveRstLaw::Filter filter(const std::vector<double>& c, const char* name) {
   if (c.size() > RepetitiveRstLaw::kMaxTaps) {
-    throw std::invalid_argument(std::string("repetitive RST: filter ") + name + " has " + std::to_string(c.size()) +
-                                " coefficients, more than the run-time limit " +
+    throw std::invalid_argument(std::string("repetitive RST: filter ") + name + " has " +
+                                std::to_string(c.size()) + " coefficients, more than the run-time limit " +
                                 std::to_string(RepetitiveRstLaw::kMaxTaps));
   }
   RepetitiveRstLaw::Filter f;
@@ -30,7 +30,8 @@ RepetitiveRstLaw::Filter filter(const std::vector<double>& c, const char* name) 
 
 }  // namespace
 
-RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& fb, const design::RepetitiveController& rc) {
+RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& fb,
+                                            const design::RepetitiveController& rc) {
   fb.validate();
   const int N = rc.spec.period_samples;
   const int s_q = q_shift(rc.spec.q_filter);
@@ -38,16 +39,17 @@ RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& fb, co
   const int d = N - rc.nk - m - s_q;
   const double a0 = rc.A_rc[0];
   if (d < 0 || N - s_q < 1) {
-    throw std::invalid_argument("repetitive RST: period_samples = " + std::to_string(N) + " gives the delay d = " +
-                                std::to_string(d) + " < 0 (2.66)");
+    throw std::invalid_argument("repetitive RST: period_samples = " + std::to_string(N) +
+                                " gives the delay d = " + std::to_string(d) + " < 0 (2.66)");
   }
   if (!(std::abs(a0 - rc.b) <= 1e-12 * std::abs(rc.b)) || std::abs(rc.B_p_plus[0] - 1.0) > 1e-12) {
-    throw std::invalid_argument("repetitive RST: A_rc[0] = " + std::to_string(a0) + " is not b B_p+(0) = " +
-                                std::to_string(rc.b) + " (B_p+ monic, (2.66))");
+    throw std::invalid_argument("repetitive RST: A_rc[0] = " + std::to_string(a0) +
+                                " is not b B_p+(0) = " + std::to_string(rc.b) + " (B_p+ monic, (2.66))");
   }
   for (int i = 0; i < d; ++i) {
     if (rc.B_rc[i] != 0.0) {
-      throw std::invalid_argument("repetitive RST: B_rc[" + std::to_string(i) + "] = " + std::to_string(rc.B_rc[i]) +
+      throw std::invalid_argument("repetitive RST: B_rc[" + std::to_string(i) +
+                                  "] = " + std::to_string(rc.B_rc[i]) +
                                   " is not zero; B_rc must be delayed by d = " + std::to_string(d));
     }
   }

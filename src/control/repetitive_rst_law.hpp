@@ -26,17 +26,17 @@ struct RepetitiveRstLaw {
   static constexpr std::size_t kMaxTaps = 24;
   using Taps = std::array<double, kMaxTaps>;
   struct Filter {
-    Taps c{};            ///< c[0] multiplies the newest sample
-    std::size_t n = 0;   ///< number of coefficients used
+    Taps c{};           ///< c[0] multiplies the newest sample
+    std::size_t n = 0;  ///< number of coefficients used
     bool operator==(const Filter&) const = default;
   };
 
-  Filter t1, s1;         ///< e1 = T1 r - S1 y (2.72), (2.71)
-  Filter bp;             ///< B_p+ on e1
-  Filter g;              ///< G = R1 B_p+ on u (g.c[0] = 1)
-  Filter a;              ///< A_aw - 1 on u - ū (a.c[0] = 0)
-  Filter qc;             ///< Q_c on w at delay L
-  Filter z2_e;           ///< z2 = F e1
+  Filter t1, s1;           ///< e1 = T1 r - S1 y (2.72), (2.71)
+  Filter bp;               ///< B_p+ on e1
+  Filter g;                ///< G = R1 B_p+ on u (g.c[0] = 1)
+  Filter a;                ///< A_aw - 1 on u - ū (a.c[0] = 0)
+  Filter qc;               ///< Q_c on w at delay L
+  Filter z2_e;             ///< z2 = F e1
   int period_samples = 0;  ///< N
   int delay_z1 = 1;        ///< L = N - s_Q >= 1
   int delay_z2 = 0;        ///< d = N - nk - deg B_p- - s_Q >= 0

@@ -37,7 +37,9 @@ design::DesignSpec motor_spec(int N) {
   s.repetitive->q_filter = design::QFilter::fir3;
   return s;
 }
-RepetitiveRstLaw law_of(const design::Design& d) { return prepare_repetitive_rst_law(d.feedback_rst, *d.repetitive); }
+RepetitiveRstLaw law_of(const design::Design& d) {
+  return prepare_repetitive_rst_law(d.feedback_rst, *d.repetitive);
+}
 
 // A y = q^-nk B u stepped sample by sample; y(k) from u up to k-1.
 class Plant {
@@ -63,7 +65,9 @@ class Plant {
 
 // |a - b| relative to the output scale: the dense and the factored law sum the same terms in a
 // different order, so they differ by rounding of the largest term (~1e-15 of the limits).
-double rel_diff(double a, double b, double scale) { return std::abs(a - b) / std::max({std::abs(b), scale, 1.0}); }
+double rel_diff(double a, double b, double scale) {
+  return std::abs(a - b) / std::max({std::abs(b), scale, 1.0});
+}
 
 // Each controller closes its own loop around its own copy of the plant; both get the same
 // reference and the same measurement noise. (Driving both from one loop would compare the
@@ -137,8 +141,7 @@ TEST(RepetitiveRst, MotorExampleIsADelayLineAndShortFilters) {
   EXPECT_EQ(std::max({d.rst.R.size(), d.rst.S.size(), d.rst.T.size()}), 82);
   EXPECT_EQ(law.delay_z1, 74);
   EXPECT_EQ(law.delay_z2, 75 - 3 - d.repetitive->B_p_minus.degree() - 1);
-  for (const auto* f : {&law.t1, &law.s1, &law.bp, &law.g, &law.a, &law.qc, &law.z2_e})
-    EXPECT_LE(f->n, 12u);
+  for (const auto* f : {&law.t1, &law.s1, &law.bp, &law.g, &law.a, &law.qc, &law.z2_e}) EXPECT_LE(f->n, 12u);
   Rst dense(d.rst);
   RepetitiveRst fast(law);
   std::mt19937 rng(7);
