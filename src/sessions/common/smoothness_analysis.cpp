@@ -73,7 +73,9 @@ std::optional<ChannelInterval> channel_from_summary(const nlohmann::json& summar
 SmoothnessAnalysis analyze_smoothness(const ident::CsvTable& journal, const std::string& journal_name,
                                       const SmoothnessOptions& options) {
   const std::vector<double> t_all = column(journal, journal_name, "t_s");
-  const std::vector<double> angle_all = column(journal, journal_name, "angle_rad");
+  // the sessions' journals say angle_rad, `fesctl simulate cycling` says crank_angle_rad
+  const std::vector<double> angle_all =
+      column(journal, journal_name, journal.find("angle_rad") < 0 && journal.find("crank_angle_rad") >= 0 ? "crank_angle_rad" : "angle_rad");
   const std::vector<double> cadence_all = column(journal, journal_name, "cadence_rpm");
   if (!std::isfinite(options.from_s))
     throw std::invalid_argument(fmt::format("--from-s = {} must be finite", options.from_s));

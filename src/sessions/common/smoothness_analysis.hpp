@@ -6,7 +6,8 @@
 // static start and stop angles of one channel against its specified interval (Fig. 4.19).
 //
 // The journal is a session's logs/<test>.csv: columns t_s, angle_rad, cadence_rpm and
-// pw_ch<k>_us (the pulse width sent on channel k, 0 when it did not fire).
+// pw_ch<k>_us (the pulse width sent on channel k, 0 when it did not fire); `fesctl simulate
+// cycling`'s crank_angle_rad is taken for angle_rad (it has no channel columns).
 #include <optional>
 #include <string>
 #include <vector>
