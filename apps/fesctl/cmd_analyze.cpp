@@ -167,6 +167,7 @@ void write_figures(const SmoothnessAnalysis& s, const std::string& dir) {
     Panel lower = panel("Interval length", "cycle j", "length (deg)");
     lower.series.push_back(series("virtual", j, length, "linespoints", "#2ca02c"));
     lower.series.push_back(series("specified", j, spec_length, "lines", "#7f7f7f", true));
+    lower.y_range = std::pair{0.0, 1.1 * std::max(spec_len, *std::max_element(length.begin(), length.end()))};
     f.panels = {upper, lower};
     figures.push_back(f);
   }
@@ -174,6 +175,7 @@ void write_figures(const SmoothnessAnalysis& s, const std::string& dir) {
 }
 
 void run_smoothness(const SmoothnessArgs& a) {
+  if (a.bins < 1) throw std::invalid_argument(fmt::format("--bins = {} must be >= 1", a.bins));
   fesctl::sessions::SmoothnessOptions o;
   o.bins = a.bins;
   o.from_s = a.from_s;
