@@ -4,10 +4,10 @@
 // one channel per cycle (Fig. 4.19). Works on any session's logs/<test>.csv.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <algorithm>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -53,7 +53,8 @@ std::optional<ChannelInterval> resolve_interval(const SmoothnessArgs& a, std::st
     throw std::invalid_argument("--start-deg and --stop-deg must be given together");
   if (a.channel < 0) throw std::invalid_argument(fmt::format("--channel = {} must be >= 0", a.channel));
   std::optional<ChannelInterval> from_summary;
-  fs::path summary = a.summary.empty() ? fs::path(a.journal).parent_path().parent_path() / "summary.json" : fs::path(a.summary);
+  fs::path summary = a.summary.empty() ? fs::path(a.journal).parent_path().parent_path() / "summary.json"
+                                       : fs::path(a.summary);
   if (fs::exists(summary)) {
     std::ifstream in(summary);
     nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
@@ -67,20 +68,23 @@ std::optional<ChannelInterval> resolve_interval(const SmoothnessArgs& a, std::st
   ci.channel = a.channel;
   if (a.start_deg) {
     for (const double d : {*a.start_deg, *a.stop_deg})
-      if (d < 0.0 || d > 360.0) throw std::invalid_argument(fmt::format("--start-deg/--stop-deg = {} must be in [0, 360]", d));
+      if (d < 0.0 || d > 360.0)
+        throw std::invalid_argument(fmt::format("--start-deg/--stop-deg = {} must be in [0, 360]", d));
     ci.start_rad = fesctl::stim::wrap_angle(fesctl::stim::deg_to_rad(*a.start_deg));
     ci.stop_rad = fesctl::stim::wrap_angle(fesctl::stim::deg_to_rad(*a.stop_deg));
     ci.source = "options";
   }
   if (a.latency_ms) {
-    if (*a.latency_ms < 0.0) throw std::invalid_argument(fmt::format("--latency-ms = {} must be >= 0", *a.latency_ms));
+    if (*a.latency_ms < 0.0)
+      throw std::invalid_argument(fmt::format("--latency-ms = {} must be >= 0", *a.latency_ms));
     ci.latency_s = *a.latency_ms / 1000.0;
     ci.source = from_summary && !a.start_deg ? ci.source + ", --latency-ms" : "options";
   }
   if (!from_summary && (!a.start_deg || !a.latency_ms)) {
-    note = fmt::format("no virtual static intervals: {} does not give channel {}'s interval and latency "
-                       "(give --start-deg, --stop-deg and --latency-ms)",
-                       summary.string(), a.channel);
+    note = fmt::format(
+        "no virtual static intervals: {} does not give channel {}'s interval and latency "
+        "(give --start-deg, --stop-deg and --latency-ms)",
+        summary.string(), a.channel);
     return std::nullopt;
   }
   return ci;
@@ -98,8 +102,8 @@ Panel panel(std::string title, std::string xlabel, std::string ylabel) {
   return p;
 }
 
-Series series(std::string title, std::vector<double> x, std::vector<double> y, std::string style, std::string color,
-              bool dashed = false) {
+Series series(std::string title, std::vector<double> x, std::vector<double> y, std::string style,
+              std::string color, bool dashed = false) {
   Series s;
   s.title = std::move(title);
   s.x = std::move(x);
@@ -126,8 +130,9 @@ void write_figures(const SmoothnessAnalysis& s, const std::string& dir) {
     hi.push_back(s.by_angle.mean[b] + s.by_angle.std_dev[b]);
   }
   Figure by_angle = figure("smoothness_by_angle");
-  Panel p = panel(fmt::format("Cadence by crank angle over {:.1f} rotations (thesis Fig. 4.17)", s.revolutions),
-          "crank angle (deg)", "cadence (rpm)");
+  Panel p =
+      panel(fmt::format("Cadence by crank angle over {:.1f} rotations (thesis Fig. 4.17)", s.revolutions),
+            "crank angle (deg)", "cadence (rpm)");
   p.x_range = std::pair{0.0, 360.0};
   p.series.push_back(series("mean", deg, s.by_angle.mean, "linespoints", "#1f77b4"));
   p.series.push_back(series("mean - std", deg, lo, "lines", "#7f7f7f", true));
@@ -135,17 +140,19 @@ void write_figures(const SmoothnessAnalysis& s, const std::string& dir) {
   by_angle.panels.push_back(p);
 
   Figure spectrum = figure("smoothness_spectrum");
-  Panel q = panel("Cadence power spectrum after removing mean and drift (thesis Fig. 4.18)", "frequency (rad/s)",
-          "power (rpm^2)");
+  Panel q = panel("Cadence power spectrum after removing mean and drift (thesis Fig. 4.18)",
+                  "frequency (rad/s)", "power (rpm^2)");
   q.series.push_back(series("power", s.spectrum.omega_rad_s, s.spectrum.power, "lines", "#1f77b4"));
-  for (const fesctl::sessions::CadenceHarmonic& h : s.harmonics) q.x_markers.push_back(h.expected_omega_rad_s);
+  for (const fesctl::sessions::CadenceHarmonic& h : s.harmonics)
+    q.x_markers.push_back(h.expected_omega_rad_s);
   q.x_range = std::pair{0.0, 3.0 * s.mean_cadence_rad_s};
   spectrum.panels.push_back(q);
 
   std::vector<Figure> figures{by_angle, spectrum};
   if (s.interval && !s.cycles.empty()) {
     std::vector<double> j, start, stop, length, spec_start, spec_stop, spec_length;
-    const double spec_len = rad_to_deg(fesctl::stim::crank_interval_length(s.interval->start_rad, s.interval->stop_rad));
+    const double spec_len =
+        rad_to_deg(fesctl::stim::crank_interval_length(s.interval->start_rad, s.interval->stop_rad));
     for (std::size_t c = 0; c < s.cycles.size(); ++c) {
       j.push_back(static_cast<double>(c + 1));
       start.push_back(rad_to_deg(s.cycles[c].start_rad));
@@ -157,9 +164,9 @@ void write_figures(const SmoothnessAnalysis& s, const std::string& dir) {
     }
     Figure f = figure("smoothness_virtual_intervals");
     f.height_px = 560;
-    Panel upper = panel(fmt::format("\"Virtual\" static interval of channel {} {} (thesis Fig. 4.19)", s.interval->channel,
-                            s.interval->muscle),
-                "cycle j", "crank angle (deg)");
+    Panel upper = panel(fmt::format("\"Virtual\" static interval of channel {} {} (thesis Fig. 4.19)",
+                                    s.interval->channel, s.interval->muscle),
+                        "cycle j", "crank angle (deg)");
     upper.series.push_back(series("virtual start", j, start, "linespoints", "#1f77b4"));
     upper.series.push_back(series("virtual stop", j, stop, "linespoints", "#d62728"));
     upper.series.push_back(series("specified start", j, spec_start, "lines", "#1f77b4", true));
@@ -201,28 +208,30 @@ void run_smoothness(const SmoothnessArgs& a) {
     std::cout << doc.dump(2) << '\n';
     return;
   }
-  std::cout << fmt::format("journal          {}  [{:.2f}, {:.2f}] s, {} samples, Ts = {} s\n", s.journal, s.from_s,
-                           s.to_s, s.samples, s.Ts_s);
+  std::cout << fmt::format("journal          {}  [{:.2f}, {:.2f}] s, {} samples, Ts = {} s\n", s.journal,
+                           s.from_s, s.to_s, s.samples, s.Ts_s);
   std::cout << fmt::format("rotations        {:.1f}\n", s.revolutions);
-  std::cout << fmt::format("mean cadence     {:.2f} rpm = {:.3f} rad/s; ripple RMS {:.3f} rpm (mean and drift removed)\n",
-                           s.mean_cadence_rpm, s.mean_cadence_rad_s, s.cadence_std_rpm);
+  std::cout << fmt::format(
+      "mean cadence     {:.2f} rpm = {:.3f} rad/s; ripple RMS {:.3f} rpm (mean and drift removed)\n",
+      s.mean_cadence_rpm, s.mean_cadence_rad_s, s.cadence_std_rpm);
   double max_std = 0.0;
   for (const double d : s.by_angle.std_dev) max_std = std::max(max_std, d);
   const auto [mn, mx] = std::minmax_element(s.by_angle.mean.begin(), s.by_angle.mean.end());
   std::cout << fmt::format("by crank angle   {} bins: mean {:.2f} .. {:.2f} rpm, largest std {:.3f} rpm\n",
                            s.by_angle.mean.size(), *mn, *mx, max_std);
   for (const fesctl::sessions::CadenceHarmonic& h : s.harmonics)
-    std::cout << fmt::format("peak {}x cadence  {:.3f} rad/s (expected {:.3f}), amplitude {:.3f} rpm{}\n", h.harmonic,
-                             h.peak.omega_rad_s, h.expected_omega_rad_s, h.peak.amplitude,
+    std::cout << fmt::format("peak {}x cadence  {:.3f} rad/s (expected {:.3f}), amplitude {:.3f} rpm{}\n",
+                             h.harmonic, h.peak.omega_rad_s, h.expected_omega_rad_s, h.peak.amplitude,
                              h.peak.local_maximum ? "" : " (not a local maximum)");
   std::cout << fmt::format("spectrum floor   median amplitude {:.4f} rpm\n", s.median_amplitude_rpm);
   if (s.interval) {
     const ChannelInterval& ci = *s.interval;
     using fesctl::stim::rad_to_deg;
-    std::cout << fmt::format("channel {} {}  specified {:.1f}-{:.1f} deg ({:.1f} deg), T_L = {:.1f} ms ({})\n",
-                             ci.channel, ci.muscle, rad_to_deg(ci.start_rad), rad_to_deg(ci.stop_rad),
-                             rad_to_deg(fesctl::stim::crank_interval_length(ci.start_rad, ci.stop_rad)),
-                             ci.latency_s * 1e3, ci.source);
+    std::cout << fmt::format(
+        "channel {} {}  specified {:.1f}-{:.1f} deg ({:.1f} deg), T_L = {:.1f} ms ({})\n", ci.channel,
+        ci.muscle, rad_to_deg(ci.start_rad), rad_to_deg(ci.stop_rad),
+        rad_to_deg(fesctl::stim::crank_interval_length(ci.start_rad, ci.stop_rad)), ci.latency_s * 1e3,
+        ci.source);
     std::cout << fmt::format("virtual static   {} cycles: length {:.1f} ± {:.1f} deg\n", s.cycles.size(),
                              rad_to_deg(s.mean_length_rad), rad_to_deg(s.std_length_rad));
   }
@@ -231,26 +240,33 @@ void run_smoothness(const SmoothnessArgs& a) {
   if (!a.out.empty()) std::cout << fmt::format("written          {}/smoothness.json and figures\n", a.out);
 }
 
-const fesctl::app::CommandRegistrar registrar{"analyze", [](CLI::App& root) {
-  CLI::App* analyze = root.add_subcommand("analyze", "Analyses of recorded session journals");
-  analyze->require_subcommand(1);
-  auto args = std::make_shared<SmoothnessArgs>();
-  CLI::App* smooth = analyze->add_subcommand(
-      "smoothness", "Cycling motion smoothness of a journal (thesis §4.6.2, Figs. 4.17-4.19)");
-  smooth->add_option("journal", args->journal, "a session journal, e.g. OUT/logs/dr.csv")->required();
-  smooth->add_option("--out", args->out, "directory for smoothness.json and the figures (SVG)");
-  using fesctl::app::add_number;
-  add_number(smooth, "--bins", args->bins, "crank-angle bins of the cadence-by-angle plot")->capture_default_str();
-  add_number(smooth, "--from-s", args->from_s, "start of the analysed window in s")->capture_default_str();
-  add_number(smooth, "--to-s", args->to_s, "end of the analysed window in s (default: end of the journal)");
-  add_number(smooth, "--channel", args->channel, "stimulation channel of the virtual static intervals")
-      ->capture_default_str();
-  add_number(smooth, "--latency-ms", args->latency_ms, "T_L in ms (default: from the session summary)");
-  add_number(smooth, "--start-deg", args->start_deg, "specified static start angle (default: from the summary)");
-  add_number(smooth, "--stop-deg", args->stop_deg, "specified static stop angle (default: from the summary)");
-  smooth->add_option("--summary", args->summary, "session summary (default: <journal dir>/../summary.json)");
-  smooth->add_flag("--json", args->json, "print JSON");
-  smooth->callback([args] { run_smoothness(*args); });
-}};
+const fesctl::app::CommandRegistrar registrar{
+    "analyze", [](CLI::App& root) {
+      CLI::App* analyze = root.add_subcommand("analyze", "Analyses of recorded session journals");
+      analyze->require_subcommand(1);
+      auto args = std::make_shared<SmoothnessArgs>();
+      CLI::App* smooth = analyze->add_subcommand(
+          "smoothness", "Cycling motion smoothness of a journal (thesis §4.6.2, Figs. 4.17-4.19)");
+      smooth->add_option("journal", args->journal, "a session journal, e.g. OUT/logs/dr.csv")->required();
+      smooth->add_option("--out", args->out, "directory for smoothness.json and the figures (SVG)");
+      using fesctl::app::add_number;
+      add_number(smooth, "--bins", args->bins, "crank-angle bins of the cadence-by-angle plot")
+          ->capture_default_str();
+      add_number(smooth, "--from-s", args->from_s, "start of the analysed window in s")
+          ->capture_default_str();
+      add_number(smooth, "--to-s", args->to_s,
+                 "end of the analysed window in s (default: end of the journal)");
+      add_number(smooth, "--channel", args->channel, "stimulation channel of the virtual static intervals")
+          ->capture_default_str();
+      add_number(smooth, "--latency-ms", args->latency_ms, "T_L in ms (default: from the session summary)");
+      add_number(smooth, "--start-deg", args->start_deg,
+                 "specified static start angle (default: from the summary)");
+      add_number(smooth, "--stop-deg", args->stop_deg,
+                 "specified static stop angle (default: from the summary)");
+      smooth->add_option("--summary", args->summary,
+                         "session summary (default: <journal dir>/../summary.json)");
+      smooth->add_flag("--json", args->json, "print JSON");
+      smooth->callback([args] { run_smoothness(*args); });
+    }};
 
 }  // namespace

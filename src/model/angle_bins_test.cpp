@@ -41,8 +41,10 @@ TEST(AngleBins, SingleSampleBinHasZeroStdAndEmptyBinIsAnError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("bin 1 of 2"), std::string::npos) << e.what();
   }
-  EXPECT_THROW((void)bin_by_angle(std::vector<double>{1.0}, std::vector<double>{1.0, 2.0}, 1), std::invalid_argument);
-  EXPECT_THROW((void)bin_by_angle(std::vector<double>{1.0}, std::vector<double>{1.0}, 0), std::invalid_argument);
+  EXPECT_THROW((void)bin_by_angle(std::vector<double>{1.0}, std::vector<double>{1.0, 2.0}, 1),
+               std::invalid_argument);
+  EXPECT_THROW((void)bin_by_angle(std::vector<double>{1.0}, std::vector<double>{1.0}, 0),
+               std::invalid_argument);
 }
 
 TEST(AngleBins, RevolutionsOfAWrappedRamp) {

@@ -14,7 +14,8 @@ Periodogram detrended_periodogram(std::span<const double> y, double Ts_s) {
   const std::size_t n = y.size();
   if (n < 4) throw std::invalid_argument("periodogram: " + std::to_string(n) + " samples, need at least 4");
   for (std::size_t k = 0; k < n; ++k)
-    if (!std::isfinite(y[k])) throw std::invalid_argument("periodogram: sample " + std::to_string(k) + " is not finite");
+    if (!std::isfinite(y[k]))
+      throw std::invalid_argument("periodogram: sample " + std::to_string(k) + " is not finite");
   // least-squares line c0 + c1 (k - kbar): with centred k the two normal equations decouple
   const double kbar = 0.5 * static_cast<double>(n - 1);
   double mean = 0.0, sxy = 0.0, sxx = 0.0;
@@ -78,7 +79,8 @@ SpectralPeak largest_peak(const Periodogram& p, double omega_lo_rad_s, double om
   double sum = 0.0;
   for (std::size_t b = first; b <= last; ++b) sum += p.power[b];
   peak.amplitude = std::sqrt(2.0 * sum);
-  peak.local_maximum = p.power[best] > p.power[best - 1] && (best + 1 >= bins || p.power[best] > p.power[best + 1]);
+  peak.local_maximum =
+      p.power[best] > p.power[best - 1] && (best + 1 >= bins || p.power[best] > p.power[best + 1]);
   return peak;
 }
 

@@ -26,7 +26,7 @@ struct Periodogram {
 Periodogram detrended_periodogram(std::span<const double> y, double Ts_s);
 
 struct SpectralPeak {
-  double omega_rad_s = 0.0;   ///< frequency of the largest bin in the searched band
+  double omega_rad_s = 0.0;  ///< frequency of the largest bin in the searched band
   std::size_t bin = 0;
   double bin_amplitude = 0.0;  ///< amplitude of that bin alone
   /// sqrt of twice the power summed over the bin and `spread` bins each side: the

@@ -23,15 +23,19 @@ std::vector<VirtualStaticInterval> virtual_static_intervals(std::span<const doub
                                                             double specified_stop_rad) {
   const std::size_t n = t_s.size();
   if (angle_rad.size() != n || cadence_rpm.size() != n || pulse_width_us.size() != n)
-    throw std::invalid_argument("virtual static intervals: the time, angle, cadence and pulse-width columns differ in length");
+    throw std::invalid_argument(
+        "virtual static intervals: the time, angle, cadence and pulse-width columns differ in length");
   if (!std::isfinite(latency_s) || latency_s < 0.0)
-    throw std::invalid_argument("virtual static intervals: latency " + std::to_string(latency_s) + " s must be >= 0");
+    throw std::invalid_argument("virtual static intervals: latency " + std::to_string(latency_s) +
+                                " s must be >= 0");
   for (std::size_t k = 0; k < n; ++k)
     if (!std::isfinite(t_s[k]) || !std::isfinite(angle_rad[k]) || !std::isfinite(cadence_rpm[k]) ||
         !std::isfinite(pulse_width_us[k]))
       throw std::invalid_argument("virtual static intervals: sample " + std::to_string(k) + " is not finite");
   // (4.4) reversed: the static angle whose rotated interval the sampled angle stood at
-  const auto static_angle = [&](std::size_t k) { return angle_rad[k] + latency_s * rpm_to_rad_s(cadence_rpm[k]); };
+  const auto static_angle = [&](std::size_t k) {
+    return angle_rad[k] + latency_s * rpm_to_rad_s(cadence_rpm[k]);
+  };
   std::vector<VirtualStaticInterval> out;
   std::size_t k = 0;
   while (k < n) {

@@ -24,9 +24,10 @@ Journal constant_speed(int samples, double latency_s, double start_deg, double s
     j.t.push_back(0.05 * k);
     j.angle.push_back(a);
     j.cadence.push_back(60.0);
-    j.pw.push_back(in_crank_interval(a + latency_s * rpm_to_rad_s(60.0), deg_to_rad(start_deg), deg_to_rad(stop_deg))
-                       ? 200.0
-                       : 0.0);
+    j.pw.push_back(
+        in_crank_interval(a + latency_s * rpm_to_rad_s(60.0), deg_to_rad(start_deg), deg_to_rad(stop_deg))
+            ? 200.0
+            : 0.0);
   }
   return j;
 }
@@ -37,7 +38,8 @@ TEST(VirtualStaticInterval, SampledPatternStartsLateAndStopsEarlyByHand) {
   // Reversed: start 54 + 36 = 90 deg, stop 126 + 36 = 162 deg, length 72 deg (of 90).
   // 45 samples: turns k = 3..7 and 23..27; the burst at 43..44 runs into the record's end.
   const Journal j = constant_speed(45, 0.1, 85.0, 175.0);
-  const auto v = virtual_static_intervals(j.t, j.angle, j.cadence, j.pw, 0.1, deg_to_rad(85.0), deg_to_rad(175.0));
+  const auto v =
+      virtual_static_intervals(j.t, j.angle, j.cadence, j.pw, 0.1, deg_to_rad(85.0), deg_to_rad(175.0));
   ASSERT_EQ(v.size(), 2u);
   for (const VirtualStaticInterval& c : v) {
     EXPECT_EQ(c.pulses, 5);
@@ -54,7 +56,8 @@ TEST(VirtualStaticInterval, IntervalThroughZeroStaysContinuous) {
   // 324, stop 18 (kept near the specified stop 30, not 378), length 54 deg. The first burst
   // (k = 0, 1) is cut by the record's start.
   const Journal j = constant_speed(45, 0.0, 320.0, 30.0);
-  const auto v = virtual_static_intervals(j.t, j.angle, j.cadence, j.pw, 0.0, deg_to_rad(320.0), deg_to_rad(30.0));
+  const auto v =
+      virtual_static_intervals(j.t, j.angle, j.cadence, j.pw, 0.0, deg_to_rad(320.0), deg_to_rad(30.0));
   ASSERT_EQ(v.size(), 2u);
   EXPECT_NEAR(rad_to_deg(v[0].start_rad), 324.0, 1e-9);
   EXPECT_NEAR(rad_to_deg(v[0].stop_rad), 18.0, 1e-9);
@@ -63,9 +66,11 @@ TEST(VirtualStaticInterval, IntervalThroughZeroStaysContinuous) {
 
 TEST(VirtualStaticInterval, BadInputIsRefused) {
   const Journal j = constant_speed(10, 0.0, 90.0, 180.0);
-  EXPECT_THROW((void)virtual_static_intervals(j.t, j.angle, j.cadence, j.pw, -0.1, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW((void)virtual_static_intervals(j.t, j.angle, j.cadence, j.pw, -0.1, 0.0, 1.0),
+               std::invalid_argument);
   const std::vector<double> short_pw(3, 0.0);
-  EXPECT_THROW((void)virtual_static_intervals(j.t, j.angle, j.cadence, short_pw, 0.1, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW((void)virtual_static_intervals(j.t, j.angle, j.cadence, short_pw, 0.1, 0.0, 1.0),
+               std::invalid_argument);
 }
 
 }  // namespace

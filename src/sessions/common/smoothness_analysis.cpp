@@ -34,7 +34,8 @@ std::optional<ChannelInterval> channel_from_summary(const nlohmann::json& summar
   if (!summary.is_object() || channel < 0) return std::nullopt;
   const double link_s = summary.value("link_latency_s", 0.0);
   const nlohmann::json* stimulation = nullptr;
-  if (summary.contains("config") && summary["config"].is_object() && summary["config"].contains("stimulation"))
+  if (summary.contains("config") && summary["config"].is_object() &&
+      summary["config"].contains("stimulation"))
     stimulation = &summary["config"]["stimulation"];
   if (stimulation != nullptr && stimulation->contains("channel") && !(*stimulation)["channel"].empty()) {
     const nlohmann::json& list = (*stimulation)["channel"];
@@ -75,7 +76,9 @@ SmoothnessAnalysis analyze_smoothness(const ident::CsvTable& journal, const std:
   const std::vector<double> t_all = column(journal, journal_name, "t_s");
   // the sessions' journals say angle_rad, `fesctl simulate cycling` says crank_angle_rad
   const std::vector<double> angle_all =
-      column(journal, journal_name, journal.find("angle_rad") < 0 && journal.find("crank_angle_rad") >= 0 ? "crank_angle_rad" : "angle_rad");
+      column(journal, journal_name,
+             journal.find("angle_rad") < 0 && journal.find("crank_angle_rad") >= 0 ? "crank_angle_rad"
+                                                                                   : "angle_rad");
   const std::vector<double> cadence_all = column(journal, journal_name, "cadence_rpm");
   if (!std::isfinite(options.from_s))
     throw std::invalid_argument(fmt::format("--from-s = {} must be finite", options.from_s));
@@ -84,7 +87,8 @@ SmoothnessAnalysis analyze_smoothness(const ident::CsvTable& journal, const std:
     throw std::invalid_argument(fmt::format("--to-s = {} must be after --from-s = {}", to_s, options.from_s));
   const auto first = static_cast<std::size_t>(
       std::lower_bound(t_all.begin(), t_all.end(), options.from_s - 1e-9) - t_all.begin());
-  const auto last = static_cast<std::size_t>(std::upper_bound(t_all.begin(), t_all.end(), to_s + 1e-9) - t_all.begin());
+  const auto last =
+      static_cast<std::size_t>(std::upper_bound(t_all.begin(), t_all.end(), to_s + 1e-9) - t_all.begin());
   if (last < first + 16)
     throw std::invalid_argument(fmt::format("{}: {} samples in [{}, {}] s, need at least 16", journal_name,
                                             last > first ? last - first : 0, options.from_s, to_s));
@@ -95,7 +99,8 @@ SmoothnessAnalysis analyze_smoothness(const ident::CsvTable& journal, const std:
   for (std::size_t k = 1; k < t.size(); ++k)
     if (std::abs(t[k] - t[k - 1] - Ts_s) > 0.01 * Ts_s)
       throw std::invalid_argument(fmt::format("{}: line {}: time step {} s differs from the mean step {} s",
-                                              journal_name, journal.line_numbers[first + k], t[k] - t[k - 1], Ts_s));
+                                              journal_name, journal.line_numbers[first + k], t[k] - t[k - 1],
+                                              Ts_s));
 
   SmoothnessAnalysis a;
   a.journal = journal_name;
@@ -109,16 +114,16 @@ SmoothnessAnalysis analyze_smoothness(const ident::CsvTable& journal, const std:
   a.mean_cadence_rpm = sum / static_cast<double>(cadence.size());
   a.mean_cadence_rad_s = stim::rpm_to_rad_s(a.mean_cadence_rpm);
   if (!(a.mean_cadence_rad_s > 0.0))
-    throw std::invalid_argument(fmt::format("{}: mean cadence {} rpm: the crank does not turn forward", journal_name,
-                                            a.mean_cadence_rpm));
+    throw std::invalid_argument(fmt::format("{}: mean cadence {} rpm: the crank does not turn forward",
+                                            journal_name, a.mean_cadence_rpm));
   a.by_angle = model::bin_by_angle(angle, cadence, options.bins);
   a.spectrum = model::detrended_periodogram(cadence, Ts_s);
   double variance = 0.0;
   for (std::size_t b = 1; b < a.spectrum.power.size(); ++b) variance += a.spectrum.power[b];
   a.cadence_std_rpm = std::sqrt(variance);  // Parseval: the detrended record's mean square
   std::vector<double> amplitudes(a.spectrum.amplitude.begin() + 1, a.spectrum.amplitude.end());
-  std::nth_element(amplitudes.begin(), amplitudes.begin() + static_cast<std::ptrdiff_t>(amplitudes.size() / 2),
-                   amplitudes.end());
+  std::nth_element(amplitudes.begin(),
+                   amplitudes.begin() + static_cast<std::ptrdiff_t>(amplitudes.size() / 2), amplitudes.end());
   a.median_amplitude_rpm = amplitudes[amplitudes.size() / 2];
   const double nyquist_rad_s = std::numbers::pi / Ts_s;
   for (int h = 1; h <= 2; ++h) {
@@ -126,23 +131,25 @@ SmoothnessAnalysis analyze_smoothness(const ident::CsvTable& journal, const std:
     ch.harmonic = h;
     ch.expected_omega_rad_s = h * a.mean_cadence_rad_s;
     if (ch.expected_omega_rad_s >= nyquist_rad_s)
-      throw std::invalid_argument(fmt::format("{}: {} x the cadence frequency ({:.3g} rad/s) is above the Nyquist frequency {:.3g} rad/s",
-                                              journal_name, h, ch.expected_omega_rad_s, nyquist_rad_s));
+      throw std::invalid_argument(fmt::format(
+          "{}: {} x the cadence frequency ({:.3g} rad/s) is above the Nyquist frequency {:.3g} rad/s",
+          journal_name, h, ch.expected_omega_rad_s, nyquist_rad_s));
     ch.peak = model::largest_peak(a.spectrum, ch.expected_omega_rad_s - 0.5 * a.mean_cadence_rad_s,
                                   ch.expected_omega_rad_s + 0.5 * a.mean_cadence_rad_s);
     a.harmonics.push_back(ch);
   }
   if (options.interval) {
     a.interval = options.interval;
-    const std::vector<double> pw =
-        slice(column(journal, journal_name, fmt::format("pw_ch{}_us", options.interval->channel)), first, last);
+    const std::vector<double> pw = slice(
+        column(journal, journal_name, fmt::format("pw_ch{}_us", options.interval->channel)), first, last);
     a.cycles = stim::virtual_static_intervals(t, angle, cadence, pw, options.interval->latency_s,
                                               options.interval->start_rad, options.interval->stop_rad);
     if (!a.cycles.empty()) {
       double s = 0.0, ss = 0.0;
       for (const stim::VirtualStaticInterval& c : a.cycles) s += c.length_rad;
       a.mean_length_rad = s / static_cast<double>(a.cycles.size());
-      for (const stim::VirtualStaticInterval& c : a.cycles) ss += (c.length_rad - a.mean_length_rad) * (c.length_rad - a.mean_length_rad);
+      for (const stim::VirtualStaticInterval& c : a.cycles)
+        ss += (c.length_rad - a.mean_length_rad) * (c.length_rad - a.mean_length_rad);
       if (a.cycles.size() > 1) a.std_length_rad = std::sqrt(ss / static_cast<double>(a.cycles.size() - 1));
     }
   }
@@ -189,16 +196,17 @@ nlohmann::json to_json(const SmoothnessAnalysis& a) {
                         {"start_deg", stim::rad_to_deg(c.start_rad)},
                         {"stop_deg", stim::rad_to_deg(c.stop_rad)},
                         {"length_deg", stim::rad_to_deg(c.length_rad)}});
-    j["virtual_static"] = {{"channel", ci.channel},
-                           {"muscle", ci.muscle},
-                           {"latency_ms", ci.latency_s * 1000.0},
-                           {"source", ci.source},
-                           {"specified_start_deg", stim::rad_to_deg(ci.start_rad)},
-                           {"specified_stop_deg", stim::rad_to_deg(ci.stop_rad)},
-                           {"specified_length_deg", stim::rad_to_deg(stim::crank_interval_length(ci.start_rad, ci.stop_rad))},
-                           {"mean_length_deg", stim::rad_to_deg(a.mean_length_rad)},
-                           {"std_length_deg", stim::rad_to_deg(a.std_length_rad)},
-                           {"cycles", cycles}};
+    j["virtual_static"] = {
+        {"channel", ci.channel},
+        {"muscle", ci.muscle},
+        {"latency_ms", ci.latency_s * 1000.0},
+        {"source", ci.source},
+        {"specified_start_deg", stim::rad_to_deg(ci.start_rad)},
+        {"specified_stop_deg", stim::rad_to_deg(ci.stop_rad)},
+        {"specified_length_deg", stim::rad_to_deg(stim::crank_interval_length(ci.start_rad, ci.stop_rad))},
+        {"mean_length_deg", stim::rad_to_deg(a.mean_length_rad)},
+        {"std_length_deg", stim::rad_to_deg(a.std_length_rad)},
+        {"cycles", cycles}};
   } else {
     j["virtual_static"] = nullptr;
   }

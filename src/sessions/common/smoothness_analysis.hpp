@@ -38,16 +38,16 @@ struct ChannelInterval {
 std::optional<ChannelInterval> channel_from_summary(const nlohmann::json& summary, int channel);
 
 struct SmoothnessOptions {
-  int bins = 24;                ///< crank-angle bins of Fig. 4.17
-  double from_s = 0.0;          ///< analysed window [from_s, to_s] of the journal
-  std::optional<double> to_s;   ///< default: to the end
+  int bins = 24;                            ///< crank-angle bins of Fig. 4.17
+  double from_s = 0.0;                      ///< analysed window [from_s, to_s] of the journal
+  std::optional<double> to_s;               ///< default: to the end
   std::optional<ChannelInterval> interval;  ///< Fig. 4.19 is left out without one
 };
 
 struct CadenceHarmonic {
-  int harmonic = 1;             ///< 1: once, 2: twice the cadence frequency
+  int harmonic = 1;                   ///< 1: once, 2: twice the cadence frequency
   double expected_omega_rad_s = 0.0;  ///< harmonic * mean cadence in rad/s
-  model::SpectralPeak peak;     ///< largest bin within ± half the cadence frequency of it
+  model::SpectralPeak peak;           ///< largest bin within ± half the cadence frequency of it
 };
 
 struct SmoothnessAnalysis {
@@ -59,14 +59,14 @@ struct SmoothnessAnalysis {
   double revolutions = 0.0;
   double mean_cadence_rpm = 0.0;
   double mean_cadence_rad_s = 0.0;
-  double cadence_std_rpm = 0.0;  ///< after removing the drift: the ripple's RMS
-  model::AngleBins by_angle;     ///< cadence_rpm by crank angle
-  model::Periodogram spectrum;   ///< cadence_rpm, detrended
+  double cadence_std_rpm = 0.0;       ///< after removing the drift: the ripple's RMS
+  model::AngleBins by_angle;          ///< cadence_rpm by crank angle
+  model::Periodogram spectrum;        ///< cadence_rpm, detrended
   double median_amplitude_rpm = 0.0;  ///< of the spectrum's bins (DC left out): the floor the peaks stand on
   std::vector<CadenceHarmonic> harmonics;  ///< 1x and 2x
   std::optional<ChannelInterval> interval;
   std::vector<stim::VirtualStaticInterval> cycles;  ///< with an interval only
-  double mean_length_rad = 0.0;  ///< mean virtual interval length (0 without cycles)
+  double mean_length_rad = 0.0;                     ///< mean virtual interval length (0 without cycles)
   double std_length_rad = 0.0;
 };
 

@@ -28,7 +28,8 @@ TEST(IsotonicSmoothness, SimulatedJournalHasPeaksAtOnceAndTwiceTheCadence) {
   c.ct.duration_s = 20.0;
   c.ct.reference_rpm = runtime::StepSchedule(50.0, {{10.0, 60.0}});
   c.dr.duration_s = 30.0;
-  c.dr.resistance = runtime::StepSchedule(c.dr.resistance.initial(), {{18.0, 0.6 * c.dr.resistance.initial()}});
+  c.dr.resistance =
+      runtime::StepSchedule(c.dr.resistance.initial(), {{18.0, 0.6 * c.dr.resistance.initial()}});
   IsotonicSessionOptions o;
   o.out_dir = fesctl::test::fresh_output_dir("isotonic_smoothness").string();
   o.plots = false;
@@ -38,7 +39,8 @@ TEST(IsotonicSmoothness, SimulatedJournalHasPeaksAtOnceAndTwiceTheCadence) {
 
   const std::optional<ChannelInterval> ci = channel_from_summary(r.document, 0);
   ASSERT_TRUE(ci.has_value());
-  EXPECT_EQ(ci->muscle, "right_quadriceps");  // S1's channel 0: 55-155 deg, T_L 150 ms (no link latency in simulation)
+  EXPECT_EQ(ci->muscle,
+            "right_quadriceps");  // S1's channel 0: 55-155 deg, T_L 150 ms (no link latency in simulation)
   EXPECT_NEAR(stim::rad_to_deg(ci->start_rad), 55.0, 1e-9);
   EXPECT_NEAR(stim::rad_to_deg(ci->stop_rad), 155.0, 1e-9);
   EXPECT_NEAR(ci->latency_s, 0.15, 1e-9);
