@@ -24,6 +24,7 @@
 #include "fesctl/sessions/common/session_document.hpp"
 #include "fesctl/sessions/common/smoothness_analysis.hpp"
 #include "fesctl/stim/crank_angle.hpp"
+#include "finite_output.hpp"
 #include "json_document.hpp"
 
 namespace {
@@ -193,6 +194,7 @@ void run_smoothness(const SmoothnessArgs& a) {
   const fesctl::ident::CsvTable table = fesctl::ident::read_csv_table(a.journal);
   const SmoothnessAnalysis s = fesctl::sessions::analyze_smoothness(table, a.journal, o);
   nlohmann::json doc = fesctl::app::json_document("analyze smoothness", to_json(s));
+  fesctl::app::require_finite(doc, "analyze smoothness");
   if (!note.empty()) doc["note"] = note;
   std::string plots_note;
   if (!a.out.empty()) {
@@ -205,7 +207,7 @@ void run_smoothness(const SmoothnessArgs& a) {
     }
   }
   if (a.json) {
-    std::cout << doc.dump(2) << '\n';
+    fesctl::app::print_json(doc);
     return;
   }
   std::cout << fmt::format("journal          {}  [{:.2f}, {:.2f}] s, {} samples, Ts = {} s\n", s.journal,
@@ -247,24 +249,30 @@ const fesctl::app::CommandRegistrar registrar{
       auto args = std::make_shared<SmoothnessArgs>();
       CLI::App* smooth = analyze->add_subcommand(
           "smoothness", "Cycling motion smoothness of a journal (thesis §4.6.2, Figs. 4.17-4.19)");
-      smooth->add_option("journal", args->journal, "a session journal, e.g. OUT/logs/dr.csv")->required();
-      smooth->add_option("--out", args->out, "directory for smoothness.json and the figures (SVG)");
+      fesctl::app::add_path(smooth, "journal", args->journal, "a session journal, e.g. OUT/logs/dr.csv")->required();
+      fesctl::app::add_path(smooth, "--out", args->out, "directory for smoothness.json and the figures (SVG)");
       using fesctl::app::add_number;
-      add_number(smooth, "--bins", args->bins, "crank-angle bins of the cadence-by-angle plot")
+      add_number(smooth, "--bins", args->bins, "crank-angle bins of the cadence-by-angle plot",
+                 {.min = 1, .max = 3600})
           ->capture_default_str();
-      add_number(smooth, "--from-s", args->from_s, "start of the analysed window in s")
+      add_number(smooth, "--from-s", args->from_s, "start of the analysed window in s", {.min = 0, .max = 1e7})
           ->capture_default_str();
       add_number(smooth, "--to-s", args->to_s,
-                 "end of the analysed window in s (default: end of the journal)");
-      add_number(smooth, "--channel", args->channel, "stimulation channel of the virtual static intervals")
+                 "end of the analysed window in s (default: end of the journal)",
+                 {.min = 0, .max = 1e7, .min_open = true});
+      add_number(smooth, "--channel", args->channel, "stimulation channel of the virtual static intervals",
+                 {.min = 0, .max = 63})
           ->capture_default_str();
-      add_number(smooth, "--latency-ms", args->latency_ms, "T_L in ms (default: from the session summary)");
+      add_number(smooth, "--latency-ms", args->latency_ms, "T_L in ms (default: from the session summary)",
+                 {.min = 0, .max = 10000});
       add_number(smooth, "--start-deg", args->start_deg,
-                 "specified static start angle (default: from the summary)");
+                 "specified static start angle (default: from the summary)",
+                 {.min = -360, .max = 720});
       add_number(smooth, "--stop-deg", args->stop_deg,
-                 "specified static stop angle (default: from the summary)");
-      smooth->add_option("--summary", args->summary,
-                         "session summary (default: <journal dir>/../summary.json)");
+                 "specified static stop angle (default: from the summary)",
+                 {.min = -360, .max = 720});
+      fesctl::app::add_path(smooth, "--summary", args->summary,
+                            "session summary (default: <journal dir>/../summary.json)");
       smooth->add_flag("--json", args->json, "print JSON");
       smooth->callback([args] { run_smoothness(*args); });
     }};
