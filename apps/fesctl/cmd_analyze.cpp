@@ -249,13 +249,16 @@ const fesctl::app::CommandRegistrar registrar{
       auto args = std::make_shared<SmoothnessArgs>();
       CLI::App* smooth = analyze->add_subcommand(
           "smoothness", "Cycling motion smoothness of a journal (thesis §4.6.2, Figs. 4.17-4.19)");
-      fesctl::app::add_path(smooth, "journal", args->journal, "a session journal, e.g. OUT/logs/dr.csv")->required();
-      fesctl::app::add_path(smooth, "--out", args->out, "directory for smoothness.json and the figures (SVG)");
+      fesctl::app::add_path(smooth, "journal", args->journal, "a session journal, e.g. OUT/logs/dr.csv")
+          ->required();
+      fesctl::app::add_path(smooth, "--out", args->out,
+                            "directory for smoothness.json and the figures (SVG)");
       using fesctl::app::add_number;
       add_number(smooth, "--bins", args->bins, "crank-angle bins of the cadence-by-angle plot",
                  {.min = 1, .max = 3600})
           ->capture_default_str();
-      add_number(smooth, "--from-s", args->from_s, "start of the analysed window in s", {.min = 0, .max = 1e7})
+      add_number(smooth, "--from-s", args->from_s, "start of the analysed window in s",
+                 {.min = 0, .max = 1e7})
           ->capture_default_str();
       add_number(smooth, "--to-s", args->to_s,
                  "end of the analysed window in s (default: end of the journal)",
@@ -266,11 +269,9 @@ const fesctl::app::CommandRegistrar registrar{
       add_number(smooth, "--latency-ms", args->latency_ms, "T_L in ms (default: from the session summary)",
                  {.min = 0, .max = 10000});
       add_number(smooth, "--start-deg", args->start_deg,
-                 "specified static start angle (default: from the summary)",
-                 {.min = -360, .max = 720});
+                 "specified static start angle (default: from the summary)", {.min = -360, .max = 720});
       add_number(smooth, "--stop-deg", args->stop_deg,
-                 "specified static stop angle (default: from the summary)",
-                 {.min = -360, .max = 720});
+                 "specified static stop angle (default: from the summary)", {.min = -360, .max = 720});
       fesctl::app::add_path(smooth, "--summary", args->summary,
                             "session summary (default: <journal dir>/../summary.json)");
       smooth->add_flag("--json", args->json, "print JSON");

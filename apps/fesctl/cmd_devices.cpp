@@ -4,8 +4,8 @@
 // is the older spelling of rehastim2:PORT / rehastim1:PORT).
 // fesctl devices spec: parses a --devices specification (what a session would open).
 // fesctl devices kinds: the registered device kinds and their options.
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -31,7 +31,8 @@ nlohmann::json gaps_json(const GapStatistics& g) {
           {"min_ms", g.count ? g.min_ms : 0.0},
           {"mean_ms", g.mean_ms()},
           {"max_ms", g.max_ms},
-          {"limit_ms", std::isfinite(g.limit_ms) ? nlohmann::json(g.limit_ms) : nlohmann::json(nullptr)},  // null: none
+          {"limit_ms",
+           std::isfinite(g.limit_ms) ? nlohmann::json(g.limit_ms) : nlohmann::json(nullptr)},  // null: none
           {"over_limit", g.over_limit}};
 }
 

@@ -50,10 +50,13 @@ TEST(DeviceSpec, ErrorsNameTheOffendingPart) {
 }
 
 TEST(DeviceSpec, RefusesAnOptionGivenTwiceAndNonDecimalValues) {
-  EXPECT_NE(error_of("rehastim2:/dev/x,watchdog_ms=150,watchdog_ms=200").find("'watchdog_ms' of rehastim2 is given twice"),
+  EXPECT_NE(error_of("rehastim2:/dev/x,watchdog_ms=150,watchdog_ms=200")
+                .find("'watchdog_ms' of rehastim2 is given twice"),
             std::string::npos);
   for (const char* v : {"nan", "inf", "0x96", ""}) {
-    EXPECT_NE(error_of(std::string("rehastim2:/dev/x,watchdog_ms=") + v).find("is not a number"), std::string::npos) << v;
+    EXPECT_NE(error_of(std::string("rehastim2:/dev/x,watchdog_ms=") + v).find("is not a number"),
+              std::string::npos)
+        << v;
   }
 }
 
@@ -70,7 +73,8 @@ TEST(DeviceSpec, ChecksLimitsAgainstTheStimulatorsRange) {
     rs2.check_stimulation_limits({{"safety.max_current_mA", 140, Q::current_mA}});
     FAIL() << "140 mA accepted for a RehaStim2";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("safety.max_current_mA = 140 mA is outside the RehaStim2's range 0-130 mA"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "safety.max_current_mA = 140 mA is outside the RehaStim2's range 0-130 mA"),
               std::string::npos)
         << e.what();
   }

@@ -20,11 +20,12 @@ ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G,
   // A phase lead past the plant's response leaves nothing to learn from: P = 0 and every
   // lambda gives gamma = 1, which would rank lambda = 0 as "fastest".
   if (P.isZero(0.0)) {
-    throw std::invalid_argument(
-        "--phase-lead-samples = " + std::to_string(a.phase_lead) + ": the lifted plant over "
-        "--pass-length-samples = " + std::to_string(options.pass_length) +
-        " is zero (the lead is past the plant's response; the relative degree is " +
-        std::to_string(a.relative_degree) + "), so no learning gain can be judged");
+    throw std::invalid_argument("--phase-lead-samples = " + std::to_string(a.phase_lead) +
+                                ": the lifted plant over "
+                                "--pass-length-samples = " +
+                                std::to_string(options.pass_length) +
+                                " is zero (the lead is past the plant's response; the relative degree is " +
+                                std::to_string(a.relative_degree) + "), so no learning gain can be judged");
   }
   a.sweep = sweep_diagonal_gain(P, lambda_grid(options.lambda_min, options.lambda_max, options.lambda_step));
   a.diagonal = design_diagonal_gain(P);

@@ -167,9 +167,9 @@ TEST(SessionRegistry, ListsEachSessionOnceWithADescription) {
     EXPECT_FALSE(d.description.empty()) << d.name;
     EXPECT_TRUE(static_cast<bool>(d.run)) << d.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc", "knee", "ergometer-calibration",
-                                             "crank-estimation", "motor-cadence", "ergometer-isokinetic",
-                                             "ergometer-isotonic"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc", "knee",
+                                             "ergometer-calibration", "crank-estimation", "motor-cadence",
+                                             "ergometer-isokinetic", "ergometer-isotonic"}));
 }
 
 }  // namespace
