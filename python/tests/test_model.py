@@ -43,7 +43,8 @@ def test_margins_match_the_command_line(cli):
     doc = cli("model", "margins", *model_args([0.2], [1.0, -0.9], 3, 0.05), "--json")
     m = L.margins()
     assert set(m) == {"gain", "w_phase_crossover_rad_s", "phase_deg", "w_gain_crossover_rad_s", "delay_s",
-                      "max_sensitivity", "w_max_sensitivity_rad_s"}
+                      "max_sensitivity", "w_max_sensitivity_rad_s", "gain_lower", "gain_upper",
+                      "open_loop_unstable_poles"}
     assert m == {k: doc[k] for k in m}
 
 

@@ -162,6 +162,10 @@ GainInterval ClosedLoop::gain_interval() const {
     const poly::Complex q_inv = std::polar(1.0 / kRho, -theta);
     return BS.evaluate(q_inv) / AR.evaluate(q_inv);
   };
+  auto L_unit = [&](double theta) {  // L on the unit circle itself
+    const poly::Complex q_inv = std::polar(1.0, -theta);
+    return BS.evaluate(q_inv) / AR.evaluate(q_inv);
+  };
   GainInterval out;
   for (const poly::Complex& r : AR.trimmed(1e-14).roots())
     out.open_loop_unstable_poles += std::abs(r) >= kRho ? 1 : 0;
@@ -178,8 +182,10 @@ GainInterval ClosedLoop::gain_interval() const {
   auto add_crossing = [&](poly::Complex l) {
     if (l.real() < 0.0 && std::isfinite(l.real())) crossing_gains.push_back(-1.0 / l.real());
   };
-  add_crossing(Lg.front());
-  add_crossing(Lg.back());
+  for (const int i : {0, kGrid}) {  // L is real at theta = 0 and pi: on the unit circle where finite
+    const poly::Complex lu = L_unit(theta[i]);
+    add_crossing(std::isfinite(std::abs(lu)) ? lu : Lg[i]);
+  }
   for (int i = 0; i < kGrid; ++i) {
     if ((Lg[i].imag() < 0.0) == (Lg[i + 1].imag() < 0.0)) continue;
     double a = theta[i], b = theta[i + 1];
@@ -191,9 +197,25 @@ GainInterval ClosedLoop::gain_interval() const {
       else
         b = c;
     }
-    const poly::Complex lc = L(0.5 * (a + b));
+    poly::Complex lc = L(0.5 * (a + b));
     // a sign change through a pole of L is no crossing
-    if (std::abs(lc) <= 10.0 * std::max(std::abs(Lg[i]), std::abs(Lg[i + 1]))) add_crossing(lc);
+    if (!(std::abs(lc) <= 10.0 * std::max(std::abs(Lg[i]), std::abs(Lg[i + 1])))) continue;
+    // The gain itself from the unit circle (the contour's 1e-7 would shift it by as much),
+    // where L is finite at both ends of the grid cell and crosses there too.
+    const poly::Complex l0 = L_unit(theta[i]), l1 = L_unit(theta[i + 1]);
+    if (std::isfinite(std::abs(l0)) && std::isfinite(std::abs(l1)) && (l0.imag() < 0.0) != (l1.imag() < 0.0)) {
+      double a1 = theta[i], b1 = theta[i + 1];
+      const bool a1_negative = l0.imag() < 0.0;
+      for (int it = 0; it < 60; ++it) {
+        const double c = 0.5 * (a1 + b1);
+        if ((L_unit(c).imag() < 0.0) == a1_negative)
+          a1 = c;
+        else
+          b1 = c;
+      }
+      lc = L_unit(0.5 * (a1 + b1));
+    }
+    add_crossing(lc);
   }
   std::sort(crossing_gains.begin(), crossing_gains.end());
 

@@ -82,16 +82,18 @@ TEST(DeviceRegistry, ANewKindIsParsedByTheGenericGrammar) {
   crank.takes_port = false;
   crank.brings_crank = true;
   r.add(crank);
-  const DeviceSpec s = r.parse("teststim:/dev/a+b,side=right,gain=2.50,gain=1.0+virtual-crank");
+  const DeviceSpec s = r.parse("teststim:/dev/a+b,gain=1.0,side=right+virtual-crank");
   ASSERT_EQ(s.parts.size(), 2u);
   EXPECT_EQ(s.parts[0].port, "/dev/a+b");
-  // the last gain given wins and equals the default: left out; side in the kind's order
+  // a gain equal to the default is left out; side in the kind's order
   EXPECT_EQ(to_string(s), "teststim:/dev/a+b,side=right+virtual-crank");
   EXPECT_EQ(s.parts[0].option("gain"), "1");
   EXPECT_DOUBLE_EQ(r.parse("teststim:/x,gain=2.50").parts[0].number("gain"), 2.5);
   EXPECT_EQ(to_string(r.parse("teststim:/x,gain=2.50")), "teststim:/x,gain=2.5");
   EXPECT_TRUE(s.has_stimulator() && s.has_crank());
   EXPECT_THROW(r.parse("sim"), std::invalid_argument);  // not in this registry
+  // an option given twice is refused, not "the last one wins"
+  EXPECT_THROW(r.parse("teststim:/x,gain=2.50,gain=1.0"), std::invalid_argument);
   EXPECT_THROW(s.parts[0].option("nope"), std::logic_error);
 }
 
