@@ -203,7 +203,8 @@ GainInterval ClosedLoop::gain_interval() const {
     // The gain itself from the unit circle (the contour's 1e-7 would shift it by as much),
     // where L is finite at both ends of the grid cell and crosses there too.
     const poly::Complex l0 = L_unit(theta[i]), l1 = L_unit(theta[i + 1]);
-    if (std::isfinite(std::abs(l0)) && std::isfinite(std::abs(l1)) && (l0.imag() < 0.0) != (l1.imag() < 0.0)) {
+    if (std::isfinite(std::abs(l0)) && std::isfinite(std::abs(l1)) &&
+        (l0.imag() < 0.0) != (l1.imag() < 0.0)) {
       double a1 = theta[i], b1 = theta[i + 1];
       const bool a1_negative = l0.imag() < 0.0;
       for (int it = 0; it < 60; ++it) {

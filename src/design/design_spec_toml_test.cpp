@@ -140,8 +140,9 @@ TEST(DesignSpecToml, BoundViolationsNameKeyValueAndBound) {
   expect_error_naming(with("rho = -1"), "t.toml:9: controller.rho = -1: must be greater than 0 (allowed > 0)");
   expect_error_naming(with("observer_order = 3"),
                       "t.toml:9: controller.observer_order = 3: above the largest allowed value 2 (allowed [1, 2])");
-  expect_error_naming(with("[repetitive]\nperiod_samples = 1"),
-                      "t.toml:10: repetitive.period_samples = 1: below the smallest allowed value 2 (allowed [2, 1e+05])");
+  expect_error_naming(
+      with("[repetitive]\nperiod_samples = 1"),
+      "t.toml:10: repetitive.period_samples = 1: below the smallest allowed value 2 (allowed [2, 1e+05])");
   expect_error_naming(with("[repetitive]\nperiod_samples = 75\ngain = 2"),
                       "t.toml:11: repetitive.gain = 2: must be less than 2 (allowed (0, 2))");
 }

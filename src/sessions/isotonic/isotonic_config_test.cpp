@@ -66,7 +66,8 @@ duration_s = 30
 [dr]
 reference_rpm = 55
 steps = [[5, 2.0]]
-)", "t.toml");
+)",
+                                                 "t.toml");
   EXPECT_EQ(c.subject, "S2");
   EXPECT_EQ(c.seed, 7u);
   EXPECT_DOUBLE_EQ(c.Ts_s(), 0.04);
@@ -83,7 +84,9 @@ steps = [[5, 2.0]]
 TEST(IsotonicConfig, UnknownKeysAreRejectedByName) {
   EXPECT_NE(error_of("subject = \"S1\"\n[design]\nrhoo = 0.1\n").find("unknown key design.rhoo"), std::string::npos);
   EXPECT_NE(error_of("subject = \"S1\"\ncolour = 1\n").find("unknown key colour"), std::string::npos);
-  EXPECT_NE(error_of("subject = \"S1\"\n[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=1\nstop_deg=2\ncurrent_mA=3\nwidth=4\n")
+  EXPECT_NE(error_of("subject = "
+                     "\"S1\"\n[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=1\nstop_deg="
+                     "2\ncurrent_mA=3\nwidth=4\n")
                 .find("unknown key stimulation.channel[0].width"),
             std::string::npos);
   EXPECT_NE(error_of("subject = \"S1\"\n[sim]\nx=1\n").find("unknown key sim"), std::string::npos);
@@ -105,12 +108,18 @@ TEST(IsotonicConfig, ImpossibleValuesAreRejectedByName) {
   EXPECT_NE(error_of(s + "[prbs]\nduration_s = \"long\"\n").find("prbs.duration_s = 'long': must be a number"),
             std::string::npos);
   EXPECT_NE(error_of(s + "[stimulation]\nfrequency_Hz = 200\n").find("stimulation.frequency_Hz = 200"), std::string::npos);
-  EXPECT_NE(error_of(s + "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=10\nstop_deg=20\ncurrent_mA=130\n")
-                .find("stimulation.channel[0].current_mA = 130"),
-            std::string::npos);
-  EXPECT_NE(error_of(s + "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=400\nstop_deg=20\ncurrent_mA=30\n")
-                .find("stimulation.channel[0].start_deg = 400"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          s +
+          "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=10\nstop_deg=20\ncurrent_mA=130\n")
+          .find("stimulation.channel[0].current_mA = 130"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(
+          s +
+          "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=400\nstop_deg=20\ncurrent_mA=30\n")
+          .find("stimulation.channel[0].start_deg = 400"),
+      std::string::npos);
   EXPECT_NE(error_of(s + "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstop_deg=20\ncurrent_mA=30\n")
                 .find("stimulation.channel[0].start_deg is missing"),
             std::string::npos);
@@ -186,7 +195,8 @@ TEST(IsotonicConfig, BoundViolationsNameKeyAndBound) {
             "test.toml:3: stimulation.latency_ms = 501: above the largest allowed value 500 (allowed [0, 500])");
   EXPECT_EQ(error_of(s + "[safety]\nmax_current_mA = 151\n"),
             "test.toml:3: safety.max_current_mA = 151: above the largest allowed value 150 (allowed (0, 150])");
-  EXPECT_EQ(error_of(s + "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=10\nstop_deg=360\ncurrent_mA=30\n"),
+  EXPECT_EQ(error_of(s + "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=10\nstop_deg="
+                         "360\ncurrent_mA=30\n"),
             "test.toml:5: stimulation.channel[0].stop_deg = 360: must be less than 360 (allowed [0, 360))");
   EXPECT_EQ(error_of(s + "[dr]\ninitial_resistance = -1\n"),
             "test.toml:3: dr.initial_resistance = -1: below the smallest allowed value 0 (allowed [0, 1e+06])");
