@@ -174,10 +174,14 @@ Polynomial Polynomial::parse(const std::string& text) {
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
     if (end == t.c_str() || *end != '\0' || t.find_first_of("xX") != std::string::npos) {
-      throw std::invalid_argument("polynomial \"" + text + "\": bad coefficient \"" + t + "\"");
+      std::string message = "polynomial \"";
+      message.append(text).append("\": bad coefficient \"").append(t).append("\"");
+      throw std::invalid_argument(message);
     }
     if (!std::isfinite(v)) {
-      throw std::invalid_argument("polynomial \"" + text + "\": coefficient \"" + t + "\" is not finite");
+      std::string message = "polynomial \"";
+      message.append(text).append("\": coefficient \"").append(t).append("\" is not finite");
+      throw std::invalid_argument(message);
     }
     c.push_back(v);
   }
@@ -318,7 +322,7 @@ std::string Polynomial::to_string() const {
     if (v == 0.0 && c_.size() > 1) continue;
     if (!first) os << (v < 0 ? " - " : " + ");
     else if (v < 0) os << "-";
-    const double a = first ? std::abs(v) : std::abs(v);
+    const double a = std::abs(v);
     if (i == 0 || a != 1.0) os << a;
     if (i > 0) {
       if (a != 1.0) os << " ";
@@ -358,10 +362,11 @@ DivisionResult divide(const Polynomial& a, const Polynomial& b) {
   std::vector<double> q(static_cast<std::size_t>(na - nb) + 1, 0.0);
   const double lead = b[nb];
   for (int i = na - nb; i >= 0; --i) {
-    const double f = r[static_cast<std::size_t>(i + nb)] / lead;
+    const auto top = static_cast<std::size_t>(i) + static_cast<std::size_t>(nb);
+    const double f = r[top] / lead;
     q[static_cast<std::size_t>(i)] = f;
-    for (int j = 0; j <= nb; ++j) r[static_cast<std::size_t>(i + j)] -= f * b[j];
-    r[static_cast<std::size_t>(i + nb)] = 0.0;
+    for (int j = 0; j <= nb; ++j) r[static_cast<std::size_t>(i) + static_cast<std::size_t>(j)] -= f * b[j];
+    r[top] = 0.0;
   }
   r.resize(nb > 0 ? static_cast<std::size_t>(nb) : 1u);
   if (nb == 0) r[0] = 0.0;
