@@ -30,6 +30,32 @@ std::size_t element_count(const matvar_t& v) {
   return n;
 }
 
+// The most elements a variable may declare: 10 million samples (almost 3 h at 1 kHz). A
+// hostile header may declare billions, which matio would try to allocate before reading
+// (found by fuzzing: out of memory); the header is read alone first and checked.
+constexpr std::size_t kMaxElements = 10'000'000;
+
+MatVar read_checked(mat_t* mat, const std::string& name, const std::string& path) {
+  Mat_Rewind(mat);
+  const MatVar info(Mat_VarReadInfo(mat, name.c_str()));
+  if (!info) return nullptr;
+  std::size_t n = 1;
+  for (int i = 0; i < info->rank; ++i) {
+    const std::size_t d = info->dims[i];
+    if (d != 0 && n > kMaxElements / d) {
+      throw std::invalid_argument(fmt::format("{}: variable '{}' declares more than {} elements", path, name,
+                                              kMaxElements));
+    }
+    n *= d;
+  }
+  if (info->rank < 0 || info->rank > 8 || n > kMaxElements) {
+    throw std::invalid_argument(
+        fmt::format("{}: variable '{}' declares more than {} elements", path, name, kMaxElements));
+  }
+  Mat_Rewind(mat);
+  return MatVar(Mat_VarRead(mat, name.c_str()));
+}
+
 // A hostile file may declare more elements (dims) than it holds data for (nbytes): such a
 // vector is refused, a string cut to its data (found by fuzzing, fuzz/dataset_mat_fuzz.cpp).
 template <typename T>
@@ -44,7 +70,7 @@ std::vector<double> convert(const matvar_t& var, std::size_t n, const std::strin
 }
 
 std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::string& path) {
-  MatVar var(Mat_VarRead(mat, name.c_str()));
+  MatVar var = read_checked(mat, name, path);
   if (!var) throw std::invalid_argument(fmt::format("{}: no variable named '{}'", path, name));
   if (var->isComplex) {
     throw std::invalid_argument(fmt::format("{}: variable '{}' is complex", path, name));
@@ -93,8 +119,8 @@ std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::
   return out;
 }
 
-std::string read_string(mat_t* mat, const std::string& name) {
-  MatVar var(Mat_VarRead(mat, name.c_str()));
+std::string read_string(mat_t* mat, const std::string& name, const std::string& path) {
+  MatVar var = read_checked(mat, name, path);
   if (!var || var->class_type != MAT_C_CHAR || var->data == nullptr) return "";
   const bool wide = var->data_type == MAT_T_UINT16 || var->data_type == MAT_T_UTF16;
   // no more characters than the data holds (a hostile file may declare more)
@@ -144,8 +170,8 @@ Dataset read_mat(const std::string& path, const MatVariables& variables) {
     }
     Ts = ts[0];
   }
-  SignalInfo in{variables.input, read_string(mat.get(), variables.input + "_unit")};
-  SignalInfo out{variables.output, read_string(mat.get(), variables.output + "_unit")};
+  SignalInfo in{variables.input, read_string(mat.get(), variables.input + "_unit", path)};
+  SignalInfo out{variables.output, read_string(mat.get(), variables.output + "_unit", path)};
   return Dataset(std::move(u), std::move(y), Ts, in, out);
 }
 
