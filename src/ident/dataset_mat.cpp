@@ -43,8 +43,8 @@ MatVar read_checked(mat_t* mat, const std::string& name, const std::string& path
   for (int i = 0; i < info->rank; ++i) {
     const std::size_t d = info->dims[i];
     if (d != 0 && n > kMaxElements / d) {
-      throw std::invalid_argument(fmt::format("{}: variable '{}' declares more than {} elements", path, name,
-                                              kMaxElements));
+      throw std::invalid_argument(
+          fmt::format("{}: variable '{}' declares more than {} elements", path, name, kMaxElements));
     }
     n *= d;
   }
