@@ -2,6 +2,9 @@
 // and the Done-when criteria (angle error < 5 deg after convergence in both tests and
 // both sensor configurations, k^_omega near the true omega / omega_T, the active torque's
 // error bound). Shortest runs the file allows (Tests 35 s, Test P 15 s + 15 s): ~1 s.
+#include <unistd.h>
+
+#include <string>
 #include "fesctl/sessions/crank_estimation/crank_estimation_session.hpp"
 
 #include <gtest/gtest.h>
@@ -23,8 +26,9 @@ const SessionDefinition& definition() {
 
 const SessionOutcome& outcome() {
   static const SessionOutcome o = [] {
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / "fesctl_crank_estimation_test").string();
+    const std::string dir = (std::filesystem::temp_directory_path() /
+                             ("fesctl_crank_estimation_test_" + std::to_string(::getpid())))
+                                .string();
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     std::ofstream(dir + "/short.toml")

@@ -1,6 +1,9 @@
 // The ergometer-calibration session on the virtual device: summary keys, files, and the
 // Done-when criterion (the true constants within 2 sigma of the least-squares estimates).
 // Short runs from the session file (8 s per speed) keep the test at about a second.
+#include <unistd.h>
+
+#include <string>
 #include "fesctl/sessions/ergometer_calibration/ergometer_calibration_session.hpp"
 
 #include <gtest/gtest.h>
@@ -22,8 +25,9 @@ const SessionDefinition& definition() {
 
 const SessionOutcome& outcome() {
   static const SessionOutcome o = [] {
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / "fesctl_ergometer_calibration_test").string();
+    const std::string dir = (std::filesystem::temp_directory_path() /
+                             ("fesctl_ergometer_calibration_test_" + std::to_string(::getpid())))
+                                .string();
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     std::ofstream(dir + "/short.toml")
