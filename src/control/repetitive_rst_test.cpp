@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "control_test_support.hpp"
 #include "fesctl/control/rst.hpp"
 #include "fesctl/design/design.hpp"
 
@@ -19,49 +20,18 @@ namespace {
 
 // The motor cadence controller of examples/design/motor_cadence_repetitive.toml (thesis §5.7,
 // model (5.34)), with the period N as a parameter.
-model::TransferFunction motor() {
-  return model::TransferFunction(poly::Polynomial{0.3217}, poly::Polynomial{1.0, -0.4576}, 3, 0.02);
-}
+model::TransferFunction motor() { return test::motor_cadence_model(); }
 design::DesignSpec motor_spec(int N) {
-  design::DesignSpec s;
-  s.method = design::Method::pole_placement;
-  s.Sd = {design::WeightingFactor::nyquist()};
-  s.separation = design::Separation::incomplete;
-  s.reference_rise_time_s = 0.10;
-  s.observer_rise_time_s = 0.08;
-  s.u_min = 0.0;
+  design::DesignSpec s = test::motor_cadence_spec(N);
+  s.u_min = 0.0;  // the duty cycle, %
   s.u_max = 100.0;
-  s.repetitive = design::RepetitiveSpec{};
-  s.repetitive->period_samples = N;
-  s.repetitive->gain = 0.2;
-  s.repetitive->q_filter = design::QFilter::fir3;
   return s;
 }
 RepetitiveRstLaw law_of(const design::Design& d) {
   return prepare_repetitive_rst_law(d.feedback_rst, *d.repetitive);
 }
 
-// A y = q^-nk B u stepped sample by sample; y(k) from u up to k-1.
-class Plant {
- public:
-  explicit Plant(const model::TransferFunction& g)
-      : a_(g.A().coeffs()), b_(g.delayed_numerator().coeffs()), y_(a_.size(), 0.0), u_(b_.size(), 0.0) {}
-  double output() const {
-    double y = 0.0;
-    for (std::size_t i = 1; i < a_.size(); ++i) y -= a_[i] * y_[i - 1];
-    for (std::size_t i = 1; i < b_.size(); ++i) y += b_[i] * u_[i - 1];
-    return y;
-  }
-  void advance(double y_now, double u_now) {
-    std::copy_backward(y_.begin(), y_.end() - 1, y_.end());
-    y_[0] = y_now;
-    std::copy_backward(u_.begin(), u_.end() - 1, u_.end());
-    u_[0] = u_now;
-  }
-
- private:
-  std::vector<double> a_, b_, y_, u_;
-};
+using test::Plant;  // control_test_support.hpp
 
 // |a - b| relative to the output scale: the dense and the factored law sum the same terms in a
 // different order, so they differ by rounding of the largest term (~1e-15 of the limits).

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "control_test_support.hpp"
 #include "fesctl/design/design.hpp"
 
 namespace fesctl::control {
@@ -27,28 +28,8 @@ design::DesignSpec m1_spec(double rho = 0.1) {
   return s;
 }
 
-// A y = q^-nk B u, y_meas = y + d, stepped sample by sample (an independent plant simulation).
-class Plant {
- public:
-  explicit Plant(const model::TransferFunction& g)
-      : a_(g.A().coeffs()), b_(g.delayed_numerator().coeffs()), y_(a_.size(), 0.0), u_(b_.size(), 0.0) {}
-  /// Output at k from inputs up to k-1 (nk >= 1).
-  double output() const {
-    double y = 0.0;
-    for (std::size_t i = 1; i < a_.size(); ++i) y -= a_[i] * y_[i - 1];
-    for (std::size_t i = 1; i < b_.size(); ++i) y += b_[i] * u_[i - 1];
-    return y;
-  }
-  void advance(double y_now, double u_now) {
-    for (std::size_t i = y_.size() - 1; i > 0; --i) y_[i] = y_[i - 1];
-    y_[0] = y_now;
-    for (std::size_t i = u_.size() - 1; i > 0; --i) u_[i] = u_[i - 1];
-    u_[0] = u_now;
-  }
-
- private:
-  std::vector<double> a_, b_, y_, u_;
-};
+// The plant: control_test_support.hpp (y_meas = y + d added by the loops below).
+using test::Plant;
 
 struct LoopRun {
   std::vector<double> y, u;
@@ -190,18 +171,8 @@ TEST(Rst, RepetitivePluginRejectsThePeriodicDisturbanceAsAnalysed) {
   // the run-time Rst against the plant (5.34) with a periodic output disturbance; the number
   // of periods until the ripple stays below 10 % of the feedback-only ripple must equal the
   // design's analysis (same linear loop, computed there by filtering with S).
-  const model::TransferFunction motor(poly::Polynomial{0.3217}, poly::Polynomial{1.0, -0.4576}, 3, 0.02);
-  design::DesignSpec s;
-  s.method = design::Method::pole_placement;
-  s.Sd = {design::WeightingFactor::nyquist()};
-  s.separation = design::Separation::incomplete;
-  s.reference_rise_time_s = 0.10;
-  s.observer_rise_time_s = 0.08;
-  s.repetitive = design::RepetitiveSpec{};
-  s.repetitive->period_samples = 75;
-  s.repetitive->gain = 0.2;
-  s.repetitive->q_filter = design::QFilter::fir3;
-  const design::Design d = design::design_controller(motor, s);
+  const model::TransferFunction motor = test::motor_cadence_model();
+  const design::Design d = design::design_controller(motor, test::motor_cadence_spec(75));
   ASSERT_TRUE(d.analysis->periods_to_10pct);
   const int N = 75, periods = 200;
   std::vector<double> r(static_cast<std::size_t>(N * periods), 0.0), dist(r.size());
