@@ -236,30 +236,25 @@ void Rehastim1Stimulator::run() noexcept {
       latch(StimulatorFault::link_lost, port_->error());
       initialised_ = false;
       apply_loop_inputs();
-      status_out_.write(status_);
+      loop_.publish(status_);
       continue;
     }
     for (long i = 0; i < n; ++i) on_byte(buf[static_cast<std::size_t>(i)]);
     apply_loop_inputs();
     service(Clock::now());
-    status_out_.write(status_);
+    loop_.publish(status_);
   }
 }
 
 void Rehastim1Stimulator::apply_loop_inputs() noexcept {
-  if (loop_fault_.load(std::memory_order_acquire) && !loop_fault_applied_) {
-    loop_fault_applied_ = true;
-    latch(StimulatorFault::limit_violation, loop_fault_detail_.data());
-  }
-  const std::uint64_t stops = stop_serial_.load(std::memory_order_acquire);
-  if (stops != stop_serial_seen_) {
-    stop_serial_seen_ = stops;
+  if (const char* detail = loop_.take_fault()) latch(StimulatorFault::limit_violation, detail);
+  if (loop_.take_stop()) {
     status_.running = false;
     dirty_ = false;
     if (initialised_ && !port_lost_) stop_request_ = true;
   }
   sm1::Update next;
-  while (pulses_in_.try_pop(next)) {  // the newest wins
+  while (loop_.pop(next)) {  // the newest wins
     if (status_.running) {
       update_ = next;
       dirty_ = true;
@@ -274,17 +269,14 @@ void Rehastim1Stimulator::start(const ChannelListConfig& config) {
     throw std::runtime_error(fmt::format("RehaStim on {}: {}", port_->path(), port_->error()));
   }
   apply_loop_inputs();  // a stop() or old pulses handed over before this start()
-  loop_fault_.store(false, std::memory_order_relaxed);
-  loop_fault_applied_ = false;
-  loop_stopped_.store(false, std::memory_order_relaxed);
+  loop_.rearm();
   status_.fault = StimulatorFault::none;
   status_.fault_detail[0] = '\0';
   init_ = sm1::Init{static_cast<std::uint8_t>(config.low_frequency_factor), codes.active_mask,
                     codes.low_frequency_mask, codes.group_time_code, codes.main_time_code};
   active_mask_ = codes.active_mask;
   max_mode_ = config.max_pulse_mode;
-  active_mask_in_.store(codes.active_mask, std::memory_order_relaxed);
-  max_mode_in_.store(static_cast<int>(config.max_pulse_mode), std::memory_order_relaxed);
+  loop_.set_channels(codes.active_mask, static_cast<int>(config.max_pulse_mode));
   main_period_ms_ = config.main_period_ms;
   update_ = sm1::Update{};
   update_.count = static_cast<std::uint8_t>(codes.active_count);
@@ -295,7 +287,7 @@ void Rehastim1Stimulator::start(const ChannelListConfig& config) {
   cv_.wait_for(lock, std::chrono::duration_cast<std::chrono::milliseconds>(
                          Ms(2.0 * options_.ack_timeout_ms + 500.0)),
                [&] { return init_done_ || init_failed_; });
-  status_out_.write(status_);
+  loop_.publish(status_);
   if (!init_done_) {
     init_pending_ = false;
     throw std::runtime_error(fmt::format(
@@ -305,56 +297,24 @@ void Rehastim1Stimulator::start(const ChannelListConfig& config) {
 }
 
 void Rehastim1Stimulator::update(std::span<const ChannelPulse> pulses) noexcept {
-  // Lock-free (header): validate and encode here, hand the list to the port thread.
-  if (!status().running) return;
-  const auto active_mask = active_mask_in_.load(std::memory_order_relaxed);
-  const int max_mode = max_mode_in_.load(std::memory_order_relaxed);
-  sm1::Update next;
-  std::size_t slot = 0;
-  for (int ch = 0; ch < kMaxStimChannels; ++ch) {
-    if ((active_mask & (1u << ch)) == 0) continue;
-    ChannelPulse p{};
-    if (static_cast<std::size_t>(ch) < pulses.size()) p = pulses[static_cast<std::size_t>(ch)];
-    if (!(p.current_mA >= 0.0 && p.current_mA <= sm1::kMaxCurrent_mA) ||
-        !(p.pulse_width_us >= 0.0 && p.pulse_width_us <= sm1::kMaxPulseWidth_us) ||
-        static_cast<int>(p.mode) > max_mode) {
-      std::snprintf(loop_fault_detail_.data(), loop_fault_detail_.size(),
-                    "channel %d: %.1f mA / %.1f us / mode %d outside 0..126 mA, 0..500 us, mode <= %d",
-                    ch + 1, p.current_mA, p.pulse_width_us, static_cast<int>(p.mode), max_mode);
-      loop_fault_.store(true, std::memory_order_release);  // status() shows it at once
-      wake();
-      return;
-    }
+  // Lock-free (stimulator_handoff.hpp): validate and encode here, hand the list to the port thread.
+  constexpr PulseLimits limits{sm1::kMaxCurrent_mA, sm1::kMaxPulseWidth_us};
+  const bool wake_port = loop_.update(pulses, limits, [](auto& channel, const ChannelPulse& p) {
     long pw = std::lround(p.pulse_width_us);
     if (pw < sm1::kMinPulseWidth_us) pw = 0;  // the device accepts 0 or 10..500 us
-    next.channels[slot].current_mA = static_cast<std::uint8_t>(2 * std::lround(p.current_mA / 2.0));
-    next.channels[slot].pulse_width_us = static_cast<std::uint16_t>(pw);
-    next.channels[slot].mode = static_cast<std::uint8_t>(p.mode);
-    ++slot;
-  }
-  next.count = static_cast<std::uint8_t>(slot);
-  pulses_in_.try_push(next);  // full: counted (diagnostics().updates_dropped), never waited on
-  wake();
+    channel.current_mA = static_cast<std::uint8_t>(2 * std::lround(p.current_mA / 2.0));
+    channel.pulse_width_us = static_cast<std::uint16_t>(pw);
+    channel.mode = static_cast<std::uint8_t>(p.mode);
+  });
+  if (wake_port) wake();
 }
 
 void Rehastim1Stimulator::stop() noexcept {
-  loop_stopped_.store(true, std::memory_order_relaxed);
-  stop_serial_.fetch_add(1, std::memory_order_release);
+  loop_.stop();
   wake();
 }
 
-StimulatorStatus Rehastim1Stimulator::status() const noexcept {
-  StimulatorStatus s = status_out_.read();
-  if (loop_fault_.load(std::memory_order_acquire)) {
-    s.running = false;
-    if (s.fault == StimulatorFault::none) {
-      s.fault = StimulatorFault::limit_violation;
-      s.fault_detail = loop_fault_detail_;
-    }
-  }
-  if (loop_stopped_.load(std::memory_order_relaxed)) s.running = false;
-  return s;
-}
+StimulatorStatus Rehastim1Stimulator::status() const noexcept { return loop_.status(); }
 
 double Rehastim1Stimulator::delivery_latency_s(const ChannelListConfig& config) const noexcept {
   sm1::Update update;
@@ -367,7 +327,7 @@ double Rehastim1Stimulator::delivery_latency_s(const ChannelListConfig& config) 
 Rehastim1Diagnostics Rehastim1Stimulator::diagnostics() const {
   std::lock_guard lock(mutex_);
   Rehastim1Diagnostics d = diag_;
-  d.updates_dropped = pulses_in_.dropped();
+  d.updates_dropped = loop_.dropped();
   return d;
 }
 

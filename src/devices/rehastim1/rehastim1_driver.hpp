@@ -34,6 +34,7 @@
 #include "fesctl/devices/rehastim1/sm1_codec.hpp"
 #include "fesctl/devices/serial_port.hpp"
 #include "fesctl/devices/stimulator.hpp"
+#include "fesctl/devices/stimulator_handoff.hpp"
 
 namespace fesctl::devices {
 
@@ -109,18 +110,9 @@ class Rehastim1Stimulator final : public Stimulator {
   Clock::time_point last_tx_{};
   bool any_tx_ = false;
   Rehastim1Diagnostics diag_{};
-  std::uint64_t stop_serial_seen_ = 0;
-  bool loop_fault_applied_ = false;
 
   // --- the lock-free hand-off with the control (loop) thread ---
-  base::SpscRing<sm1::Update> pulses_in_{16};               ///< loop -> port
-  std::atomic<std::uint64_t> stop_serial_{0};               ///< stop() calls (loop -> port)
-  std::atomic<std::uint8_t> active_mask_in_{0};             ///< set by start()
-  std::atomic<int> max_mode_in_{0};                         ///< set by start()
-  std::atomic<bool> loop_stopped_{false};                   ///< stop() since the last start()
-  std::atomic<bool> loop_fault_{false};                     ///< update() saw pulses outside the limits
-  std::array<char, 128> loop_fault_detail_{};               ///< written before loop_fault_ is set
-  mutable base::LatestValue<StimulatorStatus> status_out_;  ///< port -> loop
+  StimulatorHandoff<sm1::Update> loop_;
 };
 
 }  // namespace fesctl::devices

@@ -167,13 +167,8 @@ void Rehastim2Driver::run() noexcept {
 }
 
 void Rehastim2Driver::apply_loop_inputs() noexcept {
-  if (loop_fault_.load(std::memory_order_acquire) && !loop_fault_applied_) {
-    loop_fault_applied_ = true;
-    latch(StimulatorFault::limit_violation, "%s", loop_fault_detail_.data());
-  }
-  const std::uint64_t stops = stop_serial_.load(std::memory_order_acquire);
-  if (stops != stop_serial_seen_) {
-    stop_serial_seen_ = stops;
+  if (const char* detail = loop_.take_fault()) latch(StimulatorFault::limit_violation, "%s", detail);
+  if (loop_.take_stop()) {
     status_.running = false;
     pulses_dirty_ = false;
     init_request_.reset();
@@ -189,7 +184,7 @@ void Rehastim2Driver::apply_loop_inputs() noexcept {
   }
   // Pulses: the newest wins (they were sent at most once per main period before as well).
   sm2::StartChannelList next;
-  while (pulses_in_.try_pop(next)) {
+  while (loop_.pop(next)) {
     if (status_.running) {
       pulses_ = next;
       pulses_dirty_ = true;
@@ -202,7 +197,7 @@ void Rehastim2Driver::apply_loop_inputs() noexcept {
 }
 
 void Rehastim2Driver::publish() noexcept {
-  status_out_.write(status_);
+  loop_.publish(status_);
   motomed_fault_out_.store(motomed_fault_, std::memory_order_release);
 }
 
@@ -640,9 +635,7 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
   }
   // What the loop handed over before this start() (a stop(), old pulses) applies first.
   apply_loop_inputs();
-  loop_fault_.store(false, std::memory_order_relaxed);
-  loop_fault_applied_ = false;
-  loop_stopped_.store(false, std::memory_order_relaxed);
+  loop_.rearm();
   // Re-arm: clear a latched fault; bring the device back to start mode first.
   status_.fault = StimulatorFault::none;
   status_.fault_detail[0] = '\0';
@@ -661,8 +654,7 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
   main_period_ms_ = config.main_period_ms;
   active_mask_ = codes.active_mask;
   max_mode_ = config.max_pulse_mode;
-  active_mask_in_.store(codes.active_mask, std::memory_order_relaxed);
-  max_mode_in_.store(static_cast<int>(config.max_pulse_mode), std::memory_order_relaxed);
+  loop_.set_channels(codes.active_mask, static_cast<int>(config.max_pulse_mode));
   pulses_ = sm2::StartChannelList{};
   pulses_.count = static_cast<std::uint8_t>(codes.active_count);
   pulses_dirty_ = false;
@@ -685,57 +677,23 @@ void Rehastim2Driver::start(const ChannelListConfig& config) {
 }
 
 void Rehastim2Driver::update(std::span<const ChannelPulse> pulses) noexcept {
-  // Lock-free (header): validate and encode here, hand the list to the port thread.
-  if (!status().running) return;
-  const auto active_mask = active_mask_in_.load(std::memory_order_relaxed);
-  const int max_mode = max_mode_in_.load(std::memory_order_relaxed);
-  sm2::StartChannelList next;
-  std::size_t slot = 0;
-  for (int ch = 0; ch < kMaxStimChannels; ++ch) {
-    if ((active_mask & (1u << ch)) == 0) continue;
-    ChannelPulse p{};
-    if (static_cast<std::size_t>(ch) < pulses.size()) p = pulses[static_cast<std::size_t>(ch)];
-    if (!(p.current_mA >= 0.0 && p.current_mA <= sm2::kMaxCurrent_mA) ||
-        !(p.pulse_width_us >= 0.0 && p.pulse_width_us <= sm2::kMaxPulseWidth_us) ||
-        static_cast<int>(p.mode) > max_mode) {
-      std::snprintf(loop_fault_detail_.data(), loop_fault_detail_.size(),
-                    "channel %d: %.1f mA / %.1f us / mode %d outside 0..130 mA, 0..500 us, mode <= %d",
-                    ch + 1, p.current_mA, p.pulse_width_us, static_cast<int>(p.mode), max_mode);
-      loop_fault_.store(true, std::memory_order_release);  // status() shows it at once
-      wake();
-      return;
-    }
+  // Lock-free (stimulator_handoff.hpp): validate and encode here, hand the list to the port thread.
+  constexpr PulseLimits limits{sm2::kMaxCurrent_mA, sm2::kMaxPulseWidth_us};
+  const bool wake_port = loop_.update(pulses, limits, [](auto& channel, const ChannelPulse& p) {
     // Device resolution: 2 mA current steps, 1 us pulse-width steps.
-    next.channels[slot].current_mA = static_cast<std::uint8_t>(2 * std::lround(p.current_mA / 2.0));
-    next.channels[slot].pulse_width_us = static_cast<std::uint16_t>(std::lround(p.pulse_width_us));
-    next.channels[slot].mode = static_cast<std::uint8_t>(p.mode);
-    ++slot;
-  }
-  next.count = static_cast<std::uint8_t>(slot);
-  pulses_in_.try_push(next);  // full: counted (diagnostics().updates_dropped), never waited on
-  wake();
+    channel.current_mA = static_cast<std::uint8_t>(2 * std::lround(p.current_mA / 2.0));
+    channel.pulse_width_us = static_cast<std::uint16_t>(std::lround(p.pulse_width_us));
+    channel.mode = static_cast<std::uint8_t>(p.mode);
+  });
+  if (wake_port) wake();
 }
 
 void Rehastim2Driver::stop() noexcept {
-  loop_stopped_.store(true, std::memory_order_relaxed);
-  stop_serial_.fetch_add(1, std::memory_order_release);
+  loop_.stop();
   wake();
 }
 
-StimulatorStatus Rehastim2Driver::status() const noexcept {
-  StimulatorStatus s = status_out_.read();
-  // What the loop itself did since the port thread last published: a limit violation
-  // latches at once, a stop() stops at once.
-  if (loop_fault_.load(std::memory_order_acquire)) {
-    s.running = false;
-    if (s.fault == StimulatorFault::none) {
-      s.fault = StimulatorFault::limit_violation;
-      s.fault_detail = loop_fault_detail_;
-    }
-  }
-  if (loop_stopped_.load(std::memory_order_relaxed)) s.running = false;
-  return s;
-}
+StimulatorStatus Rehastim2Driver::status() const noexcept { return loop_.status(); }
 
 std::optional<sm2::StimulationMode> Rehastim2Driver::query_stimulation_mode(
     std::chrono::milliseconds timeout) {
@@ -791,7 +749,7 @@ bool Rehastim2Driver::motomed_faulted() const noexcept {
 Rehastim2Diagnostics Rehastim2Driver::diagnostics() const {
   std::lock_guard lock(mutex_);
   Rehastim2Diagnostics d = diag_;
-  d.updates_dropped = pulses_in_.dropped();
+  d.updates_dropped = loop_.dropped();
   d.connected = connected_;
   d.mode = mode_;
   d.decoder = decoder_.counters();

@@ -48,6 +48,7 @@
 #include "fesctl/devices/rehastim2/sm2_messages.hpp"
 #include "fesctl/devices/serial_port.hpp"
 #include "fesctl/devices/stimulator.hpp"
+#include "fesctl/devices/stimulator_handoff.hpp"
 
 namespace fesctl::devices {
 
@@ -193,23 +194,12 @@ class Rehastim2Driver {
   bool motomed_fault_ = false;
   CrankSample crank_{};
   Rehastim2Diagnostics diag_{};
-  std::uint64_t stop_serial_seen_ = 0;
-  bool loop_fault_applied_ = false;
   std::uint64_t motomed_writes_seen_ = 0;
 
   // --- the lock-free hand-off with the control (loop) thread ---
-  base::SpscRing<sm2::StartChannelList> pulses_in_{16};  ///< loop -> port
-  std::atomic<std::uint64_t> stop_serial_{0};            ///< stop() calls (loop -> port)
-  base::LatestValue<MotomedState> motomed_in_;           ///< loop -> port
-  MotomedState motomed_request_{};                       ///< the loop's copy
-  std::atomic<std::uint8_t> active_mask_in_{0};          ///< set by start()
-  std::atomic<int> max_mode_in_{0};                      ///< set by start()
-  std::atomic<bool> loop_stopped_{false};                ///< stop() since the last start()
-  /// update() found pulses outside the limits (latched until start()); the detail is
-  /// written before the flag is set and read after it.
-  std::atomic<bool> loop_fault_{false};
-  std::array<char, 128> loop_fault_detail_{};
-  mutable base::LatestValue<StimulatorStatus> status_out_;  ///< port -> loop
+  StimulatorHandoff<sm2::StartChannelList> loop_;           ///< pulses, stop, limit violation, status
+  base::LatestValue<MotomedState> motomed_in_;              ///< loop -> port
+  MotomedState motomed_request_{};                          ///< the loop's copy
   mutable base::LatestValue<CrankSample> crank_out_;        ///< port -> loop
   std::atomic<bool> motomed_fault_out_{false};              ///< port -> loop
 };
