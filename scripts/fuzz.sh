@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Bounded libFuzzer run of every protocol decoder and file reader: scripts/fuzz.sh SECONDS
+# [HARNESS...] (default: all; e.g. `scripts/fuzz.sh 60 dataset_mat` runs only that one).
 # Configures a separate clang build (build-fuzz), builds only the fuzz targets, seeds each
 # corpus from fuzz/seeds/<harness>/ (*.hex: byte vectors as hex text, converted here;
 # anything else: a file copied as it is) and runs every harness for
@@ -8,12 +9,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 total_s=${1:-30}
-# fuzz_dataset_mat (fuzz/) is left out of this bounded run: a hostile MAT header can make matio
-# allocate gigabytes inside Mat_VarReadInfo before fesctl sees the variable (libFuzzer reports
-# out-of-memory); run it by hand with a larger -rss_limit_mb (README, "Tests").
-harnesses=(sm2_stream sm2_message sm1_stream toml_reader dataset_csv)
-seed_dirs=(sm2 sm2_message sm1 toml_reader dataset_csv)
-max_lens=(512 512 512 4096 4096 4096)
+shift || true
+all_harnesses=(sm2_stream sm2_message sm1_stream toml_reader dataset_csv dataset_mat)
+all_seed_dirs=(sm2 sm2_message sm1 toml_reader dataset_csv dataset_mat)
+all_max_lens=(512 512 512 4096 4096 4096)
+harnesses=() seed_dirs=() max_lens=()
+for i in "${!all_harnesses[@]}"; do
+  if [ $# -eq 0 ] || [[ " $* " == *" ${all_harnesses[$i]} "* ]]; then
+    harnesses+=("${all_harnesses[$i]}")
+    seed_dirs+=("${all_seed_dirs[$i]}")
+    max_lens+=("${all_max_lens[$i]}")
+  fi
+done
+if [ ${#harnesses[@]} -eq 0 ]; then echo "fuzz: no harness named $*" >&2; exit 2; fi
 per_s=$(( total_s / ${#harnesses[@]} ))
 if [ "$per_s" -lt 1 ]; then per_s=1; fi
 

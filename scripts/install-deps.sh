@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev                                  # --json answers, summary.json, JSON echo of declared options
   libfmt-dev                                          # formatting
   libmatio-dev                                        # MATLAB .mat datasets and logs
+  zlib1g-dev                                          # MAT size check inflates compressed variables (src/ident/mat_file_check.cpp)
   gnuplot-nox                                         # report plots
   python3                                             # the independent ScienceMode2 client test (standard library only)
   python3-dev python3-pybind11 pybind11-dev          # the fesctl Python package (python/): bindings for Debian's python3

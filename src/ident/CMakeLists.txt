@@ -1,1 +1,1 @@
-fesctl_module(NAME ident DEPS fesctl::model Eigen3::Eigen PkgConfig::MATIO fmt::fmt)
+fesctl_module(NAME ident DEPS fesctl::model Eigen3::Eigen PkgConfig::MATIO PkgConfig::ZLIB fmt::fmt)

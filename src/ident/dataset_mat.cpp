@@ -2,7 +2,6 @@
 
 #include <matio.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -10,6 +9,8 @@
 #include <vector>
 
 #include <fmt/format.h>
+
+#include "fesctl/ident/mat_file_check.hpp"
 
 namespace fesctl::ident {
 
@@ -30,47 +31,25 @@ std::size_t element_count(const matvar_t& v) {
   return n;
 }
 
-// The most elements a variable may declare: 10 million samples (almost 3 h at 1 kHz). A
-// hostile header may declare billions, which matio would try to allocate before reading
-// (found by fuzzing: out of memory); the header is read alone first and checked.
-constexpr std::size_t kMaxElements = 10'000'000;
-
-MatVar read_checked(mat_t* mat, const std::string& name, const std::string& path) {
-  Mat_Rewind(mat);
-  const MatVar info(Mat_VarReadInfo(mat, name.c_str()));
-  if (!info) return nullptr;
-  std::size_t n = 1;
-  for (int i = 0; i < info->rank; ++i) {
-    const std::size_t d = info->dims[i];
-    if (d != 0 && n > kMaxElements / d) {
-      throw std::invalid_argument(
-          fmt::format("{}: variable '{}' declares more than {} elements", path, name, kMaxElements));
-    }
-    n *= d;
-  }
-  if (info->rank < 0 || info->rank > 8 || n > kMaxElements) {
-    throw std::invalid_argument(
-        fmt::format("{}: variable '{}' declares more than {} elements", path, name, kMaxElements));
-  }
+// check_mat_file (read_mat) has checked every size the file declares against the bytes
+// that hold it, and the element count of each variable read here, before matio saw it.
+MatVar read_variable(mat_t* mat, const std::string& name) {
   Mat_Rewind(mat);
   return MatVar(Mat_VarRead(mat, name.c_str()));
 }
 
-// A hostile file may declare more elements (dims) than it holds data for (nbytes): such a
-// vector is refused, a string cut to its data (found by fuzzing, fuzz/dataset_mat_fuzz.cpp).
 template <typename T>
 std::vector<double> convert(const matvar_t& var, std::size_t n, const std::string& path,
                             const std::string& name) {
-  if (n > 0 && (var.data == nullptr || var.nbytes / sizeof(T) < n)) {
-    throw std::invalid_argument(fmt::format("{}: variable '{}' declares {} elements but holds {} bytes", path,
-                                            name, n, var.data == nullptr ? 0 : var.nbytes));
+  if (n > 0 && var.data == nullptr) {
+    throw std::invalid_argument(fmt::format("{}: variable '{}' could not be read", path, name));
   }
   const T* p = static_cast<const T*>(var.data);
   return std::vector<double>(p, p + n);
 }
 
 std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::string& path) {
-  MatVar var = read_checked(mat, name, path);
+  MatVar var = read_variable(mat, name);
   if (!var) throw std::invalid_argument(fmt::format("{}: no variable named '{}'", path, name));
   if (var->isComplex) {
     throw std::invalid_argument(fmt::format("{}: variable '{}' is complex", path, name));
@@ -119,12 +98,11 @@ std::vector<double> read_vector(mat_t* mat, const std::string& name, const std::
   return out;
 }
 
-std::string read_string(mat_t* mat, const std::string& name, const std::string& path) {
-  MatVar var = read_checked(mat, name, path);
+std::string read_string(mat_t* mat, const std::string& name) {
+  MatVar var = read_variable(mat, name);
   if (!var || var->class_type != MAT_C_CHAR || var->data == nullptr) return "";
   const bool wide = var->data_type == MAT_T_UINT16 || var->data_type == MAT_T_UTF16;
-  // no more characters than the data holds (a hostile file may declare more)
-  const std::size_t n = std::min(element_count(*var), var->nbytes / (wide ? 2 : 1));
+  const std::size_t n = element_count(*var);
   std::string out;
   if (wide) {
     const auto* p = static_cast<const std::uint16_t*>(var->data);
@@ -151,6 +129,11 @@ void write_variable(mat_t* mat, const std::string& path, const std::string& name
 }  // namespace
 
 Dataset read_mat(const std::string& path, const MatVariables& variables) {
+  // Before matio opens the file (Mat_Open already reads a v4 file's first header).
+  std::vector<std::string> read{variables.input, variables.output, variables.input + "_unit",
+                                variables.output + "_unit"};
+  if (!variables.Ts_s) read.push_back(variables.sample_time);
+  check_mat_file(path, read);
   MatFile mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw std::invalid_argument(fmt::format("mat: cannot open '{}' as a MAT file", path));
   std::vector<double> u = read_vector(mat.get(), variables.input, path);
@@ -170,9 +153,14 @@ Dataset read_mat(const std::string& path, const MatVariables& variables) {
     }
     Ts = ts[0];
   }
-  SignalInfo in{variables.input, read_string(mat.get(), variables.input + "_unit", path)};
-  SignalInfo out{variables.output, read_string(mat.get(), variables.output + "_unit", path)};
-  return Dataset(std::move(u), std::move(y), Ts, in, out);
+  SignalInfo in{variables.input, read_string(mat.get(), variables.input + "_unit")};
+  SignalInfo out{variables.output, read_string(mat.get(), variables.output + "_unit")};
+  try {
+    return Dataset(std::move(u), std::move(y), Ts, in, out);
+  } catch (const std::invalid_argument& e) {
+    // e.g. a sample time <= 0 (found by fuzzing): the message names the file as well
+    throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
+  }
 }
 
 void write_mat(const Dataset& data, const std::string& path) {
