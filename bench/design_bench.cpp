@@ -93,4 +93,48 @@ void BM_DesignAndAnalyseLqgCadenceM1(benchmark::State& state) {
 }
 BENCHMARK(BM_DesignAndAnalyseLqgCadenceM1)->Unit(benchmark::kMicrosecond);
 
+design::Design m1_design() {  // the design of BM_DesignAndAnalyseLqgCadenceM1
+  const model::TransferFunction plant(poly::Polynomial{0.0035}, poly::Polynomial{1.0, -0.985}, 3, 0.05);
+  design::DesignSpec s;
+  s.method = design::Method::lqg;
+  s.Sd = {design::WeightingFactor::sinusoid(5.24)};
+  return design::synthesize(plant, s);
+}
+
+// The loop analysis alone: everything design_controller adds to synthesize.
+void BM_AnalyseLqgCadenceM1(benchmark::State& state) {
+  const design::Design d = m1_design();
+  for (auto _ : state) benchmark::DoNotOptimize(design::analyze(d));
+}
+BENCHMARK(BM_AnalyseLqgCadenceM1)->Unit(benchmark::kMicrosecond);
+
+// Margins from the exact crossings (ClosedLoop::margins()) against the grid method they replace.
+void BM_MarginsExactM1(benchmark::State& state) {
+  const design::Design d = m1_design();
+  const design::ClosedLoop loop(d.plant, d.feedback_rst);
+  for (auto _ : state) benchmark::DoNotOptimize(loop.margins());
+}
+BENCHMARK(BM_MarginsExactM1)->Unit(benchmark::kMicrosecond);
+
+void BM_MarginsGridM1(benchmark::State& state) {
+  const design::Design d = m1_design();
+  const design::ClosedLoop loop(d.plant, d.feedback_rst);
+  for (auto _ : state) benchmark::DoNotOptimize(loop.margins(2000));
+}
+BENCHMARK(BM_MarginsGridM1)->Unit(benchmark::kMicrosecond);
+
+void BM_ClosedLoopPolesM1(benchmark::State& state) {
+  const design::Design d = m1_design();
+  const design::ClosedLoop loop(d.plant, d.rst);
+  for (auto _ : state) benchmark::DoNotOptimize(loop.poles());
+}
+BENCHMARK(BM_ClosedLoopPolesM1)->Unit(benchmark::kMicrosecond);
+
+void BM_ReferenceStepM1(benchmark::State& state) {
+  const design::Design d = m1_design();
+  const design::ClosedLoop loop(d.plant, d.rst);
+  for (auto _ : state) benchmark::DoNotOptimize(loop.reference_step());
+}
+BENCHMARK(BM_ReferenceStepM1)->Unit(benchmark::kMicrosecond);
+
 }  // namespace

@@ -16,6 +16,7 @@
 // reaches -1), delay margin min over w_gc of ((pi + arg L) mod 2 pi)/w_gc — the extra delay that
 // brings L onto -1 — and s_m = max |S| (design goal s_m < 2, giving g_m >= 2, phi_m >= 29 deg).
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "fesctl/design/rst_polynomials.hpp"
@@ -72,15 +73,29 @@ class ClosedLoop {
   bool stable() const;
 
   FrequencyPoint at(double w_rad_s) const;
-  /// Margins on a logarithmic grid of grid_points frequencies in (0, pi/Ts], crossings refined by
-  /// bisection and the peak of |S| by golden-section search.
-  Margins margins(int grid_points = 2000) const;
-  /// Nyquist criterion (argument principle on the unit circle, poles of A R on it counted as
-  /// stable): the loop with q^-nk B scaled by k is stable iff 1 + k L winds around 0
-  /// counterclockwise as often as A R has roots outside the circle. The winding changes only
-  /// where -1/k crosses L's negative real axis, so the gains 1/|L(w180)| split k > 0 into
-  /// intervals, each tested once.
+  /// Margins over [1e-5 pi/Ts, pi/Ts] from the crossings themselves (closed_loop_margins.cpp):
+  /// log|L|, sin(arg L) and d log|S|/dw with their slopes on a coarse grid (16 per decade),
+  /// a cell subdivided where the cubic through the values and slopes could hide a pair of
+  /// crossings, each crossing solved by Newton's method inside its bracket to full precision.
+  /// The same numbers as margins(2000) at a tenth of the evaluations, no heap allocation; a
+  /// loop of degree above 64 falls back to margins(2000).
+  Margins margins() const;
+  /// The same margins on a logarithmic grid of grid_points frequencies in [1e-5 pi/Ts, pi/Ts],
+  /// crossings refined by bisection and the peak of |S| by golden-section search (the second
+  /// method the exact one is tested against; kept for loops of high degree).
+  Margins margins(int grid_points) const;
+  /// Nyquist criterion (argument principle on the contour |z| = 1 + 1e-7, so that poles of A R
+  /// on the unit circle count as stable): the loop with q^-nk B scaled by k is stable iff
+  /// 1 + k L winds around 0 counterclockwise as often as A R has roots outside the contour,
+  /// i.e. iff A R + k q^-nk B S has none there. The winding changes only where -1/k crosses
+  /// L's negative real axis, so the gains 1/|L(w180)| split k > 0 into intervals, each tested
+  /// once. Here the crossings are those of margins() (with theta = 0 and pi), each interval is
+  /// tested by the Schur-Cohn recursion on A R + k q^-nk B S and the unstable open-loop poles
+  /// are counted by the same recursion (no heap allocation).
   GainInterval gain_interval() const;
+  /// The same interval with the crossings and the winding from a grid of grid_points
+  /// angles in [0, pi] (the second method).
+  GainInterval gain_interval(int grid_points) const;
   /// Reference step response y (n samples) and its metrics (horizon from the slowest pole,
   /// at most max_samples).
   std::vector<double> reference_step_response(int n) const;
@@ -90,12 +105,23 @@ class ClosedLoop {
 
  private:
   poly::Complex loop(double w_rad_s) const;
+  /// L = B S / (A R) at z = radius e^{j theta} (q^-1 = e^{-j theta} / radius): the unit circle
+  /// for crossing gains, radius 1 + 1e-7 for the winding.
+  poly::Complex loop_on_circle(double theta, double radius) const;
+  /// gain_interval() from the angles in (0, pi) where L crosses the real axis on the unit circle.
+  GainInterval gain_interval_from_crossings(std::span<const double> theta) const;
+  /// The crossings of margins() (closed_loop_margins.cpp); false when the loop is too large.
+  struct Crossings;
+  bool find_crossings(Crossings& out) const;
   double Ts_s_;
   poly::Polynomial A_, Bd_, R_, S_, T_, P_;
+  poly::Polynomial AR_, BS_;  ///< L's denominator and numerator
 };
 
 /// Margins (2.16)-(2.20) of the loop L = q^-nk B/A closed by unity negative feedback
 /// (R = S = T = 1): ClosedLoop::margins of that loop, for `fesctl model margins`.
-Margins unity_feedback_margins(const model::TransferFunction& loop, int grid_points = 2000);
+Margins unity_feedback_margins(const model::TransferFunction& loop);
+/// The same on the grid of ClosedLoop::margins(grid_points).
+Margins unity_feedback_margins(const model::TransferFunction& loop, int grid_points);
 
 }  // namespace fesctl::design
