@@ -13,3 +13,13 @@ foreach(source IN LISTS bench_sources)
   endforeach()
   fesctl_warnings(${name})
 endforeach()
+
+# bench/compare/: the fesctl side of scripts/bench-compare.sh (the same tasks in GNU Octave).
+add_executable(compare_bench compare/compare_bench.cpp)
+target_link_libraries(compare_bench PRIVATE benchmark::benchmark)
+foreach(m IN LISTS FESCTL_MODULES)
+  if(TARGET fesctl_${m})
+    target_link_libraries(compare_bench PRIVATE fesctl_${m})
+  endif()
+endforeach()
+fesctl_warnings(compare_bench)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages fesctl needs to build, test and run. Does nothing when
 # they are all present. Needs root (or sudo) only when something is missing.
+# --bench adds the optional packages of scripts/bench-compare.sh (not needed by CI).
 set -euo pipefail
 
 packages=(
@@ -22,6 +23,9 @@ packages=(
   python3-pytest                                      # python/tests (CTest runs them)
   python3-matplotlib                                  # examples/python/m1_lqg.py plots S, T, W (run headless in CI)
 )
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(octave octave-control)  # scripts/bench-compare.sh: the same tasks in GNU Octave (optional)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

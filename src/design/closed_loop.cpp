@@ -1,5 +1,6 @@
 #include "fesctl/design/closed_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -62,9 +63,17 @@ std::vector<double> ClosedLoop::output_response_to_disturbance(const std::vector
 StepMetrics ClosedLoop::reference_step(int max_samples) const {
   StepMetrics m;
   m.final_value = m.rise_time_s = m.overshoot_pct = m.settling_time_s = std::numeric_limits<double>::quiet_NaN();
-  if (!stable()) return m;
+  const model::TransferFunction tr(Bd_ * T_, P_, 0, Ts_s_);
+  // The poles once: model::step_info(tr) would find them three times (stable(), its own
+  // stability check, the horizon of model::step_horizon, whose formula this repeats).
+  double radius = 0.0;
+  for (const poly::Complex& p : tr.poles()) radius = std::max(radius, std::abs(p));
+  if (!(radius < 1.0)) return m;
   try {
-    const model::StepInfo info = model::step_info(model::TransferFunction(Bd_ * T_, P_, 0, Ts_s_), {}, max_samples);
+    const double tau_s = radius == 0.0 ? 0.0 : -Ts_s_ / std::log(radius);
+    const double n = 12.0 * tau_s / Ts_s_ + tr.nk() + tr.B().size() + tr.A().size() + 20.0;
+    const int samples = static_cast<int>(std::min<double>(std::ceil(n), max_samples));
+    const model::StepInfo info = model::step_info(tr.step_response(samples), Ts_s_, tr.dc_gain(), {});
     m.final_value = info.y_final;
     m.rise_time_s = info.rise_time_s;
     m.overshoot_pct = info.overshoot_pct;

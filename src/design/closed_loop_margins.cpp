@@ -82,8 +82,10 @@ bool may_hide_pair(double f0, double d0, double f1, double d1, double h) {
 
 // Newton's method inside [lo, hi] where f changes sign; f(theta) -> {value, slope}.
 template <class F>
-double solve_bracketed(double lo, double hi, bool lo_negative, F&& f) {
-  double x = 0.5 * (lo + hi);
+double solve_bracketed(double lo, double hi, double f_lo, double f_hi, F&& f) {
+  const bool lo_negative = f_lo < 0.0;
+  double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);  // start from the chord
+  if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
   for (int it = 0; it < 100; ++it) {
     const auto [v, d] = f(x);
     if (v == 0.0) return x;
@@ -99,11 +101,12 @@ double solve_bracketed(double lo, double hi, bool lo_negative, F&& f) {
   return x;
 }
 
-// The Illinois variant of regula falsi for a function without a slope.
+// The Illinois variant of regula falsi for a function without a slope, to 1e-10 relative: |S|
+// is flat at its peak, so its value is exact long before its place is.
 template <class F>
 double solve_illinois(double lo, double hi, double f_lo, double f_hi, F&& f) {
   int side = 0;
-  for (int it = 0; it < 200 && hi - lo > 4.0 * kEps * hi; ++it) {
+  for (int it = 0; it < 200 && hi - lo > 1e-10 * hi; ++it) {
     const double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
     const double m = (x > lo && x < hi) ? x : 0.5 * (lo + hi);
     const double v = f(m);
@@ -177,22 +180,31 @@ struct ClosedLoop::Crossings {
 
 bool ClosedLoop::find_crossings(Crossings& out) const {
   if (AR_.size() > kMaxDegree + 1 || BS_.size() > kMaxDegree + 1) return false;
+  // Real arithmetic throughout: std::complex division and abs (Annex G, hypot) would cost more
+  // than the polynomials.
+  auto divide = [](poly::Complex num, poly::Complex den) {  // num / den
+    const double d = std::norm(den);
+    return poly::Complex((num.real() * den.real() + num.imag() * den.imag()) / d,
+                         (num.imag() * den.real() - num.real() * den.imag()) / d);
+  };
   auto point = [&](double theta) {
-    const poly::Complex z = std::polar(1.0, -theta);
+    const poly::Complex z(std::cos(theta), -std::sin(theta));
     const ValueAndSlope a = on_circle(A_, z), r = on_circle(R_, z), b = on_circle(Bd_, z),
                         s = on_circle(S_, z);
-    const poly::Complex L = b.v * s.v / (a.v * r.v);
-    const poly::Complex dlog = b.dv / b.v + s.dv / s.v - a.dv / a.v - r.dv / r.v;
+    const poly::Complex L = divide(b.v * s.v, a.v * r.v);
+    const poly::Complex dlog = divide(b.dv, b.v) + divide(s.dv, s.v) - divide(a.dv, a.v) - divide(r.dv, r.v);
     LoopPoint p;
     p.theta = theta;
-    p.abs_L = std::abs(L);
-    p.gain = std::log(p.abs_L);
+    const double norm_L = std::norm(L);
+    p.abs_L = std::sqrt(norm_L);
+    p.gain = 0.5 * std::log(norm_L);
     p.gain_slope = dlog.real();
     p.phase = L.imag() / p.abs_L;
     p.phase_slope = L.real() / p.abs_L * dlog.imag();
-    p.peak = -(L * dlog / (1.0 + L)).real();
-    p.root_distance = std::min(std::min(std::abs(a.v / a.dv), std::abs(r.v / r.dv)),
-                               std::min(std::abs(b.v / b.dv), std::abs(s.v / s.dv)));
+    p.peak = -divide(L * dlog, 1.0 + L).real();
+    const double q = std::min(std::min(std::norm(a.v) / std::norm(a.dv), std::norm(r.v) / std::norm(r.dv)),
+                              std::min(std::norm(b.v) / std::norm(b.dv), std::norm(s.v) / std::norm(s.dv)));
+    p.root_distance = std::sqrt(q);
     return p;
   };
   auto gain_fn = [&](double t) {
@@ -217,9 +229,13 @@ bool ClosedLoop::find_crossings(Crossings& out) const {
       return;
     }
     if ((p0.gain < 0.0) != (p1.gain < 0.0))
-      out.add(out.gain, out.n_gain, solve_bracketed(p0.theta, p1.theta, p0.gain < 0.0, gain_fn));
-    if ((p0.phase < 0.0) != (p1.phase < 0.0)) {
-      const double t = solve_bracketed(p0.theta, p1.theta, p0.phase < 0.0, phase_fn);
+      out.add(out.gain, out.n_gain, solve_bracketed(p0.theta, p1.theta, p0.gain, p1.gain, gain_fn));
+    // A sign change in a cell that still holds a root of a factor after the last split is a
+    // pole or zero of L on the unit circle (e.g. the internal model of S_d), no crossing.
+    const bool singular =
+        depth == kMaxSplits && near_root && h > std::max(p0.root_distance, p1.root_distance);
+    if ((p0.phase < 0.0) != (p1.phase < 0.0) && !singular) {
+      const double t = solve_bracketed(p0.theta, p1.theta, p0.phase, p1.phase, phase_fn);
       // a sign change through a pole of L is no crossing (as in the grid method)
       if (point(t).abs_L <= 10.0 * std::max(p0.abs_L, p1.abs_L)) out.add(out.phase, out.n_phase, t);
     }

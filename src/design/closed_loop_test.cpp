@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "fesctl/model/step_info.hpp"
+
 namespace fesctl::design {
 namespace {
 
@@ -129,6 +131,39 @@ TEST(ClosedLoop, ReferenceStepOfAFirstOrderLoopByHand) {
   EXPECT_NEAR(m.final_value, 1.0, 1e-12);
   EXPECT_NEAR(m.overshoot_pct, 0.0, 1e-12);
   EXPECT_NEAR(m.rise_time_s, (21.854 - 1.0) * 0.1, 0.01);
+}
+
+TEST(ClosedLoop, ReferenceStepEqualsStepInfoOfTheReferenceLoop) {
+  // reference_step finds the poles once and repeats model::step_horizon's formula: the same
+  // metrics as model::step_info on T_r = q^-nk B T / P (second method), exactly.
+  const std::vector<std::pair<model::TransferFunction, RstPolynomials>> loops = [] {
+    std::vector<std::pair<model::TransferFunction, RstPolynomials>> v;
+    const model::TransferFunction p1(poly::Polynomial{0.1}, poly::Polynomial{1.0}, 1, 0.1);
+    RstPolynomials r1;
+    r1.R = poly::Polynomial{1.0, -1.0};
+    r1.S = poly::Polynomial{1.0};
+    r1.T = poly::Polynomial{1.0};
+    v.emplace_back(p1, r1);
+    // P = (1 - 0.5 q^-1)(1 - q^-1) + 0.15 q^-1 = 1 - 1.35 q^-1 + 0.5 q^-2: poles of modulus
+    // sqrt(0.5) (hand), an overshoot.
+    const model::TransferFunction p2(poly::Polynomial{0.1}, poly::Polynomial{1.0, -0.5}, 1, 0.05);
+    RstPolynomials r2;
+    r2.R = poly::Polynomial{1.0, -1.0};
+    r2.S = poly::Polynomial{1.5};
+    r2.T = poly::Polynomial{1.5};
+    v.emplace_back(p2, r2);
+    return v;
+  }();
+  for (const auto& [plant, rst] : loops) {
+    const StepMetrics m = ClosedLoop(plant, rst).reference_step();
+    const model::TransferFunction tr(plant.delayed_numerator() * rst.T,
+                                     plant.A() * rst.R + plant.delayed_numerator() * rst.S, 0, plant.Ts_s());
+    const model::StepInfo info = model::step_info(tr, {}, 200000);
+    EXPECT_EQ(m.final_value, info.y_final);
+    EXPECT_EQ(m.rise_time_s, info.rise_time_s);
+    EXPECT_EQ(m.overshoot_pct, info.overshoot_pct);
+    EXPECT_EQ(m.settling_time_s, info.settling_time_s);
+  }
 }
 
 TEST(ClosedLoop, ProportionalLoopByHand) {

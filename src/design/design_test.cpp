@@ -223,7 +223,11 @@ TEST(MarginViolations, ThesisGoalSmBelowTwo) {
   const Design fast = design_controller(knee_plant(), s);
   EXPECT_NEAR(fast.analysis->margins.max_sensitivity, 2.0, 1e-9);
   EXPECT_NEAR(fast.analysis->margins.w_max_sensitivity_rad_s, std::numbers::pi / 0.2, 1e-4);
-  const std::vector<std::string> v = margin_violations(*fast.analysis);
+  // The peak is 2 exactly (by hand), so whether "s_m < 2" holds is decided by rounding; a
+  // bound just below 2 makes the check about the requirement, not the last bit.
+  MarginRequirements just_below;
+  just_below.max_sensitivity = 2.0 - 1e-9;
+  const std::vector<std::string> v = margin_violations(*fast.analysis, just_below);
   ASSERT_FALSE(v.empty());
   EXPECT_NE(v.front().find("max|S|"), std::string::npos) << v.front();
   MarginRequirements strict;

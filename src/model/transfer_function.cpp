@@ -61,17 +61,19 @@ std::vector<double> TransferFunction::simulate(const std::vector<double>& u) con
   const int n = static_cast<int>(u.size());
   std::vector<double> y(u.size(), 0.0);
   const int nb = B_.size(), na = A_.size();
+  const double* b = B_.coeffs().data();  // unchecked access in the loop: the same sums in the same order
+  const double* a = A_.coeffs().data();
   for (int k = 0; k < n; ++k) {
     double acc = 0.0;
     for (int i = 0; i < nb; ++i) {
       const int j = k - nk_ - i;
       if (j < 0) break;
-      acc += B_[i] * u[static_cast<std::size_t>(j)];
+      acc += b[i] * u[static_cast<std::size_t>(j)];
     }
     for (int i = 1; i < na; ++i) {
       const int j = k - i;
       if (j < 0) break;
-      acc -= A_[i] * y[static_cast<std::size_t>(j)];
+      acc -= a[i] * y[static_cast<std::size_t>(j)];
     }
     y[static_cast<std::size_t>(k)] = acc;
   }

@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""Table of scripts/bench-compare.sh: fesctl (Google Benchmark JSON, median wall time) beside
+GNU Octave (octave_tasks.m lines), the ratio Octave / fesctl, and the machine it ran on.
+
+Usage: compare_table.py FESCTL_JSON OCTAVE_TXT
+"""
+import json
+import os
+import platform
+import subprocess
+import sys
+
+TASKS = [  # (benchmark suffix, what)
+    ("LqgDesign", "LQ/LQG design, M1 cadence loop"),
+    ("PolePlacement", "pole placement, motor loop (§5.7)"),
+    ("Margins", "margins of the M1 loop"),
+    ("LqgDesignWithMargins", "M1 design + margins"),
+    ("FrequencyResponse1000", "frequency response, 1000 points"),
+    ("ClosedLoopHour20Hz", "closed loop, one hour at 20 Hz"),
+    ("Arx4000", "ARX (2,1), 4000 samples"),
+]
+
+
+def machine():
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    load = os.getloadavg()
+    return f"{cpu}, {os.cpu_count()} cores, load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1/5/15 min)"
+
+
+def fmt(us):
+    if us >= 1000.0:
+        return f"{us / 1000.0:.3g} ms"
+    return f"{us:.3g} µs"
+
+
+def main():
+    with open(sys.argv[1]) as f:
+        bench = json.load(f)
+    fes = {}
+    for b in bench["benchmarks"]:
+        name = b["name"]
+        if b.get("aggregate_name", "median") != "median":
+            continue
+        base = name.split("/")[0].replace("BM_Compare_", "").replace("_median", "")
+        scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b.get("time_unit", "ns")]
+        fes[base] = b["real_time"] * scale
+    oct_us, notes = {}, {}
+    with open(sys.argv[2]) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) >= 3 and parts[0] == "octave":
+                oct_us[parts[1]] = float(parts[2])
+                notes[parts[1]] = parts[3] if len(parts) > 3 else ""
+    octave_version = subprocess.run(["octave", "--version"], capture_output=True, text=True).stdout.split("\n")[0]
+    print(f"machine: {machine()}")
+    print(f"octave: {octave_version}; fesctl: Release build, Google Benchmark medians of wall time")
+    print()
+    print("| task | fesctl | Octave (function) | Octave / fesctl |")
+    print("|---|---|---|---|")
+    for key, what in TASKS:
+        if key not in fes:
+            continue
+        if key in oct_us:
+            ratio = oct_us[key] / fes[key]
+            print(f"| {what} | {fmt(fes[key])} | {fmt(oct_us[key])} ({notes[key]}) | {ratio:.0f}× |")
+        else:
+            print(f"| {what} | {fmt(fes[key])} | — | — |")
+
+
+if __name__ == "__main__":
+    main()
