@@ -44,7 +44,7 @@ void ErgometerParameters::validate() const {
                                 " must be >= 0");
   require_positive("max_moment_Nm", max_moment_Nm);
   require_positive("crank_inertia_kgm2", crank_inertia_kgm2);
-  require_positive("friction_smoothing_rad_s", friction_smoothing_rad_s);
+  require_positive("friction_band_rad_s", friction_band_rad_s);
   require_positive("control_step_s", control_step_s);
   require_positive("current_loop_time_constant_s", current_loop_time_constant_s);
   require_positive("speed_gain_Nm_per_rpm", speed_gain_Nm_per_rpm);
@@ -234,20 +234,35 @@ void MotorisedErgometer::control_step(double h, std::span<const ChannelPulse> pu
   // Crank: (5.7) with the rider's legs and muscles when present.
   const double phi = angle_rad();
   load_moment_Nm_ = -weight_kg_ * kGravity_m_s2 * p_.crank_arm_length_m * std::cos(phi);  // (5.9)
-  const double friction = p_.truth.static_friction_Nm * omega / (std::abs(omega) + p_.friction_smoothing_rad_s) +
-                          p_.truth.damping_Nms * omega;
   if (std::isfinite(pedalling_rpm_)) {
     const double e = pedalling_rpm_ - omega * kRpmPerRadS;
     pedalling_integral_Nm_ += p_.pedalling_gain_Nm_per_rpm * h / p_.pedalling_integral_time_s * e;
     pedalling_torque_Nm_ = p_.pedalling_gain_Nm_per_rpm * e + pedalling_integral_Nm_;
   }
-  const double external = motor_moment_Nm_ + load_moment_Nm_ + friction + pedalling_torque_Nm_;
+  // Everything but the Coulomb part of (5.7).
+  const double driving =
+      motor_moment_Nm_ + load_moment_Nm_ + p_.truth.damping_Nms * omega + pedalling_torque_Nm_;
+  const double M_s = p_.truth.static_friction_Nm;  // <= 0
   if (rider_) {
-    rider_->set_external_torque_Nm(external);
+    // The rider's integrator holds the external torque over h, so the Coulomb moment is
+    // M_s sign(w) exactly beyond friction_band_rad_s and linear inside it (stable for
+    // explicit steps; a sub-stiction torque lets the crank creep below the band).
+    const double coulomb = M_s * std::clamp(omega / p_.friction_band_rad_s, -1.0, 1.0);
+    rider_->set_external_torque_Nm(driving + coulomb);
     rider_->advance(h, pulses);
   } else {
-    // Semi-implicit Euler on the bare crank.
-    omega_rad_s_ += h * external / p_.crank_inertia_kgm2;
+    // Bare crank: semi-implicit Euler with Karnopp stiction. Moving, the Coulomb moment
+    // is M_s sign(w) exactly (5.7); a step that would reverse the speed ends at rest,
+    // and at rest the crank stays stuck while |driving| <= |M_s|.
+    const double J = p_.crank_inertia_kgm2;
+    double next = 0.0;
+    if (omega != 0.0) {
+      next = omega + h * (driving + M_s * (omega > 0.0 ? 1.0 : -1.0)) / J;
+      if ((next > 0.0) != (omega > 0.0)) next = 0.0;
+    } else if (std::abs(driving) > -M_s) {
+      next = h * (driving + M_s * (driving > 0.0 ? 1.0 : -1.0)) / J;
+    }
+    omega_rad_s_ = next;
     theta_rad_ += h * omega_rad_s_;
   }
   time_s_ += h;

@@ -18,13 +18,16 @@
 // PWM mode: the cascade is off and gamma is the duty-cycle command, applied after
 // duty_cycle_latency_s (the serial link's share of (5.34)'s three-sample delay). Around an
 // operating point the linear core is first order: static gain U / (100 k_v) rad/s per %
-// (defaults: 0.120 rad/s = 1.146 rpm per %, (5.34): 1.16) and time constant
-// J R / (k_m k_v) with J the crank's and the legs' inertia ((5.34): 25.6 ms, J = 0.60 kg m^2
-// with the defaults); not yet checked by identification.
+// (defaults: 0.0621 rad/s = 0.593 rpm per %, (5.34)'s coefficients; the thesis prints 1.16)
+// and time constant J R / (k_m k_v) with J the crank's and the legs' inertia ((5.34):
+// 25.6 ms, J = 0.60 kg m^2 with the defaults); checked by the motor-cadence session's
+// identification from omega_T.
 //
 // Crank: J dw/dt = m_M + m_L + M_s sign(w) + k_f w (+ the rider's leg dynamics and muscle
 // torques when a rider sits on it), (5.7); M_s < 0 and k_f <= 0 oppose motion, and m_L is
-// the calibration weight's moment (5.9), -m g l_c cos(phi).
+// the calibration weight's moment (5.9), -m g l_c cos(phi). sign(w) is exact while the
+// crank moves (so that the calibration's (5.7) can recover M_s and k_f); the bare crank
+// sticks at rest (Karnopp), with a rider sign(w) is linear within friction_band_rad_s.
 //
 // What the device reports (Tables 5.1-5.3):
 //   every serial_period_s: cadence raw = round(omega_T / 0.5 rpm) and motor moment raw =
@@ -64,7 +67,9 @@ struct ErgometerTruth {
 struct ErgometerParameters {
   ErgometerTruth truth;
   // DC drive referred to the crank.
-  double supply_V = 24.0;
+  /// U: 100 k_v 0.3217 / (1 - 0.4576) rpm/% = 12.42 V gives (5.34)'s own DC gain, 0.593
+  /// rpm/% (the thesis prints 1.16; docs/ergometer-control.md), and 59 rpm at 100 %.
+  double supply_V = 12.42;
   double armature_resistance_ohm = 0.17;
   double armature_inductance_H = 0.0005;
   double motor_constant_Nm_per_A = 2.0;       ///< k_m = k_v (SI)
@@ -72,7 +77,9 @@ struct ErgometerParameters {
   double velocity_constant_estimate_Vs = 2.1;  ///< k^_v of (5.4)
   double max_moment_Nm = 15.0;
   double crank_inertia_kgm2 = 0.3;            ///< motor, gear and cranks without legs
-  double friction_smoothing_rad_s = 0.01;     ///< sign(w) ~ w / (|w| + this)
+  /// With a rider only: sign(w) of (5.7) is exact beyond this speed and linear inside it
+  /// (the rider's explicit integrator; the bare crank has exact Karnopp stiction).
+  double friction_band_rad_s = 0.01;
   // Built-in controller.
   double control_step_s = 0.001;
   double current_loop_time_constant_s = 0.004;
@@ -80,7 +87,9 @@ struct ErgometerParameters {
   double speed_integral_time_s = 0.25;
   double moi_inertia_kgm2 = 10.0;             ///< J_e = this / moi (moi = 50: 0.2 kg m^2)
   double moi_derivative_time_constant_s = 0.02;
-  double sensed_signal_time_constant_s = 0.01;  ///< the device's smoothing of omega_T, m_M
+  /// The device's smoothing of omega_T and m_M (no source; 10 ms would put a 0.554 pole
+  /// rather than (5.34)'s 0.458 into the model identified from omega_T).
+  double sensed_signal_time_constant_s = 0.002;
   double static_compensation_smoothing_rpm = 0.05;  ///< sign(omega_T) ~ omega_T / (|omega_T| + this)
   // Signals.
   double serial_period_s = 0.02;

@@ -21,14 +21,12 @@ TEST(MotorisedErgometer, DutyCycleSteadyStateFollowsTheDcMotorEquations) {
   e.set_mode(DriveMode::duty_cycle);
   e.set_duty_cycle(40);
   e.advance(10.0);
-  // sign(w) is smoothed as w / (|w| + eps) in the model, so the hand solution iterates
-  // w <- (gamma U - R i(w)) / k_v with i(w) = -(M_s w / (|w| + eps) + k_f w) / k_m.
   const double km = p.motor_constant_Nm_per_A, R = p.armature_resistance_ohm;
-  auto current = [&](double w) {
-    return -(p.truth.static_friction_Nm * w / (std::abs(w) + p.friction_smoothing_rad_s) + p.truth.damping_Nms * w) / km;
+  const double w =
+      (0.4 * p.supply_V - R * (-p.truth.static_friction_Nm) / km) / (km - R * p.truth.damping_Nms / km);
+  auto current = [&](double speed) {
+    return -(p.truth.static_friction_Nm + p.truth.damping_Nms * speed) / km;
   };
-  double w = 0.4 * p.supply_V / km;
-  for (int k = 0; k < 50; ++k) w = (0.4 * p.supply_V - R * current(w)) / km;
   EXPECT_NEAR(e.true_cadence_rpm(), w * kRpmPerRadS, 0.05);
   // (5.4): omega_T = (u_a - i R^) / k^_v with the steady current.
   const double i = current(w);
@@ -53,8 +51,29 @@ TEST(MotorisedErgometer, BuiltInSpeedLoopHoldsTheSensedCadenceNotTheTrueOne) {
   const double w = (p.velocity_constant_estimate_Vs * 39.75 / kRpmPerRadS -
                     i * (p.armature_resistance_ohm - p.resistance_estimate_ohm)) / km;
   EXPECT_NEAR(e.true_cadence_rpm(), w * kRpmPerRadS, 0.05);
-  EXPECT_NEAR(e.motor_moment_Nm(),
-              -p.truth.static_friction_Nm * w / (w + p.friction_smoothing_rad_s) - p.truth.damping_Nms * w, 0.02);
+  EXPECT_NEAR(e.motor_moment_Nm(), -p.truth.static_friction_Nm - p.truth.damping_Nms * w, 0.02);
+}
+
+TEST(MotorisedErgometer, BareCrankSticksWhenTheDrivingMomentIsBelowTheStaticFriction) {
+  // Karnopp stiction: a 2 kg weight gives at most 2 * 9.81 * 0.11 = 2.16 N m < |M_s| =
+  // 3.97 N m (by hand), so once the duty-cycle-0 motor (a back-EMF brake) has stopped the
+  // crank it stays exactly at rest, wherever it stopped (no creep, no chatter).
+  ErgometerParameters p;
+  MotorisedErgometer e(p);
+  e.set_mode(DriveMode::duty_cycle);
+  e.set_duty_cycle(0);
+  e.set_calibration_weight_kg(2.0);
+  e.start(170.0, 30.0);
+  e.advance(3.0);
+  EXPECT_EQ(e.true_cadence_rpm(), 0.0);
+  const double angle_deg = e.true_angle_deg();
+  e.advance(2.0);
+  EXPECT_EQ(e.true_cadence_rpm(), 0.0);
+  EXPECT_EQ(e.true_angle_deg(), angle_deg);
+  // 6 kg (3.24 N m * 2 > 3.97 N m near the horizontal) breaks it loose again.
+  e.set_calibration_weight_kg(6.0);
+  e.advance(0.5);
+  EXPECT_NE(e.true_angle_deg(), angle_deg);
 }
 
 TEST(MotorisedErgometer, SetPointConversionsAreThoseOfTheDevice) {

@@ -40,25 +40,22 @@ TEST(ErgometerCalibrationTrial, MotorMomentFitUnderTheBuiltInControllerIsBiasedL
 
 TEST(ErgometerCalibrationTrial, MotorMomentFitWithTheCrankAccelerationRecoversTheTrueConstants) {
   // (5.7) with J_c dw/dt from the revolution harmonics of the absolute angle, the moment
-  // count 10 ms behind the crank. The truth is the virtual device's constants.
+  // count one signal time constant (2 ms) behind the crank. The truth is the virtual
+  // device's constants; its friction is M_s sign(w) + k_f w exactly while the crank moves
+  // (Karnopp stiction at rest), the form of (5.7).
+  // Tolerance 2 sigma for each constant, not 1: sigma^2 (A'A)^-1 assumes white residuals,
+  // and these are not (count quantisation, the ripple the three revolution harmonics
+  // leave); and even for white residuals seven unbiased estimates all fall within 1 sigma
+  // only with probability 0.68^7 = 7 %. Measured (printed above): k_ma 0.5, k_mb 0.8,
+  // M_s 1.5, k_f 1.1 sigma.
   const MotorMomentCalibration& m = result().motor_moment;
   const plants::ErgometerTruth& t = result().truth;
   EXPECT_LE(std::abs(m.k_ma - t.k_ma_Nm), 2.0 * m.k_ma_std);
   EXPECT_LE(std::abs(m.k_mb - t.k_mb_Nm), 2.0 * m.k_mb_std);
+  EXPECT_LE(std::abs(m.M_s - t.static_friction_Nm), 2.0 * m.M_s_std);
+  EXPECT_LE(std::abs(m.k_f - t.damping_Nms), 2.0 * m.k_f_std);
   // J_c: the bare crank's 0.3 kg m^2 (ErgometerParameters::crank_inertia_kgm2).
   EXPECT_LE(std::abs(m.inertia_kgm2 - 0.3), 0.03);
-  // M_s and k_f: the device's friction is M_s w / (|w| + 0.01 rad/s) + k_f w (a smoothed
-  // sign, 0.3 % below M_s at 30 rpm), which (5.7)'s sign(w) cannot represent: M_s comes
-  // out about 0.6 % small and the difference goes into the k_f slope (by hand: -3.97 *
-  // 3.1416 / 3.1516 - 0.0001 * 3.1416 = -3.958 N m at 30 rpm). Tolerance: the friction
-  // moment at each calibration speed within 2 sigma of M_s (the larger of the two
-  // parameter sigmas' contributions), and M_s within 1 % of the truth.
-  for (const double cadence_rpm : {30.0, 50.0}) {
-    const double w = cadence_rpm * 3.14159265358979 / 30.0;
-    const double device = t.static_friction_Nm * w / (w + 0.01) + t.damping_Nms * w;
-    EXPECT_NEAR(m.M_s + m.k_f * w, device, 2.0 * m.M_s_std) << cadence_rpm << " rpm";
-  }
-  EXPECT_NEAR(m.M_s, t.static_friction_Nm, 0.01 * std::abs(t.static_friction_Nm));
   EXPECT_LT(m.residual_std_Nm, 0.5 * result().motor_moment_constant_speed.residual_std_Nm);
 }
 

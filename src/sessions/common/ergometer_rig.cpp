@@ -101,8 +101,9 @@ void ErgometerRigSettings::validate() const {
 }
 
 void ErgometerTrace::reserve(std::size_t rows) {
-  for (std::vector<double>* v : {&t_s, &reference_rpm, &cadence_rpm, &angle_deg, &true_cadence_rpm,
-                                 &duty_percent, &pulse_width_us, &motor_moment_Nm, &active_torque_Nm}) {
+  for (std::vector<double>* v :
+       {&t_s, &reference_rpm, &cadence_rpm, &angle_deg, &true_cadence_rpm, &duty_percent, &pulse_width_us,
+        &motor_moment_Nm, &active_torque_Nm, &sensed_cadence_rpm}) {
     v->reserve(v->size() + rows);
   }
 }
@@ -142,6 +143,7 @@ struct ErgometerRig::Impl {
   std::uint32_t last_sequence = 0;
   double duty_percent = 0.0;
   double pulse_width_us = 0.0;
+  double sensed_cadence_T_rpm = 0.0;  ///< the device's latest omega_T sample
   bool stopped = false;
   ErgometerPhaseResult result;
 };
@@ -220,6 +222,7 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
     y.has_serial = true;
     y.cadence_T_rpm = s.cadence_rpm;
     y.motor_moment_Nm = s.torque_Nm;
+    m.sensed_cadence_T_rpm = s.cadence_rpm;
   }
   if (std::isfinite(s.angle_rad)) {
     y.has_angle = true;
@@ -260,6 +263,7 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
     trace.pulse_width_us.push_back(m.pulse_width_us);
     trace.motor_moment_Nm.push_back(m.ekf.motor_moment_Nm());
     trace.active_torque_Nm.push_back(m.device.rider_active_torque_Nm());
+    trace.sensed_cadence_rpm.push_back(m.ekf.k_omega() * m.sensed_cadence_T_rpm);
   }
   ++m.k;
   timing_.add_tick(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -311,11 +315,12 @@ void write_trace_csv(const ErgometerTrace& t, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
   out << "t_s,reference_rpm,cadence_rpm,angle_deg,true_cadence_rpm,duty_percent,pulse_width_us,motor_moment_"
-         "Nm,active_torque_Nm\n";
+         "Nm,active_torque_Nm,sensed_cadence_rpm\n";
   for (std::size_t i = 0; i < t.size(); ++i) {
-    out << fmt::format("{:.3f},{},{:.4f},{:.3f},{:.4f},{},{},{:.4f},{:.4f}\n", t.t_s[i], t.reference_rpm[i],
-                       t.cadence_rpm[i], t.angle_deg[i], t.true_cadence_rpm[i], t.duty_percent[i],
-                       t.pulse_width_us[i], t.motor_moment_Nm[i], t.active_torque_Nm[i]);
+    out << fmt::format("{:.3f},{},{:.4f},{:.3f},{:.4f},{},{},{:.4f},{:.4f},{:.4f}\n", t.t_s[i],
+                       t.reference_rpm[i], t.cadence_rpm[i], t.angle_deg[i], t.true_cadence_rpm[i],
+                       t.duty_percent[i], t.pulse_width_us[i], t.motor_moment_Nm[i], t.active_torque_Nm[i],
+                       t.sensed_cadence_rpm[i]);
   }
   if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
 }

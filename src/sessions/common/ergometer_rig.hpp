@@ -71,10 +71,11 @@ struct ErgometerPhase {
   double reference_rpm = 0.0;                             ///< for the motor command and the record
 };
 
-/// One row per controller tick (20 ms).
+/// One row per controller tick (20 ms). cadence_rpm is the EKF's; sensed_cadence_rpm the
+/// device's own latest cadence sample scaled to the crank, k^_omega omega_T (5.5).
 struct ErgometerTrace {
   std::vector<double> t_s, reference_rpm, cadence_rpm, angle_deg, true_cadence_rpm, duty_percent,
-      pulse_width_us, motor_moment_Nm, active_torque_Nm;
+      pulse_width_us, motor_moment_Nm, active_torque_Nm, sensed_cadence_rpm;
   void reserve(std::size_t rows);
   std::size_t size() const { return t_s.size(); }
 };

@@ -9,6 +9,7 @@
 #include "fesctl/sessions/common/csv_journal.hpp"
 #include "fesctl/sessions/common/session_document.hpp"
 #include "fesctl/sessions/common/session_log.hpp"
+#include "fesctl/sessions/common/session_stages.hpp"
 
 namespace fesctl::sessions {
 
@@ -75,6 +76,26 @@ SessionOutcome run(const SessionRequest& request) {
       "per revolution {:.2f} N m rms over {} cycles",
       a.lut_bins, a.rms_error_Nm, a.rms_true_Nm, a.correlation, a.cycle_mean_error_Nm_rms, a.cycles));
 
+  // A test whose EKF did not converge is refused: its numbers stay in the summary, but
+  // the run does not report success on them: exit 2 as for a refused model (an estimate
+  // that did not converge), the stages and all_tests_completed say which test.
+  SessionStages stages;
+  std::string refusal;
+  for (const simulation::CrankEstimationTest& t : result.tests) {
+    const std::string name = t.name + "_" + t.sensors;
+    if (t.converged) {
+      stages.completed(name, true);
+      continue;
+    }
+    const std::string why = fmt::format(
+        "the EKF did not converge: the angle error was still >= {} deg at {:.2f} s (convergence must "
+        "come 10 s before the end of the {} s test)",
+        config.angle_threshold_deg, t.convergence_time_s, config.test_duration_s);
+    stages.record(name, true, StageStatus::refused, why);
+    if (refusal.empty()) refusal = "Test " + t.name + " (" + t.sensors + "): " + why;
+  }
+  stages.completed("P", true);
+
   const std::vector<std::string> figures =
       write_crank_estimation_report(result, traces, request.out_dir, request.plots);
   nlohmann::json document;
@@ -83,7 +104,14 @@ SessionOutcome run(const SessionRequest& request) {
   document["config"] = crank_estimation_config_to_json(config);
   document["journals"] = journal.files();
   document["figures"] = figures;
+  document["stages"] = stages.to_json();
+  document["all_tests_completed"] = stages.all_tests_completed();
   SessionOutcome out;
+  if (!refusal.empty()) {
+    out.exit = SessionExit::model_refused;
+    out.message = "error: " + refusal;
+    log.line(out.message);
+  }
   out.document = document;
   out.summary_path = request.out_dir + "/summary.json";
   out.report_path = request.out_dir + "/report.html";

@@ -46,6 +46,7 @@ const SessionOutcome& outcome() {
 TEST(CrankEstimationSession, SummaryCarriesTheDocumentedKeysWithFiniteValues) {
   const nlohmann::json& j = outcome().document;
   EXPECT_EQ(outcome().exit, SessionExit::ok);
+  EXPECT_TRUE(j.at("all_tests_completed").get<bool>());
   EXPECT_EQ(j.at("session"), "crank-estimation");
   ASSERT_EQ(j.at("tests").size(), 4u);
   for (const nlohmann::json& t : j.at("tests")) {
@@ -64,6 +65,32 @@ TEST(CrankEstimationSession, SummaryCarriesTheDocumentedKeysWithFiniteValues) {
   const std::string logs = std::filesystem::path(outcome().summary_path).parent_path().string() + "/logs/";
   for (const char* name : {"A_sector_disk", "A_absolute", "B_sector_disk", "B_absolute", "P"})
     EXPECT_GT(std::filesystem::file_size(logs + name + ".csv"), 10000u) << name;
+}
+
+TEST(CrankEstimationSession, AnEkfThatDoesNotConvergeIsRefusedNotReportedAsSuccess) {
+  // A threshold of 0.01 deg is below the 8-bit sensor's 1.4 deg quantum: no test can
+  // converge, so every test stage is refused and the run exits 2.
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("fesctl_crank_estimation_refused_" + std::to_string(::getpid())))
+                              .string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/strict.toml")
+      << "test_duration_s = 35.0\npassive_duration_s = 15.0\nactive_duration_s = "
+         "15.0\nangle_threshold_deg = 0.01\n";
+  SessionRequest r;
+  r.config_path = dir + "/strict.toml";
+  r.out_dir = dir + "/out";
+  r.plots = false;
+  r.command = "session crank-estimation";
+  const SessionOutcome o = definition().run(r);
+  EXPECT_EQ(o.exit, SessionExit::model_refused);
+  EXPECT_NE(o.message.find("did not converge"), std::string::npos) << o.message;
+  EXPECT_FALSE(o.document.at("all_tests_completed").get<bool>());
+  int refused = 0;
+  for (const nlohmann::json& s : o.document.at("stages")) refused += s.at("status") == "refused" ? 1 : 0;
+  EXPECT_EQ(refused, 4);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CrankEstimationSession, MeetsTheDoneWhenCriteria) {

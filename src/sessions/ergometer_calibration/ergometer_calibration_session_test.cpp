@@ -66,9 +66,8 @@ TEST(ErgometerCalibrationSession, SummaryCarriesTheDocumentedKeysWithFiniteValue
 
 TEST(ErgometerCalibrationSession, RecoversTheVirtualDevicesConstantsWithinTwoSigma) {
   // The truth is the virtual device's constants (the file's [truth], defaults Table 5.4).
-  // M_s / k_f: the device's friction has a smoothed sign (simulation's
-  // MotorMomentFitWithTheCrankAccelerationRecoversTheTrueConstants says why), so M_s is
-  // held to 1 % and the friction moment at 30 rpm to 2 sigma of M_s.
+  // Every constant within 2 sigma (simulation's
+  // MotorMomentFitWithTheCrankAccelerationRecoversTheTrueConstants says why not 1).
   const nlohmann::json& m = outcome().document.at("motor_moment");
   const nlohmann::json& l = outcome().document.at("moment_limits");
   const nlohmann::json& t = outcome().document.at("truth");
@@ -80,9 +79,8 @@ TEST(ErgometerCalibrationSession, RecoversTheVirtualDevicesConstantsWithinTwoSig
   within(l, "k_lower_a", t.at("k_lower_a"), "k_lower_a_std");
   within(l, "k_lower_b", t.at("k_lower_b"), "k_lower_b_std");
   within(l, "k_upper_a", t.at("k_upper_a"), "k_upper_a_std");
-  const double Ms = m.at("M_s"), kf = m.at("k_f"), w = 30.0 * 3.14159265358979 / 30.0;
-  EXPECT_NEAR(Ms, t.at("M_s").get<double>(), 0.01 * 3.97);
-  EXPECT_NEAR(Ms + kf * w, -3.97 * w / (w + 0.01) - 0.0001 * w, 2.0 * m.at("M_s_std").get<double>());
+  within(m, "M_s", t.at("M_s"), "M_s_std");
+  within(m, "k_f", t.at("k_f"), "k_f_std");
 }
 
 TEST(ErgometerCalibrationSession, RejectsUnknownKeysAndBadValuesByName) {

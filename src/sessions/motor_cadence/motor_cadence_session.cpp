@@ -46,21 +46,24 @@ nlohmann::json optional_int(const std::optional<int>& v) {
 }  // namespace
 
 nlohmann::json MotorModel::to_json() const {
-  return {{"A", A},
-          {"B", B},
-          {"C", C},
-          {"nk", nk},
-          {"Ts_s", Ts_s},
-          {"dc_gain", dc_gain},
-          {"time_constant_s", time_constant_s},
-          {"fit_percent", fit_percent},
-          {"converged", converged},
-          {"termination", termination},
-          {"compared_with_5_34",
-           {{"a1_relative", a1_relative_to_5_34},
-            {"b0_relative", b0_relative_to_5_34},
-            {"dc_gain_relative_to_formula_0_593", dc_gain_relative_to_5_34},
-            {"dc_gain_relative_to_printed_1_16", dc_gain_relative_to_printed}}}};
+  return {
+      {"A", A},
+      {"B", B},
+      {"C", C},
+      {"nk", nk},
+      {"Ts_s", Ts_s},
+      {"dc_gain", dc_gain},
+      {"time_constant_s", time_constant_s},
+      {"fit_percent", fit_percent},
+      {"converged", converged},
+      {"termination", termination},
+      {"cadence_signal", cadence_signal},
+      {"from_ekf_cadence", {{"A", ekf_cadence_A}, {"B", ekf_cadence_B}, {"dc_gain", ekf_cadence_dc_gain}}},
+      {"compared_with_5_34",
+       {{"a1_relative", a1_relative_to_5_34},
+        {"b0_relative", b0_relative_to_5_34},
+        {"dc_gain_relative_to_formula_0_593", dc_gain_relative_to_5_34},
+        {"dc_gain_relative_to_printed_1_16", dc_gain_relative_to_printed}}}};
 }
 
 nlohmann::json MotorDesignResult::to_json() const {
@@ -132,8 +135,14 @@ MotorModel run_motor_identification(const MotorCadenceConfig& c) {
     throw std::runtime_error("Test PRBS was stopped (" + run.stop_reason + "): nothing to identify");
 
   const double Ts = c.controller_Ts_s();
-  const ident::Dataset data(trace.duty_percent, trace.cadence_rpm, Ts, {"duty_cycle", "%"},
+  // The device's own cadence samples (k^_omega omega_T, 20 ms): (5.34) is the device's
+  // core. The EKF's cadence (what the controller sees) adds the filter of its random-walk
+  // model, R_w = 0.1 rpm^2 per 5 ms: a lag that a first-order model folds into its pole
+  // (docs/ergometer-control.md); that fit is reported beside it.
+  const ident::Dataset data(trace.duty_percent, trace.sensed_cadence_rpm, Ts, {"duty_cycle", "%"},
                             {"cadence", "rpm"});
+  const ident::Dataset data_ekf(trace.duty_percent, trace.cadence_rpm, Ts, {"duty_cycle", "%"},
+                                {"cadence", "rpm"});
   ident::IdentifyOptions o;
   o.structure = ident::ModelStructure::armax;
   o.orders.na = c.identification.na;
@@ -144,8 +153,13 @@ MotorModel run_motor_identification(const MotorCadenceConfig& c) {
   o.transient_s = c.prbs.trim_start_s;
   const ident::Identification id = ident::identify(data, o);
   const ident::PolynomialModel& pm = id.estimate.model;
+  const ident::Identification id_ekf = ident::identify(data_ekf, o);
 
   MotorModel m;
+  m.cadence_signal = "device";
+  m.ekf_cadence_A = id_ekf.estimate.model.A.coeffs();
+  m.ekf_cadence_B = id_ekf.estimate.model.B.coeffs();
+  m.ekf_cadence_dc_gain = id_ekf.estimate.model.plant().dc_gain();
   m.A = pm.A.coeffs();
   m.B = pm.B.coeffs();
   m.C = pm.C.coeffs();
@@ -166,7 +180,7 @@ MotorModel run_motor_identification(const MotorCadenceConfig& c) {
   for (std::size_t i = first; i < trace.size(); ++i) {
     m.t_s.push_back(trace.t_s[i]);
     m.u_percent.push_back(trace.duty_percent[i]);
-    m.y_rpm.push_back(trace.cadence_rpm[i]);
+    m.y_rpm.push_back(trace.sensed_cadence_rpm[i]);
     u.push_back(trace.duty_percent[i] - id.input_trend.at(static_cast<double>(i - first)));
   }
   const std::vector<double> ys = pm.simulate(u);

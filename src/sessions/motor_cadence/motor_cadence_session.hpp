@@ -1,9 +1,10 @@
 #pragma once
 // The customised motor cadence controller session (thesis §5.7) on the virtual motorised
 // ergometer, in the stages of §5.7.2:
-//   1. Test PRBS: the PWM duty cycle follows a PRBS (no stimulation), the EKF cadence is
-//      down-sampled to 20 ms; an ARMAX model duty -> cadence by the prediction-error
-//      method after the first second (ident::identify), compared with (5.34);
+//   1. Test PRBS: the PWM duty cycle follows a PRBS (no stimulation); an ARMAX model duty
+//      -> the device's cadence samples (k^_omega omega_T, 20 ms) by the prediction-error
+//      method after the first second (ident::identify), compared with (5.34); the same
+//      fit on the EKF's down-sampled cadence is reported beside it;
 //   2. design: the design file (pole placement, R̄_d = Delta, S̄_d = 1 + q^-1, incomplete
 //      separation, plug-in repetitive controller) on the identified model, with N from
 //      (5.33) for the reference cadence; refused when the margins fail;
@@ -44,6 +45,10 @@ struct MotorModel {
   double fit_percent = 0.0;      ///< simulation fit on the data
   bool converged = false;
   std::string termination;
+  std::string cadence_signal;  ///< "device": k^_omega omega_T, the device's 20 ms samples
+  /// The same ARMAX fitted to the EKF's cadence (the controller's signal), for comparison.
+  std::vector<double> ekf_cadence_A, ekf_cadence_B;
+  double ekf_cadence_dc_gain = 0.0;
   /// Relative differences to (5.34): the pole a_1 and b_0 (coefficient by coefficient) and
   /// the DC gain against the formula's 0.593 and the printed 1.16.
   double a1_relative_to_5_34 = 0.0, b0_relative_to_5_34 = 0.0;

@@ -132,12 +132,18 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   ASSERT_EQ(o.exit, SessionExit::ok) << o.message;
   const nlohmann::json& j = o.document;
   for (const char* key : {"A", "B", "C", "nk", "dc_gain"}) EXPECT_TRUE(j["model"].contains(key)) << key;
-  // The virtual device's static gain, by hand from its defaults: U / (100 k_v) =
-  // 24 / 200 rad/s = 1.146 rpm per %; the thesis prints 1.16 for (5.34), whose own
-  // coefficients give 0.593.
-  const double gain = j["model"]["dc_gain"].get<double>();
-  EXPECT_NEAR(gain, 1.146, 0.05 * 1.146);
-  EXPECT_NEAR(gain, ThesisMotorModel::printed_dc_gain_rpm_per_percent, 0.15 * 1.16);
+  // The virtual device's core is (5.34): static gain by hand from its defaults U / (100 k_v)
+  // = 12.42 / 200 rad/s = 0.593 rpm per % ((5.34)'s own coefficients; the thesis prints
+  // 1.16), time constant J R / (k_m k_v) = 25.6 ms. The model identified from the device's
+  // cadence samples is within 15 % of (5.34), coefficient by coefficient (Done when).
+  const nlohmann::json& rel = j["model"]["compared_with_5_34"];
+  EXPECT_LE(std::abs(rel["a1_relative"].get<double>()), 0.15) << j["model"].dump();
+  EXPECT_LE(std::abs(rel["b0_relative"].get<double>()), 0.15) << j["model"].dump();
+  EXPECT_LE(std::abs(rel["dc_gain_relative_to_formula_0_593"].get<double>()), 0.15);
+  EXPECT_EQ(j["model"]["cadence_signal"], "device");
+  // The EKF's cadence lags (its random walk, R_w = 0.1 rpm^2 per tick): the same fit on it
+  // has a slower pole (docs/ergometer-control.md).
+  EXPECT_LT(j["model"]["from_ekf_cadence"]["A"][1].get<double>(), j["model"]["A"][1].get<double>());
   EXPECT_EQ(j["model"]["nk"].get<int>(), 3);
   EXPECT_TRUE(j["model"]["converged"].get<bool>());
   // design: N = floor(1 / (40/60 rev/s * 0.02 s)) = 75 (5.33); 13 periods as the design
