@@ -78,7 +78,7 @@ void ErgometerParameters::validate() const {
 }
 
 MotorisedErgometer::MotorisedErgometer(ErgometerParameters parameters, std::optional<VirtualCyclist> rider)
-    : p_((parameters.validate(), std::move(parameters))) {
+    : p_((parameters.validate(), parameters)) {
   if (rider) rider_.emplace(on_the_ergometer(*rider, p_));
   set_moment_of_inertia(50);  // the setting used throughout the thesis (Table 5.2 note)
   set_lower_limit(0);
