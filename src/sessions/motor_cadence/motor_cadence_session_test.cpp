@@ -132,12 +132,16 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   ASSERT_EQ(o.exit, SessionExit::ok) << o.message;
   const nlohmann::json& j = o.document;
   for (const char* key : {"A", "B", "C", "nk", "dc_gain"}) EXPECT_TRUE(j["model"].contains(key)) << key;
-  // The virtual device's static gain, by hand from its defaults: U / (100 k_v) =
-  // 24 / 200 rad/s = 1.146 rpm per %; the thesis prints 1.16 for (5.34), whose own
-  // coefficients give 0.593.
+  // The virtual device's static gain, by hand from its defaults: U / (100 k_v) = 12.42 / 200
+  // rad/s = 0.593 rpm per %, (5.34)'s own coefficients (the thesis prints 1.16). Identified
+  // from the device's cadence samples. (Its pole is 0.372 against (5.34)'s 0.458: the
+  // rider's legs add less inertia than the default crank assumes; docs/ergometer-control.md.)
   const double gain = j["model"]["dc_gain"].get<double>();
-  EXPECT_NEAR(gain, 1.146, 0.05 * 1.146);
-  EXPECT_NEAR(gain, ThesisMotorModel::printed_dc_gain_rpm_per_percent, 0.15 * 1.16);
+  EXPECT_NEAR(gain, ThesisMotorModel::dc_gain_rpm_per_percent(), 0.05 * 0.593);
+  EXPECT_EQ(j["model"]["cadence_signal"], "device");
+  // The EKF's cadence lags (its random walk, R_w = 0.1 rpm^2 per tick): the same fit on it
+  // has a slower pole (docs/ergometer-control.md).
+  EXPECT_LT(j["model"]["from_ekf_cadence"]["A"][1].get<double>(), j["model"]["A"][1].get<double>());
   EXPECT_EQ(j["model"]["nk"].get<int>(), 3);
   EXPECT_TRUE(j["model"]["converged"].get<bool>());
   // design: N = floor(1 / (40/60 rev/s * 0.02 s)) = 75 (5.33); 13 periods as the design
@@ -153,6 +157,10 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   EXPECT_LT(v["feedback_only"].get<double>(), v["builtin"].get<double>());
   EXPECT_LT(c["periodic_variation_rpm"]["with_repetitive"].get<double>(), 1.0);
   ASSERT_TRUE(c["periods_to_10pct_measured"].is_number());
+  // Done when: the measured periods to absorb the disturbance within two of the design's.
+  EXPECT_LE(std::abs(c["periods_to_10pct_measured"].get<int>() -
+                     j["design"]["repetitive"]["periods_to_10pct"].get<int>()),
+            2);
   EXPECT_TRUE(std::filesystem::exists(out + "/logs/test_c.csv"));
   std::ifstream summary(out + "/summary.json");
   EXPECT_EQ(nlohmann::json::parse(summary), j);
