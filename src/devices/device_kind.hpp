@@ -1,8 +1,9 @@
 #pragma once
 // One device kind of the `--devices` grammar, as its folder registers it with the device
 // registry (device_registry.hpp): its name, the options it takes after its port, what it
-// brings to a session (a stimulator, a crank), and how it opens and self-tests its devices.
-// A spec joins at most one stimulator and one crank with '+'; see device_spec.hpp.
+// brings to a session (a stimulator, a crank, a foot-pitch sensor, an intensity dial), and
+// how it opens and self-tests its devices. A spec joins at most one of each with '+'; see
+// device_spec.hpp.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "fesctl/devices/device_check.hpp"
 #include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/input_devices.hpp"
 #include "fesctl/devices/stimulator.hpp"
 #include "fesctl/devices/stimulator_range.hpp"
 
@@ -52,6 +54,8 @@ struct HardwareDevices {
   /// The RehaStim2 driver when a part runs one: stimulator + MOTOmed (rehastim2), or the
   /// MOTOmed link only (motomed, rehastim1+motomed), whose stimulator nobody starts.
   std::shared_ptr<Rehastim2Driver> rehastim2;
+  std::shared_ptr<PitchSensor> pitch_sensor;  ///< the drop-foot session's foot-pitch input (razor_imu)
+  std::shared_ptr<IntensityDial> dial;        ///< the manual intensity dial (arduino_dial)
 };
 
 /// `device`, also keeping `needed` alive until the device is gone (an emulated device the
@@ -75,6 +79,8 @@ struct DeviceKindInfo {
   bool takes_port = true;
   bool brings_stimulator = false;
   bool brings_crank = false;
+  bool brings_pitch_sensor = false;  ///< a foot-pitch input (input_devices.hpp)
+  bool brings_dial = false;          ///< a manual intensity dial
   /// Why a second crank cannot join this kind's ("brings its own MOTOmed on the same link").
   std::string own_crank_note = "brings its own crank";
   std::vector<DeviceOptionInfo> options;

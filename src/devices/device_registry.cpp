@@ -43,8 +43,9 @@ void DeviceRegistry::add(DeviceKindInfo kind) {
     }
   }
   if (find(kind.name)) throw std::logic_error(fmt::format("device kind '{}' registered twice", kind.name));
-  if (!kind.brings_stimulator && !kind.brings_crank) {
-    throw std::logic_error(fmt::format("device kind '{}' brings neither a stimulator nor a crank", kind.name));
+  if (!kind.brings_stimulator && !kind.brings_crank && !kind.brings_pitch_sensor && !kind.brings_dial) {
+    throw std::logic_error(fmt::format(
+        "device kind '{}' brings neither a stimulator, a crank, a pitch sensor nor a dial", kind.name));
   }
   for (DeviceOptionInfo& o : kind.options) {
     if (o.default_value.empty()) {
@@ -182,7 +183,7 @@ DeviceSpec DeviceRegistry::parse(const std::string& text) const {
     spec.parts.push_back(std::move(part));
   }
 
-  // At most one stimulator and one crank, the stimulator first, a port each.
+  // At most one stimulator, crank, pitch sensor and dial, the stimulator first, a port each.
   const std::vector<DevicePart>& parts = spec.parts;
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const DeviceKindInfo& k = *parts[i].kind;
@@ -192,6 +193,11 @@ DeviceSpec DeviceRegistry::parse(const std::string& text) const {
         throw std::invalid_argument(fmt::format(
             "--devices '{}': '{}' {}; drop '+{}' (one crank per rider)", text, pieces[j],
             earlier.own_crank_note, pieces[i]));
+      }
+      if ((k.brings_pitch_sensor && earlier.brings_pitch_sensor) || (k.brings_dial && earlier.brings_dial)) {
+        throw std::invalid_argument(fmt::format("--devices '{}': '{}' and '{}' are both {}; one is enough",
+                                                text, pieces[j], pieces[i],
+                                                k.brings_dial ? "intensity dials" : "foot-pitch sensors"));
       }
       if (k.brings_stimulator && earlier.brings_stimulator) {
         throw std::invalid_argument(fmt::format(

@@ -23,7 +23,8 @@ TEST(DeviceRegistry, EveryKindFolderIsRegistered) {
     if (std::filesystem::exists(entry.path() / (name + "_kind.cpp"))) folders.insert(name);
   }
   // the scan finds the kinds of today (listed by hand)
-  for (const char* k : {"motomed", "rehastim1", "rehastim2", "sim"}) EXPECT_EQ(folders.count(k), 1u) << k;
+  for (const char* k : {"motomed", "rehastim1", "rehastim2", "sim", "razor_imu", "arduino_dial"})
+    EXPECT_EQ(folders.count(k), 1u) << k;
   for (const std::string& f : folders) EXPECT_NE(device_registry().find(f), nullptr) << f;
   EXPECT_EQ(builtin_device_kinds().size(), folders.size());
 }
@@ -46,7 +47,8 @@ TEST(DeviceRegistry, ListsAndParsesEveryKind) {
     EXPECT_FALSE(k->describe(s.parts[0]).empty()) << k->name;
     EXPECT_NE(r.synopsis().find(k->name), std::string::npos);
   }
-  EXPECT_EQ(r.synopsis(), "sim, rehastim2:PORT, rehastim1:PORT, motomed:PORT");
+  EXPECT_EQ(r.synopsis(),
+            "sim, rehastim2:PORT, rehastim1:PORT, motomed:PORT, razor_imu:PORT, arduino_dial:PORT");
 }
 
 TEST(DeviceRegistry, RefusesBrokenRegistrations) {
@@ -58,7 +60,11 @@ TEST(DeviceRegistry, RefusesBrokenRegistrations) {
   EXPECT_THROW(r.add(k), std::logic_error);  // twice
   DeviceKindInfo nothing;
   nothing.name = "nothing";
-  EXPECT_THROW(r.add(nothing), std::logic_error);  // neither stimulator nor crank
+  EXPECT_THROW(r.add(nothing), std::logic_error);  // neither stimulator, crank, pitch sensor nor dial
+  DeviceKindInfo dial_only;
+  dial_only.name = "dial-only";
+  dial_only.brings_dial = true;
+  EXPECT_NO_THROW(r.add(dial_only));
   DeviceKindInfo upper = k;
   upper.name = "Probe2";
   EXPECT_THROW(r.add(upper), std::logic_error);

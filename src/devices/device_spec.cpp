@@ -41,6 +41,20 @@ bool DeviceSpec::has_crank() const noexcept {
   return false;
 }
 
+bool DeviceSpec::has_pitch_sensor() const noexcept {
+  for (const DevicePart& p : parts) {
+    if (p.kind->brings_pitch_sensor) return true;
+  }
+  return false;
+}
+
+bool DeviceSpec::has_dial() const noexcept {
+  for (const DevicePart& p : parts) {
+    if (p.kind->brings_dial) return true;
+  }
+  return false;
+}
+
 bool DeviceSpec::built_by_caller() const noexcept { return !parts.empty() && !parts.front().kind->open; }
 
 void DeviceSpec::check_channel_list(const ChannelListConfig& config) const {

@@ -64,6 +64,10 @@ struct DeviceSpec {
   bool has_stimulator() const noexcept;
   /// A part brings a crank sensor / trainer (sim, rehastim2, motomed, rehastim1+motomed).
   bool has_crank() const noexcept;
+  /// A part brings a foot-pitch sensor (razor_imu).
+  bool has_pitch_sensor() const noexcept;
+  /// A part brings a manual intensity dial (arduino_dial).
+  bool has_dial() const noexcept;
   /// The first part is opened by the caller (sim: the simulated devices of simulation/).
   bool built_by_caller() const noexcept;
   /// The checks each part's kind can make of a channel list before a port is opened

@@ -5,6 +5,7 @@
 
 #include "fesctl/ilc/learning_matrices.hpp"
 #include "fesctl/ilc/lifted_model.hpp"
+#include "fesctl/ilc/q_filter.hpp"
 
 namespace fesctl::ilc {
 
@@ -36,6 +37,27 @@ ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G,
     a.gamma_inv = convergence_gamma(P, L);
     a.gamma_inv_2norm = convergence_gamma_2norm(P, L);
   }
+  if (!options.reference.empty() || !options.toe_contact.empty()) {
+    const auto n = static_cast<std::size_t>(options.pass_length);
+    if (options.reference.size() != n || options.toe_contact.size() != n) {
+      throw std::invalid_argument("the reference has " + std::to_string(options.reference.size()) +
+                                  " samples and the toe-contact curve " +
+                                  std::to_string(options.toe_contact.size()) +
+                                  ": both need --pass-length-samples = " + std::to_string(n));
+    }
+    for (const std::vector<double>& y : options.passes) {
+      if (y.size() > n) {
+        throw std::invalid_argument("a recorded pass has " + std::to_string(y.size()) +
+                                    " samples, more than n_bar = " + std::to_string(n));
+      }
+    }
+    const Eigen::MatrixXd Q = options.q_filter ? zero_phase_q_filter(options.pass_length, *options.q_filter)
+                                               : identity_q_filter(options.pass_length);
+    a.condition_lambda = options.condition_lambda;
+    a.full_pass =
+        full_pass_condition(P, diagonal_learning_matrix(options.pass_length, options.condition_lambda), Q,
+                            options.reference, options.toe_contact, options.passes);
+  }
   return a;
 }
 
@@ -55,6 +77,11 @@ nlohmann::json ConvergenceAnalysis::to_json() const {
     out["l2"] = *l2;
     out["gamma_inv"] = *gamma_inv;
     out["gamma_inv_2norm"] = *gamma_inv_2norm;
+  }
+  if (full_pass) {
+    nlohmann::json f = full_pass->to_json();
+    f["lambda"] = *condition_lambda;
+    out["full_pass_condition"] = f;
   }
   return out;
 }

@@ -6,7 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include <vector>
+
 #include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/full_pass_condition.hpp"
+#include "fesctl/ilc/q_filter.hpp"
 #include "fesctl/model/transfer_function.hpp"
 
 namespace fesctl::ilc {
@@ -18,6 +22,13 @@ struct ConvergenceAnalysisOptions {
   double lambda_max = 2.0;
   double lambda_step = 0.05;
   std::optional<double> l1, l2;  ///< L_inv(l1, l2); both or neither
+  /// The full-pass condition (§2.2, footnote 3) is evaluated when a reference is given:
+  /// r(1..n_bar) and c(1..n_bar), optionally measured passes y_j(1..n_j), for
+  /// L_diag(condition_lambda) and the Q below (none: Q = I).
+  std::vector<double> reference, toe_contact;
+  std::vector<std::vector<double>> passes;
+  double condition_lambda = 0.6;
+  std::optional<QFilterOptions> q_filter;
 };
 
 struct ConvergenceAnalysis {
@@ -28,13 +39,17 @@ struct ConvergenceAnalysis {
   DiagonalGainDesign diagonal;
   std::optional<double> l1, l2;
   std::optional<double> gamma_inv, gamma_inv_2norm;  ///< of L_inv(l1, l2)
+  std::optional<double> condition_lambda;
+  std::optional<FullPassCondition> full_pass;  ///< with a reference
   /// "pass_length", "phase_lead", "relative_degree", "lambda", "gamma", "gamma_2norm",
   /// "monotone_lambda_max", "best_lambda", "best_gamma" and, with L_inv, "l1", "l2",
-  /// "gamma_inv", "gamma_inv_2norm".
+  /// "gamma_inv", "gamma_inv_2norm"; with a reference "full_pass_condition" (its
+  /// to_json() plus "lambda").
   nlohmann::json to_json() const;
 };
 
-/// Throws std::invalid_argument when only one of l1, l2 is given or an option is out of range.
+/// Throws std::invalid_argument when only one of l1, l2 is given, an option is out of range
+/// or the reference / toe-contact curve do not have pass_length samples.
 ConvergenceAnalysis analyze_convergence(const model::TransferFunction& G,
                                         const ConvergenceAnalysisOptions& options);
 
