@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <string>
+#include <vector>
 
 #include "fesctl/ilc/convergence.hpp"
 
@@ -44,8 +45,9 @@ OutputSteps record_output_steps(const std::vector<std::vector<double>>& passes) 
   return s;
 }
 
-OutputSteps output_step_bound(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q, double u_min,
-                              double u_max) {
+namespace {
+
+void check_bound_arguments(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q, double u_min, double u_max) {
   if (P.rows() != P.cols() || Q.rows() != Q.cols() || P.cols() != Q.rows()) {
     throw std::invalid_argument("P is " + std::to_string(P.rows()) + "x" + std::to_string(P.cols()) + ", Q " +
                                 std::to_string(Q.rows()) + "x" + std::to_string(Q.cols()) +
@@ -55,6 +57,29 @@ OutputSteps output_step_bound(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q
     throw std::invalid_argument("u_max = " + std::to_string(u_max) +
                                 " is below u_min = " + std::to_string(u_min));
   }
+}
+
+}  // namespace
+
+std::vector<double> output_fall_bound_per_sample(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q,
+                                                 double u_min, double u_max) {
+  check_bound_arguments(P, Q, u_min, u_max);
+  const Eigen::MatrixXd M = P * Q;
+  std::vector<double> fall;
+  for (Eigen::Index k = 0; k + 1 < M.rows(); ++k) {
+    double f = 0.0;
+    for (Eigen::Index l = 0; l < M.cols(); ++l) {
+      const double d = M(k + 1, l) - M(k, l);
+      f += std::max(-d * u_max, -d * u_min);
+    }
+    fall.push_back(f);
+  }
+  return fall;
+}
+
+OutputSteps output_step_bound(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q, double u_min,
+                              double u_max) {
+  check_bound_arguments(P, Q, u_min, u_max);
   const Eigen::MatrixXd M = P * Q;
   OutputSteps s;
   for (Eigen::Index k = 0; k + 1 < M.rows(); ++k) {
@@ -86,6 +111,9 @@ nlohmann::json FullPassCondition::to_json() const {
   j["delta_y_bound_rise"] = bound.rise;
   j["delta_y_plant_only_fall"] = bound_plant_only.fall;
   j["delta_y_plant_only_rise"] = bound_plant_only.rise;
+  j["margin_after_fall"] = margin_after_fall;
+  j["margin_after_fall_sample"] = margin_after_fall_sample;
+  j["holds_uniformly_by_bound"] = holds_uniformly_by_bound();
   j["holds_by_bound"] = holds_by_bound();
   if (record) {
     j["delta_y_record_fall"] = record->fall;
@@ -110,6 +138,15 @@ FullPassCondition full_pass_condition(const Eigen::MatrixXd& P, const Eigen::Mat
   c.gamma = convergence_gamma(P, L);
   c.bound = output_step_bound(P, Q, u_min, u_max);
   c.bound_plant_only = output_step_bound(P, Eigen::MatrixXd::Identity(P.rows(), P.cols()), u_min, u_max);
+  const std::vector<double> fall = output_fall_bound_per_sample(P, Q, u_min, u_max);
+  c.margin_after_fall = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < fall.size(); ++k) {
+    const double m = reference[k] - toe_contact[k + 1] - fall[k];
+    if (m < c.margin_after_fall) {
+      c.margin_after_fall = m;
+      c.margin_after_fall_sample = static_cast<int>(k) + 1;
+    }
+  }
   if (!passes.empty()) c.record = record_output_steps(passes);
   return c;
 }

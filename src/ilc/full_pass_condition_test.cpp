@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -100,6 +101,33 @@ TEST(FullPassCondition, BoundHoldsForRandomInputsAndIsAttained) {
     attained = std::max(attained, y(k) - y(k + 1));
   }
   EXPECT_NEAR(attained, bound.fall, 1e-12);
+  const std::vector<double> per_sample = output_fall_bound_per_sample(P, Q, u_min, u_max);
+  ASSERT_EQ(per_sample.size(), static_cast<std::size_t>(n - 1));
+  EXPECT_DOUBLE_EQ(*std::max_element(per_sample.begin(), per_sample.end()), bound.fall);
+}
+
+TEST(FullPassCondition, PerSampleFormIsSharperThanTheUniformOne) {
+  // Hand: P = [1 0 0; 0.5 1 0; 0.25 0.5 1], Q = I, w in [0, 1]^3. Row differences
+  // (-0.5, 1, 0) and (-0.25, -0.5, 1): falls 0.5 and 0.75 (delta_y = 0.75). With
+  // r = (1, 1, 1), c = (0, 0.6, 0.2): gaps r(k) - c(k+1) = 0.4 and 0.8, per-sample margins
+  // 0.4 - 0.5 < 0: fails. With c(2) = 0.45: gaps 0.55 and 0.8 (Delta = 0.55 < delta_y, the
+  // uniform form fails), margins 0.05 and 0.05: the per-sample form holds.
+  Eigen::MatrixXd P(3, 3);
+  P << 1.0, 0.0, 0.0, 0.5, 1.0, 0.0, 0.25, 0.5, 1.0;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(3, 3);
+  const std::vector<double> fall = output_fall_bound_per_sample(P, I, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(fall[0], 0.5);
+  EXPECT_DOUBLE_EQ(fall[1], 0.75);
+  const std::vector<double> r{1.0, 1.0, 1.0};
+  const FullPassCondition tight =
+      full_pass_condition(P, 0.5 * I, I, r, std::vector<double>{0.0, 0.6, 0.2}, {});
+  EXPECT_FALSE(tight.holds_by_bound());
+  const FullPassCondition sharper =
+      full_pass_condition(P, 0.5 * I, I, r, std::vector<double>{0.0, 0.45, 0.2}, {});
+  EXPECT_FALSE(sharper.holds_uniformly_by_bound());
+  EXPECT_NEAR(sharper.margin_after_fall, 0.05, 1e-15);
+  EXPECT_LT(sharper.gamma, 1.0);
+  EXPECT_TRUE(sharper.holds_by_bound());
 }
 
 TEST(FullPassCondition, VerdictNeedsBothInequalities) {
