@@ -6,7 +6,10 @@
 #include "fesctl/sessions/ergometer_training/ergometer_training_session.hpp"
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 #include "fesctl/sessions/knee/knee_registration.hpp"
+#include "fesctl/sessions/latency_sweep/latency_sweep_session.hpp"
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
+#include "fesctl/sessions/pattern_finding/pattern_finding_session.hpp"
+#include "fesctl/sessions/strength_training/strength_training_session.hpp"
 
 namespace fesctl::sessions {
 
@@ -22,6 +25,9 @@ const std::vector<SessionDefinition>& session_registry() {
       motor_cadence_session(),
       ergometer_isokinetic_session(),
       ergometer_isotonic_session(),
+      pattern_finding_session(),
+      latency_sweep_session(),
+      strength_training_session(),
   };
   // clang-format on
   return sessions;
