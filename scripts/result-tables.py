@@ -221,11 +221,64 @@ def table_design_examples(runs):
     return out
 
 
+def table_pattern_finding(runs):
+    d = runs.session("pattern-finding", "examples/pattern_finding.toml")
+    out = ["| S1 (`examples/pattern_finding.toml`) | geometric (Table 4.3) | kept | peak force | test current | proposed current |",
+           "|---|---|---|---|---|---|"]
+    for m in d["muscles"]:
+        g = m["geometric_interval_deg"]
+        k = m.get("static_interval_deg")
+        kept = f"{f(k[0], 0)}-{f(k[1], 0)}°" if k else "none"
+        cur = m["proposed_current_mA"]
+        out.append(f"| {m['muscle']} | {f(g[0], 0)}-{f(g[1], 0)}° | {kept} | {f(m['peak_force_N'], 1)} N at "
+                   f"{f(m['peak_angle_deg'], 0)}° | {f(m['test_current_mA'], 0)} mA | "
+                   f"{'-' if cur is None else f(cur, 1) + ' mA'} |")
+    return out
+
+
+def table_latency_sweep(runs):
+    s = {"S1": runs.session("latency-sweep", "examples/latency_sweep.toml"),
+         "S2": runs.session("latency-sweep", "examples/latency_sweep_s2.toml")}
+
+    def cell(d, k):
+        p = d["points"][k]
+        if not p["completed"]:
+            return f"stopped ({p['stop_reason']})"
+        mark = "**" if p["latency_ms"] == d["chosen_latency_ms"] else ""
+        return f"{mark}{f(p['mean_cadence_rpm'], 2)} / {f(p['ripple_rpm'], 2)}{mark}"
+
+    out = ["| T_L [ms] | S1: mean / ripple [rpm] | S2: mean / ripple [rpm] |", "|---|---|---|"]
+    for k, p in enumerate(s["S1"]["points"]):
+        out.append(f"| {f(p['latency_ms'], 0)} | {cell(s['S1'], k)} | {cell(s['S2'], k)} |")
+    out.append("")
+    for name, d in s.items():
+        c = d["chosen"]
+        out.append(f"- {name}: chosen **T_L = {f(d['chosen_latency_ms'], 0)} ms** ({f(c['mean_cadence_rpm'], 2)} rpm, "
+                   f"ripple {f(c['ripple_rpm'], 2)} rpm, harmonics {f(c['first_harmonic_rpm'], 2)} / "
+                   f"{f(c['second_harmonic_rpm'], 2)} rpm); the subject's own pattern uses "
+                   f"{f(d['subject_latency_ms'], 0)} ms.")
+    return out
+
+
+def table_strength_training(runs):
+    d = runs.session("strength-training", "examples/strength_training.toml")
+    out = [f"Week {d['week']} ({d['regime']['daily']}), bout {f(d['elapsed_s'] / 60, 1)} min, "
+           f"{d['cycles_completed']} cycles:", "",
+           "| muscle | current | pulses | stimulated | fitness at end |", "|---|---|---|---|---|"]
+    for m in d["muscles"]:
+        out.append(f"| {m['muscle']} | {f(m['current_mA'], 0)} mA | {m['pulses']} | {f(m['stimulated_s'], 1)} s | "
+                   f"{f(m['fitness_at_end'], 3)} |")
+    return out
+
+
 TABLES = {
     "isotonic-summary": (["README.md"], table_isotonic_summary),
     "reproduced": (["README.md"], table_reproduced),
     "isotonic-results": (["docs/sessions.md"], table_isotonic_results),
     "design-examples": (["docs/design.md"], table_design_examples),
+    "pattern-finding": (["docs/trike-procedures.md"], table_pattern_finding),
+    "latency-sweep": (["docs/trike-procedures.md"], table_latency_sweep),
+    "strength-training": (["docs/trike-procedures.md"], table_strength_training),
 }
 
 

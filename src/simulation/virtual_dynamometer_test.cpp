@@ -7,6 +7,7 @@
 
 #include "allocation_counter.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
+#include "fesctl/plants/leg_dynamics_table.hpp"
 #include "fesctl/simulation/simulated_devices.hpp"
 #include "fesctl/stim/crank_angle.hpp"
 
@@ -70,22 +71,20 @@ TEST(VirtualDynamometer, ReadsTheStaticTorqueOfOneMuscle) {
 TEST(VirtualDynamometer, RestReadingIsTheLegsGravityAndMeasuringAllocatesNothing) {
   SimulatedWorld world(quiet_s1());
   VirtualDynamometer gauge(world);
-  gauge.hold_at(stim::deg_to_rad(90.0));
+  gauge.hold_at(stim::deg_to_rad(45.0));
   (void)gauge.measure_for(0.2);  // settle
-  // at rest the clamp holds the legs' gravity: F l_c = dV/dphi of the model (second method:
-  // the torque that keeps the crank still when released is the same -- it accelerates by it)
   fesctl::testing::AllocationCounter counter;
   const devices::DynamometerReading r = gauge.measure_for(0.5);
   EXPECT_EQ(counter.count(), 0u);
   ASSERT_TRUE(r.valid);
   EXPECT_NEAR(r.opposing_force_N, 0.0, 1e-12);  // nothing stimulated
-  gauge.release();
-  const double w0 = world.cyclist().true_cadence_rpm();
-  world.advance_to(world.time_s() + 0.001);
-  const double accel_rad_s2 = stim::rpm_to_rad_s(world.cyclist().true_cadence_rpm() - w0) / 0.001;
-  // released, M theta'' = F_rest l_c (the pedal force is what pushed on the gauge)
-  EXPECT_GT(std::abs(r.tangential_force_N), 1.0);
-  EXPECT_EQ(std::signbit(accel_rad_s2), std::signbit(r.tangential_force_N));
+  // Second method: at rest the clamp holds the legs' gravity, tau = dV/dphi of the leg
+  // table (no friction at zero speed, no noise), so F = -dV/dphi / l_c.
+  const plants::LegDynamicsTable table(world.cyclist().parameters());
+  const double expected_N =
+      -table.at(r.held_angle_rad).dpotential_Nm / world.cyclist().parameters().geometry.crank_m;
+  EXPECT_GT(std::abs(expected_N), 1.0);
+  EXPECT_NEAR(r.tangential_force_N, expected_N, 0.01 * std::abs(expected_N));
 }
 
 TEST(VirtualDynamometer, MeasuresNothingWhenNotHolding) {

@@ -31,8 +31,6 @@ namespace {
 constexpr const char* kJournalHeader = "t_s,angle_deg,current_mA,phase,force_N,opposing_N,held_angle_deg";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
 /// The geometric interval of Table 4.3 for a muscle (propose_pattern without margins).
 const stim::ChannelSettings& geometric_channel(const stim::PatternSettings& geometric,
                                                const std::string& muscle) {

@@ -124,8 +124,13 @@ SessionOutcome run(const SessionRequest& request) {
   result.regime = regime_for_week(config.week);
   result.bout_s = config.bout_s();
   result.config = strength_training_config_to_json(config);
-  for (const StrengthChannel& c : programme.channels())
-    result.muscles.push_back({c.muscle, c.channel, c.current_mA});
+  for (const StrengthChannel& c : programme.channels()) {
+    StrengthMuscleRecord r;
+    r.muscle = c.muscle;
+    r.channel = c.channel;
+    r.current_mA = c.current_mA;
+    result.muscles.push_back(r);
+  }
   log.line(fmt::format("strength training, week {} ({}x{:.0f} min: {}), bout {:.1f} min on {}", config.week,
                        result.regime.bouts_per_day, result.regime.bout_min, result.regime.comment,
                        result.bout_s / 60.0, request.devices));
