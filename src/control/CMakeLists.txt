@@ -1,1 +1,1 @@
-fesctl_module(NAME control DEPS fesctl::design)
+fesctl_module(NAME control DEPS fesctl::design fesctl::ident fmt::fmt)

@@ -13,8 +13,8 @@ std::size_t longest(const design::RstPolynomials& p) {
   return static_cast<std::size_t>(std::max({p.R.size(), p.S.size(), p.T.size(), p.A_aw.size()}));
 }
 
-bool finite(const poly::Polynomial& p) {
-  for (double v : p.coeffs())
+bool finite(std::span<const double> p) {
+  for (double v : p)
     if (!std::isfinite(v)) return false;
   return true;
 }
@@ -40,25 +40,36 @@ Rst::Rst(const design::RstPolynomials& p, std::size_t max_coefficients)
 }
 
 bool Rst::load(const design::RstPolynomials& p) noexcept {
-  if (longest(p) > capacity_) return false;
-  if (!finite(p.R) || !finite(p.S) || !finite(p.T) || !finite(p.A_aw)) return false;
-  if (std::abs(p.R[0] - 1.0) > 1e-9 || std::abs(p.A_aw[0] - 1.0) > 1e-9) return false;
-  if (std::isnan(p.u_min) || std::isnan(p.u_max) || !(p.u_min < p.u_max)) return false;
-  auto copy = [](const poly::Polynomial& src, std::vector<double>& dst, std::size_t& n) {
-    n = static_cast<std::size_t>(src.size());
+  return load(p.R.coeffs(), p.S.coeffs(), p.T.coeffs(), p.A_aw.coeffs(), p.u_min, p.u_max);
+}
+
+bool Rst::load(std::span<const double> R, std::span<const double> S, std::span<const double> T,
+               std::span<const double> A_aw, double u_min, double u_max) noexcept {
+  if (std::max({R.size(), S.size(), T.size(), A_aw.size()}) > capacity_) return false;
+  if (R.empty() || S.empty() || T.empty() || A_aw.empty()) return false;
+  if (!finite(R) || !finite(S) || !finite(T) || !finite(A_aw)) return false;
+  if (std::abs(R[0] - 1.0) > 1e-9 || std::abs(A_aw[0] - 1.0) > 1e-9) return false;
+  if (std::isnan(u_min) || std::isnan(u_max) || !(u_min < u_max)) return false;
+  auto copy = [](std::span<const double> src, std::vector<double>& dst, std::size_t& n) {
+    n = src.size();
     std::fill(dst.begin(), dst.end(), 0.0);
-    std::copy(src.coeffs().begin(), src.coeffs().end(), dst.begin());
+    std::copy(src.begin(), src.end(), dst.begin());
   };
-  copy(p.R, R_, nR_);
-  copy(p.S, S_, nS_);
-  copy(p.T, T_, nT_);
-  copy(p.A_aw, Aaw_, nA_);
-  u_min_ = p.u_min;
-  u_max_ = p.u_max;
+  copy(R, R_, nR_);
+  copy(S, S_, nS_);
+  copy(T, T_, nT_);
+  copy(A_aw, Aaw_, nA_);
+  u_min_ = u_min;
+  u_max_ = u_max;
   return true;
 }
 
 bool Rst::set_parameters(const design::RstPolynomials& p) noexcept { return load(p); }
+
+bool Rst::set_coefficients(std::span<const double> R, std::span<const double> S, std::span<const double> T,
+                           std::span<const double> A_aw, double u_min, double u_max) noexcept {
+  return load(R, S, T, A_aw, u_min, u_max);
+}
 
 void Rst::push(std::vector<double>& h, double v) noexcept {
   std::copy_backward(h.begin(), h.end() - 1, h.end());

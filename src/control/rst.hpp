@@ -13,6 +13,7 @@
 // self-tuning controller of §6.4 redesigns every crank cycle) changes u without a bump: at a
 // steady state y = r, u = u_ss any design with integral action and unity gain keeps u = u_ss.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "fesctl/design/rst_polynomials.hpp"
@@ -32,6 +33,10 @@ class Rst {
   /// Bumpless coefficient change (cheap checks only: monic R and A_aw, finite coefficients,
   /// u_min < u_max, sizes within capacity). Returns false and keeps the old controller on failure.
   bool set_parameters(const design::RstPolynomials& p) noexcept;
+  /// The same from coefficient lists (lowest power of q^-1 first): a redesign inside the loop
+  /// (§6.4, once per crank revolution) builds no polynomial and so allocates nothing.
+  bool set_coefficients(std::span<const double> R, std::span<const double> S, std::span<const double> T,
+                        std::span<const double> A_aw, double u_min, double u_max) noexcept;
 
   /// Fills the histories with a steady state (r, y, u = ū = u0): starting from a manual output
   /// u0 without a bump.
@@ -48,6 +53,8 @@ class Rst {
 
  private:
   bool load(const design::RstPolynomials& p) noexcept;
+  bool load(std::span<const double> R, std::span<const double> S, std::span<const double> T,
+            std::span<const double> A_aw, double u_min, double u_max) noexcept;
   static void push(std::vector<double>& h, double v) noexcept;
 
   std::size_t capacity_;
