@@ -3,6 +3,7 @@
 
 #include "fesctl/control/repetitive_rst.hpp"
 #include "fesctl/control/rst.hpp"
+#include "fesctl/control/self_tuning_torque.hpp"
 #include "fesctl/design/design.hpp"
 
 namespace {
@@ -63,5 +64,32 @@ void BM_RepetitiveRstStepMotor(benchmark::State& state) {  // structured: delay 
   }
 }
 BENCHMARK(BM_RepetitiveRstStepMotor);
+
+// The per-revolution redesign of the self-tuning torque controller (§6.4, target <= 5 us).
+void BM_SelfTuningTorqueRedesign(benchmark::State& state) {
+  const double a_r = control::rise_time_pole(6.0), a_o = control::rise_time_pole(4.0);
+  control::TorqueRst d;
+  double b = 0.02;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(control::design_torque_rst(b, a_r, a_o, d));
+    benchmark::DoNotOptimize(d);
+    b = b < 0.03 ? b + 1e-6 : 0.02;  // keep the input changing
+  }
+}
+BENCHMARK(BM_SelfTuningTorqueRedesign);
+
+// One revolution of the controller: RLS (6.7)-(6.9), redesign, bumpless coefficient change,
+// RST step.
+void BM_SelfTuningTorqueStep(benchmark::State& state) {
+  control::SelfTuningTorqueSettings s;
+  s.threshold_us = 120.0;
+  control::SelfTuningTorqueController c(s);
+  double u = s.threshold_us;
+  for (auto _ : state) {
+    u = c.step(2.435, 0.02 * (u - s.threshold_us));
+    benchmark::DoNotOptimize(u);
+  }
+}
+BENCHMARK(BM_SelfTuningTorqueStep);
 
 }  // namespace

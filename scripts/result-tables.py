@@ -221,7 +221,48 @@ def table_design_examples(runs):
     return out
 
 
+def table_work_rate(runs):
+    s = runs.session("work-rate", "examples/work_rate.toml")
+    t = s["test_t"]
+    wrt = s["test_wrt_runs"]
+    iso = s.get("isotonic", {})
+
+    def cell(w, key, digits, unit=""):
+        v = w.get(key)
+        return "never" if v is None else f"{f(v, digits)}{unit}"
+
+    head = "| | " + " | ".join(f"λ = {w['forgetting_factor']}" for w in wrt) + " | thesis |"
+    out = [head, "|---|" + "---|" * (len(wrt) + 1)]
+    out.append("| b̂ within 10 % of its final value from | " +
+               " | ".join(cell(w, "gain_estimate_settled_s", 1, " s") for w in wrt) + " | within 50 s (λ = 0.95) |")
+    out.append("| final b̂ [N m/µs] | " + " | ".join(f(w["final_gain_Nm_per_us"], 4) for w in wrt) + " | |")
+    out.append("| rms error against H_r r, after settling [W] | " +
+               " | ".join(cell(w, "tracking_rms_error_W", 2) for w in wrt) + " | \"meets the specification closely\" |")
+    out.append("| pulse width min … max [µs] | " +
+               " | ".join(f"{f(w['pulse_width_us']['min'], 0)} … {f(w['pulse_width_us']['max'], 0)}" for w in wrt) +
+               " | smooth |")
+    out.append("| largest change between revolutions [µs] | " +
+               " | ".join(f(w["max_pulse_width_change_us"], 1) for w in wrt) + " | |")
+    out.append("| pulse width, first / last 10.2 W plateau [µs] | " +
+               " | ".join(f"{f(w['fatigue']['pulse_width_first_plateau_us'], 0)} / "
+                          f"{f(w['fatigue']['pulse_width_last_plateau_us'], 0)}" for w in wrt) + " | rises (fatigue) |")
+    out.append("| work rate, first / last plateau [W] | " +
+               " | ".join(f"{f(w['fatigue']['work_rate_first_plateau_W'], 2)} / "
+                          f"{f(w['fatigue']['work_rate_last_plateau_W'], 2)}" for w in wrt) + " | 10.2 |")
+    out.append("| smallest work rate, isokinetic (rider, true) [W] | " +
+               " | ".join(cell(w, "min_work_rate_W", 2) for w in wrt) + " | 0 |")
+    thr = "none" if t["threshold_us"] is None else f(t["threshold_us"], 0)
+    out.append("")
+    out.append(f"Test T: threshold {thr} µs, the rider's {f(t['threshold_us_true'], 1)} µs (thesis subject: 100 µs). "
+               f"Test P: passive torque {f(s['test_p']['passive_torque_mean_Nm'], 3)} N m on average "
+               f"({f(s['test_p']['passive_power_W'], 2)} W at 40 rpm). "
+               + (f"Isotonic, smallest resistance: the rider still delivers {f(iso['min_work_rate_W'], 2)} W."
+                  if iso else ""))
+    return out
+
+
 TABLES = {
+    "work-rate": (["docs/work-rate.md"], table_work_rate),
     "isotonic-summary": (["README.md"], table_isotonic_summary),
     "reproduced": (["README.md"], table_reproduced),
     "isotonic-results": (["docs/sessions.md"], table_isotonic_results),

@@ -7,6 +7,7 @@
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 #include "fesctl/sessions/knee/knee_registration.hpp"
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
+#include "fesctl/sessions/work_rate/work_rate_session.hpp"
 
 namespace fesctl::sessions {
 
@@ -22,6 +23,7 @@ const std::vector<SessionDefinition>& session_registry() {
       motor_cadence_session(),
       ergometer_isokinetic_session(),
       ergometer_isotonic_session(),
+      work_rate_session(),
   };
   // clang-format on
   return sessions;
