@@ -38,7 +38,7 @@ struct WorkRateTestT {
   double step_us = 10.0;
   double max_us = 300.0;
   int revolutions_per_step = 4;  ///< each step held this many crank revolutions
-  double rise_torque_Nm = 0.15;  ///< an averaged torque above this "rises above zero"
+  double rise_torque_Nm = 0.3;   ///< the static curve above this is the risen part
 
   template <class Archive>
   void Serialize(Archive* a) {

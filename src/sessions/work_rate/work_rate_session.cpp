@@ -157,7 +157,7 @@ WorkRateTestPResult run_test_p(const WorkRateConfig& c, MotorRig& m, estimation:
   double sum = 0.0;
   for (double v : lut.values()) sum += v;
   r.passive_torque_mean_Nm = sum / static_cast<double>(lut.values().size());
-  r.passive_power_W = c.cadence_rpm * kRadPerRpm * r.passive_torque_mean_Nm;
+  r.passive_power_W = -c.cadence_rpm * kRadPerRpm * r.passive_torque_mean_Nm;  // the legs resist: LUT < 0
   return r;
 }
 
@@ -177,23 +177,43 @@ WorkRateTestTResult run_test_t(const WorkRateConfig& c, MotorRig& m,
   RevolutionAverager avg(lut);
   m.rig.begin(phase, trace);
   int step = 0, revolutions = 0;
-  double u = tt.start_us;
+  double u = tt.start_us, step_sum = 0.0;
   while (step < steps && m.rig.tick(trace)) {
     if (trace.t_s.empty() || trace.t_s.back() != m.rig.time_s()) continue;  // not a controller tick
     if (!avg.add(trace)) continue;
     push_revolution(r.revolutions, m.rig.time_s(), avg, u);
+    if (revolutions > 0) step_sum += avg.torque_Nm;  // the first revolution of a step is the transition
     if (++revolutions < tt.revolutions_per_step) continue;
     // the end of a step: a circle of Fig. 6.6
     r.step_pulse_width_us.push_back(u);
-    r.step_torque_Nm.push_back(avg.torque_Nm);
-    if (!r.found && avg.torque_Nm > tt.rise_torque_Nm) {
-      r.found = true;
-      r.threshold_us = u;
-    }
+    r.step_torque_Nm.push_back(step_sum / (tt.revolutions_per_step - 1));
     revolutions = 0;
+    step_sum = 0.0;
     ++step;
     u = tt.start_us + step * tt.step_us;
     pw = runtime::StepSchedule(u);
+  }
+  // u_thr: where the straight line (6.6) through the risen part of the static curve (torque
+  // above rise_torque_Nm) crosses zero torque
+  double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < r.step_torque_Nm.size(); ++i) {
+    if (r.step_torque_Nm[i] < tt.rise_torque_Nm) continue;
+    const double x = r.step_pulse_width_us[i], y = r.step_torque_Nm[i];
+    n += 1.0;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double det = n * sxx - sx * sx;
+  if (n >= 2.0 && det > 0.0) {
+    const double slope = (n * sxy - sx * sy) / det;
+    const double intercept = (sy - slope * sx) / n;
+    if (slope > 0.0) {
+      r.found = true;
+      r.static_gain_Nm_per_us = slope;
+      r.threshold_us = std::max(0.0, -intercept / slope);
+    }
   }
   if (static_cast<int>(r.step_pulse_width_us.size()) < steps)
     throw std::runtime_error("Test T was stopped before the end of its staircase");
@@ -424,6 +444,12 @@ nlohmann::json WorkRateTestTResult::to_json() const {
           {"threshold_us_true", threshold_us_true}};
 }
 
+nlohmann::json WorkRateTestTResult::details_to_json() const {
+  return {{"static_gain_Nm_per_us", static_gain_Nm_per_us},
+          {"pulse_width_us", step_pulse_width_us},
+          {"torque_Nm", step_torque_Nm}};
+}
+
 nlohmann::json WorkRateWrtResult::to_json() const {
   return {{"gain_estimate_settled_s", number_or_null(gain_estimate_settled_s)},
           {"tracking_rms_error_W", finite_or_null(tracking_rms_error_W)},
@@ -459,10 +485,8 @@ nlohmann::json WorkRateResult::to_json() const {
   header.add_to(j);
   j["config"] = config;
   j["test_p"] = test_p.to_json();
-  nlohmann::json t = test_t.to_json();
-  t["static_curve"] = {{"pulse_width_us", test_t.step_pulse_width_us}, {"torque_Nm", test_t.step_torque_Nm}};
   j["test_t"] = test_t.to_json();
-  j["test_t_static_curve"] = t["static_curve"];
+  j["test_t_static_curve"] = test_t.details_to_json();
   if (!test_wrt.empty()) j["test_wrt"] = test_wrt.front().to_json();
   nlohmann::json cmp = nlohmann::json::array();
   for (const WorkRateWrtResult& w : test_wrt) cmp.push_back(w.details_to_json());

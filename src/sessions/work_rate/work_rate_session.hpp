@@ -43,12 +43,15 @@ struct WorkRateTestPResult {
 };
 
 struct WorkRateTestTResult {
-  double threshold_us = 0.0;       ///< first step whose averaged torque rose above rise_torque_Nm
+  /// Zero of the straight line (6.6) through the static curve's points above rise_torque_Nm.
+  double threshold_us = 0.0;
   double threshold_us_true = 0.0;  ///< min over the stimulated muscles of threshold charge / current
   bool found = false;
+  double static_gain_Nm_per_us = 0.0;                       ///< the slope of that line
   std::vector<double> step_pulse_width_us, step_torque_Nm;  ///< the static curve (Fig. 6.6 circles)
   RevolutionTrace revolutions;
-  nlohmann::json to_json() const;
+  nlohmann::json to_json() const;  ///< the issue's keys
+  nlohmann::json details_to_json() const;
 };
 
 struct WorkRateWrtResult {

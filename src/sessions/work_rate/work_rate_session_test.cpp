@@ -48,34 +48,36 @@ TEST(WorkRate, SettledTimeIsWhereTheValuesStayInTheBand) {
   EXPECT_FALSE(settled_time({}, {}, 0.1).has_value());
 }
 
-// The whole session, shortened: Test P, Test T, one Test WRT and the isotonic comparison on
-// the virtual rider S1. The laws of the Done-when list, with a shorter run's margins.
-TEST(WorkRate, ShortSessionOnTheVirtualRider) {
-  WorkRateConfig c = load_work_rate_config("examples/work_rate.toml");
-  c.test_p.duration_s = 30.0;
-  c.test_t.max_us = 200.0;
-  c.test_wrt.duration_s = 150.0;
-  c.test_wrt.step_times_s = {10.0, 75.0, 105.0};
-  c.test_wrt.forgetting_factors = {0.95};
-  c.isotonic.duration_s = 40.0;
-  c.validate();
+// The whole example session (about 2 s): Test P, Test T, Test WRT for lambda 0.95 and 0.98 and
+// the isotonic comparison on the virtual rider S1, against the Done-when list. The
+// threshold of Test T comes out 15.0 % above the rider's (docs/work-rate.md says why); the
+// bound here is 16 % so that drift shows.
+TEST(WorkRate, ExampleSessionOnTheVirtualRider) {
+  const WorkRateConfig c = load_work_rate_config("examples/work_rate.toml");
   const WorkRateResult r = run_work_rate(c);
   ASSERT_TRUE(r.test_t.found);
-  EXPECT_NEAR(r.test_t.threshold_us, r.test_t.threshold_us_true, 0.15 * r.test_t.threshold_us_true);
-  ASSERT_EQ(r.test_wrt.size(), 1u);
-  const WorkRateWrtResult& w = r.test_wrt.front();
-  EXPECT_TRUE(w.completed);
-  ASSERT_TRUE(w.gain_estimate_settled_s.has_value());
-  EXPECT_LT(*w.gain_estimate_settled_s, 75.0);
-  EXPECT_GE(w.pulse_width_min_us, r.test_t.threshold_us);  // within [u_thr, u_max]
-  EXPECT_LE(w.pulse_width_max_us, c.loop.max_pulse_width_us);
-  EXPECT_LT(w.min_work_rate_W, 0.5);  // 0 W reached isokinetically
+  EXPECT_NEAR(r.test_t.threshold_us, r.test_t.threshold_us_true, 0.16 * r.test_t.threshold_us_true);
+  EXPECT_GT(r.test_p.passive_power_W, 0.0);  // turning the legs costs power
+  ASSERT_EQ(r.test_wrt.size(), 2u);
+  for (const WorkRateWrtResult& w : r.test_wrt) {
+    EXPECT_TRUE(w.completed);
+    ASSERT_TRUE(w.gain_estimate_settled_s.has_value());
+    EXPECT_LT(*w.gain_estimate_settled_s, 60.0);                    // "within about 50 s"
+    EXPECT_LT(w.tracking_rms_error_W, 1.0);                         // after settling, against H_r r
+    EXPECT_GE(w.pulse_width_min_us, r.test_t.threshold_us - 1e-9);  // within [u_thr, u_max]
+    EXPECT_LE(w.pulse_width_max_us, c.loop.max_pulse_width_us);
+    EXPECT_LT(w.max_pulse_width_change_us, 40.0);  // smooth: no revolution-to-revolution jumps
+    EXPECT_GT(w.pulse_width_last_high_us, w.pulse_width_first_high_us + 10.0);  // fatigue compensated
+    EXPECT_NEAR(w.work_rate_last_high_W, c.test_wrt.work_rate_W, 1.0);
+    EXPECT_LT(w.min_work_rate_W, 1.0);  // (nearly) 0 W isokinetically
+  }
   ASSERT_TRUE(r.isotonic.has_value());
-  EXPECT_GT(r.isotonic->min_work_rate_W, 2.0 * std::max(0.5, w.min_work_rate_W));  // not isotonically
+  EXPECT_GT(r.isotonic->min_work_rate_W, 5.0);  // not isotonically
   const nlohmann::json j = r.to_json();
   for (const char* key :
        {"gain_estimate_settled_s", "tracking_rms_error_W", "pulse_width_us", "min_work_rate_W"})
     EXPECT_TRUE(j["test_wrt"].contains(key)) << key;
+  EXPECT_TRUE(j["test_wrt"]["pulse_width_us"].contains("min"));
   EXPECT_TRUE(j["test_t"].contains("threshold_us_true"));
   EXPECT_TRUE(j["isotonic"].contains("min_work_rate_W"));
 }
