@@ -10,6 +10,7 @@
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 #include "fesctl/sessions/pattern_finding/pattern_finding_session.hpp"
 #include "fesctl/sessions/strength_training/strength_training_session.hpp"
+#include "fesctl/sessions/work_rate/work_rate_session.hpp"
 
 namespace fesctl::sessions {
 
@@ -28,6 +29,7 @@ const std::vector<SessionDefinition>& session_registry() {
       pattern_finding_session(),
       latency_sweep_session(),
       strength_training_session(),
+      work_rate_session(),
   };
   // clang-format on
   return sessions;
