@@ -21,6 +21,8 @@ packages=(
   python3-numpy                                       # arrays in and out of the Python package
   python3-pytest                                      # python/tests (CTest runs them)
   python3-matplotlib                                  # examples/python/m1_lqg.py plots S, T, W (run headless in CI)
+  libcpp-httplib-dev                                  # the live view's web server (fesctl session ... --live)
+  chromium nodejs                                     # the live view's headless browser test (puppeteer-core from npm)
 )
 
 missing=()
@@ -29,6 +31,8 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# npm: Debian's nodejs leaves it to the npm package; other node builds bring their own
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 echo "install-deps: installing ${missing[*]}"

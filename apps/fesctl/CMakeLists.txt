@@ -2,10 +2,24 @@
 # (command_registry.hpp); it is compiled straight into the program so that its static
 # registrar is kept by the linker.
 file(GLOB command_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp")
-add_executable(fesctl main.cpp command_registry.cpp ${command_sources})
+# The live view (--live): live_server.cpp and its page, live/live.html with uPlot
+# (third_party/uplot) inlined into a generated C++ source, so the page works offline.
+set(live_page_inputs ${CMAKE_CURRENT_SOURCE_DIR}/live/live.html
+    ${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.iife.min.js ${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.min.css)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/live_page.cpp
+  COMMAND ${CMAKE_COMMAND} -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/live/live.html
+          -DJS=${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.iife.min.js
+          -DCSS=${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.min.css -DOUT=${CMAKE_CURRENT_BINARY_DIR}/live_page.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/live/embed_page.cmake
+  DEPENDS ${live_page_inputs} ${CMAKE_CURRENT_SOURCE_DIR}/live/embed_page.cmake
+  COMMENT "Embedding the live view's page")
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(fesctl main.cpp command_registry.cpp live_server.cpp ${CMAKE_CURRENT_BINARY_DIR}/live_page.cpp
+                      ${command_sources})
 target_include_directories(fesctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fesctl PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
-                      PkgConfig::TOMLPP Threads::Threads fesctl_version)
+                      PkgConfig::TOMLPP PkgConfig::HTTPLIB Threads::Threads fesctl_version)
 # Link every module that exists; the CLI is the top of the dependency table.
 foreach(module IN LISTS FESCTL_MODULES)
   if(TARGET fesctl_${module})
@@ -72,4 +86,19 @@ if(FESCTL_BUILD_TESTS)
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/crash_safe_logs_test.py $<TARGET_FILE:fesctl>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.crash_safe_logs PROPERTIES LABELS realtime TIMEOUT 120)
+endif()
+
+# The live view (--live): its HTTP endpoints and the stop path (tests/live_http_test.py), and
+# the page in headless Chromium (tests/browser/, puppeteer-core from npm; label
+# integration:browser). Both run a --realtime session for a few seconds of wall time.
+if(FESCTL_BUILD_TESTS)
+  add_test(NAME live.http_endpoints
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/live_http_test.py $<TARGET_FILE:fesctl>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(live.http_endpoints PROPERTIES LABELS "integration:live" TIMEOUT 120)
+  add_test(NAME live.browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/browser/run_live_browser_test.sh $<TARGET_FILE:fesctl>
+                   ${PROJECT_BINARY_DIR}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(live.browser PROPERTIES LABELS "integration:browser" TIMEOUT 180)
 endif()

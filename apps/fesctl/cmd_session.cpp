@@ -1,7 +1,8 @@
 // fesctl session <name> FILE --out DIR [--replace] [--devices SPEC] [--seed K] [--json]
-// [--quiet] [--no-plots]: every registered session (src/sessions/session_registry.cpp) with
-// the shared options and exit codes, and `fesctl session list [--json]`. --out holds one
-// run: a folder that is not empty is refused unless --replace (sessions/common/output_folder.hpp).
+// [--quiet] [--no-plots] [--realtime] [--live HOST:PORT [--live-allow-remote]]: every registered session
+// (src/sessions/session_registry.cpp) with the shared options and exit codes, and `fesctl session list
+// [--json]`. --out holds one run: a folder that is not empty is refused unless --replace
+// (sessions/common/output_folder.hpp).
 #include <atomic>
 #include <csignal>
 #include <cstdint>
@@ -14,9 +15,12 @@
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "fesctl/runtime/live_feed.hpp"
+#include "fesctl/runtime/wall_pacer.hpp"
 #include "fesctl/sessions/common/output_folder.hpp"
 #include "fesctl/sessions/common/session_definition.hpp"
 #include "finite_output.hpp"
+#include "live_server.hpp"
 #include "session_command.hpp"
 
 namespace {
@@ -39,6 +43,23 @@ struct SharedArgs {
   bool quiet = false;
   bool no_plots = false;
   bool replace = false;
+  bool realtime = false;           ///< pace a simulated session at wall-clock speed
+  std::string live;                ///< HOST:PORT of the live view ("" : none)
+  bool live_allow_remote = false;  ///< serve non-loopback addresses, with a token
+};
+
+// --live: the feed every recorder publishes to while the session runs, and its web server.
+struct LiveView {
+  fesctl::runtime::LiveFeed feed;
+  std::unique_ptr<fesctl::app::LiveServer> server;
+  LiveView(const SharedArgs& a, const std::string& session_name) {
+    server = std::make_unique<fesctl::app::LiveServer>(feed, fesctl::app::parse_live_endpoint(a.live),
+                                                       a.live_allow_remote, g_operator_stop, session_name);
+    fesctl::runtime::install_live_feed(&feed);
+  }
+  ~LiveView() { fesctl::runtime::install_live_feed(nullptr); }
+  LiveView(const LiveView&) = delete;
+  LiveView& operator=(const LiveView&) = delete;
 };
 
 void run_session(const SessionDefinition& session, const SharedArgs& a) {
@@ -51,10 +72,22 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   request.plots = !a.no_plots;
   request.stop_flag = &g_operator_stop;
   request.command = "session " + session.name;
+  std::unique_ptr<LiveView> live;
+  if (!a.live.empty()) live = std::make_unique<LiveView>(a, session.name);  // refuses a bad address first
   fesctl::sessions::prepare_output_folder(a.out_dir, a.replace);
+  fesctl::runtime::set_wall_pacing(a.realtime);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+  if (live) std::cerr << "fesctl: live view at " << live->server->url() << std::endl;
   const fesctl::sessions::SessionOutcome out = session.run(request);
+  if (live) {
+    live->server->finish({{"exit_code", static_cast<int>(out.exit)},
+                          {"message", out.message},
+                          {"summary", out.summary_path},
+                          {"stop_reason", out.exit == fesctl::sessions::SessionExit::operator_stop
+                                              ? nlohmann::json("operator_stop")
+                                              : nlohmann::json(nullptr)}});
+  }
   if (a.json) {
     // the text of summary.json as the session wrote it (its numbers are the session's to check)
     std::cout << out.document.dump(2) << '\n';
@@ -87,6 +120,15 @@ void add_session(CLI::App& parent, const SessionDefinition& session) {
   cmd->add_flag("--json", args->json, "Print summary.json on stdout instead of progress");
   cmd->add_flag("--quiet", args->quiet, "No progress; print only the report (or summary) path");
   cmd->add_flag("--no-plots", args->no_plots, "Skip the gnuplot figures");
+  cmd->add_flag(
+      "--realtime", args->realtime,
+      "Pace a simulated session at wall-clock speed (hardware and the emulator are real time already)");
+  cmd->add_option("--live", args->live,
+                  "Serve a live view of the session at HOST:PORT (e.g. 127.0.0.1:8765): plots, state, a stop "
+                  "button; loopback addresses only unless --live-allow-remote");
+  cmd->add_flag(
+      "--live-allow-remote", args->live_allow_remote,
+      "Let --live listen on a non-loopback address; every request then needs the token printed at start");
   if (session.add_options) session.add_options(*cmd);
   cmd->callback([&session, args] { run_session(session, *args); });
 }

@@ -78,6 +78,15 @@ SignalRecorder::SignalRecorder(std::vector<std::string> channels, RecorderOption
   }
   header += '\n';
   if (std::fputs(header.c_str(), csv_) < 0 || std::fflush(csv_) != 0) io_error_ = true;
+  live_ = installed_live_feed();
+  if (live_ != nullptr) {
+    live_map_ = LiveRowMap(channels_);
+    const std::string& path = options_.csv_path;
+    const std::size_t slash = path.find_last_of('/');
+    std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    if (name.size() > 4 && name.ends_with(".csv")) name.resize(name.size() - 4);
+    live_trial_ = live_->begin_trial(name);
+  }
   writer_ = std::thread([this] { write_loop(); });
 }
 
@@ -96,6 +105,7 @@ void SignalRecorder::append(std::span<const double> row) noexcept {
   }
   std::copy(row.begin(), row.end(), pending_.values.begin());
   ring_.try_push(pending_);  // full: counted by the ring (ring_dropped_rows())
+  if (live_ != nullptr) live_->publish(live_map_.sample(row, live_trial_));
 }
 
 void SignalRecorder::write_loop() noexcept {

@@ -19,6 +19,8 @@
 //    are counted in dropped_rows().
 //  * MAT (MATLAB level 5, via matio): written by close(), one n x 1 double variable per
 //    channel. After a crash, recover_mat_from_csv() turns the journal into a MAT file.
+//  * Live view: when a LiveFeed is installed (live_feed.hpp, `--live`), append() also
+//    publishes the row to it (non-blocking, like the ring); the trial is the CSV's name.
 //
 // Real-time contract: append() allocates nothing, takes no lock, waits for nothing and
 // throws nothing; the writer thread allocates nothing either after its first write
@@ -37,6 +39,7 @@
 #include <vector>
 
 #include "fesctl/base/spsc_ring.hpp"
+#include "fesctl/runtime/live_feed.hpp"
 
 namespace fesctl::runtime {
 
@@ -118,6 +121,9 @@ class SignalRecorder {
   std::atomic<bool> quit_{false};
   std::thread writer_;
   bool closed_ = false;
+  LiveFeed* live_ = nullptr;  ///< the installed feed at construction, if any
+  LiveRowMap live_map_;
+  std::uint32_t live_trial_ = 0;
 };
 
 /// Writes columns (all the same length) as n x 1 double variables of a MAT 5 file.

@@ -17,20 +17,28 @@
 #include "fesctl/devices/stimulator.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
 #include "fesctl/runtime/clock.hpp"
+#include "fesctl/runtime/wall_pacer.hpp"
 #include "fesctl/simulation/simulated_world.hpp"
 
 namespace fesctl::sessions {
 
-/// The runtime's clock in simulation: sleeping until t advances the virtual world to t.
+/// The runtime's clock in simulation: sleeping until t advances the virtual world to t
+/// (and, with `--realtime`, runtime/wall_pacer.hpp, waits for the wall clock to reach t).
 class WorldClock final : public runtime::Clock {
  public:
-  explicit WorldClock(simulation::SimulatedWorld& world) : world_(world) {}
+  explicit WorldClock(simulation::SimulatedWorld& world)
+      : world_(world), paced_(runtime::wall_pacing_requested()) {}
   double now_s() const noexcept override { return world_.time_s(); }
-  void sleep_until(double t_s) noexcept override { world_.advance_to(t_s); }
+  void sleep_until(double t_s) noexcept override {
+    world_.advance_to(t_s);
+    if (paced_) pacer_.wait_until(t_s);
+  }
   bool simulated() const noexcept override { return true; }
 
  private:
   simulation::SimulatedWorld& world_;
+  bool paced_ = false;
+  runtime::WallPacer pacer_;
 };
 
 struct SessionDevices {
