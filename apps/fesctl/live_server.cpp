@@ -269,6 +269,7 @@ std::string LiveServer::url() const {
 
 void LiveServer::finish(const nlohmann::json& outcome, double linger_s) {
   Impl& s = *impl_;
+  std::this_thread::sleep_for(2 * kPumpPeriod);  // the pump takes the trial's last samples first
   std::unique_lock lock(s.m);
   s.ended = true;
   s.end_json = outcome.dump();

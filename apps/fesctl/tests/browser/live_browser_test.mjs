@@ -39,7 +39,11 @@ try {
   const page = await browser.newPage();
   page.on("console", (m) => { if (m.type() === "error") problems.push("console error: " + m.text()); });
   page.on("pageerror", (e) => problems.push("page error: " + e.message));
-  page.on("requestfailed", (r) => problems.push("request failed: " + r.url() + " " + (r.failure()?.errorText ?? "")));
+  // the page closes its stream itself at the session's end (net::ERR_ABORTED): not a failure
+  page.on("requestfailed", (r) => {
+    const why = r.failure()?.errorText ?? "";
+    if (!(r.url().includes("/api/stream") && why === "net::ERR_ABORTED")) problems.push("request failed: " + r.url() + " " + why);
+  });
   await page.setViewport({ width: 1280, height: 900 });
   await page.goto(url, { waitUntil: "load" });
 
