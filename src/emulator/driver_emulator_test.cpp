@@ -116,6 +116,8 @@ TEST(Rehastim2OverPty, UpdatesAreRateLimitedToTheMainPeriodAndAllocateNothing) {
     drv.update(p);
     std::this_thread::sleep_for(5ms);
   }
+  // Sends during the warm-up are not part of the measured window (the bound below is).
+  const std::uint32_t sent_before = drv.status().updates_sent;
   const auto t0 = Clock::now();
   std::size_t allocations = 0;
   // The emulated device runs in this process too and may allocate: the caller's update()
@@ -137,7 +139,7 @@ TEST(Rehastim2OverPty, UpdatesAreRateLimitedToTheMainPeriodAndAllocateNothing) {
               allocations, port_allocations, elapsed_ms, port_before);
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(port_allocations, 0u);
-  const std::uint32_t sent = drv.status().updates_sent;
+  const std::uint32_t sent = drv.status().updates_sent - sent_before;
   std::printf("[ rate     ] %u StartChannelListMode in %.0f ms for 100 update() calls\n", sent,
               elapsed_ms);
   // At most one per t1 (+1 for the first), and clearly fewer than the calls.
