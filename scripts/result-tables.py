@@ -221,11 +221,28 @@ def table_design_examples(runs):
     return out
 
 
+def table_ilc_full_pass(runs):
+    """The full-pass condition (at 2013 §2.2, footnote 3) and what the virtual foot does."""
+    out = ["| λ | γ (5) | Δ | δ_y bound (P, Q) | min_k r(k) − c(k+1) − δ_k | δ_y measured | condition (bound, record) "
+           "| first full stride | full from stride |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for lam in ("0.1", "0.6", "1.7", "3.0"):
+        d = runs.session("drop-foot-ilc", "examples/drop_foot.toml", "--lambda", lam)
+        c = d["full_pass_condition"]
+        verdict = ", ".join("holds" if c[k] else "fails" for k in ("holds_by_bound", "holds_by_record"))
+        first, full_from = d["first_full_stride"], d["full_from_stride"]
+        out.append(f"| {lam} | {f(c['gamma'], 3)} | {f(c['Delta'], 3)} | {f(c['delta_y_bound_fall'], 3)} | "
+                   f"{f(c['margin_after_fall'], 3)} | {f(c['delta_y_record_fall'], 3)} | {verdict} | {first if first else 'never'} | "
+                   f"{full_from if full_from else 'not at the end'} |")
+    return out
+
+
 TABLES = {
     "isotonic-summary": (["README.md"], table_isotonic_summary),
     "reproduced": (["README.md"], table_reproduced),
     "isotonic-results": (["docs/sessions.md"], table_isotonic_results),
     "design-examples": (["docs/design.md"], table_design_examples),
+    "ilc-full-pass": (["docs/ilc.md"], table_ilc_full_pass),
 }
 
 

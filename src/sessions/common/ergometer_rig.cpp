@@ -1,4 +1,5 @@
 #include "fesctl/sessions/common/ergometer_rig.hpp"
+#include "fesctl/sessions/common/manual_intensity.hpp"
 
 #include <algorithm>
 #include <array>
@@ -239,7 +240,9 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
     return false;
   }
   // 4. the pattern from the estimated angle and cadence, every tick
-  m.pulse_width_us = m.phase.pulse_width_us != nullptr ? m.phase.pulse_width_us->value_at(t) : 0.0;
+  m.pulse_width_us = m.phase.intensity != nullptr        ? m.phase.intensity->pulse_width_us(t)
+                     : m.phase.pulse_width_us != nullptr ? m.phase.pulse_width_us->value_at(t)
+                                                         : 0.0;
   m.pattern.decide(m.ekf.angle_rad(), cadence,
                    std::clamp(m.pulse_width_us, 0.0, settings_.max_pulse_width_us), m.pulses);
   m.stimulator.update(m.pulses);

@@ -64,10 +64,13 @@ class MotorCommand {
 };
 
 /// One phase of a trial: what drives the motor and the pulse width, and how long.
+class ManualIntensity;  // manual_intensity.hpp
+
 struct ErgometerPhase {
   double duration_s = 0.0;
   MotorCommand* motor = nullptr;                          ///< nullptr: the device's built-in controller
   const runtime::StepSchedule* pulse_width_us = nullptr;  ///< nullptr: no stimulation
+  const ManualIntensity* intensity = nullptr;  ///< the manual intensity (a dial); replaces pulse_width_us
   double reference_rpm = 0.0;                             ///< for the motor command and the record
 };
 

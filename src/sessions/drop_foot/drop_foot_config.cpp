@@ -51,6 +51,9 @@ void DropFootConfig::validate() const {
     throw std::invalid_argument("learning.q_edge = \"" + l.q_edge + "\": must be truncated or row_normalised");
   if (l.q_cutoff_hz >= 0.5 / foot.Ts_s)
     bad("learning.q_cutoff_hz", l.q_cutoff_hz, "must be in (0, Nyquist)");
+  if (!(calibration.pulse_width_max_us > calibration.pulse_width_min_us))
+    bad("calibration.pulse_width_max_us", calibration.pulse_width_max_us,
+        "must be above calibration.pulse_width_min_us");
 }
 
 DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::string& source_name) {

@@ -18,6 +18,7 @@
 #include "fesctl/plants/foot_model.hpp"
 #include "fesctl/plants/foot_swing_geometry.hpp"
 #include "fesctl/sessions/common/model_acceptance.hpp"
+#include "fesctl/sessions/drop_foot/foot_calibration.hpp"
 
 namespace fesctl::sessions {
 
@@ -128,6 +129,8 @@ struct DropFootConfig {
   DropFootIdentification identification;
   DropFootLearning learning;
   TrapezoidProfile first_profile;
+  /// §3 calibration for a real stimulator (the pitch range is geometry.pitch_min/max_deg).
+  FootCalibration calibration;
   /// The declared bounds (Serialize), then the checks relating several keys; throws
   /// std::invalid_argument naming the key and value.
   void validate() const;
@@ -140,6 +143,9 @@ struct DropFootConfig {
     a->Visit(FESCTL_NVP(learning).doc("learning law (1), L and Q (§4, §6)"));
     a->Visit(FESCTL_NVP(first_profile).doc("trapezoid first profile (§3)"));
     a->Visit(FESCTL_NVP(identification).doc("typical profiles recorded before learning and the model (7)"));
+    a->Visit(
+        FESCTL_NVP(calibration)
+            .doc("on a real stimulator (--devices): current and the pulse widths of u = 0+ and u = 1 (§3)"));
     a->Table("reference", "natural swing-phase foot angle (normalised)", [&](auto& t) {
       using config::option;
       t.Visit(option("start", &reference.start).doc("angle at toe-off"));

@@ -21,11 +21,15 @@ nlohmann::json summary_json(const DropFootResult& r, const DropFootConfig& c, co
   nlohmann::json j;
   header.add_to(j);
   j["full_pass_length"] = r.full_pass_length;
+  j["devices"] = r.devices;
+  j["simulated"] = r.simulated;
   j["Ts_s"] = c.foot.Ts_s;
   j["seed"] = c.seed;
   j["first_profile_level"] = c.first_profile.level;
   j["config"] = drop_foot_config_to_json(c);  // the effective configuration, after command-line overrides
   j["first_full_stride"] = r.first_full_stride();
+  j["full_from_stride"] = r.full_from_stride();
+  if (r.full_pass_condition) j["full_pass_condition"] = r.full_pass_condition->to_json();
   j["model"] = {{"num", r.model.num},
                 {"den", r.model.den},
                 {"nk", r.model.nk},
@@ -47,15 +51,21 @@ nlohmann::json summary_json(const DropFootResult& r, const DropFootConfig& c, co
   j["reference"] = r.reference;
   j["toe_contact_curve"] = r.toe_contact_curve;
   nlohmann::json strides = nlohmann::json::array();
-  for (const DropFootStride& s : r.strides)
-    strides.push_back({{"stride", s.stride},
-                       {"pass_length", s.pass_length},
-                       {"error_l1_measured", s.error_l1_measured},
-                       {"error_l1_mpl", s.error_l1_mpl},
-                       {"fatigue", s.fatigue},
-                       {"profile", s.profile},
-                       {"angle_measured", s.angle_measured},
-                       {"angle_mpl", s.angle_mpl}});
+  for (const DropFootStride& s : r.strides) {
+    nlohmann::json js = {{"stride", s.stride},
+                         {"pass_length", s.pass_length},
+                         {"error_l1_measured", s.error_l1_measured},
+                         {"error_l1_mpl", s.error_l1_mpl},
+                         {"fatigue", s.fatigue},
+                         {"profile", s.profile},
+                         {"angle_measured", s.angle_measured},
+                         {"angle_mpl", s.angle_mpl}};
+    if (!r.simulated) {  // what only a simulated foot can tell is not made up on hardware
+      js["error_l1_mpl"] = nullptr;
+      js["fatigue"] = nullptr;
+    }
+    strides.push_back(js);
+  }
   j["strides"] = strides;
   return j;
 }
@@ -101,7 +111,7 @@ std::vector<report::Figure> figures(const DropFootResult& r, const DropFootConfi
     std::vector<double> t_measured(t_swing.begin(), t_swing.begin() + s.pass_length);
     angles.series.push_back({fmt::format("y_{} (n = {})", s.stride, s.pass_length), t_measured,
                              s.angle_measured, "lines", col, 1.8, false});
-    if (s.pass_length < n) {
+    if (s.pass_length < n && s.angle_mpl.size() == static_cast<std::size_t>(n)) {
       std::vector<double> t_rest(t_swing.begin() + s.pass_length - 1, t_swing.end());
       std::vector<double> y_rest(s.angle_mpl.begin() + s.pass_length - 1, s.angle_mpl.end());
       angles.series.push_back({fmt::format("y_{} uncut (MPL)", s.stride), t_rest, y_rest, "lines",
@@ -130,7 +140,9 @@ std::vector<report::Figure> figures(const DropFootResult& r, const DropFootConfi
   errors.xlabel = "stride j";
   errors.ylabel = "||e||_1";
   errors.series.push_back({"||H_n e_j||_1 (measured)", stride, e_measured, "linespoints", "#d62728", 1.5, false});
-  errors.series.push_back({"||e_j||_1 (max pass length)", stride, e_mpl, "linespoints", "#2ca02c", 1.5, false});
+  if (r.simulated)
+    errors.series.push_back(
+        {"||e_j||_1 (max pass length)", stride, e_mpl, "linespoints", "#2ca02c", 1.5, false});
   report::Figure convergence{"convergence", {lengths, errors}, 900, 600};
   return {angle_figure, profile_figure, convergence};
 }
@@ -148,8 +160,10 @@ DropFootOutputs write_drop_foot_outputs(const DropFootResult& result, const Drop
     if (!csv) throw std::runtime_error("cannot write " + out_dir + "/strides.csv");
     csv << "stride,pass_length,error_l1_measured,error_l1_mpl,fatigue\n";
     for (const DropFootStride& s : result.strides)
-      csv << fmt::format("{},{},{:.6f},{:.6f},{:.6f}\n", s.stride, s.pass_length,
-                         s.error_l1_measured, s.error_l1_mpl, s.fatigue);
+      csv << (result.simulated
+                  ? fmt::format("{},{},{:.6f},{:.6f},{:.6f}\n", s.stride, s.pass_length, s.error_l1_measured,
+                                s.error_l1_mpl, s.fatigue)
+                  : fmt::format("{},{},{:.6f},,\n", s.stride, s.pass_length, s.error_l1_measured));
     csv.close();  // a full disk shows when the buffer is written out
     if (!csv) throw std::runtime_error("cannot write " + out_dir + "/strides.csv (disk full or I/O error)");
   }

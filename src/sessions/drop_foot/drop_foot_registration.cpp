@@ -12,6 +12,7 @@
 #include "fesctl/sessions/common/session_log.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_config.hpp"
 #include "fesctl/sessions/drop_foot/drop_foot_session.hpp"
+#include "fesctl/sessions/drop_foot/foot_devices.hpp"
 
 namespace fesctl::sessions {
 
@@ -26,10 +27,6 @@ struct DropFootOverrides {
 };
 
 SessionOutcome run_drop_foot(const SessionRequest& request, const DropFootOverrides& o) {
-  if (request.devices != "sim") {
-    throw std::invalid_argument(
-        fmt::format("--devices {}: the drop-foot ILC session runs on the virtual foot only (--devices sim)", request.devices));
-  }
   DropFootConfig config = load_drop_foot_config(request.config_path);
   if (o.lambda) {
     config.learning.learning_matrix = "diagonal";
@@ -47,9 +44,22 @@ SessionOutcome run_drop_foot(const SessionRequest& request, const DropFootOverri
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("after command-line overrides: ") + e.what());
   }
+  // real devices: every check of the spec against the file before a port opens
+  std::unique_ptr<OpenedFootDevices> hardware;
+  if (request.devices != "sim") hardware = open_foot_devices(config, request.devices);
   std::filesystem::create_directories(request.out_dir);
   SessionLog log(request.out_dir + "/session.log", request.progress);
-  const DropFootResult result = run_drop_foot_session(config, request.out_dir + "/loop");
+  if (hardware) {
+    log.line(fmt::format(
+        "devices {}: {} mA, u in [0, 1] -> pulse width {} .. {} us, pitch {} .. {} deg -> y in [0, 1]",
+        request.devices, config.calibration.current_mA, config.calibration.pulse_width_min_us,
+        config.calibration.pulse_width_max_us, config.geometry.pitch_min_deg, config.geometry.pitch_max_deg));
+  }
+  const DropFootResult result = [&] {
+    if (!hardware) return run_drop_foot_session(config, request.out_dir + "/loop");
+    FootDevices view = hardware->view();
+    return run_drop_foot_session(config, view, request.out_dir + "/loop");
+  }();
   const DropFootOutputs outputs =
       write_drop_foot_outputs(result, config, request.out_dir, {"drop-foot-ilc", request.command}, request.plots);
 
@@ -76,7 +86,19 @@ SessionOutcome run_drop_foot(const SessionRequest& request, const DropFootOverri
   for (const DropFootStride& s : result.strides) {
     log.line(fmt::format("{:6d}  {:3d}  {:9.3f}  {:9.3f}", s.stride, s.pass_length, s.error_l1_measured, s.error_l1_mpl));
   }
-  log.line(fmt::format("full pass length {} first reached in stride {}", result.full_pass_length, result.first_full_stride()));
+  log.line(fmt::format("full pass length {} first reached in stride {}, kept from stride {}",
+                       result.full_pass_length, result.first_full_stride(), result.full_from_stride()));
+  if (result.full_pass_condition) {
+    const ilc::FullPassCondition& f = *result.full_pass_condition;
+    log.line(fmt::format(
+        "full-pass condition (footnote 3): Delta = {:.4f} (k = {}), delta_y bound {:.4f} (plant "
+        "alone {:.4f}), "
+        "measured {:.4f}, gamma = {:.4f}, min_k r(k) - c(k+1) - delta_k = {:.4f}: {} by the bound, {} "
+        "by the record",
+        f.margin.delta, f.margin.sample, f.bound.fall, f.bound_plant_only.fall,
+        f.record ? f.record->fall : 0.0, f.gamma, f.margin_after_fall, f.holds_by_bound() ? "holds" : "fails",
+        f.holds_by_record().value_or(false) ? "holds" : "fails"));
+  }
   std::string wrote = "wrote " + request.out_dir + "/summary.json";
   for (const std::string& f : outputs.figures) wrote += ", " + f;
   log.line(wrote);
@@ -93,7 +115,9 @@ SessionDefinition drop_foot_ilc_session() {
   auto overrides = std::make_shared<DropFootOverrides>();
   SessionDefinition d;
   d.name = "drop-foot-ilc";
-  d.description = "Drop-foot ILC with variable pass length on the virtual foot; writes summary.json, strides.csv and figures";
+  d.description =
+      "Drop-foot ILC with variable pass length on the virtual foot or on a stimulator + foot-pitch sensor "
+      "(--devices rehastim2:PORT+razor_imu:PORT); writes summary.json, strides.csv and figures";
   d.add_options = [overrides](CLI::App& cmd) {
     cmd.add_option("--lambda", overrides->lambda, "diagonal learning gain (overrides the file)");
     cmd.add_option("--strides", overrides->strides, "number of learning strides (overrides the file)");

@@ -13,9 +13,10 @@
 #include <fmt/format.h>
 
 #include "fesctl/ident/arx.hpp"
-#include "fesctl/ident/pem.hpp"
 #include "fesctl/ident/dataset.hpp"
+#include "fesctl/ident/pem.hpp"
 #include "fesctl/ilc/convergence.hpp"
+#include "fesctl/ilc/full_pass_condition.hpp"
 #include "fesctl/ilc/learner.hpp"
 #include "fesctl/ilc/learning_matrices.hpp"
 #include "fesctl/ilc/lifted_model.hpp"
@@ -32,6 +33,17 @@ int DropFootResult::first_full_stride() const {
   for (const DropFootStride& s : strides)
     if (s.pass_length == full_pass_length) return s.stride;
   return 0;
+}
+
+int DropFootResult::full_from_stride() const {
+  int from = 0;
+  for (const DropFootStride& s : strides) {
+    if (s.pass_length != full_pass_length)
+      from = 0;
+    else if (from == 0)
+      from = s.stride;
+  }
+  return from;
 }
 
 namespace {
@@ -56,7 +68,7 @@ std::vector<double> trapezoid(const TrapezoidProfile& p, int n, double Ts_s) {
 // The identification profiles (§4), each one run of the loop: 1 s at rest, then per
 // profile a stride (its trapezoid with random steps, then stance). All random numbers are
 // drawn before the runs, in the order the profiles are applied.
-DropFootIdentified identify(SimulatedFootWorld& world, FootRig& rig, const DropFootConfig& c,
+DropFootIdentified identify(SimulatedFootWorld* world, FootRig& rig, const DropFootConfig& c,
                             std::mt19937_64& rng) {
   const double Ts = c.foot.Ts_s;
   const int n = c.swing.pass_length;
@@ -89,7 +101,7 @@ DropFootIdentified identify(SimulatedFootWorld& world, FootRig& rig, const DropF
   RecordedSequenceCommand command(capacity, kFootFullScalePulseWidthUs);
   std::vector<double> all_u, all_y;
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (r > 0) world.begin_stride();
+    if (r > 0 && world != nullptr) world->begin_stride();
     command.prepare(runs[r]);
     rig.run_stride(command, command.periods(), nullptr);
     all_u.insert(all_u.end(), command.applied_u().begin(), command.applied_u().end());
@@ -133,24 +145,35 @@ DropFootIdentified identify(SimulatedFootWorld& world, FootRig& rig, const DropF
 
 DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::string& loop_log_dir) {
   config.validate();
-  const DropFootConfig& c = config;
-  const double Ts = c.foot.Ts_s;
-  const int n = c.swing.pass_length;
-  std::mt19937_64 rng(c.seed * 7919u + 17u);
-  plants::FootParameters foot_parameters = c.foot;
-  foot_parameters.seed = static_cast<unsigned>(c.seed);
+  plants::FootParameters foot_parameters = config.foot;
+  foot_parameters.seed = static_cast<unsigned>(config.seed);
   SimulatedFootWorld world(foot_parameters);
   // Identification and every stride are runs of the runtime loop on the foot's stimulator
   // and pitch sensor; on hardware the same rig gets the real devices.
   SimulatedFootStimulator stimulator(world);
   SimulatedFootPitchSensor pitch_sensor(world);
   FootWorldClock clock(world);
+  FootDevices devices{stimulator, pitch_sensor, clock, &world, "sim"};
+  return run_drop_foot_session(config, devices, loop_log_dir);
+}
+
+DropFootResult run_drop_foot_session(const DropFootConfig& config, FootDevices& devices,
+                                     const std::string& loop_log_dir) {
+  config.validate();
+  const DropFootConfig& c = config;
+  const double Ts = c.foot.Ts_s;
+  const int n = c.swing.pass_length;
+  std::mt19937_64 rng(c.seed * 7919u + 17u);
+  SimulatedFootWorld* world = devices.world;
   FootRigSettings rig_settings;
   rig_settings.Ts_s = Ts;
   rig_settings.safety.max_pulse_width_us = kFootFullScalePulseWidthUs;  // u <= 1, as the foot clips
-  FootRig rig(stimulator, pitch_sensor, clock, rig_settings);
+  if (world == nullptr) rig_settings.current_mA = c.calibration.current_mA;  // §3: 20 mA
+  FootRig rig(devices.stimulator, devices.pitch_sensor, devices.clock, rig_settings);
 
   DropFootResult result;
+  result.simulated = world != nullptr;
+  result.devices = devices.spec;
   result.full_pass_length = n;
   result.reference = c.reference.samples(n);
   result.toe_contact_curve = c.geometry.toe_contact_curve(n);
@@ -232,7 +255,7 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::st
     // u_j(i + 1) = u(i + 1 - phi). The window ends phi samples before the swing does; the
     // last value is held until heel strike, since the real delay may be shorter than phi.
     const auto profile_at = [&](int i) { return i < n ? u(i) : u(n - 1); };
-    world.begin_stride();
+    if (world != nullptr) world->begin_stride();
     const int stance = std::max(samples_of(c.swing.stance_s + jitter(rng), Ts), phi);
     command.prepare(s.profile, stance, phi);
     std::unique_ptr<runtime::SignalRecorder> recorder;
@@ -245,24 +268,33 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config, const std::st
     rig.run_stride(command, command.periods(), recorder.get());
     if (recorder) recorder->close();
     const std::span<const double> measured = command.measured();
-    // Simulation only: the same stride replayed without the abort (same state and noise)
-    // gives the maximum-pass-length error.
-    plants::VirtualFoot mpl_foot = world.stride_start();
-    for (int k = 0; k < stance - phi; ++k) mpl_foot.step(0.0);
-    for (int i = 0; i < phi; ++i) mpl_foot.step(profile_at(i));
-    for (int k = 1; k <= n; ++k) s.angle_mpl.push_back(mpl_foot.step(profile_at(phi + k - 1)));
     s.pass_length = static_cast<int>(measured.size());
     s.angle_measured.assign(measured.begin(), measured.end());
-    for (int k = 0; k < n; ++k) {
-      const double e = result.reference[static_cast<std::size_t>(k)] - s.angle_mpl[static_cast<std::size_t>(k)];
-      s.error_l1_mpl += std::abs(e);
+    if (world != nullptr) {
+      // Simulation only: the same stride replayed without the abort (same state and noise)
+      // gives the maximum-pass-length error.
+      plants::VirtualFoot mpl_foot = world->stride_start();
+      for (int k = 0; k < stance - phi; ++k) mpl_foot.step(0.0);
+      for (int i = 0; i < phi; ++i) mpl_foot.step(profile_at(i));
+      for (int k = 1; k <= n; ++k) s.angle_mpl.push_back(mpl_foot.step(profile_at(phi + k - 1)));
+      for (int k = 0; k < n; ++k) {
+        const double e =
+            result.reference[static_cast<std::size_t>(k)] - s.angle_mpl[static_cast<std::size_t>(k)];
+        s.error_l1_mpl += std::abs(e);
+      }
+      s.fatigue = world->foot().fatigue();
     }
     learner.learn(s.angle_measured);
     s.error_l1_measured = learner.last_error_l1();
-    s.fatigue = world.foot().fatigue();
     result.strides.push_back(std::move(s));
   }
   result.stages.completed("learning", true);
+  // the full-pass condition (§2.2, footnote 3), delta_y bounded by P and Q and measured
+  std::vector<std::vector<double>> passes;
+  passes.reserve(result.strides.size());
+  for (const DropFootStride& s : result.strides) passes.push_back(s.angle_measured);
+  result.full_pass_condition = ilc::full_pass_condition(P, L, Q, result.reference, result.toe_contact_curve,
+                                                        passes, options.u_min, options.u_max);
   return result;
 }
 

@@ -45,4 +45,32 @@ devices::CrankSample SimulatedFootPitchSensor::read() noexcept {
   return s;
 }
 
+void SimulatedCalibratedFootStimulator::start(const devices::ChannelListConfig&) {
+  status_ = {};
+  status_.running = true;
+  world_.set_pulse_width_us(0.0);
+}
+
+void SimulatedCalibratedFootStimulator::update(std::span<const devices::ChannelPulse> pulses) noexcept {
+  last_us_ = pulses.empty() ? 0.0 : pulses[0].pulse_width_us;
+  last_mA_ = pulses.empty() ? 0.0 : pulses[0].current_mA;
+  const double u = last_us_ > 0.0 && last_mA_ > 0.0 ? (last_us_ - min_us_) / span_us_ : 0.0;
+  world_.set_pulse_width_us(u * kFootFullScalePulseWidthUs);
+  ++status_.updates_sent;
+}
+
+void SimulatedCalibratedFootStimulator::stop() noexcept {
+  world_.set_pulse_width_us(0.0);
+  status_.running = false;
+}
+
+devices::PitchSample SimulatedFootImu::read() noexcept {
+  devices::PitchSample s;
+  s.t_s = world_.time_s();
+  s.pitch_deg = min_deg_ + world_.last_measurement() * span_deg_;
+  s.valid = true;
+  s.sequence = static_cast<std::uint32_t>(world_.steps());
+  return s;
+}
+
 }  // namespace fesctl::sessions

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "fesctl/devices/ergometer.hpp"
+#include "fesctl/devices/input_devices.hpp"
 #include "fesctl/devices/stimulator.hpp"
 #include "fesctl/plants/foot_model.hpp"
 #include "fesctl/runtime/clock.hpp"
@@ -80,6 +81,42 @@ class SimulatedFootPitchSensor final : public devices::Ergometer {
 
  private:
   const SimulatedFootWorld& world_;
+};
+
+/// The virtual foot behind real-device units, for the tests of the hardware path
+/// (foot_calibration.hpp): a stimulator that takes the calibrated pulse width in us
+/// (u = (pw - pw_min) / (pw_max - pw_min), no pulse = 0) ...
+class SimulatedCalibratedFootStimulator final : public devices::Stimulator {
+ public:
+  SimulatedCalibratedFootStimulator(SimulatedFootWorld& world, double pulse_width_min_us,
+                                    double pulse_width_max_us)
+      : world_(world), min_us_(pulse_width_min_us), span_us_(pulse_width_max_us - pulse_width_min_us) {}
+  void start(const devices::ChannelListConfig& config) override;
+  void update(std::span<const devices::ChannelPulse> pulses) noexcept override;
+  void stop() noexcept override;
+  devices::StimulatorStatus status() const noexcept override { return status_; }
+  double last_pulse_width_us() const noexcept { return last_us_; }
+  double last_current_mA() const noexcept { return last_mA_; }
+
+ private:
+  SimulatedFootWorld& world_;
+  double min_us_, span_us_;
+  double last_us_ = 0.0, last_mA_ = 0.0;
+  devices::StimulatorStatus status_;
+};
+
+/// ... and the simulated IMU: the foot's normalised angle as a pitch in degrees,
+/// pitch = pitch_min + y (pitch_max - pitch_min), a new sample every period.
+class SimulatedFootImu final : public devices::PitchSensor {
+ public:
+  SimulatedFootImu(const SimulatedFootWorld& world, double pitch_min_deg, double pitch_max_deg)
+      : world_(world), min_deg_(pitch_min_deg), span_deg_(pitch_max_deg - pitch_min_deg) {}
+  devices::PitchSample read() noexcept override;
+  bool faulted() const noexcept override { return false; }
+
+ private:
+  const SimulatedFootWorld& world_;
+  double min_deg_, span_deg_;
 };
 
 /// The loop's clock in simulation: sleeping until t steps the foot to t.

@@ -1,6 +1,8 @@
 #include "fesctl/sessions/ergometer_training/ergometer_training_session.hpp"
 
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -9,6 +11,7 @@
 #include "fesctl/report/gnuplot_renderer.hpp"
 #include "fesctl/report/html_report.hpp"
 #include "fesctl/report/plot.hpp"
+#include "fesctl/sessions/common/manual_intensity.hpp"
 #include "fesctl/sessions/common/session_log.hpp"
 
 namespace fesctl::sessions {
@@ -33,12 +36,10 @@ ErgometerRigSettings rig_settings(const std::string& subject, std::uint64_t seed
   return s;
 }
 
-void check_devices(const SessionRequest& request, const std::string& name) {
-  if (request.devices != "sim") {
-    throw std::invalid_argument(fmt::format(
-        "--devices = '{}': the {} session runs on the virtual motorised ergometer only (--devices sim)",
-        request.devices, name));
-  }
+// "sim", or "sim+arduino_dial:PORT": the manual intensity from a dial (manual_intensity.hpp)
+std::shared_ptr<devices::IntensityDial> check_devices(const SessionRequest& request,
+                                                      const std::string& name) {
+  return open_session_dial(request.devices, name);
 }
 
 report::Series series(std::string title, const std::vector<double>& x, const std::vector<double>& y,
@@ -92,12 +93,12 @@ SessionOutcome finish(const nlohmann::json& document, const SessionRequest& requ
 SessionOutcome run_isokinetic_session(const SessionRequest& request) {
   IsokineticConfig config = load_isokinetic_config(request.config_path);
   if (request.seed) config.seed = *request.seed;
-  check_devices(request, "ergometer-isokinetic");
+  const auto dial = check_devices(request, "ergometer-isokinetic");
   std::filesystem::create_directories(request.out_dir + "/logs");
   SessionLog log(request.out_dir + "/session.log", request.progress);
   log.line(fmt::format("isokinetic at {} rpm: {} s passive, then {} us", config.cadence_rpm, config.passive_s,
                        config.pulse_width_us));
-  IsokineticResult r = run_isokinetic(config);
+  IsokineticResult r = run_isokinetic(config, dial.get());
   r.header.command = request.command;
   log.line(
       fmt::format("cadence variation {:.2f} rpm (passive {:.2f}), mean {:.2f} rpm, active torque {:.2f} N m "
@@ -126,10 +127,10 @@ SessionOutcome run_isokinetic_session(const SessionRequest& request) {
 SessionOutcome run_isotonic_session(const SessionRequest& request) {
   IsotonicErgometerConfig config = load_isotonic_ergometer_config(request.config_path);
   if (request.seed) config.seed = *request.seed;
-  check_devices(request, "ergometer-isotonic");
+  const auto dial = check_devices(request, "ergometer-isotonic");
   std::filesystem::create_directories(request.out_dir + "/logs");
   SessionLog log(request.out_dir + "/session.log", request.progress);
-  IsotonicErgometerResult r = run_isotonic_ergometer(config);
+  IsotonicErgometerResult r = run_isotonic_ergometer(config, dial.get());
   r.header.command = request.command;
   for (const ResistanceStepAnswer& s : r.steps) {
     log.line(fmt::format("m_R {:.2f} -> {:.2f} N m at {} s: mean cadence {:.2f} -> {:.2f} rpm",
@@ -187,7 +188,7 @@ nlohmann::json IsotonicErgometerResult::to_json() const {
   return j;
 }
 
-IsokineticResult run_isokinetic(const IsokineticConfig& c) {
+IsokineticResult run_isokinetic(const IsokineticConfig& c, const devices::IntensityDial* dial) {
   IsokineticResult r;
   r.config = isokinetic_config_to_json(c);
   ErgometerRig rig(rig_settings(c.subject, c.seed, c.loop), ergometer_pattern(c.subject, kTable56Muscles));
@@ -197,6 +198,8 @@ IsokineticResult run_isokinetic(const IsokineticConfig& c) {
   ErgometerPhase phase;
   phase.duration_s = c.duration_s;
   phase.pulse_width_us = &pw;
+  std::optional<DialIntensity> from_dial;  // the manual intensity from a dial, after the passive phase
+  if (dial != nullptr) phase.intensity = &from_dial.emplace(*dial, c.loop.max_pulse_width_us, c.passive_s);
   phase.reference_rpm = c.cadence_rpm;
   const ErgometerPhaseResult run = rig.run(phase, r.trace);
   r.completed = run.completed;
@@ -225,7 +228,8 @@ IsokineticResult run_isokinetic(const IsokineticConfig& c) {
   return r;
 }
 
-IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& c) {
+IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& c,
+                                               const devices::IntensityDial* dial) {
   IsotonicErgometerResult r;
   r.config = isotonic_ergometer_config_to_json(c);
   ErgometerRig rig(rig_settings(c.subject, c.seed, c.loop), ergometer_pattern(c.subject, kTable56Muscles));
@@ -243,6 +247,8 @@ IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& c)
     ErgometerPhase phase;
     phase.duration_s = edges[k + 1] - edges[k];
     phase.pulse_width_us = &pw;
+    std::optional<DialIntensity> from_dial;  // the manual intensity from a dial
+    if (dial != nullptr) phase.intensity = &from_dial.emplace(*dial, c.loop.max_pulse_width_us);
     phase.reference_rpm = c.base_cadence_rpm;
     const ErgometerPhaseResult run = rig.run(phase, r.trace);
     r.completed = run.completed;

@@ -51,8 +51,11 @@ struct IsotonicErgometerResult {
   nlohmann::json to_json() const;
 };
 
-IsokineticResult run_isokinetic(const IsokineticConfig& config);
-IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& config);
+/// dial: the manual intensity from a dial (clamp(dial, 0, 1) * max pulse width of the
+/// loop, manual_intensity.hpp) instead of the file's pulse_width_us; null: the file's.
+IsokineticResult run_isokinetic(const IsokineticConfig& config, const devices::IntensityDial* dial = nullptr);
+IsotonicErgometerResult run_isotonic_ergometer(const IsotonicErgometerConfig& config,
+                                               const devices::IntensityDial* dial = nullptr);
 
 SessionDefinition ergometer_isokinetic_session();
 SessionDefinition ergometer_isotonic_session();
