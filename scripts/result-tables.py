@@ -302,11 +302,28 @@ def table_work_rate(runs):
     out.append("| smallest work rate, isokinetic (rider, true) [W] | " +
                " | ".join(cell(w, "min_work_rate_W", 2) for w in wrt) + " | 0 |")
     thr = "none" if t["threshold_us"] is None else f(t["threshold_us"], 0)
+    out.append("")
     out.append(f"Test T: threshold {thr} µs, the rider's {f(t['threshold_us_true'], 1)} µs (thesis subject: 100 µs). "
                f"Test P: passive torque {f(s['test_p']['passive_torque_mean_Nm'], 3)} N m on average "
                f"({f(s['test_p']['passive_power_W'], 2)} W at 40 rpm). "
                + (f"Isotonic, smallest resistance: the rider still delivers {f(iso['min_work_rate_W'], 2)} W."
                   if iso else ""))
+    return out
+
+
+def table_ilc_full_pass(runs):
+    """The full-pass condition (at 2013 §2.2, footnote 3) and what the virtual foot does."""
+    out = ["| λ | γ (5) | Δ | δ_y bound (P, Q) | min_k r(k) − c(k+1) − δ_k | δ_y measured | condition (bound, record) "
+           "| first full stride | full from stride |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for lam in ("0.1", "0.6", "1.7", "3.0"):
+        d = runs.session("drop-foot-ilc", "examples/drop_foot.toml", "--lambda", lam)
+        c = d["full_pass_condition"]
+        verdict = ", ".join("holds" if c[k] else "fails" for k in ("holds_by_bound", "holds_by_record"))
+        first, full_from = d["first_full_stride"], d["full_from_stride"]
+        out.append(f"| {lam} | {f(c['gamma'], 3)} | {f(c['Delta'], 3)} | {f(c['delta_y_bound_fall'], 3)} | "
+                   f"{f(c['margin_after_fall'], 3)} | {f(c['delta_y_record_fall'], 3)} | {verdict} | {first if first else 'never'} | "
+                   f"{full_from if full_from else 'not at the end'} |")
     return out
 
 
@@ -319,6 +336,7 @@ TABLES = {
     "pattern-finding": (["docs/trike-procedures.md"], table_pattern_finding),
     "latency-sweep": (["docs/trike-procedures.md"], table_latency_sweep),
     "strength-training": (["docs/trike-procedures.md"], table_strength_training),
+    "ilc-full-pass": (["docs/ilc.md"], table_ilc_full_pass),
 }
 
 
