@@ -13,9 +13,11 @@
 
 #include "fesctl/config/docs_archive.hpp"
 
+#include "fesctl/plants/cyclist_parameters.hpp"
 #include "fesctl/sessions/common/csv_journal.hpp"
 #include "fesctl/sessions/common/session_devices.hpp"
 #include "fesctl/sessions/common/session_log.hpp"
+#include "fesctl/simulation/simulated_devices.hpp"
 #include "fesctl/simulation/virtual_dynamometer.hpp"
 #include "fesctl/stim/crank_angle.hpp"
 #include "fesctl/stim/pattern_file.hpp"
@@ -84,46 +86,48 @@ TEST(PatternFindingSession, WritesAPatternFileThatLoads) {
   EXPECT_TRUE(std::filesystem::exists(test_dir() + "/out/logs/right_quadriceps.csv"));
 }
 
-// By hand: the weaker side of a group keeps its test current (its target is its own peak);
-// the stronger side gets less. Property: at the stronger side's best angle, the proposed
-// current gives the weaker side's peak force (linear recruitment of the virtual muscle
-// above threshold, plants/virtual_cyclist.hpp), measured again on a fresh subject.
-TEST(PatternFindingSession, EvenedCurrentsGiveBothSidesTheSameForce) {
-  ASSERT_EQ(outcome().exit, SessionExit::ok);
-  std::map<std::string, nlohmann::json> by_name;
-  for (const auto& m : outcome().document.at("muscles")) by_name[m.at("muscle")] = m;
-  for (const std::string group : {"quadriceps", "hamstrings", "gluteus"}) {
-    const nlohmann::json& r = by_name.at("right_" + group);
-    const nlohmann::json& l = by_name.at("left_" + group);
-    const bool right_weaker = r.at("peak_force_N").get<double>() <= l.at("peak_force_N").get<double>();
-    const nlohmann::json& weak = right_weaker ? r : l;
-    const nlohmann::json& strong = right_weaker ? l : r;
-    EXPECT_NEAR(weak.at("proposed_current_mA").get<double>(), weak.at("test_current_mA").get<double>(), 1e-9)
-        << group;
-    EXPECT_LT(strong.at("proposed_current_mA").get<double>(), strong.at("test_current_mA").get<double>())
-        << group;
+/// find_pattern on S1 without torque noise (the property below is exact only without it).
+PatternFindingResult quiet_pattern(const PatternFindingConfig& config, const std::string& dir) {
+  plants::CyclistParameters p = plants::cyclist_preset("S1");
+  p.torque_noise_Nm = 0.0;
+  simulation::SimulatedWorld world(plants::VirtualCyclist(p, 1));
+  simulation::SimulatedStimulator stimulator(world);
+  simulation::VirtualDynamometer gauge(world);
+  std::filesystem::create_directories(dir);
+  SessionLog log(dir + "/session.log", nullptr);
+  CsvJournal journal(dir + "/logs", "t");
+  return find_pattern(config, p.geometry, stimulator, gauge, log, journal);
+}
 
-    PatternFindingConfig config = parse_pattern_finding_config(kShort, "short");
-    config.channels = {{strong.at("muscle").get<std::string>(), strong.at("channel").get<int>(),
-                        strong.at("proposed_current_mA").get<double>()}};
-    SessionDevices devices = simulated_cycling_devices("S1", 1);
-    simulation::VirtualDynamometer gauge(*devices.world);
-    std::filesystem::create_directories(test_dir() + "/check");
-    SessionLog log(test_dir() + "/check/session.log", nullptr);
-    CsvJournal journal(test_dir() + "/check/logs", "t");
-    // the same grid: the best angle is measured again
-    const PatternFindingResult again =
-        find_pattern(config, devices.subject->cyclist.geometry, *devices.stimulator, gauge, log, journal);
+// By hand: the weaker side of a group keeps its test current (its target is its own peak);
+// the stronger side gets less. Property: at the stronger side's best angle the proposed
+// current gives the weaker side's peak force (linear recruitment of the virtual muscle
+// above threshold, plants/virtual_cyclist.hpp), measured again on a fresh, noise-free
+// subject (the fatigue of the first sweep, < 1 %, is the difference left).
+TEST(PatternFindingSession, EvenedCurrentsGiveBothSidesTheSameForce) {
+  PatternFindingConfig config = parse_pattern_finding_config(kShort, "short");
+  for (const stim::ChannelSettings& c : plants::subject_preset("S1").pattern.channels)
+    config.channels.push_back({c.name, c.channel, c.current_mA});
+  const PatternFindingResult first = quiet_pattern(config, test_dir() + "/quiet");
+  ASSERT_TRUE(first.completed);
+  ASSERT_TRUE(first.all_muscles_found);
+  std::map<std::string, const MuscleMeasurement*> by_name;
+  for (const MuscleMeasurement& m : first.muscles) by_name[m.muscle] = &m;
+  for (const std::string group : {"quadriceps", "hamstrings", "gluteus"}) {
+    const MuscleMeasurement& r = *by_name.at("right_" + group);
+    const MuscleMeasurement& l = *by_name.at("left_" + group);
+    const bool right_weaker = r.kept.peak_force_N <= l.kept.peak_force_N;
+    const MuscleMeasurement& weak = right_weaker ? r : l;
+    const MuscleMeasurement& strong = right_weaker ? l : r;
+    EXPECT_NEAR(*weak.proposed_current_mA, weak.test_current_mA, 1e-9) << group;
+    EXPECT_LT(*strong.proposed_current_mA, strong.test_current_mA) << group;
+
+    PatternFindingConfig again_config = config;
+    again_config.channels = {{strong.muscle, strong.channel, *strong.proposed_current_mA}};
+    const PatternFindingResult again = quiet_pattern(again_config, test_dir() + "/quiet_" + group);
     ASSERT_TRUE(again.completed);
-    const auto& pts = again.muscles.at(0).points;
-    const double peak_angle = strong.at("peak_angle_deg").get<double>();
-    for (const IsometricPoint& p : pts) {
-      if (std::abs(p.angle_deg - peak_angle) < 1e-9) {
-        EXPECT_NEAR(p.force_N, weak.at("peak_force_N").get<double>(),
-                    0.03 * weak.at("peak_force_N").get<double>())
-            << group;
-      }
-    }
+    const IsometricPoint& p = again.muscles.at(0).points.at(strong.kept.peak_index);
+    EXPECT_NEAR(p.force_N, weak.kept.peak_force_N, 0.02 * weak.kept.peak_force_N) << group;
   }
 }
 
