@@ -169,7 +169,8 @@ TEST(SessionRegistry, ListsEachSessionOnceWithADescription) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc", "knee",
                                              "ergometer-calibration", "crank-estimation", "motor-cadence",
-                                             "ergometer-isokinetic", "ergometer-isotonic"}));
+                                             "ergometer-isokinetic", "ergometer-isotonic", "pattern-finding",
+                                             "latency-sweep", "strength-training"}));
 }
 
 }  // namespace
