@@ -32,7 +32,7 @@ done
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 live_args=()
 [ "$live" != none ] && live_args=(--live 127.0.0.1:0)
-"$fesctl" session isotonic-cadence "$out/session.toml" --devices emulated-rehastim2,rider=S1 --out "$out" \
+"$fesctl" session isotonic-cadence "$out/session.toml" --devices emulated-rehastim2,rider=S1 --out "$out/run" \
   "${live_args[@]}" >"$out/stdout.txt" 2>"$out/stderr.txt" &
 session_pid=$!
 if [ "$live" != none ]; then
@@ -56,7 +56,7 @@ wait "$session_pid" || true
 stop_client
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 stop_hogs
-/usr/bin/python3 - "$out/summary.json" "$duration_s" "$hogs" "$load_before" "$load_after" "$live" <<'PY'
+/usr/bin/python3 - "$out/run/summary.json" "$duration_s" "$hogs" "$load_before" "$load_after" "$live" <<'PY'
 import json, os, subprocess, sys
 summary, duration, hogs, before, after, live = sys.argv[1:]
 doc = json.load(open(summary))
