@@ -80,7 +80,8 @@ struct LiveServer::Impl {
   httplib::Server server;
   std::thread listener, pump;
 
-  std::mutex m;  ///< guards everything below; never taken by the loop
+  std::mutex latest_mutex;  ///< lets the pump and the stop take turns reading feed.latest()
+  std::mutex m;             ///< guards everything below; never taken by the loop
   std::condition_variable cv;
   std::deque<std::pair<std::uint64_t, std::string>> history;  ///< (seq, sample JSON)
   runtime::LiveSample latest{};
@@ -102,7 +103,11 @@ struct LiveServer::Impl {
       lock.unlock();
       std::vector<std::pair<std::uint64_t, std::string>> fresh;
       while (feed.try_pop(s)) fresh.emplace_back(s.seq, sample_json(s).dump());
-      const runtime::LiveSample newest = feed.latest();
+      runtime::LiveSample newest;
+      {
+        const std::lock_guard latest_lock(latest_mutex);
+        newest = feed.latest();
+      }
       lock.lock();
       for (auto& f : fresh) history.push_back(std::move(f));
       while (history.size() > kHistorySamples) history.pop_front();
@@ -213,8 +218,17 @@ struct LiveServer::Impl {
         stop_requested = true;
       }
       operator_stop.store(true);  // exactly what the Ctrl-C handler does
+      // the newest tick published when the flag was set: the loop stops at the next one
+      runtime::LiveSample newest;
+      {
+        const std::lock_guard latest_lock(latest_mutex);
+        newest = feed.latest();
+      }
       if (first) std::fprintf(stderr, "fesctl: operator stop from the live view\n");
-      res.set_content(R"({"operator_stop_requested": true})", "application/json");
+      const nlohmann::json answer{
+          {"operator_stop_requested", true},
+          {"t_s_at_request", newest.seq == 0 ? nlohmann::json(nullptr) : nlohmann::json(newest.t_s)}};
+      res.set_content(answer.dump(), "application/json");
     });
   }
 };

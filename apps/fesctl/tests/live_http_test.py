@@ -13,7 +13,8 @@ Runs `fesctl session isotonic-cadence examples/isotonic_cadence.toml --realtime 
   * nothing but POST /api/stop accepts a POST (no endpoint changes a parameter);
   * POST /api/stop ends the session like Ctrl-C: exit code 130, the summary's Test PRBS
     stopped by operator_stop, stimulation zero from the first stopped row, which is at most
-    one tick (50 ms) after the newest sample /api/state showed when the stop was answered;
+    one tick (50 ms) after the newest tick published when the stop flag was set (the
+    stop's answer, t_s_at_request);
   * a non-loopback address is refused without --live-allow-remote; with it, requests
     without the printed token get 403.
 """
@@ -152,7 +153,7 @@ def main():
         status, _, body = request(base + "api/stop", "POST")
         if status != 200:
             fail(f"POST /api/stop: {status} {body}")
-        t_answered = state(base)["t_s"]
+        t_answered = json.loads(body)["t_s_at_request"]  # the newest tick when the flag was set
         try:
             rc = proc.wait(timeout=30)
         except subprocess.TimeoutExpired:
@@ -177,7 +178,7 @@ def main():
     if t_stop > t_answered + TICK_S + 1e-9:
         fail(f"stopped at {t_stop:.3f} s, more than one tick after {t_answered:.3f} s")
     print(f"POST /api/stop: exit 130, first stopped row at t = {t_stop:.2f} s "
-          f"(newest sample when the stop was answered: {t_answered:.2f} s), no pulse after it")
+          f"(newest tick when the flag was set: {t_answered:.2f} s), no pulse after it")
 
     # --- remote: the printed token is required on every request
     proc, base = start(fesctl, os.path.join(tmp, "remote"), ["--live", "127.0.0.1:0", "--live-allow-remote"])
