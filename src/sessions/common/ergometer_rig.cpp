@@ -16,6 +16,8 @@
 #include "fesctl/estimation/crank_ekf.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
 #include "fesctl/plants/motorised_ergometer.hpp"
+#include "fesctl/runtime/live_feed.hpp"
+#include "fesctl/runtime/wall_pacer.hpp"
 #include "fesctl/simulation/simulated_motorised_ergometer.hpp"
 
 namespace fesctl::sessions {
@@ -147,6 +149,30 @@ struct ErgometerRig::Impl {
   double sensed_cadence_T_rpm = 0.0;  ///< the device's latest omega_T sample
   bool stopped = false;
   ErgometerPhaseResult result;
+  runtime::LiveFeed* live = nullptr;              ///< the installed live view (`--live`), if any
+  bool paced = runtime::wall_pacing_requested();  ///< `--realtime`: wait for the wall clock
+  runtime::WallPacer pacer;
+  std::uint32_t live_trial = 0;
+
+  /// One live sample from the values just recorded: allocates nothing, never waits.
+  void publish_live(double t_s, double cadence_rpm) noexcept {
+    runtime::LiveSample sample;
+    sample.trial = live_trial;
+    sample.t_s = t_s;
+    sample.cadence_rpm = cadence_rpm;
+    sample.reference_rpm = phase.reference_rpm;
+    sample.angle_rad = ekf.angle_rad();
+    sample.torque_Nm = ekf.motor_moment_Nm();
+    sample.resistance = phase.motor != nullptr ? duty_percent : std::nan("");
+    sample.power_W = std::nan("");
+    std::uint32_t channels = 0;
+    for (const stim::ChannelSettings& c : pattern.settings().channels) {
+      if (channels == runtime::kLiveMaxChannels) break;
+      sample.pulse_width_us[channels++] = pulses[static_cast<std::size_t>(c.channel)].pulse_width_us;
+    }
+    sample.channel_count = channels;
+    live->publish(sample);
+  }
 };
 
 ErgometerRig::ErgometerRig(const ErgometerRigSettings& settings, stim::PatternSettings pattern)
@@ -204,6 +230,10 @@ void ErgometerRig::begin(const ErgometerPhase& phase, ErgometerTrace& trace) {
   m.result = {};
   m.result.stop_time_s = m.phase_end_s;
   m.k = 0;
+  // The live view gets the rows the trace gets (this rig records in memory, not through a
+  // SignalRecorder); the session's progress line names the phase.
+  m.live = runtime::installed_live_feed();
+  if (m.live != nullptr) m.live_trial = m.live->begin_trial("ergometer");
   const auto ticks = static_cast<std::size_t>(std::ceil(phase.duration_s / settings_.tick_s)) + 1;
   trace.reserve(ticks / static_cast<std::size_t>(settings_.controller_every_ticks) + 2);
 }
@@ -213,6 +243,7 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
   if (m.stopped || m.device.time_s() >= m.phase_end_s - 1e-9) return false;
   // 1. the devices advance under last tick's one-shot pulses
   m.device.advance(settings_.tick_s, m.stimulator.take());
+  if (m.paced) m.pacer.wait_until(m.device.time_s());
   const auto t0 = std::chrono::steady_clock::now();
   const double t = m.device.time_s();
   // 2. sense
@@ -267,6 +298,7 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
     trace.motor_moment_Nm.push_back(m.ekf.motor_moment_Nm());
     trace.active_torque_Nm.push_back(m.device.rider_active_torque_Nm());
     trace.sensed_cadence_rpm.push_back(m.ekf.k_omega() * m.sensed_cadence_T_rpm);
+    if (m.live != nullptr) m.publish_live(t, cadence);
   }
   ++m.k;
   timing_.add_tick(0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -10,6 +10,7 @@
 #include "allocation_counter.hpp"
 #include "fesctl/config/docs_archive.hpp"
 #include "fesctl/design/design_spec_toml.hpp"
+#include "fesctl/runtime/live_feed.hpp"
 #include "fesctl/sessions/motor_cadence/motor_commands.hpp"
 #include "test_output_dir.hpp"
 
@@ -89,12 +90,13 @@ TEST(MotorCadence, PeriodicPeakToPeakRemovesNonPeriodicNoise) {
   EXPECT_NEAR(nonperiodic_std(t, y, N, 0.0, 100.0), 0.5, 1e-9);
 }
 
-TEST(ErgometerRig, TickAllocatesNothing) {
-  // the 5 ms loop with EKF, pattern decisions every tick, stimulation and the RST with the
-  // plug-in of the thesis model (5.34) every 4th tick
+/// The 5 ms loop with EKF, pattern decisions every tick, stimulation and the RST with the
+/// plug-in of the thesis model (5.34) every 4th tick; with `live`, installed as the live view.
+void check_ticks_allocate_nothing(runtime::LiveFeed* live) {
   const design::DesignProblem problem =
       design::load_design_problem("examples/design/motor_cadence_repetitive.toml");
   const design::Design d = design::design_controller(problem.plant, problem.spec);
+  runtime::install_live_feed(live);
   ErgometerRigSettings s;
   ErgometerRig rig(s, ergometer_pattern("S1", {stim::MuscleGroup::quadriceps}));
   rig.start(0.0, 40.0);
@@ -114,10 +116,26 @@ TEST(ErgometerRig, TickAllocatesNothing) {
   int ticks = 0;
   while (rig.tick(trace)) ++ticks;
   EXPECT_EQ(counter.count(), 0u);
+  runtime::install_live_feed(nullptr);
   EXPECT_EQ(ticks, 600 - 20);
   EXPECT_TRUE(controller.switched());
   EXPECT_EQ(trace.size(), 150u);  // one row per controller tick (20 ms)
   EXPECT_EQ(rig.timing().compute_s().count, 600);
+  if (live != nullptr) {  // every recorded row went to the view, the newest one last
+    EXPECT_EQ(live->published(), trace.size());
+    const runtime::LiveSample newest = live->latest();
+    EXPECT_EQ(newest.t_s, trace.t_s.back());
+    EXPECT_EQ(newest.cadence_rpm, trace.cadence_rpm.back());
+    EXPECT_EQ(newest.reference_rpm, 40.0);
+    EXPECT_EQ(newest.channel_count, 2u);  // both quadriceps channels of S1's pattern
+  }
+}
+
+TEST(ErgometerRig, TickAllocatesNothing) { check_ticks_allocate_nothing(nullptr); }
+
+TEST(ErgometerRig, PublishesEachRecordedRowToTheLiveViewAllocatingNothing) {
+  runtime::LiveFeed live;
+  check_ticks_allocate_nothing(&live);
 }
 
 TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {

@@ -52,7 +52,8 @@ report::Figure test_t_figure(const WorkRateTestTResult& t) {  // Fig. 6.6
 
 report::Figure test_wrt_figure(const WorkRateWrtResult& w) {  // Fig. 6.7
   report::Figure f;
-  f.name = fmt::format("fig_6_7_test_wrt_lambda_{:.2f}", w.forgetting_factor);
+  // figure names are file names without dots: lambda 0.95 -> "lambda_095"
+  f.name = fmt::format("fig_6_7_test_wrt_lambda_{:03.0f}", 100.0 * w.forgetting_factor);
   f.height_px = 800;
   const RevolutionTrace& r = w.revolutions;
   f.panels.push_back(panel(

@@ -50,13 +50,13 @@ TEST(WorkRate, SettledTimeIsWhereTheValuesStayInTheBand) {
 
 // The whole example session (about 2 s): Test P, Test T, Test WRT for lambda 0.95 and 0.98 and
 // the isotonic comparison on the virtual rider S1, against the Done-when list. The
-// threshold of Test T comes out 15.0 % above the rider's (docs/work-rate.md says why); the
-// bound here is 16 % so that drift shows.
+// threshold of Test T comes out 14.8 % above the rider's (docs/work-rate.md says why): the
+// issue's 15 % bound.
 TEST(WorkRate, ExampleSessionOnTheVirtualRider) {
   const WorkRateConfig c = load_work_rate_config("examples/work_rate.toml");
   const WorkRateResult r = run_work_rate(c);
   ASSERT_TRUE(r.test_t.found);
-  EXPECT_NEAR(r.test_t.threshold_us, r.test_t.threshold_us_true, 0.16 * r.test_t.threshold_us_true);
+  EXPECT_NEAR(r.test_t.threshold_us, r.test_t.threshold_us_true, 0.15 * r.test_t.threshold_us_true);
   EXPECT_GT(r.test_p.passive_power_W, 0.0);  // turning the legs costs power
   ASSERT_EQ(r.test_wrt.size(), 2u);
   for (const WorkRateWrtResult& w : r.test_wrt) {
