@@ -16,6 +16,7 @@
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
 #include "fesctl/runtime/live_feed.hpp"
+#include "fesctl/runtime/operator_stop.hpp"
 #include "fesctl/runtime/wall_pacer.hpp"
 #include "fesctl/sessions/common/output_folder.hpp"
 #include "fesctl/sessions/common/session_definition.hpp"
@@ -79,7 +80,26 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   if (live) std::cerr << "fesctl: live view at " << live->server->url() << std::endl;
-  const fesctl::sessions::SessionOutcome out = session.run(request);
+  // Loops built without the request in reach (the ergometer rig) read the flag from here.
+  fesctl::runtime::install_operator_stop(&g_operator_stop);
+  fesctl::sessions::SessionOutcome out;
+  try {
+    out = session.run(request);
+  } catch (const std::exception& e) {
+    fesctl::runtime::install_operator_stop(nullptr);
+    if (!g_operator_stop.load()) throw;
+    // a test cut short by the stop may leave its procedure nothing to work on: still a stop
+    out.exit = fesctl::sessions::SessionExit::operator_stop;
+    out.message = std::string("stopped by the operator: ") + e.what();
+  }
+  fesctl::runtime::install_operator_stop(nullptr);
+  using fesctl::sessions::SessionExit;
+  if (g_operator_stop.load() && (out.exit == SessionExit::ok || out.exit == SessionExit::trial_stopped)) {
+    // the session's own record says which test the stop cut short; the exit says who stopped it
+    out.exit = SessionExit::operator_stop;
+    out.message =
+        "stopped by the operator (summary written)" + (out.message.empty() ? "" : ": " + out.message);
+  }
   if (live) {
     live->server->finish({{"exit_code", static_cast<int>(out.exit)},
                           {"message", out.message},

@@ -17,6 +17,7 @@
 #include "fesctl/plants/cyclist_parameters.hpp"
 #include "fesctl/plants/motorised_ergometer.hpp"
 #include "fesctl/runtime/live_feed.hpp"
+#include "fesctl/runtime/operator_stop.hpp"
 #include "fesctl/runtime/wall_pacer.hpp"
 #include "fesctl/simulation/simulated_motorised_ergometer.hpp"
 
@@ -246,6 +247,15 @@ bool ErgometerRig::tick(ErgometerTrace& trace) noexcept {
   if (m.paced) m.pacer.wait_until(m.device.time_s());
   const auto t0 = std::chrono::steady_clock::now();
   const double t = m.device.time_s();
+  // 0. the operator stop (Ctrl-C, the live view's button): no pulse from this tick on
+  if (runtime::operator_stop_requested()) {
+    m.stimulator.stop();
+    m.ergometer.set_duty_cycle_percent(0.0);
+    m.stopped = true;
+    m.result.stop_reason = "operator_stop";
+    m.result.stop_time_s = t;
+    return false;
+  }
   // 2. sense
   const devices::CrankSample s = m.ergometer.read();
   estimation::CrankMeasurement y;

@@ -1,5 +1,6 @@
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "fesctl/config/docs_archive.hpp"
 #include "fesctl/design/design_spec_toml.hpp"
 #include "fesctl/runtime/live_feed.hpp"
+#include "fesctl/runtime/operator_stop.hpp"
 #include "fesctl/sessions/motor_cadence/motor_commands.hpp"
 #include "test_output_dir.hpp"
 
@@ -136,6 +138,46 @@ TEST(ErgometerRig, TickAllocatesNothing) { check_ticks_allocate_nothing(nullptr)
 TEST(ErgometerRig, PublishesEachRecordedRowToTheLiveViewAllocatingNothing) {
   runtime::LiveFeed live;
   check_ticks_allocate_nothing(&live);
+}
+
+/// A motor command that presses the operator stop at stop_at_s (as Ctrl-C or the live
+/// view's button would) and otherwise holds a constant duty cycle.
+class StopPressingCommand final : public MotorCommand {
+ public:
+  StopPressingCommand(std::atomic<bool>& stop, double stop_at_s) : stop_(stop), stop_at_s_(stop_at_s) {}
+  double duty_percent(double t_s, double, double) noexcept override {
+    if (t_s >= stop_at_s_) stop_.store(true);
+    return 40.0;
+  }
+
+ private:
+  std::atomic<bool>& stop_;
+  double stop_at_s_;
+};
+
+TEST(ErgometerRig, OperatorStopEndsThePhaseAtTheNextTick) {
+  std::atomic<bool> stop{false};
+  runtime::install_operator_stop(&stop);
+  ErgometerRig rig(ErgometerRigSettings{}, ergometer_pattern("S1", {stim::MuscleGroup::quadriceps}));
+  rig.start(0.0, 40.0);
+  rig.duty_cycle_mode();
+  StopPressingCommand command(stop, 1.0);
+  const runtime::StepSchedule pw(300.0);
+  ErgometerPhase phase;
+  phase.duration_s = 3.0;
+  phase.motor = &command;
+  phase.pulse_width_us = &pw;
+  phase.reference_rpm = 40.0;
+  ErgometerTrace trace;
+  const ErgometerPhaseResult result = rig.run(phase, trace);
+  runtime::install_operator_stop(nullptr);
+  EXPECT_FALSE(result.completed);
+  EXPECT_EQ(result.stop_reason, "operator_stop");
+  // pressed at the first controller tick (every 20 ms) from 1 s on, the last one recorded;
+  // seen at the very next 5 ms tick
+  EXPECT_GE(trace.t_s.back(), 1.0);
+  EXPECT_LT(trace.t_s.back(), 1.02);
+  EXPECT_NEAR(result.stop_time_s - trace.t_s.back(), 0.005, 1e-9);
 }
 
 TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
