@@ -1,7 +1,5 @@
 #include "fesctl/sessions/crank_estimation/crank_estimation_config.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -50,11 +48,8 @@ CrankEstimationConfig parse_crank_estimation_config(const std::string& toml_text
 }
 
 CrankEstimationConfig load_crank_estimation_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_crank_estimation_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_crank_estimation_config(text, path);
 }
 
 nlohmann::json crank_estimation_config_to_json(const CrankEstimationConfig& config) {

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -67,11 +65,8 @@ DropFootConfig parse_drop_foot_config(const std::string& toml_text, const std::s
 }
 
 DropFootConfig load_drop_foot_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_drop_foot_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_drop_foot_config(text, path);
 }
 
 std::string format_drop_foot_config(const DropFootConfig& config) { return config::write_toml(config); }

@@ -1,8 +1,6 @@
 #include "fesctl/sessions/ergometer_calibration/ergometer_calibration_config.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -61,11 +59,8 @@ ErgometerCalibrationConfig parse_ergometer_calibration_config(const std::string&
 }
 
 ErgometerCalibrationConfig load_ergometer_calibration_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_ergometer_calibration_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_ergometer_calibration_config(text, path);
 }
 
 nlohmann::json ergometer_calibration_config_to_json(const ErgometerCalibrationConfig& config) {

@@ -1,7 +1,5 @@
 #include "fesctl/sessions/ergometer_training/ergometer_training_config.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -37,11 +35,7 @@ Config parse(const std::string& text, const std::string& source) {
 }
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read session file '{}'", path));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return config::toml_file_text(path);  // refuses a directory, /dev/null
 }
 
 }  // namespace

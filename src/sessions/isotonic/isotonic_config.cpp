@@ -1,8 +1,6 @@
 #include "fesctl/sessions/isotonic/isotonic_config.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -125,11 +123,8 @@ IsotonicConfig parse_isotonic_config(const std::string& toml_text, const std::st
 }
 
 IsotonicConfig load_isotonic_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read session file '{}'", path));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_isotonic_config(s.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_isotonic_config(text, path);
 }
 
 std::string format_isotonic_config(const IsotonicConfig& config) { return config::write_toml(config); }

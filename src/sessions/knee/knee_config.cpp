@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -61,11 +59,8 @@ KneeSessionConfig parse_knee_config(const std::string& toml_text, const std::str
 }
 
 KneeSessionConfig load_knee_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_knee_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_knee_config(text, path);
 }
 
 std::string format_knee_config(const KneeSessionConfig& config) { return config::write_toml(config); }

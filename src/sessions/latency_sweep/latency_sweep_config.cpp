@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -73,11 +71,8 @@ LatencySweepConfig parse_latency_sweep_config(const std::string& toml_text, cons
 }
 
 LatencySweepConfig load_latency_sweep_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_latency_sweep_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_latency_sweep_config(text, path);
 }
 
 nlohmann::json latency_sweep_config_to_json(const LatencySweepConfig& config) {

@@ -1,8 +1,6 @@
 #include "fesctl/sessions/motor_cadence/motor_cadence_config.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -76,11 +74,8 @@ MotorCadenceConfig parse_motor_cadence_config(const std::string& toml_text, cons
 }
 
 MotorCadenceConfig load_motor_cadence_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read session file '{}'", path));
-  std::ostringstream s;
-  s << in.rdbuf();
-  MotorCadenceConfig c = parse_motor_cadence_config(s.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  MotorCadenceConfig c = parse_motor_cadence_config(text, path);
   c.source_dir = std::filesystem::path(path).parent_path().string();
   if (c.source_dir.empty()) c.source_dir = ".";
   return c;

@@ -1,8 +1,6 @@
 #include "fesctl/sessions/pattern_finding/pattern_finding_config.hpp"
 
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -56,11 +54,8 @@ PatternFindingConfig parse_pattern_finding_config(const std::string& toml_text,
 }
 
 PatternFindingConfig load_pattern_finding_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_pattern_finding_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_pattern_finding_config(text, path);
 }
 
 nlohmann::json pattern_finding_config_to_json(const PatternFindingConfig& config) {

@@ -1,7 +1,5 @@
 #include "fesctl/sessions/strength_training/strength_training_config.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -54,11 +52,8 @@ StrengthTrainingConfig parse_strength_training_config(const std::string& toml_te
 }
 
 StrengthTrainingConfig load_strength_training_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read session file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_strength_training_config(text.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  return parse_strength_training_config(text, path);
 }
 
 nlohmann::json strength_training_config_to_json(const StrengthTrainingConfig& config) {

@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -97,11 +95,8 @@ WorkRateConfig parse_work_rate_config(const std::string& toml_text, const std::s
 }
 
 WorkRateConfig load_work_rate_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(fmt::format("cannot read session file '{}'", path));
-  std::ostringstream s;
-  s << in.rdbuf();
-  WorkRateConfig c = parse_work_rate_config(s.str(), path);
+  const std::string text = config::toml_file_text(path);  // refuses a directory, /dev/null
+  WorkRateConfig c = parse_work_rate_config(text, path);
   c.source_dir = std::filesystem::path(path).parent_path().string();
   if (c.source_dir.empty()) c.source_dir = ".";
   return c;
