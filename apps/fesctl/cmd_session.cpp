@@ -100,6 +100,14 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
     out.message =
         "stopped by the operator (summary written)" + (out.message.empty() ? "" : ": " + out.message);
   }
+  // Every number a session writes is finite (summary.json writes NaN and inf as null, which
+  // reads like "not applicable"): the record is kept, the command says which one and fails.
+  if (const std::string key = fesctl::app::first_non_finite(out.document); !key.empty()) {
+    out.message = fmt::format("{}: {} is not finite (written as null; the result diverged or overflowed){}",
+                              out.summary_path.empty() ? "summary" : out.summary_path, key,
+                              out.message.empty() ? "" : "; " + out.message);
+    if (out.exit == SessionExit::ok) out.exit = SessionExit::bad_input;
+  }
   if (live) {
     live->server->finish({{"exit_code", static_cast<int>(out.exit)},
                           {"message", out.message},

@@ -20,7 +20,8 @@ namespace fesctl::sessions {
 /// The exit codes of every session.
 enum class SessionExit : int {
   ok = 0,
-  bad_input = 1,        ///< bad configuration or devices: nothing was stimulated (an exception)
+  bad_input = 1,        ///< bad configuration or devices: nothing was stimulated (an exception);
+                        ///< also a summary with a non-finite number (the command line)
   design_refused = 2,   ///< a design failed its margins, no closed-loop trial was run
   model_refused = 2,    ///< the identified model did not converge or fits below the file's
                         ///< identification.min_fit_percent (model_acceptance.hpp); no design

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "fesctl/design/design_json.hpp"
 #include "fesctl/design/closed_loop.hpp"
 #include "fesctl/design/weighting_factors.hpp"
 
@@ -14,12 +15,7 @@ double dB(std::complex<double> z) { return 20.0 * std::log10(std::max(std::abs(z
 }  // namespace
 
 nlohmann::json CadenceController::margins_json() const {
-  return {{"gain", margins.gain},
-          {"phase_deg", margins.phase_deg},
-          {"delay_s", margins.delay_s},
-          {"max_sensitivity", margins.max_sensitivity},
-          {"w_gain_crossover_rad_s", margins.w_gain_crossover_rad_s},
-          {"w_phase_crossover_rad_s", margins.w_phase_crossover_rad_s}};
+  return design::to_json(margins);  // an unbounded margin as null, as every design output writes it
 }
 
 nlohmann::json CadenceController::to_json() const {
