@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "fesctl/design/design_json.hpp"
 #include "fesctl/design/closed_loop.hpp"
+#include "fesctl/design/design_json.hpp"
 #include "fesctl/design/weighting_factors.hpp"
 
 namespace fesctl::sessions {
