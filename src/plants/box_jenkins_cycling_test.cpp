@@ -57,7 +57,7 @@ TEST(BoxJenkinsOnTheVirtualCyclist, FixedDisturbancePolynomialAgreesWithOutputEr
               bj.validation.fit_percent, ident::to_string(bj.estimate.termination).c_str(),
               bj.estimate.termination_detail.c_str(), bj.estimate.model.B.to_string().c_str(),
               bj.estimate.model.F.to_string().c_str(), bj.estimate.model.C.to_string().c_str());
-  // The bound: within 25 % of the OE gain (measured: 0.2567 vs 0.2488 rpm/us).
+  // The bound: within 25 % of the OE gain (measured: 0.2567 vs 0.2488 rpm/us).
   EXPECT_NEAR(g_bj, g_oe, 0.25 * g_oe);
   EXPECT_TRUE(bj.estimate.converged) << bj.estimate.termination_detail;
   EXPECT_GT(bj.validation.fit_percent, 0.8 * oe.validation.fit_percent);

@@ -1,5 +1,5 @@
 // The crank-estimation session on the virtual ergometer and rider S1: summary keys, files
-// and the Done-when criteria (angle error < 5 deg after convergence in both tests and
+// and the acceptance criteria (angle error < 5 deg after convergence in both tests and
 // both sensor configurations, k^_omega near the true omega / omega_T, the active torque's
 // error bound). Shortest runs the file allows (Tests 35 s, Test P 15 s + 15 s): ~1 s.
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // The ergometer-calibration session on the virtual device: summary keys, files, and the
-// Done-when criterion (the true constants within 2 sigma of the least-squares estimates).
+// acceptance criterion (the true constants within 2 sigma of the least-squares estimates).
 // Short runs from the session file (8 s per speed) keep the test at about a second.
 #include <unistd.h>
 

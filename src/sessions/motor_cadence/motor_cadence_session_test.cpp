@@ -217,7 +217,7 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   EXPECT_LT(v["feedback_only"].get<double>(), v["builtin"].get<double>());
   EXPECT_LT(c["periodic_variation_rpm"]["with_repetitive"].get<double>(), 1.0);
   ASSERT_TRUE(c["periods_to_10pct_measured"].is_number());
-  // Done when: the measured periods to absorb the disturbance within two of the design's.
+  // Accepted when the measured periods to absorb the disturbance within two of the design's.
   EXPECT_LE(std::abs(c["periods_to_10pct_measured"].get<int>() -
                      j["design"]["repetitive"]["periods_to_10pct"].get<int>()),
             2);

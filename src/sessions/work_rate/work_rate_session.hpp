@@ -50,7 +50,7 @@ struct WorkRateTestTResult {
   double static_gain_Nm_per_us = 0.0;                       ///< the slope of that line
   std::vector<double> step_pulse_width_us, step_torque_Nm;  ///< the static curve (Fig. 6.6 circles)
   RevolutionTrace revolutions;
-  nlohmann::json to_json() const;  ///< the issue's keys
+  nlohmann::json to_json() const;  ///< the keys docs/work-rate.md lists
   nlohmann::json details_to_json() const;
 };
 
@@ -70,7 +70,7 @@ struct WorkRateWrtResult {
   std::string stop_reason;
   RevolutionTrace revolutions;
   ErgometerTrace trace;
-  nlohmann::json to_json() const;  ///< the issue's keys
+  nlohmann::json to_json() const;  ///< the keys docs/work-rate.md lists
   nlohmann::json details_to_json() const;
 };
 

@@ -49,9 +49,9 @@ TEST(WorkRate, SettledTimeIsWhereTheValuesStayInTheBand) {
 }
 
 // The whole example session (about 2 s): Test P, Test T, Test WRT for lambda 0.95 and 0.98 and
-// the isotonic comparison on the virtual rider S1, against the Done-when list. The
+// the isotonic comparison on the virtual rider S1, against the acceptance criteria of docs/work-rate.md. The
 // threshold of Test T comes out 14.8 % above the rider's (docs/work-rate.md says why): the
-// issue's 15 % bound.
+// criterion's 15 % bound.
 TEST(WorkRate, ExampleSessionOnTheVirtualRider) {
   const WorkRateConfig c = load_work_rate_config("examples/work_rate.toml");
   const WorkRateResult r = run_work_rate(c);
