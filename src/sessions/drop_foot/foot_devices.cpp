@@ -25,7 +25,7 @@ devices::ChannelListConfig drop_foot_channel_list(const DropFootConfig& c) {
 
 devices::DeviceSpec check_foot_devices(const DropFootConfig& config, const std::string& spec_text) {
   config.validate();
-  const devices::DeviceSpec spec = devices::parse_device_spec(spec_text);
+  devices::DeviceSpec spec = devices::parse_device_spec(spec_text);
   if (spec.built_by_caller()) {
     throw std::invalid_argument(
         fmt::format("--devices {}: simulated devices are built by the session", spec_text));

@@ -71,7 +71,7 @@ std::string write_plot(const LatencySweepResult& r, const std::string& out_dir) 
   }
   f.panels = {mean, ripple};
   std::filesystem::create_directories(out_dir + "/plots");
-  const std::string path = out_dir + "/plots/latency_sweep.svg";
+  std::string path = out_dir + "/plots/latency_sweep.svg";
   report::render_figure(f, path);
   return path;
 }

@@ -89,7 +89,7 @@ std::string write_plot(const std::vector<double>& t, const std::vector<double>& 
   p.series.push_back({"hamstrings", t, hams, "steps", "#c0392b"});
   f.panels.push_back(p);
   std::filesystem::create_directories(out_dir + "/plots");
-  const std::string path = out_dir + "/plots/strength_programme.svg";
+  std::string path = out_dir + "/plots/strength_programme.svg";
   report::render_figure(f, path);
   return path;
 }
