@@ -63,6 +63,12 @@ foreach(hostile_prefix IN LISTS hostile_prefixes)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.hostile.${hostile_group} PROPERTIES LABELS hostile TIMEOUT 120)
 endforeach()
+# The table's generated block is what the command line declares now (scripts/hostile-rows.py
+# from `fesctl options --json`): a new option without rows or a changed bound fails here.
+add_test(NAME cli.hostile_rows_current
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/hostile-rows.py --fesctl $<TARGET_FILE:fesctl> --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.hostile_rows_current PROPERTIES LABELS hostile)
 endif()
 
 # kill -9 of a session running in real time through the emulator: every journal on disk

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -42,6 +43,22 @@ inline constexpr double kMaxPoints = 100'000;       ///< frequencies of a grid
 inline constexpr double kMaxDelaySamples = 10'000;  ///< an input delay q^-nk
 inline constexpr double kMaxDurationSamples = 1e6;  ///< a simulated or emulated run, in samples
 inline constexpr NumberBounds kSampleTimeBounds_s{.min = 0, .max = 3600, .min_open = true};
+
+/// What add_number() and add_path() declared of an option, for `fesctl options --json`
+/// (cmd_options.cpp), from which scripts/hostile-rows.py writes the hostile rows of every
+/// numeric and path option.
+struct DeclaredValue {
+  NumberBounds bounds;
+  bool number = false;
+  bool integer = false;
+  bool path = false;
+};
+
+/// Every option declared through add_number() or add_path(), by its CLI11 option.
+inline std::map<const CLI::Option*, DeclaredValue>& declared_values() {
+  static std::map<const CLI::Option*, DeclaredValue> declared;
+  return declared;
+}
 
 namespace detail {
 
@@ -121,18 +138,24 @@ template <class T>
 CLI::Option* add_number(CLI::App* cmd, const std::string& names, T& value, const std::string& description,
                         const NumberBounds& bounds) {
   // transform, not check: a whole number in exponent form is rewritten before conversion
-  return cmd->add_option(names, value, description)->transform(number_check<T>(bounds));
+  CLI::Option* option = cmd->add_option(names, value, description)->transform(number_check<T>(bounds));
+  using N = typename detail::number_type<T>::type;
+  declared_values()[option] = DeclaredValue{bounds, true, std::is_integral_v<N>, false};
+  return option;
 }
 
 /// add_option for a path: "" is refused.
 inline CLI::Option* add_path(CLI::App* cmd, const std::string& names, std::string& value,
                              const std::string& description) {
-  return cmd->add_option(names, value, description)
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            return text.empty() ? std::string("an empty path names no file") : std::string();
-          },
-          "PATH", "path"));
+  CLI::Option* option =
+      cmd->add_option(names, value, description)
+          ->check(CLI::Validator(
+              [](std::string& text) {
+                return text.empty() ? std::string("an empty path names no file") : std::string();
+              },
+              "PATH", "path"));
+  declared_values()[option] = DeclaredValue{{}, false, false, true};
+  return option;
 }
 
 }  // namespace fesctl::app

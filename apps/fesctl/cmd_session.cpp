@@ -8,12 +8,15 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "fesctl/design/lqg.hpp"
+#include "fesctl/poly/algebra.hpp"
 #include "fesctl/sessions/common/output_folder.hpp"
 #include "fesctl/sessions/common/session_definition.hpp"
 #include "finite_output.hpp"
@@ -41,6 +44,26 @@ struct SharedArgs {
   bool replace = false;
 };
 
+// A controller design that cannot be made on the identified or given plant (an LQG
+// condition (C1)-(C3) or (2.48), a common factor of A and B) is a refusal (exit 2 with the
+// reason), in every session, as failed margins are; not bad input (exit 1).
+fesctl::sessions::SessionOutcome run_refusing_impossible_designs(
+    const SessionDefinition& session, const fesctl::sessions::SessionRequest& request) {
+  auto refused = [](const std::exception& e) {
+    fesctl::sessions::SessionOutcome out;
+    out.exit = fesctl::sessions::SessionExit::design_refused;
+    out.message = std::string("error: the controller design was refused: ") + e.what();
+    return out;
+  };
+  try {
+    return session.run(request);
+  } catch (const fesctl::design::LqgConditionError& e) {
+    return refused(e);
+  } catch (const fesctl::poly::NotCoprimeError& e) {
+    return refused(e);
+  }
+}
+
 void run_session(const SessionDefinition& session, const SharedArgs& a) {
   fesctl::sessions::SessionRequest request;
   request.config_path = a.config_path;
@@ -54,10 +77,16 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   fesctl::sessions::prepare_output_folder(a.out_dir, a.replace);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  const fesctl::sessions::SessionOutcome out = session.run(request);
+  const fesctl::sessions::SessionOutcome out = run_refusing_impossible_designs(session, request);
+  // summary.json holds only finite numbers (an infinity would read as null, like a missing
+  // value), or the command fails naming the key; --json prints it through the same check.
+  const std::string non_finite = fesctl::app::first_non_finite(out.document);
+  if (!non_finite.empty()) {
+    throw std::runtime_error("session " + session.name + ": " + non_finite + " in " + out.summary_path +
+                             " is not finite (the result diverged or overflowed); the run is no result");
+  }
   if (a.json) {
-    // the text of summary.json as the session wrote it (its numbers are the session's to check)
-    std::cout << out.document.dump(2) << '\n';
+    if (!out.document.is_null()) fesctl::app::print_json(out.document);
   } else if (a.quiet) {
     std::cout << (out.report_path.empty() ? out.summary_path : out.report_path) << '\n';
   }

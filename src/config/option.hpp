@@ -25,6 +25,7 @@
 // std::string, enums (with choices), std::vector<double>, a struct with Serialize (a
 // sub-table), std::optional of one (an optional sub-table), std::vector of one (an
 // array of tables), or a type with a ValueCodec specialisation (custom shapes).
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -40,6 +41,24 @@
 
 namespace fesctl::config {
 
+/// A bound as a user would write it: the shorter of plain digits and exponent form, plain
+/// digits winning up to 4 characters longer (100000 and 2147483647, not 1e+05; but 1e12,
+/// 1e-9, 1e308).
+inline std::string bound_text(double value) {
+  char buf[400];
+  auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed);
+  const std::string plain(buf, r.ec == std::errc() ? r.ptr : buf);
+  r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::scientific);
+  std::string exponent(buf, r.ptr);
+  if (const std::size_t e = exponent.find('e'); e != std::string::npos) {
+    std::size_t digits = e + 1;
+    if (exponent[digits] == '+') exponent.erase(digits, 1);
+    if (exponent[digits] == '-') ++digits;
+    while (digits + 1 < exponent.size() && exponent[digits] == '0') exponent.erase(digits, 1);
+  }
+  return !plain.empty() && plain.size() <= exponent.size() + 4 ? plain : exponent;
+}
+
 /// Allowed range [min, max], either end open or absent (infinite).
 struct Bounds {
   double min = -std::numeric_limits<double>::infinity();
@@ -53,21 +72,22 @@ struct Bounds {
     const bool lo = std::isfinite(min);
     const bool hi = std::isfinite(max);
     if (lo && hi) {
-      return std::string(min_open ? "(" : "[") + value_text(min) + ", " + value_text(max) + (max_open ? ")" : "]");
+      return std::string(min_open ? "(" : "[") + bound_text(min) + ", " + bound_text(max) +
+             (max_open ? ")" : "]");
     }
-    if (lo) return std::string(min_open ? "> " : ">= ") + value_text(min);
-    if (hi) return std::string(max_open ? "< " : "<= ") + value_text(max);
+    if (lo) return std::string(min_open ? "> " : ">= ") + bound_text(min);
+    if (hi) return std::string(max_open ? "< " : "<= ") + bound_text(max);
     return "";
   }
   /// Why x is outside (naming the smallest or largest allowed value); "" when inside.
   std::string violation(double x) const {
     if (std::isnan(x)) return "is not a number (allowed " + text() + ")";
     if (min_open ? !(x > min) : !(x >= min)) {
-      return (min_open ? "must be greater than " : "below the smallest allowed value ") + value_text(min) +
+      return (min_open ? "must be greater than " : "below the smallest allowed value ") + bound_text(min) +
              " (allowed " + text() + ")";
     }
     if (max_open ? !(x < max) : !(x <= max)) {
-      return (max_open ? "must be less than " : "above the largest allowed value ") + value_text(max) +
+      return (max_open ? "must be less than " : "above the largest allowed value ") + bound_text(max) +
              " (allowed " + text() + ")";
     }
     return "";

@@ -55,14 +55,20 @@ struct Toy {
   std::vector<Pulse> pulses;
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(option("period_ms", &period_s).scaled(1e3).above(0).in_unit("ms").doc("decision period"));
+    a->Visit(option("period_ms", &period_s)
+                 .scaled(1e3)
+                 .above(0)
+                 .at_most(1000)
+                 .in_unit("ms")
+                 .doc("decision period"));
     a->Visit(FESCTL_NVP(ramp_pulses).at_least(0).at_most(20));
-    a->Visit(FESCTL_NVP(bits));
+    a->Visit(FESCTL_NVP(bits).at_least(4).at_most(24));
     a->Visit(FESCTL_NVP(inhibit));
     a->Visit(FESCTL_NVP(mode).one_of({{"single", Mode::single}, {"doublet", Mode::doublet}}));
-    a->Visit(FESCTL_NVP(u_max).unlimited_when_absent());
-    a->Visit(FESCTL_NVP(coefficients));
-    a->Table("legs", "leg segments", [&](auto& t) { t.Visit(FESCTL_NVP(hip_mass_kg).above(0)); });
+    a->Visit(FESCTL_NVP(u_max).at_least(-1e6).at_most(1e6).unlimited_when_absent());
+    a->Visit(FESCTL_NVP(coefficients).at_least(-1e6).at_most(1e6));
+    a->Table("legs", "leg segments",
+             [&](auto& t) { t.Visit(FESCTL_NVP(hip_mass_kg).above(0).at_most(100)); });
     a->Visit(FESCTL_NVP(limits));
     a->Visit(FESCTL_NVP(pulses));
   }
@@ -118,9 +124,39 @@ TEST(Options, BoundViolationNamesKeyValueAndBound) {
             "t.toml:3: pulses[0].start_deg = -1: below the smallest allowed value 0 (allowed [0, 360))");
   EXPECT_EQ(error_of("[[pulses]]\nname = \"a\"\nstart_deg = 360\n"),
             "t.toml:3: pulses[0].start_deg = 360: must be less than 360 (allowed [0, 360))");
-  EXPECT_EQ(error_of("period_ms = 0\n"), "t.toml:1: period_ms = 0: must be greater than 0 (allowed > 0)");
+  EXPECT_EQ(error_of("period_ms = 0\n"),
+            "t.toml:1: period_ms = 0: must be greater than 0 (allowed (0, 1000])");
   EXPECT_EQ(error_of("mode = \"triplet\"\n"), "t.toml:1: mode = 'triplet': must be one of \"single\", \"doublet\"");
   EXPECT_EQ(error_of("[[pulses]]\nstart_deg = 1\n"), "t.toml: pulses[0].name is missing (a string is required)");
+}
+
+// Issue 21: every number a file holds has both a smallest and a largest allowed value;
+// a declaration without them is caught on the first read, present key or not.
+struct HalfBounded {
+  double current_mA = 1.0;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(current_mA).above(0));
+  }
+};
+
+TEST(Options, ANumberDeclaredWithoutBothBoundsIsAnInternalError) {
+  for (const std::string text : {std::string(""), std::string("current_mA = 1e9\n")}) {
+    const toml::table root = parse_toml_text(text, "t.toml");
+    TomlReader r(root, "", "t.toml");
+    HalfBounded h;
+    try {
+      read_options(r, h);
+      FAIL() << "read a half-bounded option from '" << text << "'";
+    } catch (const std::invalid_argument& e) {
+      FAIL() << "bad input, not an internal error: " << e.what();
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("option 'current_mA' is declared without a smallest and a largest"),
+          std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(Options, NanAndInfAreRefused) {

@@ -2,10 +2,13 @@
 // Reads a struct's declared options (option.hpp) from a TOML table through TomlReader:
 // unknown keys rejected, wrong types, nan/inf, integers outside their type and values
 // outside an option's bounds refused with "<file>:<line>: <full.key> = <value>: <why>".
-// An absent key leaves the field at its default (or its default_from() value).
+// An absent key leaves the field at its default (or its default_from() value). A numeric
+// option declared without both a smallest and a largest value is an internal error.
+#include <cmath>
 #include <cstddef>
-#include <string>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -63,6 +66,16 @@ void read_options(TomlReader& reader, T& s) {
 template <typename T>
 void TomlReadArchive::Visit(Option<T> o) {
   const std::string key = o.name;
+  if constexpr (std::is_same_v<T, double> || is_integer_option<T> || std::is_same_v<T, std::vector<double>>) {
+    // Every number a file holds is declared with its smallest and largest allowed value, so
+    // that a hostile value (max_current_mA = 1e9) is refused here, naming the key; checked
+    // on every read, present key or not, so a declaration without both is caught by any test.
+    if (!std::isfinite(o.bounds.min) || !std::isfinite(o.bounds.max)) {
+      throw std::logic_error(
+          "option '" + reader_.full_key(key) +
+          "' is declared without a smallest and a largest allowed value (config/option.hpp)");
+    }
+  }
   if (!reader_.has(key)) {
     if (o.is_required) {
       if constexpr (std::is_same_v<T, double>) reader_.require(key, "a number");

@@ -106,16 +106,26 @@ struct DesignSpec {
                  .required()
                  .one_of({{"lqg", Method::lqg}, {"pole_placement", Method::pole_placement}})
                  .doc("LQG (2.42)-(2.48) or pole placement (2.29)-(2.41)"));
-    a->Visit(FESCTL_NVP(rho).above(0).doc("LQG weight of the control effort (2.42)"));
+    a->Visit(FESCTL_NVP(rho).at_most(1e12).above(0).doc("LQG weight of the control effort (2.42)"));
     a->Visit(FESCTL_NVP(Rd).doc("R̄_d: internal model in the controller's denominator (Table 2.2)"));
     a->Visit(FESCTL_NVP(Sd).doc("S̄_d: weighting factor of the numerator (empty = 1)"));
-    a->Visit(FESCTL_NVP(observer_rise_time_s).at_least(0).in_unit("s").doc(
-        "rise time of C (LQG) or A_o (pole placement); 0 = dead beat (2.55)-(2.56)"));
+    a->Visit(FESCTL_NVP(observer_rise_time_s)
+                 .at_most(3600)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("rise time of C (LQG) or A_o (pole placement); 0 = dead beat (2.55)-(2.56)"));
     a->Visit(FESCTL_NVP(observer_order).at_least(1).at_most(2).doc("order of that polynomial"));
-    a->Visit(FESCTL_NVP(reference_rise_time_s).at_least(0).in_unit("s").doc("rise time of A_r (2.51)"));
+    a->Visit(FESCTL_NVP(reference_rise_time_s)
+                 .at_most(3600)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("rise time of A_r (2.51)"));
     a->Visit(FESCTL_NVP(reference_order).at_least(1).at_most(2).doc("order of A_r"));
-    a->Visit(FESCTL_NVP(closed_loop_rise_time_s).at_least(0).in_unit("s").doc(
-        "rise time of Ā_cl (pole placement, complete separation)"));
+    a->Visit(FESCTL_NVP(closed_loop_rise_time_s)
+                 .at_most(3600)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("rise time of Ā_cl (pole placement, complete separation)"));
     a->Visit(FESCTL_NVP(closed_loop_order).at_least(1).at_most(2).doc("order of Ā_cl"));
     a->Visit(FESCTL_NVP(separation)
                  .one_of({{"complete", Separation::complete}, {"incomplete", Separation::incomplete}})
@@ -131,9 +141,14 @@ struct DesignSpec {
     a->Visit(FESCTL_NVP(anti_windup)
                  .one_of({{"observer", AntiWindup::observer}, {"deadbeat", AntiWindup::deadbeat}})
                  .doc("windup observer A_aw (2.76)"));
-    a->Visit(FESCTL_NVP(u_min).unlimited_when_absent().doc("lower limit of the control signal (absent: none)"));
-    a->Visit(FESCTL_NVP(u_max).unlimited_when_absent().doc("upper limit of the control signal (absent: none)"));
-    a->Visit(FESCTL_NVP(gain_scale).above(0).doc("k_p multiplying S and T (Schauer et al., IFAC 2000)"));
+    a->Visit(FESCTL_NVP(u_min).at_least(-1e6).at_most(1e6).unlimited_when_absent().doc(
+        "lower limit of the control signal (absent: none)"));
+    a->Visit(FESCTL_NVP(u_max).at_least(-1e6).at_most(1e6).unlimited_when_absent().doc(
+        "upper limit of the control signal (absent: none)"));
+    a->Visit(FESCTL_NVP(gain_scale)
+                 .at_most(1e6)
+                 .above(0)
+                 .doc("k_p multiplying S and T (Schauer et al., IFAC 2000)"));
   }
 };
 

@@ -35,9 +35,15 @@ struct DesignFile {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(description).doc("free text"));
     a->Table("plant", "q^-nk B / A", [&](auto& t) {
-      t.Visit(
-          FESCTL_NVP(num).required().at_most_items(kMaxCoefficients).doc("B, lowest power of q^-1 first"));
+      t.Visit(FESCTL_NVP(num)
+                  .at_least(-1e6)
+                  .at_most(1e6)
+                  .required()
+                  .at_most_items(kMaxCoefficients)
+                  .doc("B, lowest power of q^-1 first"));
       t.Visit(FESCTL_NVP(den)
+                  .at_least(-1e6)
+                  .at_most(1e6)
                   .required()
                   .at_most_items(kMaxCoefficients)
                   .doc("A, lowest power of q^-1 first (normalised to a_0 = 1)"));

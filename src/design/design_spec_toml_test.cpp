@@ -137,12 +137,13 @@ TEST(DesignSpecToml, RoundTripOverTheExamples) {
 }
 
 TEST(DesignSpecToml, BoundViolationsNameKeyValueAndBound) {
-  expect_error_naming(with("rho = -1"), "t.toml:9: controller.rho = -1: must be greater than 0 (allowed > 0)");
+  expect_error_naming(with("rho = -1"),
+                      "t.toml:9: controller.rho = -1: must be greater than 0 (allowed (0, 1e12])");
   expect_error_naming(with("observer_order = 3"),
                       "t.toml:9: controller.observer_order = 3: above the largest allowed value 2 (allowed [1, 2])");
   expect_error_naming(
       with("[repetitive]\nperiod_samples = 1"),
-      "t.toml:10: repetitive.period_samples = 1: below the smallest allowed value 2 (allowed [2, 1e+05])");
+      "t.toml:10: repetitive.period_samples = 1: below the smallest allowed value 2 (allowed [2, 100000])");
   expect_error_naming(with("[repetitive]\nperiod_samples = 75\ngain = 2"),
                       "t.toml:11: repetitive.gain = 2: must be less than 2 (allowed (0, 2))");
 }
@@ -164,7 +165,7 @@ TEST(DesignSpecToml, CodeBuiltSpecsAreCheckedAgainstTheSameBounds) {
     s.validate(0.05);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "design spec: gain_scale = 0: must be greater than 0 (allowed > 0)");
+    EXPECT_STREQ(e.what(), "design spec: gain_scale = 0: must be greater than 0 (allowed (0, 1000000])");
   }
   s.gain_scale = 1.0;
   s.u_min = std::nan("");

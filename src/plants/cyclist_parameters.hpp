@@ -56,23 +56,44 @@ struct MuscleParameters {
                                                                      "from the name"));
     a->Visit(FESCTL_NVP(channel).at_least(0).at_most(stim::kMaxStimChannels - 1).default_from(
         [a] { return static_cast<int>(a->array_index()); }, "position in the list"));
-    a->Visit(FESCTL_NVP(max_torque_Nm).at_least(0).in_unit("N m").doc("isometric joint torque, full recruitment"));
-    a->Visit(FESCTL_NVP(threshold_charge_nC).at_least(0).in_unit("nC").doc("recruitment starts (current x pulse width)"));
-    a->Visit(FESCTL_NVP(saturation_charge_nC).above(0).in_unit("nC").doc("full recruitment (> threshold)"));
-    a->Visit(FESCTL_NVP(contraction_delay_s).at_least(0).at_most(1).in_unit("s").doc("t1, Fig. 4.14"));
-    a->Visit(FESCTL_NVP(activation_time_constant_s).above(0).in_unit("s").doc("t2, Fig. 4.14"));
-    a->Visit(FESCTL_NVP(relaxation_delay_s).at_least(0).at_most(1).in_unit("s").doc("t3, Fig. 4.14"));
-    a->Visit(FESCTL_NVP(relaxation_time_constant_s).above(0).in_unit("s").doc("t4, Fig. 4.14"));
-    a->Visit(FESCTL_NVP(fatigue_time_constant_s).above(0).in_unit("s"));
-    a->Visit(FESCTL_NVP(recovery_time_constant_s).above(0).in_unit("s"));
-    a->Visit(FESCTL_NVP(min_fitness).at_least(0).at_most(1).doc("fitness never falls below this"));
-    a->Visit(FESCTL_NVP(coactivation_ratio)
+    a->Visit(FESCTL_NVP(max_torque_Nm)
+                 .at_most(1000)
                  .at_least(0)
-                 .default_from([this, d = coactivation_ratio] { return group == MuscleGroup::gluteus ? 0.0 : d; },
-                               "0.3 (gluteus: 0)")
-                 .doc("hip moment / knee moment of a bi-articular muscle (Fig. 4.7)"));
-    a->Visit(FESCTL_NVP(max_shortening_velocity_rad_s).above(0).in_unit("rad/s").doc("force-velocity v_max"));
-    a->Visit(FESCTL_NVP(max_lengthening_factor).at_least(1).doc("force factor limit when lengthening"));
+                 .in_unit("N m")
+                 .doc("isometric joint torque, full recruitment"));
+    a->Visit(FESCTL_NVP(threshold_charge_nC)
+                 .at_most(1e6)
+                 .at_least(0)
+                 .in_unit("nC")
+                 .doc("recruitment starts (current x pulse width)"));
+    a->Visit(FESCTL_NVP(saturation_charge_nC)
+                 .at_most(1e6)
+                 .above(0)
+                 .in_unit("nC")
+                 .doc("full recruitment (> threshold)"));
+    a->Visit(FESCTL_NVP(contraction_delay_s).at_least(0).at_most(1).in_unit("s").doc("t1, Fig. 4.14"));
+    a->Visit(FESCTL_NVP(activation_time_constant_s).at_most(3600).above(0).in_unit("s").doc("t2, Fig. 4.14"));
+    a->Visit(FESCTL_NVP(relaxation_delay_s).at_least(0).at_most(1).in_unit("s").doc("t3, Fig. 4.14"));
+    a->Visit(FESCTL_NVP(relaxation_time_constant_s).at_most(3600).above(0).in_unit("s").doc("t4, Fig. 4.14"));
+    a->Visit(FESCTL_NVP(fatigue_time_constant_s).at_most(3600).above(0).in_unit("s"));
+    a->Visit(FESCTL_NVP(recovery_time_constant_s).at_most(3600).above(0).in_unit("s"));
+    a->Visit(FESCTL_NVP(min_fitness).at_least(0).at_most(1).doc("fitness never falls below this"));
+    a->Visit(
+        FESCTL_NVP(coactivation_ratio)
+            .at_most(100)
+            .at_least(0)
+            .default_from([this, d = coactivation_ratio] { return group == MuscleGroup::gluteus ? 0.0 : d; },
+                          "0.3 (gluteus: 0)")
+            .doc("hip moment / knee moment of a bi-articular muscle (Fig. 4.7)"));
+    a->Visit(FESCTL_NVP(max_shortening_velocity_rad_s)
+                 .at_most(100)
+                 .above(0)
+                 .in_unit("rad/s")
+                 .doc("force-velocity v_max"));
+    a->Visit(FESCTL_NVP(max_lengthening_factor)
+                 .at_most(100)
+                 .at_least(1)
+                 .doc("force factor limit when lengthening"));
   }
 };
 
@@ -117,33 +138,43 @@ struct CyclistParameters {
     a->Visit(FESCTL_NVP(description));
     a->Visit(FESCTL_NVP(geometry).doc("five-bar linkage, Schauer thesis (4.1)-(4.3), Table 4.2"));
     a->Table("legs", "both legs alike", [&](auto& t) {
-      t.Visit(FESCTL_NVP(thigh_mass_kg).at_least(0).in_unit("kg"));
-      t.Visit(FESCTL_NVP(shank_mass_kg).at_least(0).in_unit("kg").doc("shank, foot and orthosis"));
+      t.Visit(FESCTL_NVP(thigh_mass_kg).at_most(50).at_least(0).in_unit("kg"));
+      t.Visit(
+          FESCTL_NVP(shank_mass_kg).at_most(50).at_least(0).in_unit("kg").doc("shank, foot and orthosis"));
       t.Visit(FESCTL_NVP(thigh_com_fraction).at_least(0).at_most(1).doc("centre of mass from the hip / thigh length"));
       t.Visit(FESCTL_NVP(shank_com_fraction).at_least(0).at_most(1).doc("centre of mass from the knee / shank length"));
       t.Visit(FESCTL_NVP(thigh_gyration_fraction).at_least(0).at_most(1).doc("radius of gyration / length"));
       t.Visit(FESCTL_NVP(shank_gyration_fraction).at_least(0).at_most(1));
     });
     a->Table("trainer", "crank, chain, flywheel and brake, referred to the crank", [&](auto& t) {
-      t.Visit(FESCTL_NVP(crank_inertia_kgm2).above(0).in_unit("kg m^2"));
-      t.Visit(FESCTL_NVP(static_friction_Nm).at_least(0).in_unit("N m"));
-      t.Visit(FESCTL_NVP(static_friction_smoothing_rad_s).above(0).in_unit("rad/s"));
-      t.Visit(FESCTL_NVP(viscous_friction_Nms).at_least(0).in_unit("N m s"));
-      t.Visit(FESCTL_NVP(nominal_resistance_Nms).at_least(0).in_unit("N m s").doc("brake torque per crank speed"));
+      t.Visit(FESCTL_NVP(crank_inertia_kgm2).at_most(100).above(0).in_unit("kg m^2"));
+      t.Visit(FESCTL_NVP(static_friction_Nm).at_most(1000).at_least(0).in_unit("N m"));
+      t.Visit(FESCTL_NVP(static_friction_smoothing_rad_s).at_most(100).above(0).in_unit("rad/s"));
+      t.Visit(FESCTL_NVP(viscous_friction_Nms).at_most(100).at_least(0).in_unit("N m s"));
+      t.Visit(FESCTL_NVP(nominal_resistance_Nms)
+                  .at_most(100)
+                  .at_least(0)
+                  .in_unit("N m s")
+                  .doc("brake torque per crank speed"));
     });
     a->Table("noise", "unmodelled torque, Ornstein-Uhlenbeck", [&](auto& t) {
-      t.Visit(FESCTL_NVP(torque_noise_Nm).at_least(0).in_unit("N m").doc("standard deviation"));
-      t.Visit(FESCTL_NVP(torque_noise_time_constant_s).above(0).in_unit("s"));
+      t.Visit(FESCTL_NVP(torque_noise_Nm).at_most(1000).at_least(0).in_unit("N m").doc("standard deviation"));
+      t.Visit(FESCTL_NVP(torque_noise_time_constant_s).at_most(3600).above(0).in_unit("s"));
     });
     a->Table("sensor", "absolute encoder, cadence by differentiation and low-pass", [&](auto& t) {
       t.Visit(FESCTL_NVP(encoder_bits).at_least(4).at_most(24));
-      t.Visit(FESCTL_NVP(sensor_period_s).above(0).in_unit("s"));
-      t.Visit(FESCTL_NVP(cadence_window_s).above(0).in_unit("s").doc("at most 64 sensor periods"));
-      t.Visit(FESCTL_NVP(cadence_filter_time_constant_s).at_least(0).in_unit("s"));
+      t.Visit(FESCTL_NVP(sensor_period_s).at_most(3600).above(0).in_unit("s"));
+      t.Visit(
+          FESCTL_NVP(cadence_window_s).at_most(3600).above(0).in_unit("s").doc("at most 64 sensor periods"));
+      t.Visit(FESCTL_NVP(cadence_filter_time_constant_s).at_most(3600).at_least(0).in_unit("s"));
     });
     a->Table("simulation", "", [&](auto& t) {
       t.Visit(FESCTL_NVP(integration_step_s).above(0).at_most(0.01).in_unit("s").doc("<= sensor_period_s"));
-      t.Visit(FESCTL_NVP(pulse_hold_s).above(0).in_unit("s").doc("one pulse excites its muscle this long"));
+      t.Visit(FESCTL_NVP(pulse_hold_s)
+                  .at_most(3600)
+                  .above(0)
+                  .in_unit("s")
+                  .doc("one pulse excites its muscle this long"));
     });
     a->Visit(config::option("muscle", &muscles).doc("one per stimulated muscle group"));
   }
@@ -166,7 +197,11 @@ struct VirtualSubject {
   template <class Archive>
   void Serialize(Archive* a) {
     cyclist.Serialize(a);
-    a->Visit(FESCTL_NVP(nominal_pulse_width_us).above(0).in_unit("us").doc("pulse width the PRBS test was tuned around"));
+    a->Visit(FESCTL_NVP(nominal_pulse_width_us)
+                 .at_most(1000)
+                 .above(0)
+                 .in_unit("us")
+                 .doc("pulse width the PRBS test was tuned around"));
     a->Visit(config::option("pattern", &pattern).doc("the stimulation pattern (pattern file keys)"));
   }
 };

@@ -47,12 +47,26 @@ void FootParameters::validate() const {
   const double w = 2.0 * std::numbers::pi * ankle_natural_frequency_hz;
   require(h * w < 0.5 && h < 0.5 * activation_time_constant_s, "substeps", substeps,
           "large enough that Ts_s/substeps resolves the ankle and activation dynamics");
+  // Every other state is integrated by explicit Euler too: a step longer than its time
+  // constant would make it diverge within a stride and leave NaN for the next one.
+  require(h < 0.5 * creep_time_constant_s, "creep_time_constant_s", creep_time_constant_s,
+          "longer than 2 Ts_s/substeps (explicit integration)");
+  require(h * (1.0 / fatigue_time_constant_s + 1.0 / recovery_time_constant_s) < 0.5,
+          "fatigue_time_constant_s", fatigue_time_constant_s,
+          "with recovery_time_constant_s longer than 2 Ts_s/substeps (explicit integration)");
 }
 
 VirtualFoot::VirtualFoot(const FootParameters& parameters)
     : p_(parameters), rng_(parameters.seed) {
   p_.validate();
   delay_line_.assign(static_cast<std::size_t>(p_.activation_delay_samples) + 1, 0.0);
+}
+
+bool VirtualFoot::state_finite() const {
+  bool finite = std::isfinite(activation_) && std::isfinite(fatigue_) && std::isfinite(x_) &&
+                std::isfinite(v_) && std::isfinite(x_creep_);
+  for (double d : delay_line_) finite = finite && std::isfinite(d);
+  return finite;
 }
 
 void VirtualFoot::begin_stride() {

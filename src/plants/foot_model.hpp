@@ -66,6 +66,9 @@ class VirtualFoot {
   double fatigue() const { return fatigue_; }
   double stride_gain() const { return stride_gain_; }
   const FootParameters& parameters() const { return p_; }
+  /// False once a state (activation, fatigue, angle, velocity, creep, delay line) is NaN or
+  /// infinite: the foot diverged, and every later stride on it would too.
+  bool state_finite() const;
 
  private:
   FootParameters p_;

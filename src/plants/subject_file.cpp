@@ -30,6 +30,14 @@ VirtualSubject read_subject(const toml::table& root, const std::string& source) 
       throw std::invalid_argument(source + " [pattern]: " + e.what());
     }
   }
+  // Every key has a default, so an empty file (or one holding only comments) would silently
+  // be a full default subject: a subject file states what it defines, at least its name.
+  if (!r.has("name")) {
+    throw std::invalid_argument(
+        source + (root.empty() ? ": the file defines nothing" : ": name is missing") +
+        ": a subject file states which subject it defines (name = \"...\", then the "
+        "keys that differ from the defaults; `fesctl simulate subject S1` prints a full one)");
+  }
   return s;
 }
 

@@ -64,7 +64,10 @@ TEST(SubjectFile, ErrorsNameTheKey) {
   EXPECT_NE(message("[pattern]\n[[pattern.channel]]\nname = 'right_quadriceps'\nstart_deg = 1\nstop_deg = 2\n")
                 .find("x.toml: pattern.channel[0].current_mA is missing"),
             std::string::npos);
-  EXPECT_NE(message("[pattern]\ndecision_period_ms = -1\n").find("x.toml:2: pattern.decision_period_ms = -1: must be greater than 0 (allowed > 0)"), std::string::npos);
+  EXPECT_NE(
+      message("[pattern]\ndecision_period_ms = -1\n")
+          .find("x.toml:2: pattern.decision_period_ms = -1: must be greater than 0 (allowed (0, 10000])"),
+      std::string::npos);
   EXPECT_THROW(load_subject("no_such_subject"), std::invalid_argument);
 }
 
@@ -130,7 +133,8 @@ TEST(SubjectFile, CodeBuiltParametersMeetTheSameBounds) {
     p.validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "cyclist 'S1': trainer.crank_inertia_kgm2 = 0: must be greater than 0 (allowed > 0)");
+    EXPECT_STREQ(e.what(),
+                 "cyclist 'S1': trainer.crank_inertia_kgm2 = 0: must be greater than 0 (allowed (0, 100])");
   }
 }
 

@@ -66,6 +66,14 @@ void VirtualCyclist::set_external_torque_Nm(double torque_Nm) noexcept {
   if (std::isfinite(torque_Nm)) external_torque_Nm_ = torque_Nm;
 }
 
+bool VirtualCyclist::state_finite() const noexcept {
+  bool finite =
+      std::isfinite(time_s_) && std::isfinite(theta_) && std::isfinite(omega_) && std::isfinite(noise_Nm_);
+  for (const MuscleState& m : muscles_)
+    finite = finite && std::isfinite(m.activation) && std::isfinite(m.fitness);
+  return finite;
+}
+
 double VirtualCyclist::cadence_rpm() const noexcept { return stim::rad_s_to_rpm(encoder_.cadence_rad_s()); }
 double VirtualCyclist::true_crank_angle_rad() const noexcept { return stim::wrap_angle(theta_); }
 double VirtualCyclist::true_cadence_rpm() const noexcept { return stim::rad_s_to_rpm(omega_); }

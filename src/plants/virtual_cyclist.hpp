@@ -110,6 +110,9 @@ class VirtualCyclist {
   double max_received_current_mA(int channel) const noexcept;
 
   const CyclistParameters& parameters() const noexcept { return p_; }
+  /// False once a state (time, crank speed, noise, a muscle's activation or fitness) is NaN
+  /// or infinite: the rider diverged, and a trial on it would stop at once.
+  bool state_finite() const noexcept;
 
  private:
   struct PulseEvent {

@@ -40,10 +40,10 @@ struct RiderGeometry {
   /// The [geometry] table of a subject file (config/option.hpp).
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(thigh_m).above(0).in_unit("m").doc("l_t (4.1)"));
-    a->Visit(FESCTL_NVP(shank_m).above(0).in_unit("m").doc("l_s"));
-    a->Visit(FESCTL_NVP(crank_m).above(0).in_unit("m").doc("l_c"));
-    a->Visit(FESCTL_NVP(hip_crank_m).above(0).in_unit("m").doc("l_hc, hip to crank axis"));
+    a->Visit(FESCTL_NVP(thigh_m).at_most(2).above(0).in_unit("m").doc("l_t (4.1)"));
+    a->Visit(FESCTL_NVP(shank_m).at_most(2).above(0).in_unit("m").doc("l_s"));
+    a->Visit(FESCTL_NVP(crank_m).at_most(2).above(0).in_unit("m").doc("l_c"));
+    a->Visit(FESCTL_NVP(hip_crank_m).at_most(2).above(0).in_unit("m").doc("l_hc, hip to crank axis"));
     a->Visit(config::option("hip_crank_slope_deg", &hip_crank_slope_rad)
                  .scaled(57.295779513082320876798)
                  .at_least(-90)

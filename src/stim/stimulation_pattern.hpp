@@ -94,12 +94,34 @@ struct ChannelSettings {
         "static interval start, 0 = cranks horizontal, right crank towards the hip"));
     a->Visit(config::option("stop_deg", &stop_rad).required().scaled(kDegPerRad).at_least(0).at_most(360).in_unit("deg").doc(
         "static interval stop, in the cycling direction"));
-    a->Visit(FESCTL_NVP(current_mA).required().at_least(0).in_unit("mA").doc("fixed current (<= max_current_mA)"));
-    a->Visit(config::option("latency_ms", &latency_s).scaled(1e3).at_least(0).in_unit("ms").doc("latency T_L of (4.4)"));
+    a->Visit(FESCTL_NVP(current_mA)
+                 .at_most(150)
+                 .required()
+                 .at_least(0)
+                 .in_unit("mA")
+                 .doc("fixed current (<= max_current_mA)"));
+    a->Visit(config::option("latency_ms", &latency_s)
+                 .at_most(10000)
+                 .scaled(1e3)
+                 .at_least(0)
+                 .in_unit("ms")
+                 .doc("latency T_L of (4.4)"));
     a->Visit(FESCTL_NVP(mode).one_of({{"single", PulseMode::single}, {"doublet", PulseMode::doublet}, {"triplet", PulseMode::triplet}}));
-    a->Visit(config::option("max_current_mA", &limits.max_current_mA).above(0).in_unit("mA").doc("limit of every pulse"));
-    a->Visit(config::option("max_pulse_width_us", &limits.max_pulse_width_us).above(0).in_unit("us").doc("limit of every pulse"));
-    a->Visit(config::option("max_frequency_Hz", &limits.max_frequency_Hz).above(0).in_unit("Hz").doc("limit of the pulse rate"));
+    a->Visit(config::option("max_current_mA", &limits.max_current_mA)
+                 .at_most(150)
+                 .above(0)
+                 .in_unit("mA")
+                 .doc("limit of every pulse"));
+    a->Visit(config::option("max_pulse_width_us", &limits.max_pulse_width_us)
+                 .at_most(1000)
+                 .above(0)
+                 .in_unit("us")
+                 .doc("limit of every pulse"));
+    a->Visit(config::option("max_frequency_Hz", &limits.max_frequency_Hz)
+                 .at_most(100)
+                 .above(0)
+                 .in_unit("Hz")
+                 .doc("limit of the pulse rate"));
   }
 };
 
@@ -121,10 +143,19 @@ struct PatternSettings {
   /// A pattern file, or the [pattern] table of a subject file; config/option.hpp.
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(config::option("decision_period_ms", &decision_period_s).scaled(1e3).above(0).in_unit("ms").doc(
-        "period of the decisions: 50 ms on the trike (§4.4.3), 5 ms on the ergometer (§5.5.3)"));
-    a->Visit(FESCTL_NVP(stimulation_period_decisions).at_least(1).doc("a pulse every n decisions"));
-    a->Visit(FESCTL_NVP(onset_ramp_pulses).at_least(0).doc("pulse-width ramp at activation onset (§5.5.2); 0 = none"));
+    a->Visit(
+        config::option("decision_period_ms", &decision_period_s)
+            .at_most(10000)
+            .scaled(1e3)
+            .above(0)
+            .in_unit("ms")
+            .doc("period of the decisions: 50 ms on the trike (§4.4.3), 5 ms on the ergometer (§5.5.3)"));
+    a->Visit(
+        FESCTL_NVP(stimulation_period_decisions).at_most(1000).at_least(1).doc("a pulse every n decisions"));
+    a->Visit(FESCTL_NVP(onset_ramp_pulses)
+                 .at_most(1000)
+                 .at_least(0)
+                 .doc("pulse-width ramp at activation onset (§5.5.2); 0 = none"));
     a->Visit(FESCTL_NVP(inhibit_reactivation).doc("no re-activation within one stimulation period (§5.5.3)"));
     a->Visit(config::option("channel", &channels).doc("one per stimulated muscle"));
   }

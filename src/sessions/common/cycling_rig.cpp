@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "fesctl/runtime/signal_recorder.hpp"
 
 namespace fesctl::sessions {
@@ -67,6 +69,14 @@ TrialRecord CyclingRig::run_trial(const std::string& name, runtime::IntensityCom
 
   TrialRecord rec;
   if (simulation::SimulatedWorld* world = devices_.world.get()) {
+    // A trial that diverged leaves NaN in the rider; the next one would stop at once with a
+    // bare invalid_sample at 0 s. It is refused instead, saying why.
+    if (!world->cyclist().state_finite()) {
+      throw std::runtime_error(
+          fmt::format("trial '{}' not run: the virtual rider's state is no longer finite after the previous "
+                      "trial (it diverged)",
+                      name));
+    }
     // Bring the crank up to speed (in the lab: the therapist or the trike's motor).
     world->cyclist().set_resistance(resistance.initial());
     world->cyclist().start(world->cyclist().true_crank_angle_rad(), settings_.initial_cadence_rpm);

@@ -39,8 +39,10 @@ void require_stimulator_and_crank(const devices::DeviceSpec& spec, const std::st
   }
 }
 
-SessionDevices open_hardware_devices(const devices::DeviceSpec& spec, const std::string& spec_text) {
+SessionDevices open_hardware_devices(const devices::DeviceSpec& spec, const std::string& spec_text,
+                                     const StimulationRequest& stimulation) {
   require_stimulator_and_crank(spec, spec_text);
+  stimulation.check_against(spec);  // the device's limits, before any port is opened
   devices::HardwareDevices hw = devices::open_devices(spec);
   if (!hw.ergometer) {
     throw std::invalid_argument(

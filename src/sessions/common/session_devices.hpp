@@ -17,6 +17,7 @@
 #include "fesctl/devices/stimulator.hpp"
 #include "fesctl/plants/cyclist_parameters.hpp"
 #include "fesctl/runtime/clock.hpp"
+#include "fesctl/sessions/common/stimulation_request.hpp"
 #include "fesctl/simulation/simulated_world.hpp"
 
 namespace fesctl::sessions {
@@ -56,7 +57,9 @@ void require_stimulator_and_crank(const devices::DeviceSpec& spec, const std::st
 /// Opens the hardware of `spec` (devices::open_devices); requires a stimulator and a
 /// crank sensor / trainer (std::invalid_argument naming the spec, before any port is
 /// opened where the spec already shows it; std::runtime_error when a port cannot be
-/// opened).
-SessionDevices open_hardware_devices(const devices::DeviceSpec& spec, const std::string& spec_text);
+/// opened). Before any port is opened, `stimulation` (every limit of the session's files,
+/// by key) is checked against the device's limits: std::invalid_argument naming the key.
+SessionDevices open_hardware_devices(const devices::DeviceSpec& spec, const std::string& spec_text,
+                                     const StimulationRequest& stimulation);
 
 }  // namespace fesctl::sessions

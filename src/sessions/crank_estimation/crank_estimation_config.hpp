@@ -31,7 +31,7 @@ struct CrankEstimationConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider preset (\"S1\", \"S2\")"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the virtual rider; --seed overrides"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the virtual rider; --seed overrides"));
     a->Visit(FESCTL_NVP(test_duration_s)
                  .at_least(35)
                  .at_most(600)

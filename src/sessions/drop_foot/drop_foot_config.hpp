@@ -30,8 +30,12 @@ struct DropFootSwing {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(pass_length).at_least(2).at_most(500).in_unit("samples")
                  .doc("n_bar: longest swing phase (40 = 0.8 s at 50 Hz, §3)"));
-    a->Visit(FESCTL_NVP(stance_s).at_least(0).in_unit("s").doc("unstimulated stance between swing phases"));
-    a->Visit(FESCTL_NVP(stance_jitter_s).at_least(0).in_unit("s")
+    a->Visit(FESCTL_NVP(stance_s).at_most(3600).at_least(0).in_unit("s").doc(
+        "unstimulated stance between swing phases"));
+    a->Visit(FESCTL_NVP(stance_jitter_s)
+                 .at_most(3600)
+                 .at_least(0)
+                 .in_unit("s")
                  .doc("uniform +- jitter of the stance duration, at most stance_s"));
   }
 };
@@ -47,8 +51,10 @@ struct TrapezoidProfile {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(level).at_least(0).at_most(1).doc("held normalised pulse width of the trapezoid (§3)"));
-    a->Visit(FESCTL_NVP(rise_s).at_least(0).in_unit("s").doc("ramp up from the start of the profile window"));
-    a->Visit(FESCTL_NVP(fall_s).at_least(0).in_unit("s").doc("ramp down at the end of the window"));
+    a->Visit(FESCTL_NVP(rise_s).at_most(3600).at_least(0).in_unit("s").doc(
+        "ramp up from the start of the profile window"));
+    a->Visit(
+        FESCTL_NVP(fall_s).at_most(3600).at_least(0).in_unit("s").doc("ramp down at the end of the window"));
   }
 };
 
@@ -106,13 +112,18 @@ struct DropFootLearning {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(learning_matrix).doc("\"diagonal\", \"inversion\" or \"model_inverse\""));
     a->Visit(FESCTL_NVP(lambda).at_least(0).at_most(10).doc("L_diag gain (Bild 7: 0.6); --lambda overrides"));
-    a->Visit(FESCTL_NVP(l1).doc("L_inv(l1, l2); both 0: designed by min gamma"));
-    a->Visit(FESCTL_NVP(l2).doc("see l1"));
+    a->Visit(
+        FESCTL_NVP(l1).at_least(-1000).at_most(1000).doc("L_inv(l1, l2); both 0: designed by min gamma"));
+    a->Visit(FESCTL_NVP(l2).at_least(-1000).at_most(1000).doc("see l1"));
     a->Visit(FESCTL_NVP(phase_lead).at_least(-1).at_most(40).in_unit("samples")
                  .doc("-1: the relative degree of the identified model"));
     a->Visit(FESCTL_NVP(q_filter).doc("\"butterworth\" (zero-phase, §4) or \"identity\""));
     a->Visit(FESCTL_NVP(q_order).at_least(1).at_most(12).doc("Butterworth order"));
-    a->Visit(FESCTL_NVP(q_cutoff_hz).above(0).in_unit("Hz").doc("Q cut-off, below the Nyquist frequency"));
+    a->Visit(FESCTL_NVP(q_cutoff_hz)
+                 .at_most(1000)
+                 .above(0)
+                 .in_unit("Hz")
+                 .doc("Q cut-off, below the Nyquist frequency"));
     a->Visit(FESCTL_NVP(q_edge).doc("\"row_normalised\" (unit DC gain in every row) or \"truncated\" (plain Toeplitz Q of §4)"));
     a->Visit(FESCTL_NVP(high_angle_weight).at_least(0).at_most(1).doc("§6 asymmetric law; 1 = linear law (1)"));
   }
@@ -134,7 +145,8 @@ struct DropFootConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(seed).doc("seeds the virtual foot's noise and the excitation; same seed, same numbers"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc(
+        "seeds the virtual foot's noise and the excitation; same seed, same numbers"));
     a->Visit(FESCTL_NVP(strides).at_least(1).at_most(10000).doc("strides walked; --strides overrides"));
     a->Visit(FESCTL_NVP(swing).doc("swing and stance phases"));
     a->Visit(FESCTL_NVP(learning).doc("learning law (1), L and Q (§4, §6)"));
@@ -142,21 +154,43 @@ struct DropFootConfig {
     a->Visit(FESCTL_NVP(identification).doc("typical profiles recorded before learning and the model (7)"));
     a->Table("reference", "natural swing-phase foot angle (normalised)", [&](auto& t) {
       using config::option;
-      t.Visit(option("start", &reference.start).doc("angle at toe-off"));
-      t.Visit(option("peak", &reference.peak).doc("highest angle"));
-      t.Visit(option("end", &reference.end).doc("angle at heel strike"));
+      t.Visit(option("start", &reference.start).at_least(-1).at_most(2).doc("angle at toe-off"));
+      t.Visit(option("peak", &reference.peak).at_least(-1).at_most(2).doc("highest angle"));
+      t.Visit(option("end", &reference.end).at_least(-1).at_most(2).doc("angle at heel strike"));
       t.Visit(option("rise_fraction", &reference.rise_fraction).above(0).at_most(1)
                   .doc("part of the swing spent rising to the peak"));
     });
     a->Table("geometry", "toe-contact curve c(k) from ankle height and foot length", [&](auto& t) {
       using config::option;
-      t.Visit(option("foot_length_m", &geometry.foot_length_m).above(0).in_unit("m").doc("ankle to toe"));
-      t.Visit(option("ankle_height_start_m", &geometry.ankle_height_start_m).at_least(0).in_unit("m").doc("at toe-off"));
-      t.Visit(option("ankle_height_end_m", &geometry.ankle_height_end_m).at_least(0).in_unit("m").doc("at heel strike"));
-      t.Visit(option("ankle_height_bump_m", &geometry.ankle_height_bump_m).at_least(0).in_unit("m")
+      t.Visit(option("foot_length_m", &geometry.foot_length_m)
+                  .at_most(2)
+                  .above(0)
+                  .in_unit("m")
+                  .doc("ankle to toe"));
+      t.Visit(option("ankle_height_start_m", &geometry.ankle_height_start_m)
+                  .at_most(2)
+                  .at_least(0)
+                  .in_unit("m")
+                  .doc("at toe-off"));
+      t.Visit(option("ankle_height_end_m", &geometry.ankle_height_end_m)
+                  .at_most(2)
+                  .at_least(0)
+                  .in_unit("m")
+                  .doc("at heel strike"));
+      t.Visit(option("ankle_height_bump_m", &geometry.ankle_height_bump_m)
+                  .at_most(2)
+                  .at_least(0)
+                  .in_unit("m")
                   .doc("clearance bump mid-swing"));
-      t.Visit(option("pitch_min_deg", &geometry.pitch_min_deg).in_unit("deg").doc("foot pitch of normalised angle 0"));
-      t.Visit(option("pitch_max_deg", &geometry.pitch_max_deg).in_unit("deg")
+      t.Visit(option("pitch_min_deg", &geometry.pitch_min_deg)
+                  .at_least(-90)
+                  .at_most(90)
+                  .in_unit("deg")
+                  .doc("foot pitch of normalised angle 0"));
+      t.Visit(option("pitch_max_deg", &geometry.pitch_max_deg)
+                  .at_least(-90)
+                  .at_most(90)
+                  .in_unit("deg")
                   .doc("foot pitch of normalised angle 1, above pitch_min_deg"));
     });
     a->Table("foot", "virtual foot (plants/foot_model.hpp)", [&](auto& t) {
@@ -166,26 +200,54 @@ struct DropFootConfig {
       t.Visit(option("recruitment_threshold", &foot.recruitment_threshold).at_least(0).below(1)
                   .doc("normalised pulse width where recruitment starts"));
       t.Visit(option("recruitment_saturation", &foot.recruitment_saturation)
+                  .at_least(0)
+                  .at_most(1)
                   .doc("normalised pulse width of full recruitment, above the threshold"));
       t.Visit(option("recruitment_sigmoid", &foot.recruitment_sigmoid).at_least(0).at_most(1)
                   .doc("0: linear ramp, 1: S-shaped (smoothstep)"));
       t.Visit(option("activation_delay_samples", &foot.activation_delay_samples).at_least(0).at_most(100)
                   .in_unit("samples").doc("dead time of the activation"));
-      t.Visit(option("activation_time_constant_s", &foot.activation_time_constant_s).above(0).in_unit("s")
+      t.Visit(option("activation_time_constant_s", &foot.activation_time_constant_s)
+                  .at_most(3600)
+                  .above(0)
+                  .in_unit("s")
                   .doc("first-order activation"));
-      t.Visit(option("muscle_gain", &foot.muscle_gain).above(0).doc("static normalised angle per unit activation"));
-      t.Visit(option("creep_ratio", &foot.creep_ratio).at_least(0).doc("kappa"));
-      t.Visit(option("creep_time_constant_s", &foot.creep_time_constant_s).above(0).in_unit("s").doc("tau_creep"));
-      t.Visit(option("ankle_natural_frequency_hz", &foot.ankle_natural_frequency_hz).above(0).in_unit("Hz")
+      t.Visit(option("muscle_gain", &foot.muscle_gain)
+                  .at_most(100)
+                  .above(0)
+                  .doc("static normalised angle per unit activation"));
+      t.Visit(option("creep_ratio", &foot.creep_ratio).at_most(100).at_least(0).doc("kappa"));
+      t.Visit(option("creep_time_constant_s", &foot.creep_time_constant_s)
+                  .at_most(3600)
+                  .above(0)
+                  .in_unit("s")
+                  .doc("tau_creep"));
+      t.Visit(option("ankle_natural_frequency_hz", &foot.ankle_natural_frequency_hz)
+                  .at_most(1000)
+                  .above(0)
+                  .in_unit("Hz")
                   .doc("ankle dynamics"));
-      t.Visit(option("ankle_damping_ratio", &foot.ankle_damping_ratio).above(0).doc("ankle dynamics"));
-      t.Visit(option("fatigue_time_constant_s", &foot.fatigue_time_constant_s).above(0).in_unit("s")
+      t.Visit(option("ankle_damping_ratio", &foot.ankle_damping_ratio)
+                  .at_most(100)
+                  .above(0)
+                  .doc("ankle dynamics"));
+      t.Visit(option("fatigue_time_constant_s", &foot.fatigue_time_constant_s)
+                  .at_most(3600)
+                  .above(0)
+                  .in_unit("s")
                   .doc("fatigue while stimulated"));
-      t.Visit(option("recovery_time_constant_s", &foot.recovery_time_constant_s).above(0).in_unit("s")
+      t.Visit(option("recovery_time_constant_s", &foot.recovery_time_constant_s)
+                  .at_most(3600)
+                  .above(0)
+                  .in_unit("s")
                   .doc("recovery while not"));
-      t.Visit(option("sensor_noise_std", &foot.sensor_noise_std).at_least(0).doc("normalised angle"));
+      t.Visit(
+          option("sensor_noise_std", &foot.sensor_noise_std).at_most(10).at_least(0).doc("normalised angle"));
       t.Visit(option("stride_gain_std", &foot.stride_gain_std).at_least(0).below(0.5).doc("relative, per stride"));
-      t.Visit(option("stride_offset_std", &foot.stride_offset_std).at_least(0).doc("normalised angle, per stride"));
+      t.Visit(option("stride_offset_std", &foot.stride_offset_std)
+                  .at_most(10)
+                  .at_least(0)
+                  .doc("normalised angle, per stride"));
     });
   }
 };

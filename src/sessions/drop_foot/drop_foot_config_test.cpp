@@ -81,7 +81,7 @@ TEST(DropFootConfig, BoundViolationsNameKeyAndBound) {
   EXPECT_EQ(error_of("[learning]\nphase_lead = -2\n"),
             "test.toml:2: learning.phase_lead = -2: below the smallest allowed value -1 (allowed [-1, 40])");
   EXPECT_EQ(error_of("[learning]\nq_cutoff_hz = 0\n"),
-            "test.toml:2: learning.q_cutoff_hz = 0: must be greater than 0 (allowed > 0)");
+            "test.toml:2: learning.q_cutoff_hz = 0: must be greater than 0 (allowed (0, 1000])");
   EXPECT_EQ(error_of("[foot]\nstride_gain_std = 0.5\n"),
             "test.toml:2: foot.stride_gain_std = 0.5: must be less than 0.5 (allowed [0, 0.5))");
   EXPECT_EQ(error_of("[identification]\nexcitation = 0.75\n"),

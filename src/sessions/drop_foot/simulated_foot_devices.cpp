@@ -1,6 +1,9 @@
 #include "fesctl/sessions/drop_foot/simulated_foot_devices.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace fesctl::sessions {
 
@@ -8,6 +11,14 @@ SimulatedFootWorld::SimulatedFootWorld(const plants::FootParameters& parameters)
     : foot_(parameters), Ts_s_(parameters.Ts_s) {}
 
 void SimulatedFootWorld::begin_stride() {
+  // A stride that diverged leaves NaN in the foot; the next one would stop at once with a
+  // bare invalid_sample at 0 s. It is refused instead, saying why.
+  if (!foot_.state_finite()) {
+    throw std::runtime_error(fmt::format(
+        "the virtual foot's state is no longer finite after the previous stride (angle = {}, fatigue = {}): "
+        "it diverged, and no further stride is run on it",
+        foot_.angle(), foot_.fatigue()));
+  }
   foot_.begin_stride();
   stride_start_ = foot_;
 }

@@ -37,12 +37,14 @@ struct ErgometerCalibrationConfig {
                  .at_most(60)
                  .in_unit("rpm")
                  .doc("speeds of the moment runs, both signs, |c| in 5..60"));
-    a->Visit(FESCTL_NVP(settle_s).at_least(0).in_unit("s").doc("settling before each record / staircase"));
-    a->Visit(FESCTL_NVP(record_s).above(0).in_unit("s").doc("recorded per speed"));
+    a->Visit(FESCTL_NVP(settle_s).at_most(3600).at_least(0).in_unit("s").doc(
+        "settling before each record / staircase"));
+    a->Visit(FESCTL_NVP(record_s).at_most(3600).above(0).in_unit("s").doc("recorded per speed"));
     a->Visit(FESCTL_NVP(lower_steps).at_least(0).at_most(150).doc("lb_m staircase levels (integers, >= 3)"));
     a->Visit(FESCTL_NVP(upper_steps).at_least(0).at_most(150).doc("ub_m staircase levels (integers, >= 2)"));
-    a->Visit(FESCTL_NVP(step_hold_s).above(0).in_unit("s").doc("hold of each staircase level"));
+    a->Visit(FESCTL_NVP(step_hold_s).at_most(3600).above(0).in_unit("s").doc("hold of each staircase level"));
     a->Visit(FESCTL_NVP(step_average_s)
+                 .at_most(3600)
                  .above(0)
                  .in_unit("s")
                  .doc("averaged at the end of each level, < step_hold_s"));
@@ -55,17 +57,35 @@ struct ErgometerCalibrationConfig {
         "truth", "the virtual device's true constants (default: thesis Table 5.4, customised controller)",
         [&](auto& t) {
           using config::option;
-          t.Visit(option("k_ma", &truth.k_ma_Nm).above(0).in_unit("N m").doc("(5.6) per moment count"));
-          t.Visit(option("k_mb", &truth.k_mb_Nm).in_unit("N m").doc("(5.6) offset"));
+          t.Visit(option("k_ma", &truth.k_ma_Nm)
+                      .at_most(100)
+                      .above(0)
+                      .in_unit("N m")
+                      .doc("(5.6) per moment count"));
+          t.Visit(
+              option("k_mb", &truth.k_mb_Nm).at_least(-100).at_most(100).in_unit("N m").doc("(5.6) offset"));
           t.Visit(option("M_s", &truth.static_friction_Nm)
+                      .at_least(-100)
                       .at_most(0)
                       .in_unit("N m")
                       .doc("(5.7) static friction"));
+          t.Visit(option("k_f", &truth.damping_Nms)
+                      .at_least(-10)
+                      .at_most(0)
+                      .in_unit("N m s")
+                      .doc("(5.7) viscous friction"));
+          t.Visit(option("k_lower_a", &truth.k_lower_a_Nm)
+                      .at_least(-100)
+                      .at_most(100)
+                      .in_unit("N m")
+                      .doc("(5.13)"));
+          t.Visit(option("k_lower_b", &truth.k_lower_b_Nm)
+                      .at_least(-100)
+                      .at_most(100)
+                      .in_unit("N m")
+                      .doc("(5.13)"));
           t.Visit(
-              option("k_f", &truth.damping_Nms).at_most(0).in_unit("N m s").doc("(5.7) viscous friction"));
-          t.Visit(option("k_lower_a", &truth.k_lower_a_Nm).in_unit("N m").doc("(5.13)"));
-          t.Visit(option("k_lower_b", &truth.k_lower_b_Nm).in_unit("N m").doc("(5.13)"));
-          t.Visit(option("k_upper_a", &truth.k_upper_a_Nm).above(0).in_unit("N m").doc("(5.12)"));
+              option("k_upper_a", &truth.k_upper_a_Nm).at_most(100).above(0).in_unit("N m").doc("(5.12)"));
         });
   }
 };

@@ -65,20 +65,26 @@ struct IsokineticConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider on the virtual motorised ergometer (S1, S2)"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the rider's noise; same seed, same numbers"));
+    a->Visit(
+        FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the rider's noise; same seed, same numbers"));
     a->Visit(FESCTL_NVP(cadence_rpm)
                  .above(5)
                  .at_most(80)
                  .in_unit("rpm")
                  .doc("the motor's cadence (Fig. 5.21: 40 rpm)"));
-    a->Visit(FESCTL_NVP(passive_s).above(0).in_unit("s").doc(
+    a->Visit(FESCTL_NVP(passive_s).at_most(3600).above(0).in_unit("s").doc(
         "passive cycling first: the passive-torque table (5.28)"));
-    a->Visit(FESCTL_NVP(duration_s).above(0).in_unit("s").doc("whole test; above passive_s + settle_s"));
+    a->Visit(FESCTL_NVP(duration_s)
+                 .at_most(3600)
+                 .above(0)
+                 .in_unit("s")
+                 .doc("whole test; above passive_s + settle_s"));
     a->Visit(FESCTL_NVP(pulse_width_us)
+                 .at_most(1000)
                  .above(0)
                  .in_unit("us")
                  .doc("the manual intensity after the passive phase"));
-    a->Visit(FESCTL_NVP(settle_s).at_least(0).in_unit("s").doc(
+    a->Visit(FESCTL_NVP(settle_s).at_most(3600).at_least(0).in_unit("s").doc(
         "after the stimulation starts, before the evaluation"));
     a->Visit(FESCTL_NVP(lut_bins).at_least(4).at_most(360).doc("bins of the passive-torque table"));
     a->Visit(FESCTL_NVP(loop).doc("the 5 ms loop of §5.5.3"));
@@ -103,7 +109,8 @@ struct IsotonicErgometerConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider on the virtual motorised ergometer (S1, S2)"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the rider's noise; same seed, same numbers"));
+    a->Visit(
+        FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the rider's noise; same seed, same numbers"));
     a->Visit(FESCTL_NVP(base_cadence_rpm)
                  .at_least(0)
                  .at_most(40)
@@ -115,8 +122,8 @@ struct IsotonicErgometerConfig {
                  .at_most(80)
                  .in_unit("rpm")
                  .doc("the crank's speed at the start"));
-    a->Visit(FESCTL_NVP(pulse_width_us).above(0).in_unit("us").doc("the manual intensity"));
-    a->Visit(FESCTL_NVP(duration_s).above(0).in_unit("s").doc("length of the test"));
+    a->Visit(FESCTL_NVP(pulse_width_us).at_most(1000).above(0).in_unit("us").doc("the manual intensity"));
+    a->Visit(FESCTL_NVP(duration_s).at_most(3600).above(0).in_unit("s").doc("length of the test"));
     double initial = resisting_moment_Nm.initial();
     std::vector<runtime::Step> steps = resisting_moment_Nm.steps();
     a->Visit(config::option("initial_resisting_moment_Nm", &initial)
@@ -129,7 +136,7 @@ struct IsotonicErgometerConfig {
                  .doc("steps of m_R [time_s, moment_Nm] (Fig. 5.22: [40, 1.0]); times in increasing order "
                       "before duration_s"));
     resisting_moment_Nm = runtime::StepSchedule(initial, std::move(steps));
-    a->Visit(FESCTL_NVP(settle_s).at_least(0).in_unit("s").doc(
+    a->Visit(FESCTL_NVP(settle_s).at_most(3600).at_least(0).in_unit("s").doc(
         "cut after the start and after each step before the means"));
     a->Visit(FESCTL_NVP(loop).doc("the 5 ms loop of §5.5.3"));
   }

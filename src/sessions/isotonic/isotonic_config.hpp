@@ -41,7 +41,11 @@ struct ChannelSetting {
                  .doc("static pattern interval [start, stop) in crank degrees"));
     a->Visit(FESCTL_NVP(stop_deg).required().at_least(0).below(360).in_unit("deg")
                  .doc("may wrap through 360 (thesis Table 6.1: 270-0); differs from start_deg"));
-    a->Visit(FESCTL_NVP(current_mA).required().above(0).in_unit("mA")
+    a->Visit(FESCTL_NVP(current_mA)
+                 .at_most(150)
+                 .required()
+                 .above(0)
+                 .in_unit("mA")
                  .doc("constant current, at most safety.max_current_mA (pulse width is the control input)"));
   }
 };
@@ -54,8 +58,12 @@ struct StimulationSettings {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(frequency_Hz).above(0).in_unit("Hz")
-                 .doc("stimulation frequency = sample rate of identification and control; within the safety limits"));
+    a->Visit(FESCTL_NVP(frequency_Hz)
+                 .at_most(100)
+                 .above(0)
+                 .in_unit("Hz")
+                 .doc("stimulation frequency = sample rate of identification and control; within the safety "
+                      "limits"));
     a->Visit(FESCTL_NVP(latency_ms).at_least(0).at_most(500).in_unit("ms")
                  .doc("activation delay: rotation of your own channels' pattern (4.4)"));
     a->Visit(config::option("channel", &channels)
@@ -76,16 +84,19 @@ struct PrbsSettings {
   void Serialize(Archive* a) {
     a->Visit(
         FESCTL_NVP(duration_s).above(0).at_most(3600).in_unit("s").doc("length of Test PRBS (open loop)"));
-    a->Visit(FESCTL_NVP(mean_us).in_unit("us")
-                 .doc("PRBS mean pulse width; mean +- amplitude within [0, safety.max_pulse_width_us]"));
-    a->Visit(FESCTL_NVP(amplitude_us).above(0).in_unit("us").doc("+- around the mean"));
+    a->Visit(FESCTL_NVP(mean_us).at_least(0).at_most(1000).in_unit("us").doc(
+        "PRBS mean pulse width; mean +- amplitude within [0, safety.max_pulse_width_us]"));
+    a->Visit(FESCTL_NVP(amplitude_us).at_most(1000).above(0).in_unit("us").doc("+- around the mean"));
     a->Visit(FESCTL_NVP(register_bits).at_least(3).at_most(16).doc("maximal-length sequence of 2^n - 1 bits"));
     a->Visit(FESCTL_NVP(bit_samples)
                  .at_least(1)
                  .at_most(10000)
                  .in_unit("samples")
                  .doc("samples per PRBS bit (~ the rise time)"));
-    a->Visit(FESCTL_NVP(resistance).at_least(0).doc("constant trainer resistance, factor of the nominal"));
+    a->Visit(FESCTL_NVP(resistance)
+                 .at_most(100)
+                 .at_least(0)
+                 .doc("constant trainer resistance, factor of the nominal"));
     a->Visit(FESCTL_NVP(trim_start_s)
                  .at_least(0)
                  .at_most(3600)
@@ -129,17 +140,25 @@ struct DesignSettings {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(rho).above(0).doc("control weight of J = E{y^2 + rho u^2} (seed 000 Table 2)"));
+    a->Visit(FESCTL_NVP(rho).at_most(1e12).above(0).doc(
+        "control weight of J = E{y^2 + rho u^2} (seed 000 Table 2)"));
     a->Visit(
         FESCTL_NVP(t_obs_s).above(0).at_most(600).in_unit("s").doc("rise time of the observer polynomial C"));
     a->Visit(
         FESCTL_NVP(t_rF_s).above(0).at_most(600).in_unit("s").doc("rise time of the reference model A_m"));
-    a->Visit(FESCTL_NVP(sd_cadence_rpm).above(0).in_unit("rpm")
+    a->Visit(FESCTL_NVP(sd_cadence_rpm)
+                 .at_most(300)
+                 .above(0)
+                 .in_unit("rpm")
                  .doc("S_d notch (6.1) at this cadence; below the Nyquist frequency"));
-    a->Visit(FESCTL_NVP(min_gain_margin).at_least(1).doc("smallest accepted gain margin, absolute (2 = 6 dB)"));
+    a->Visit(FESCTL_NVP(min_gain_margin)
+                 .at_most(100)
+                 .at_least(1)
+                 .doc("smallest accepted gain margin, absolute (2 = 6 dB)"));
     a->Visit(FESCTL_NVP(min_phase_margin_deg).at_least(0).below(90).in_unit("deg")
                  .doc("smallest accepted phase margin"));
-    a->Visit(FESCTL_NVP(max_sensitivity).at_least(1).doc("largest accepted ||S||_inf (2.5 = 8 dB)"));
+    a->Visit(
+        FESCTL_NVP(max_sensitivity).at_most(100).at_least(1).doc("largest accepted ||S||_inf (2.5 = 8 dB)"));
   }
 };
 
@@ -151,11 +170,17 @@ struct TrackingTest {   ///< Test CT: reference steps at constant resistance
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(duration_s).above(0).at_most(3600).in_unit("s").doc("length of Test CT"));
-    a->Visit(FESCTL_NVP(resistance).at_least(0).doc("constant trainer resistance, factor of the nominal"));
+    a->Visit(FESCTL_NVP(resistance)
+                 .at_most(100)
+                 .at_least(0)
+                 .doc("constant trainer resistance, factor of the nominal"));
     // the schedule is one value in the program and two keys in the file
     double initial_rpm = reference_rpm.initial();
     std::vector<runtime::Step> steps = reference_rpm.steps();
-    a->Visit(config::option("initial_rpm", &initial_rpm).in_unit("rpm")
+    a->Visit(config::option("initial_rpm", &initial_rpm)
+                 .at_least(0)
+                 .at_most(300)
+                 .in_unit("rpm")
                  .doc("reference before the first step; within the safety cadence range"));
     a->Visit(config::option("steps", &steps).in_unit("s, rpm")
                  .doc("reference steps [time_s, cadence_rpm] (Bild 10); times before duration_s"));
@@ -171,7 +196,11 @@ struct RejectionTest {  ///< Test DR: constant reference, resistance steps
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(duration_s).above(0).at_most(3600).in_unit("s").doc("length of Test DR"));
-    a->Visit(FESCTL_NVP(reference_rpm).in_unit("rpm").doc("constant reference; within the safety cadence range"));
+    a->Visit(FESCTL_NVP(reference_rpm)
+                 .at_least(0)
+                 .at_most(300)
+                 .in_unit("rpm")
+                 .doc("constant reference; within the safety cadence range"));
     double initial_resistance = resistance.initial();
     std::vector<runtime::Step> steps = resistance.steps();
     a->Visit(config::option("initial_resistance", &initial_resistance).at_least(0).at_most(1e6)
@@ -211,8 +240,12 @@ struct IsotonicConfig {
   void Serialize(Archive* a) {
     // not required() for the reader: a misspelt "subjekt" is reported as unknown first
     a->Visit(FESCTL_NVP(subject).doc("required: virtual subject preset with --devices sim (S1, S2) or the person"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the PRBS phase and the simulated noise; same seed, same numbers"));
-    a->Visit(FESCTL_NVP(initial_cadence_rpm).in_unit("rpm")
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc(
+        "seeds the PRBS phase and the simulated noise; same seed, same numbers"));
+    a->Visit(FESCTL_NVP(initial_cadence_rpm)
+                 .at_least(0)
+                 .at_most(300)
+                 .in_unit("rpm")
                  .doc("the crank is brought up to speed before a test; within the safety cadence range"));
     a->Visit(FESCTL_NVP(spin_up_timeout_s).above(0).at_most(120).in_unit("s")
                  .doc("hardware: the longest the ergometer's motor may take to bring the crank up to speed"));
@@ -230,20 +263,33 @@ struct IsotonicConfig {
                   .doc("largest pulse width commanded (also the controller's u_max)"));
       t.Visit(config::option("max_current_mA", &safety.max_current_mA).above(0).at_most(150).in_unit("mA")
                   .doc("largest channel current"));
-      t.Visit(config::option("min_frequency_Hz", &safety.min_frequency_Hz).above(0).in_unit("Hz")
+      t.Visit(config::option("min_frequency_Hz", &safety.min_frequency_Hz)
+                  .at_most(100)
+                  .above(0)
+                  .in_unit("Hz")
                   .doc("lowest stimulation frequency"));
-      t.Visit(config::option("max_frequency_Hz", &safety.max_frequency_Hz).at_most(100).in_unit("Hz")
+      t.Visit(config::option("max_frequency_Hz", &safety.max_frequency_Hz)
+                  .at_least(0)
+                  .at_most(100)
+                  .in_unit("Hz")
                   .doc("highest stimulation frequency, at least min_frequency_Hz"));
       t.Visit(config::option("stale_timeout_s", &safety.stale_timeout_s)
                   .above(0)
                   .at_most(10)
                   .in_unit("s")
                   .doc("stop when no crank sample arrived for this long"));
-      t.Visit(config::option("min_cadence_rpm", &safety.min_cadence_rpm).at_least(0).in_unit("rpm")
+      t.Visit(config::option("min_cadence_rpm", &safety.min_cadence_rpm)
+                  .at_most(300)
+                  .at_least(0)
+                  .in_unit("rpm")
                   .doc("slower counts as a stalled crank"));
-      t.Visit(config::option("max_cadence_rpm", &safety.max_cadence_rpm).in_unit("rpm")
+      t.Visit(config::option("max_cadence_rpm", &safety.max_cadence_rpm)
+                  .at_least(0)
+                  .at_most(300)
+                  .in_unit("rpm")
                   .doc("overspeed; above min_cadence_rpm"));
       t.Visit(config::option("max_torque_Nm", &safety.max_torque_Nm)
+                  .at_most(1000)
                   .above(0)
                   .in_unit("N m")
                   .doc("a crank torque beyond this (either direction) is a spasm: stimulation stops"));

@@ -198,8 +198,9 @@ TEST(IsotonicConfig, BoundViolationsNameKeyAndBound) {
   EXPECT_EQ(error_of(s + "[[stimulation.channel]]\nmuscle=\"right_quadriceps\"\nstart_deg=10\nstop_deg="
                          "360\ncurrent_mA=30\n"),
             "test.toml:5: stimulation.channel[0].stop_deg = 360: must be less than 360 (allowed [0, 360))");
-  EXPECT_EQ(error_of(s + "[dr]\ninitial_resistance = -1\n"),
-            "test.toml:3: dr.initial_resistance = -1: below the smallest allowed value 0 (allowed [0, 1e+06])");
+  EXPECT_EQ(
+      error_of(s + "[dr]\ninitial_resistance = -1\n"),
+      "test.toml:3: dr.initial_resistance = -1: below the smallest allowed value 0 (allowed [0, 1000000])");
   // the same declared bounds check a configuration built in code (no file, no line)
   IsotonicConfig c;
   c.subject = "S1";
@@ -208,7 +209,7 @@ TEST(IsotonicConfig, BoundViolationsNameKeyAndBound) {
     c.validate();
     ADD_FAILURE() << "rho = 0 accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "design.rho = 0: must be greater than 0 (allowed > 0)");
+    EXPECT_STREQ(e.what(), "design.rho = 0: must be greater than 0 (allowed (0, 1e12])");
   }
 }
 

@@ -1,11 +1,16 @@
 #include "fesctl/sessions/isotonic/isotonic_design.hpp"
 
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 
 #include "fesctl/design/closed_loop.hpp"
+#include "fesctl/design/design_json.hpp"
+#include "fesctl/design/lqg.hpp"
 #include "fesctl/design/weighting_factors.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 namespace fesctl::sessions {
 
@@ -13,14 +18,8 @@ namespace {
 double dB(std::complex<double> z) { return 20.0 * std::log10(std::max(std::abs(z), 1e-12)); }
 }  // namespace
 
-nlohmann::json CadenceController::margins_json() const {
-  return {{"gain", margins.gain},
-          {"phase_deg", margins.phase_deg},
-          {"delay_s", margins.delay_s},
-          {"max_sensitivity", margins.max_sensitivity},
-          {"w_gain_crossover_rad_s", margins.w_gain_crossover_rad_s},
-          {"w_phase_crossover_rad_s", margins.w_phase_crossover_rad_s}};
-}
+// The design module's serialisation: an infinite margin (no crossing) is written as null.
+nlohmann::json CadenceController::margins_json() const { return design::to_json(margins); }
 
 nlohmann::json CadenceController::to_json() const {
   nlohmann::json j;
@@ -63,7 +62,23 @@ CadenceController design_cadence_controller(const model::TransferFunction& plant
   spec.u_min = 0.0;
   spec.u_max = config.safety.max_pulse_width_us;
 
-  CadenceController c(with_sd, design::design_controller(plant, spec));
+  // A design that cannot be made on this identified model (an LQG condition, (2.48), a
+  // common factor) is a refusal of the design stage, as failed margins are, not bad input.
+  std::optional<design::Design> made;
+  try {
+    made.emplace(design::design_controller(plant, spec));
+  } catch (const design::LqgConditionError& e) {
+    CadenceController refused(with_sd, design::Design(plant, spec));
+    refused.omega_d_rad_s = omega_d;
+    refused.refusal = std::string("no design on the identified model: ") + e.what();
+    return refused;
+  } catch (const poly::NotCoprimeError& e) {
+    CadenceController refused(with_sd, design::Design(plant, spec));
+    refused.omega_d_rad_s = omega_d;
+    refused.refusal = std::string("no design on the identified model: ") + e.what();
+    return refused;
+  }
+  CadenceController c(with_sd, std::move(*made));
   c.omega_d_rad_s = omega_d;
   const design::Analysis& a = *c.design.analysis;
   c.margins = a.margins;

@@ -46,8 +46,8 @@ struct CadenceController {
   nlohmann::json margins_json() const;
 };
 
-/// Designs and analyses; does not throw for failed margins (accepted = false, refusal
-/// says which), throws std::invalid_argument when the design itself is impossible.
+/// Designs and analyses; does not throw for failed margins nor for a design impossible on
+/// this model (an LQG condition, (2.48), a common factor): accepted = false, refusal says why.
 CadenceController design_cadence_controller(const model::TransferFunction& plant,
                                             const IsotonicConfig& config, bool with_sd);
 

@@ -149,18 +149,17 @@ SessionDevices open_isotonic_devices(const IsotonicConfig& config, const std::st
         spec_text));
   }
   require_stimulator_and_crank(spec, spec_text);
-  spec.check_stimulation_limits(stimulation_limits(config));
   const stim::PatternSettings checked = session_pattern(config, nullptr);
-  if (spec.kind == devices::DeviceKind::rehastim1) {
-    // (5.30)-(5.31) for the session's channels, as Rehastim1Stimulator::start() will check them
-    (void)devices::check_sm1_channel_list(channel_list_config(checked, config.stimulation.frequency_Hz));
-  }
+  StimulationRequest stimulation;  // checked against the device by open_hardware_devices
+  stimulation.limits = stimulation_limits(config);
+  // (5.30)-(5.31) for the session's channels, as the driver's start() will check them
+  stimulation.channel_list = channel_list_config(checked, config.stimulation.frequency_Hz);
   if (config.initial_cadence_rpm > devices::kMotomedMaxSpeed_rpm) {
     throw std::invalid_argument(fmt::format(
         "initial_cadence_rpm = {}: the MOTOmed's motor brings the crank up to speed, at most {} rpm",
         config.initial_cadence_rpm, devices::kMotomedMaxSpeed_rpm));
   }
-  return open_hardware_devices(spec, spec_text);
+  return open_hardware_devices(spec, spec_text, stimulation);
 }
 
 CyclingRig isotonic_rig(const IsotonicConfig& config, SessionDevices& devices, const std::string& log_dir,

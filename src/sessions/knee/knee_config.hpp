@@ -202,7 +202,8 @@ struct KneeSessionConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit(FESCTL_NVP(seed).doc("seeds the virtual knee's goniometer noise; same seed, same numbers"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc(
+        "seeds the virtual knee's goniometer noise; same seed, same numbers"));
     a->Visit(
         FESCTL_NVP(knee).doc("virtual knee preset (plants/knee_parameters.hpp, docs/knee.md): "
                              "\"IFAC2000-steady\" or \"IFAC2000\""));

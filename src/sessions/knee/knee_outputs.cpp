@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "fesctl/design/design_json.hpp"
 #include "fesctl/report/gnuplot_renderer.hpp"
 #include "fesctl/report/html_report.hpp"
 #include "fesctl/report/plot.hpp"
@@ -24,12 +25,8 @@ nlohmann::json complex_list(const std::vector<std::complex<double>>& z) {
   return j;
 }
 
-nlohmann::json margins_json(const design::Margins& m) {
-  return {{"gain", m.gain},
-          {"phase_deg", m.phase_deg},
-          {"delay_s", m.delay_s},
-          {"max_sensitivity", m.max_sensitivity}};
-}
+// The design module's serialisation: an infinite margin (no crossing) is written as null.
+nlohmann::json margins_json(const design::Margins& m) { return design::to_json(m); }
 
 std::vector<double> times(std::size_t n, double Ts_s) {
   std::vector<double> t(n);

@@ -31,6 +31,7 @@ struct MotorPrbsSettings {
     a->Visit(FESCTL_NVP(samples).at_least(100).at_most(100000).in_unit("samples").doc(
         "length of Test PRBS at the controller's sample time (thesis: 2000)"));
     a->Visit(FESCTL_NVP(hold_samples)
+                 .at_most(100000)
                  .at_least(1)
                  .in_unit("samples")
                  .doc("each level held at least this long (thesis: 50)"));
@@ -40,8 +41,11 @@ struct MotorPrbsSettings {
                  .in_unit("%")
                  .doc("mean duty cycle; mean +- amplitude within [-100, 100]"));
     a->Visit(FESCTL_NVP(amplitude_percent).above(0).at_most(100).in_unit("%").doc("+- around the mean"));
-    a->Visit(
-        FESCTL_NVP(trim_start_s).at_least(0).in_unit("s").doc("cut before identification (thesis: 1 s)"));
+    a->Visit(FESCTL_NVP(trim_start_s)
+                 .at_most(3600)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("cut before identification (thesis: 1 s)"));
     a->Visit(FESCTL_NVP(initial_cadence_rpm)
                  .at_least(0)
                  .at_most(80)
@@ -78,6 +82,7 @@ struct MotorTestC {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(duration_s)
+                 .at_most(3600)
                  .above(0)
                  .in_unit("s")
                  .doc("length of Test C (and of the built-in comparison)"));
@@ -86,21 +91,32 @@ struct MotorTestC {
                  .at_most(80)
                  .in_unit("rpm")
                  .doc("constant reference; N from (5.33)"));
-    a->Visit(FESCTL_NVP(stimulation_start_s).at_least(0).in_unit("s").doc("quadriceps stimulated from here"));
+    a->Visit(FESCTL_NVP(stimulation_start_s)
+                 .at_most(3600)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("quadriceps stimulated from here"));
     a->Visit(FESCTL_NVP(repetitive_on_s)
+                 .at_most(3600)
                  .at_least(0)
                  .in_unit("s")
                  .doc("the plug-in is switched on here; at least window_s after stimulation_start_s"));
     a->Visit(FESCTL_NVP(pulse_width_us)
+                 .at_most(1000)
                  .above(0)
                  .in_unit("us")
                  .doc("pulse width until raise_at_s; within the channel limits"));
     a->Visit(FESCTL_NVP(raise_at_s)
+                 .at_most(3600)
                  .at_least(0)
                  .in_unit("s")
                  .doc("the pulse width is raised here; after repetitive_on_s, before duration_s"));
-    a->Visit(FESCTL_NVP(raised_pulse_width_us).above(0).in_unit("us").doc("pulse width from raise_at_s"));
-    a->Visit(FESCTL_NVP(window_s).above(0).in_unit("s").doc(
+    a->Visit(FESCTL_NVP(raised_pulse_width_us)
+                 .at_most(1000)
+                 .above(0)
+                 .in_unit("us")
+                 .doc("pulse width from raise_at_s"));
+    a->Visit(FESCTL_NVP(window_s).at_most(3600).above(0).in_unit("s").doc(
         "the cadence variations are peak to peak over the window_s before each change"));
   }
 };
@@ -160,7 +176,8 @@ struct MotorCadenceConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider on the virtual motorised ergometer (S1, S2)"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the PRBS phase and the rider's noise; same seed, same numbers"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc(
+        "seeds the PRBS phase and the rider's noise; same seed, same numbers"));
     a->Visit(FESCTL_NVP(design_file)
                  .doc("design problem (pole placement + plug-in); relative to this file's folder"));
     a->Visit(FESCTL_NVP(compare_builtin).doc("also run Test C's disturbance under the built-in controller"));

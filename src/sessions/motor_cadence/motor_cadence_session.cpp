@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "fesctl/design/design_json.hpp"
 #include "fesctl/design/design_spec_toml.hpp"
 #include "fesctl/ident/identify.hpp"
 #include "fesctl/ident/prbs.hpp"
@@ -65,10 +66,7 @@ nlohmann::json MotorModel::to_json() const {
 
 nlohmann::json MotorDesignResult::to_json() const {
   const design::Analysis& a = *design.analysis;
-  nlohmann::json margins = {{"gain", a.margins.gain},
-                            {"phase_deg", a.margins.phase_deg},
-                            {"delay_s", a.margins.delay_s},
-                            {"max_sensitivity", a.margins.max_sensitivity}};
+  nlohmann::json margins = design::to_json(a.margins);  // an infinite margin as null
   if (a.max_sensitivity_with_repetitive)
     margins["max_sensitivity_with_repetitive"] = *a.max_sensitivity_with_repetitive;
   nlohmann::json rep = {{"period_samples", period_samples},
