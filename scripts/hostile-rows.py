@@ -92,7 +92,7 @@ def rows_of(command):
             out.append(f"{row}_{case} | 1 | {base} {name} {shown} | err~{check}")
 
         if o.get("path"):
-            add("empty", "", f"{key}.*empty path")
+            add("empty_path", "", f"{key}.*empty path")
         number = o.get("number")
         if not number:
             continue
