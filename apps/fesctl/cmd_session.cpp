@@ -9,12 +9,15 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_numbers.hpp"
 #include "command_registry.hpp"
+#include "fesctl/design/lqg.hpp"
+#include "fesctl/poly/algebra.hpp"
 #include "fesctl/runtime/live_feed.hpp"
 #include "fesctl/runtime/operator_stop.hpp"
 #include "fesctl/runtime/wall_pacer.hpp"
@@ -63,6 +66,26 @@ struct LiveView {
   LiveView& operator=(const LiveView&) = delete;
 };
 
+// A controller design that cannot be made on the identified or given plant (an LQG
+// condition (C1)-(C3) or (2.48), a common factor of A and B) is a refusal (exit 2 with the
+// reason), in every session, as failed margins are; not bad input (exit 1).
+fesctl::sessions::SessionOutcome run_refusing_impossible_designs(
+    const SessionDefinition& session, const fesctl::sessions::SessionRequest& request) {
+  auto refused = [](const std::exception& e) {
+    fesctl::sessions::SessionOutcome out;
+    out.exit = fesctl::sessions::SessionExit::design_refused;
+    out.message = std::string("error: the controller design was refused: ") + e.what();
+    return out;
+  };
+  try {
+    return session.run(request);
+  } catch (const fesctl::design::LqgConditionError& e) {
+    return refused(e);
+  } catch (const fesctl::poly::NotCoprimeError& e) {
+    return refused(e);
+  }
+}
+
 void run_session(const SessionDefinition& session, const SharedArgs& a) {
   fesctl::sessions::SessionRequest request;
   request.config_path = a.config_path;
@@ -84,7 +107,7 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
   fesctl::runtime::install_operator_stop(&g_operator_stop);
   fesctl::sessions::SessionOutcome out;
   try {
-    out = session.run(request);
+    out = run_refusing_impossible_designs(session, request);
   } catch (const std::exception& e) {
     fesctl::runtime::install_operator_stop(nullptr);
     if (!g_operator_stop.load()) throw;
@@ -117,8 +140,8 @@ void run_session(const SessionDefinition& session, const SharedArgs& a) {
                                               : nlohmann::json(nullptr)}});
   }
   if (a.json) {
-    // the text of summary.json as the session wrote it (its numbers are the session's to check)
-    std::cout << out.document.dump(2) << '\n';
+    // the text of summary.json as the session wrote it (a non-finite number was named above)
+    if (!out.document.is_null()) std::cout << out.document.dump(2) << '\n';
   } else if (a.quiet) {
     std::cout << (out.report_path.empty() ? out.summary_path : out.report_path) << '\n';
   }

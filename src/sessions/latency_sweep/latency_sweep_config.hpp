@@ -44,9 +44,10 @@ struct LatencySweepConfig {
   void Serialize(Archive* a) {
     a->Visit(
         FESCTL_NVP(subject).doc("required: virtual subject (S1, S2) with --devices sim, else the person"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the simulated noise (the same for every trial)"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc(
+        "seeds the simulated noise (the same for every trial)"));
     a->Visit(FESCTL_NVP(frequency_Hz).at_least(10).at_most(50).in_unit("Hz").doc("stimulation frequency"));
-    a->Visit(FESCTL_NVP(pulse_width_us).above(0).in_unit("us").doc("constant pulse width"));
+    a->Visit(FESCTL_NVP(pulse_width_us).above(0).at_most(1000).in_unit("us").doc("constant pulse width"));
     a->Visit(
         FESCTL_NVP(resistance).at_least(0).at_most(100).doc("trainer resistance, factor of the nominal"));
     a->Visit(FESCTL_NVP(initial_cadence_rpm)

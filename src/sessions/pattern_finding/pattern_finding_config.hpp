@@ -29,8 +29,12 @@ struct PatternFindingChannel {
                  .at_most(7)
                  .default_from([a] { return static_cast<int>(a->array_index()); }, "position in the list")
                  .doc("stimulator channel"));
-    a->Visit(
-        FESCTL_NVP(current_mA).required().above(0).in_unit("mA").doc("test current, at most max_current_mA"));
+    a->Visit(FESCTL_NVP(current_mA)
+                 .required()
+                 .above(0)
+                 .at_most(150)
+                 .in_unit("mA")
+                 .doc("test current, at most max_current_mA"));
   }
 };
 
@@ -71,10 +75,13 @@ struct PatternFindingConfig {
   void Serialize(Archive* a) {
     a->Visit(
         FESCTL_NVP(subject).doc("required: virtual subject (S1, S2) with --devices sim, else the person"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the simulated noise"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the simulated noise"));
     a->Visit(FESCTL_NVP(frequency_Hz).at_least(10).at_most(50).in_unit("Hz").doc("stimulation frequency"));
-    a->Visit(
-        FESCTL_NVP(pulse_width_us).above(0).in_unit("us").doc("constant pulse width of the measurements"));
+    a->Visit(FESCTL_NVP(pulse_width_us)
+                 .above(0)
+                 .at_most(1000)
+                 .in_unit("us")
+                 .doc("constant pulse width of the measurements"));
     a->Visit(
         FESCTL_NVP(max_current_mA).above(0).at_most(150).in_unit("mA").doc("safety limit of every channel"));
     a->Visit(FESCTL_NVP(max_pulse_width_us)

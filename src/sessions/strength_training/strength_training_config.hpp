@@ -29,6 +29,7 @@ struct StrengthTrainingChannel {
     a->Visit(FESCTL_NVP(current_mA)
                  .required()
                  .above(0)
+                 .at_most(150)
                  .in_unit("mA")
                  .doc("constant current, at most max_current_mA"));
   }
@@ -58,7 +59,7 @@ struct StrengthTrainingConfig {
   void Serialize(Archive* a) {
     a->Visit(
         FESCTL_NVP(subject).doc("required: virtual subject (S1, S2) with --devices sim, else the person"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the simulated noise"));
+    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the simulated noise"));
     a->Visit(FESCTL_NVP(week).at_least(1).at_most(52).doc("week of the programme (Table 4.4)"));
     a->Visit(
         FESCTL_NVP(bout_min).at_least(0).at_most(60).in_unit("min").doc("0: the week's prescribed bout"));
@@ -67,7 +68,7 @@ struct StrengthTrainingConfig {
                  .at_most(50)
                  .in_unit("Hz")
                  .doc("stimulation frequency (§4.5: 20 Hz)"));
-    a->Visit(FESCTL_NVP(pulse_width_us).above(0).in_unit("us").doc("pulse width of the hold"));
+    a->Visit(FESCTL_NVP(pulse_width_us).above(0).at_most(1000).in_unit("us").doc("pulse width of the hold"));
     a->Table("phase", "one phase of one muscle group (§4.5)", [&](auto& t) {
       t.Visit(config::option("ramp_up_s", &timing.ramp_up_s).at_least(0).at_most(60).in_unit("s"));
       t.Visit(config::option("hold_s", &timing.hold_s).at_least(0).at_most(60).in_unit("s"));

@@ -71,11 +71,19 @@ struct WorkRateTestWrt {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(duration_s).at_least(30).at_most(3600).in_unit("s").doc("length of Test WRT"));
     a->Visit(FESCTL_NVP(work_rate_W).above(0).at_most(100).in_unit("W").doc("upper level of the steps"));
-    a->Visit(
-        FESCTL_NVP(step_times_s).doc("the reference alternates 0 W -> work_rate_W -> 0 W at these times"));
+    a->Visit(FESCTL_NVP(step_times_s)
+                 .at_least(0)
+                 .at_most(3600)
+                 .at_most_items(100)
+                 .in_unit("s")
+                 .doc("the reference alternates 0 W -> work_rate_W -> 0 W at these times"));
     a->Visit(FESCTL_NVP(reference_rise_revolutions).at_least(0).at_most(100).doc("t_r^{A_r} in revolutions"));
     a->Visit(FESCTL_NVP(observer_rise_revolutions).at_least(0).at_most(100).doc("t_r^{A_o} in revolutions"));
-    a->Visit(FESCTL_NVP(forgetting_factors).doc("lambda of each run; the first is reported as test_wrt"));
+    a->Visit(FESCTL_NVP(forgetting_factors)
+                 .above(0)
+                 .at_most(1)
+                 .at_most_items(10)
+                 .doc("lambda of each run; the first is reported as test_wrt"));
     a->Visit(FESCTL_NVP(initial_gain_Nm_per_us).above(0).at_most(10).in_unit("N m/us").doc("b^(0)"));
     a->Visit(FESCTL_NVP(initial_covariance).above(0).at_most(10).doc("P(0)"));
     a->Visit(FESCTL_NVP(max_covariance)
@@ -175,7 +183,8 @@ struct WorkRateConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider on the virtual motorised ergometer (S1, S2)"));
-    a->Visit(FESCTL_NVP(seed).doc("seeds the rider's noise; same seed, same numbers"));
+    a->Visit(
+        FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the rider's noise; same seed, same numbers"));
     a->Visit(
         FESCTL_NVP(cadence_rpm).at_least(10).at_most(80).in_unit("rpm").doc("omega_r, held by the motor"));
     a->Visit(
