@@ -288,10 +288,10 @@ def table_work_rate(runs):
     out.append("| final b̂ [N m/µs] | " + " | ".join(f(w["final_gain_Nm_per_us"], 4) for w in wrt) + " | |")
     out.append("| rms error against H_r r, after settling [W] | " +
                " | ".join(cell(w, "tracking_rms_error_W", 2) for w in wrt) + " | \"meets the specification closely\" |")
-    out.append("| pulse width min … max [µs] | " +
+    out.append("| pulse width min … max, stimulating [µs] | " +
                " | ".join(f"{f(w['pulse_width_us']['min'], 0)} … {f(w['pulse_width_us']['max'], 0)}" for w in wrt) +
                " | smooth |")
-    out.append("| largest change between revolutions [µs] | " +
+    out.append("| largest change between stimulated revolutions [µs] | " +
                " | ".join(f(w["max_pulse_width_change_us"], 1) for w in wrt) + " | |")
     out.append("| pulse width, first / last 10.2 W plateau [µs] | " +
                " | ".join(f"{f(w['fatigue']['pulse_width_first_plateau_us'], 0)} / "
@@ -301,6 +301,11 @@ def table_work_rate(runs):
                           f"{f(w['fatigue']['work_rate_last_plateau_W'], 2)}" for w in wrt) + " | 10.2 |")
     out.append("| smallest work rate, isokinetic (rider, true) [W] | " +
                " | ".join(cell(w, "min_work_rate_W", 2) for w in wrt) + " | 0 |")
+    out.append("| 0 W plateaus, mean rider power true / estimated (worst plateau) [W] | " +
+               " | ".join(f"{cell(w, 'zero_plateau_work_rate_W', 3)} / {cell(w, 'zero_plateau_work_rate_estimated_W', 2)}"
+                          for w in wrt) + " | 0 |")
+    out.append("| revolutions with the stimulation off (W_r = 0) | " +
+               " | ".join(str(w["off_revolutions"]) for w in wrt) + " | |")
     thr = "none" if t["threshold_us"] is None else f(t["threshold_us"], 0)
     out.append("")
     out.append(f"Test T: threshold {thr} µs, the rider's {f(t['threshold_us_true'], 1)} µs (thesis subject: 100 µs). "

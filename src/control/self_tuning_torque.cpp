@@ -81,6 +81,8 @@ void SelfTuningTorqueSettings::validate() const {
   if (!(max_covariance >= initial_covariance) || !std::isfinite(max_covariance))
     bad("max_covariance", max_covariance, "must be at least initial_covariance");
   if (min_updates < 0) bad("min_updates", min_updates, "must be >= 0");
+  if (!(off_torque_Nm >= 0.0) || !std::isfinite(off_torque_Nm))
+    bad("off_torque_Nm", off_torque_Nm, "must be >= 0");
   if (!(min_excitation_us >= 0.0) || !std::isfinite(min_excitation_us))
     bad("min_excitation_us", min_excitation_us, "must be >= 0");
 }
@@ -111,12 +113,14 @@ void SelfTuningTorqueController::reset(double u0) noexcept {
   const double u = std::clamp(u0, s_.threshold_us, s_.max_pulse_width_us);
   rst_.reset(u, 0.0, 0.0);
   u_prev_ = u;
+  stimulating_ = true;
 }
 
 double SelfTuningTorqueController::step(double reference_Nm, double measured_Nm) noexcept {
-  // (6.7)-(6.9) on the regressor u(k-1) - u_thr
+  // (6.7)-(6.9) on the regressor u(k-1) - u_thr; a revolution without stimulation (u(k-1) = 0
+  // < u_thr) is outside the model (6.6) and carries no information on b
   const double phi = u_prev_ - s_.threshold_us;
-  if (std::isfinite(measured_Nm)) {
+  if (std::isfinite(measured_Nm) && stimulating_) {
     rls_.update(phi, measured_Nm);
     if (phi >= s_.min_excitation_us) ++excited_;
   }
@@ -127,7 +131,28 @@ double SelfTuningTorqueController::step(double reference_Nm, double measured_Nm)
   } else {
     ++held_;  // the last accepted design stays (b^ <= min gain, or not enough data yet)
   }
+  const bool zero = s_.off_at_zero_reference && !(reference_Nm > 0.0);
+  if (zero && !stimulating_) {
+    ++off_;  // W_r = 0 and off: the motor alone turns the legs
+    return u_prev_;
+  }
+  if (!stimulating_) {
+    // switched on again: a rider at rest at the threshold (what reset(u_thr) starts from); the
+    // revolution just ended had no stimulation, its torque is 0 by (6.6)'s premise
+    rst_.reset(s_.threshold_us, 0.0, 0.0);
+    stimulating_ = true;
+    u_prev_ = rst_.step(reference_Nm, 0.0);
+    return u_prev_;
+  }
   u_prev_ = rst_.step(reference_Nm, measured_Nm);
+  if (zero && !(design_gain_ * (rst_.unsaturated_output() - s_.threshold_us) > s_.off_torque_Nm)) {
+    // W_r = 0 and the torque has come down along H_r until the model (6.6) predicts less than
+    // off_torque_Nm (the pulse width at or near u_thr): the stimulation goes off
+    rst_.reset(s_.threshold_us, 0.0, 0.0);
+    stimulating_ = false;
+    ++off_;
+    u_prev_ = 0.0;
+  }
   return u_prev_;
 }
 

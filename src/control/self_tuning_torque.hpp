@@ -26,6 +26,16 @@
 // the revolution in held_designs(). Revolutions at u = u_thr carry no information about b
 // (phi = 0): the RLS leaves b^ as it is and its covariance is bounded (max_covariance).
 //
+// W_r = 0 (r(k) <= 0, with off_at_zero_reference): the torque comes down along H_r as designed;
+// once the model (6.6) predicts less than off_torque_Nm, b^ (u - u_thr) <= off_torque_Nm (the
+// descent is asymptotic: without noise u never reaches u_thr), the stimulation is switched off
+// (u = 0), so the motor alone turns the legs — the thesis' "at zero work rate, the legs are
+// solely turned by the motor" (§6.1); u_thr lies where the most sensitive muscles already
+// produce torque. [u_thr, u_max] is the range while stimulating; below u_thr the model (6.6)
+// does not hold (the torque is 0, not b (u - u_thr) < 0), so a revolution under u = 0 does not
+// update the RLS, and the RST restarts from a rider at rest at the threshold (u = u_thr,
+// r = y = 0) when the reference returns, as at the start.
+//
 // step() allocates and throws nothing; the constructor validates and may throw.
 #include <array>
 #include <cstddef>
@@ -62,6 +72,8 @@ struct SelfTuningTorqueSettings {
   double min_gain_Nm_per_us = 1e-4;         ///< b^ at or below: no redesign
   int min_updates = 3;                      ///< excited RLS samples before the first redesign
   double min_excitation_us = 1.0;           ///< phi below this is not counted as excited
+  bool off_at_zero_reference = true;        ///< r <= 0: stimulation off (u = 0), not u_thr
+  double off_torque_Nm = 0.25;              ///< r <= 0 and b^ (u - u_thr) below this: off
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
 };
@@ -75,8 +87,11 @@ class SelfTuningTorqueController {
   double step(double reference_Nm, double measured_Nm) noexcept;
   /// Starts at u(-1) = u0 with r = y = 0 histories (a rider at rest at the threshold: u0 = u_thr).
   void reset(double u0) noexcept;
+  /// True when the last step() stimulates (u >= u_thr), false when it switched the stimulation off.
+  bool stimulating() const noexcept { return stimulating_; }
+  std::size_t off_revolutions() const noexcept { return off_; }
 
-  double pulse_width_us() const noexcept { return rst_.output(); }
+  double pulse_width_us() const noexcept { return u_prev_; }  ///< 0 while switched off
   double gain_estimate() const noexcept { return rls_.theta(0); }
   double covariance() const noexcept { return rls_.covariance(0, 0); }
   /// b^ used by the controller now (the last accepted design).
@@ -101,7 +116,8 @@ class SelfTuningTorqueController {
   double u_prev_ = 0.0;
   int excited_ = 0;
   bool trusted_ = false;
-  std::size_t redesigns_ = 0, held_ = 0;
+  bool stimulating_ = true;
+  std::size_t redesigns_ = 0, held_ = 0, off_ = 0;
 };
 
 }  // namespace fesctl::control

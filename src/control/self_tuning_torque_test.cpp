@@ -141,12 +141,73 @@ TEST(SelfTuningTorque, HoldsDesignWhileGainEstimateIsNotTrustworthy) {
   EXPECT_GT(c.design_gain(), 0.0);  // the last accepted design stays
 }
 
+// W_r = 0: the pulse width comes down along H_r until it reaches u_thr, then the stimulation is
+// switched off; the noise measured meanwhile (torque scatter with no stimulation) must not move
+// b^ — on the regressor u(k-1) - u_thr = -u_thr it would. Golden of the switch-on by hand: from
+// rest at the threshold (u(k-1) = u(k-2) = u_thr, r = y = 0 histories) R u = T r - S y gives
+// u(k) = u_thr + t0 r(k) - s0 y(k) with y(k) = 0 (no stimulation in the revolution before),
+// t0 = (1 - a_r)/b^ (2.54).
+TEST(SelfTuningTorque, ZeroReferenceSwitchesStimulationOffAndBackOn) {
+  SelfTuningTorqueSettings s;
+  s.threshold_us = 120.0;
+  s.initial_gain_Nm_per_us = 0.02;
+  s.min_updates = 1000;  // the design stays the one for b^(0): the golden below uses it
+  SelfTuningTorqueController c(s);
+  const double r = 2.0;
+  for (int k = 0; k < 30; ++k) c.step(r, 0.02 * (c.pulse_width_us() - s.threshold_us));
+  ASSERT_TRUE(c.stimulating());
+  ASSERT_GT(c.pulse_width_us(), 180.0);  // r / b = 100 us above the threshold
+  // the descent: the pulse width falls, stays >= u_thr while stimulating, then goes off
+  double last = c.pulse_width_us();
+  int k = 0;
+  for (; k < 60 && c.stimulating(); ++k) {
+    const double u = c.step(0.0, 0.02 * (c.pulse_width_us() - s.threshold_us));
+    if (c.stimulating()) {
+      EXPECT_GE(u, s.threshold_us);
+      EXPECT_LE(u, last + 1e-9);
+      last = u;
+    } else {
+      EXPECT_EQ(u, 0.0);
+    }
+  }
+  ASSERT_FALSE(c.stimulating()) << "still on after 60 revolutions at 0 W";
+  EXPECT_GT(k, 3);  // not at once: along H_r
+  const double b_off = c.gain_estimate();
+  for (int j = 0; j < 20; ++j) EXPECT_EQ(c.step(0.0, j % 2 == 0 ? 0.3 : -0.3), 0.0) << j;
+  EXPECT_EQ(c.gain_estimate(), b_off);
+  EXPECT_EQ(c.off_revolutions(), 21u);
+  const double a_r = std::exp(-1.0 / 6.0);  // t_r^{A_r} = 6 revolutions (2.55)
+  const double u_on = c.step(r, 0.3);
+  EXPECT_NEAR(u_on, 120.0 + (1.0 - a_r) * r / 0.02, 1e-9);
+  EXPECT_TRUE(c.stimulating());
+  EXPECT_EQ(c.gain_estimate(), b_off);  // the revolution just ended was not stimulated
+}
+
+// From rest at the threshold a 0 W reference leaves the output at u_thr: off at once.
+TEST(SelfTuningTorque, ZeroReferenceFromRestIsOffAtOnce) {
+  SelfTuningTorqueSettings s;
+  s.threshold_us = 120.0;
+  SelfTuningTorqueController c(s);
+  EXPECT_EQ(c.step(0.0, 0.0), 0.0);
+  EXPECT_FALSE(c.stimulating());
+}
+
+// Without off_at_zero_reference the lower bound is u_thr (the thesis' [u_thr, u_max]).
+TEST(SelfTuningTorque, ZeroReferenceHoldsThresholdWhenSwitchingOffIsDisabled) {
+  SelfTuningTorqueSettings s;
+  s.threshold_us = 120.0;
+  s.off_at_zero_reference = false;
+  SelfTuningTorqueController c(s);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(c.step(0.0, 0.0), 120.0) << k;
+  EXPECT_TRUE(c.stimulating());
+}
+
 TEST(SelfTuningTorque, StepAllocatesNothing) {
   SelfTuningTorqueController c(SelfTuningTorqueSettings{});
   c.step(1.0, 0.0);
   fesctl::testing::AllocationCounter counter;
   double u = 0.0;
-  for (int k = 0; k < 100; ++k) u = c.step(1.0, 0.01 * (u - 100.0));
+  for (int k = 0; k < 100; ++k) u = c.step(k % 20 < 5 ? 0.0 : 1.0, 0.01 * (u - 100.0));  // off and on
   EXPECT_EQ(counter.count(), 0u);
 }
 

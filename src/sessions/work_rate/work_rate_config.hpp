@@ -66,6 +66,8 @@ struct WorkRateTestWrt {
   double max_covariance = 1e-2;
   double min_gain_Nm_per_us = 1e-4;
   int min_updates = 3;
+  bool stimulation_off_at_zero_W = true;  ///< W_r = 0: u = 0, the motor alone turns the legs
+  double off_torque_Nm = 0.25;  ///< ... once b^ (u - u_thr) is below this (the estimate's scatter: 0.3 N m)
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -91,6 +93,15 @@ struct WorkRateTestWrt {
                  .at_least(0)
                  .at_most(100)
                  .doc("excited revolutions before the first redesign"));
+    a->Visit(
+        FESCTL_NVP(stimulation_off_at_zero_W)
+            .doc("W_r = 0 switches the stimulation off (false: the pulse width stays at the threshold)"));
+    a->Visit(
+        FESCTL_NVP(off_torque_Nm)
+            .at_least(0)
+            .at_most(5)
+            .in_unit("N m")
+            .doc("at W_r = 0 the stimulation goes off once the model's torque b^ (u - u_thr) is below this"));
   }
 };
 

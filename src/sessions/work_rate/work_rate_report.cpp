@@ -87,7 +87,8 @@ std::string write_work_rate_report(const WorkRateResult& r, const std::string& o
           w.gain_estimate_settled_s ? fmt::format("{:.1f}", *w.gain_estimate_settled_s) : "never"},
          {"tracking rms error [W]", fmt::format("{:.2f}", w.tracking_rms_error_W)},
          {"pulse width [us]", fmt::format("{:.0f} .. {:.0f}", w.pulse_width_min_us, w.pulse_width_max_us)},
-         {"smallest work rate [W]", fmt::format("{:.2f}", w.min_work_rate_W)}});
+         {"smallest work rate [W]", fmt::format("{:.2f}", w.min_work_rate_W)},
+         {"0 W plateaus, stimulation off [W]", fmt::format("{:.3f}", w.zero_plateau_work_rate_W)}});
     figures.push_back(test_wrt_figure(w));
   }
   if (r.isotonic) {

@@ -255,6 +255,8 @@ WorkRateWrtResult run_test_wrt(const WorkRateConfig& c, const design::Design& mo
   s.max_covariance = w.max_covariance;
   s.min_gain_Nm_per_us = w.min_gain_Nm_per_us;
   s.min_updates = w.min_updates;
+  s.off_at_zero_reference = w.stimulation_off_at_zero_W;
+  s.off_torque_Nm = w.off_torque_Nm;
   control::SelfTuningTorqueController ctl(s);
   const runtime::StepSchedule reference = c.work_rate_reference();
   const double omega_r = c.cadence_rpm * kRadPerRpm;  // rad/s for (6.3)
@@ -304,18 +306,50 @@ WorkRateWrtResult run_test_wrt(const WorkRateConfig& c, const design::Design& mo
   r.min_work_rate_W = std::numeric_limits<double>::infinity();
   r.pulse_width_min_us = std::numeric_limits<double>::infinity();
   r.pulse_width_max_us = -std::numeric_limits<double>::infinity();
+  // the 0 W plateaus after settling: the revolutions with the stimulation off (u = 0 during the
+  // revolution), and how long after the step to 0 W the stimulation went off
+  double plateau_true = 0.0, plateau_est = 0.0, worst_true = 0.0, worst_est = 0.0, step_down_s = -1.0;
+  int plateau_n = 0;
+  bool any_plateau = false;
+  const auto close_plateau = [&] {
+    if (plateau_n > 0) {
+      const double m_true = plateau_true / plateau_n, m_est = plateau_est / plateau_n;
+      if (!any_plateau || std::abs(m_true) > std::abs(worst_true)) worst_true = m_true;
+      if (!any_plateau || std::abs(m_est) > std::abs(worst_est)) worst_est = m_est;
+      any_plateau = true;
+    }
+    plateau_true = plateau_est = 0.0;
+    plateau_n = 0;
+  };
   for (std::size_t i = 0; i < rv.size(); ++i) {
-    if (i > 0)
+    const bool on = rv.pulse_width_us[i] > 0.0;
+    if (i > 0 && on && rv.pulse_width_us[i - 1] > 0.0)
       r.max_pulse_width_change_us =
           std::max(r.max_pulse_width_change_us, std::abs(rv.pulse_width_us[i] - rv.pulse_width_us[i - 1]));
-    r.pulse_width_min_us = std::min(r.pulse_width_min_us, rv.pulse_width_us[i]);
-    r.pulse_width_max_us = std::max(r.pulse_width_max_us, rv.pulse_width_us[i]);
+    if (!on) ++r.off_revolutions;
+    if (on) {
+      r.pulse_width_min_us = std::min(r.pulse_width_min_us, rv.pulse_width_us[i]);
+      r.pulse_width_max_us = std::max(r.pulse_width_max_us, rv.pulse_width_us[i]);
+    }
+    const bool zero = !(rv.reference_W[i] > 0.0);
+    if (!zero) close_plateau();
+    if (zero && i > 0 && rv.reference_W[i - 1] > 0.0) step_down_s = rv.t_s[i];
+    if (!zero) step_down_s = -1.0;
+    if (zero && !on && step_down_s >= 0.0 && rv.t_s[i] >= settled) {
+      if (plateau_n == 0) r.time_to_off_s = std::max(r.time_to_off_s, rv.t_s[i] - step_down_s);
+      plateau_true += rv.work_rate_true_W[i];
+      plateau_est += rv.work_rate_W[i];
+      ++plateau_n;
+    }
     if (rv.t_s[i] < settled) continue;
     const double e = rv.work_rate_W[i] - rv.reference_model_W[i];
     se += e * e;
     ++n;
     r.min_work_rate_W = std::min(r.min_work_rate_W, rv.work_rate_true_W[i]);
   }
+  close_plateau();
+  r.zero_plateau_work_rate_W = any_plateau ? worst_true : std::numeric_limits<double>::quiet_NaN();
+  r.zero_plateau_work_rate_estimated_W = any_plateau ? worst_est : std::numeric_limits<double>::quiet_NaN();
   r.tracking_rms_error_W = n > 0 ? std::sqrt(se / n) : std::numeric_limits<double>::quiet_NaN();
   if (n == 0) r.min_work_rate_W = std::numeric_limits<double>::quiet_NaN();
   // fatigue: the first and the last W plateau
@@ -454,7 +488,9 @@ nlohmann::json WorkRateWrtResult::to_json() const {
   return {{"gain_estimate_settled_s", number_or_null(gain_estimate_settled_s)},
           {"tracking_rms_error_W", finite_or_null(tracking_rms_error_W)},
           {"pulse_width_us", {{"min", pulse_width_min_us}, {"max", pulse_width_max_us}}},
-          {"min_work_rate_W", finite_or_null(min_work_rate_W)}};
+          {"min_work_rate_W", finite_or_null(min_work_rate_W)},
+          {"zero_plateau_work_rate_W", finite_or_null(zero_plateau_work_rate_W)},
+          {"time_to_off_s", time_to_off_s}};
 }
 
 nlohmann::json WorkRateWrtResult::details_to_json() const {
@@ -466,6 +502,8 @@ nlohmann::json WorkRateWrtResult::details_to_json() const {
                   {"work_rate_first_plateau_W", work_rate_first_high_W},
                   {"work_rate_last_plateau_W", work_rate_last_high_W}};
   j["max_pulse_width_change_us"] = max_pulse_width_change_us;
+  j["zero_plateau_work_rate_estimated_W"] = finite_or_null(zero_plateau_work_rate_estimated_W);
+  j["off_revolutions"] = off_revolutions;
   j["redesigns"] = redesigns;
   j["held_designs"] = held_designs;
   j["completed"] = completed;
@@ -545,10 +583,12 @@ SessionOutcome run_session(const SessionRequest& request) {
   for (const WorkRateWrtResult& w : result.test_wrt) {
     log.line(
         fmt::format("Test WRT lambda {}: b^ settled after {} s, rms error {:.2f} W, pulse width "
-                    "{:.0f}..{:.0f} us, min {:.2f} W",
+                    "{:.0f}..{:.0f} us, min {:.2f} W, 0 W plateaus {:.3f} W (stimulation off {:.1f} s after "
+                    "the step)",
                     w.forgetting_factor,
                     w.gain_estimate_settled_s ? fmt::format("{:.1f}", *w.gain_estimate_settled_s) : "never",
-                    w.tracking_rms_error_W, w.pulse_width_min_us, w.pulse_width_max_us, w.min_work_rate_W));
+                    w.tracking_rms_error_W, w.pulse_width_min_us, w.pulse_width_max_us, w.min_work_rate_W,
+                    w.zero_plateau_work_rate_W, w.time_to_off_s));
     if (!w.completed) {
       out.exit = SessionExit::trial_stopped;
       out.message = "warning: Test WRT was stopped (" + w.stop_reason + ")";

@@ -58,13 +58,19 @@ struct WorkRateWrtResult {
   double forgetting_factor = 0.0;
   std::optional<double> gain_estimate_settled_s;  ///< b^ within 10 % of its final value from here on
   double tracking_rms_error_W = 0.0;              ///< after settling, against H_r-filtered reference
-  double pulse_width_min_us = 0.0, pulse_width_max_us = 0.0;
+  double pulse_width_min_us = 0.0, pulse_width_max_us = 0.0;  ///< while stimulating
   double min_work_rate_W = 0.0;  ///< smallest revolution-mean rider power (true), after settling
+  /// Mean rider power (true) over the revolutions of a 0 W plateau (after settling, after a
+  /// step down) with the stimulation off; the plateau largest in magnitude. NaN: never off.
+  double zero_plateau_work_rate_W = 0.0;
+  double time_to_off_s = 0.0;  ///< longest time from a step to 0 W until the stimulation is off
+  double zero_plateau_work_rate_estimated_W = 0.0;  ///< the same from the torque estimate (5.29)
+  std::size_t off_revolutions = 0;                  ///< revolutions with the stimulation off (W_r = 0)
   double final_gain_Nm_per_us = 0.0;
   double pulse_width_first_high_us = 0.0;  ///< mean pulse width, last 5 revolutions of the first W plateau
   double pulse_width_last_high_us = 0.0;   ///< same, the last W plateau (after fatigue)
   double work_rate_first_high_W = 0.0, work_rate_last_high_W = 0.0;
-  double max_pulse_width_change_us = 0.0;  ///< largest change from one revolution to the next
+  double max_pulse_width_change_us = 0.0;  ///< largest change between two stimulated revolutions
   std::size_t redesigns = 0, held_designs = 0;
   bool completed = false;
   std::string stop_reason;

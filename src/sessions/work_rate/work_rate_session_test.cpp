@@ -69,13 +69,17 @@ TEST(WorkRate, ExampleSessionOnTheVirtualRider) {
     EXPECT_LT(w.max_pulse_width_change_us, 40.0);  // smooth: no revolution-to-revolution jumps
     EXPECT_GT(w.pulse_width_last_high_us, w.pulse_width_first_high_us + 10.0);  // fatigue compensated
     EXPECT_NEAR(w.work_rate_last_high_W, c.test_wrt.work_rate_W, 1.0);
-    EXPECT_LT(w.min_work_rate_W, 1.0);  // (nearly) 0 W isokinetically
+    // 0 W isokinetically: the stimulation is off, the motor alone turns the legs; criterion:
+    // every 0 W plateau's mean rider power (true) within 0.1 W of 0
+    EXPECT_LT(std::abs(w.zero_plateau_work_rate_W), 0.1);
+    EXPECT_LT(w.min_work_rate_W, 0.1);
+    EXPECT_GT(w.off_revolutions, 0u);
   }
   ASSERT_TRUE(r.isotonic.has_value());
   EXPECT_GT(r.isotonic->min_work_rate_W, 5.0);  // not isotonically
   const nlohmann::json j = r.to_json();
-  for (const char* key :
-       {"gain_estimate_settled_s", "tracking_rms_error_W", "pulse_width_us", "min_work_rate_W"})
+  for (const char* key : {"gain_estimate_settled_s", "tracking_rms_error_W", "pulse_width_us",
+                          "min_work_rate_W", "zero_plateau_work_rate_W"})
     EXPECT_TRUE(j["test_wrt"].contains(key)) << key;
   EXPECT_TRUE(j["test_wrt"]["pulse_width_us"].contains("min"));
   EXPECT_TRUE(j["test_t"].contains("threshold_us_true"));
