@@ -332,8 +332,33 @@ def table_ilc_full_pass(runs):
     return out
 
 
+def table_motor_assisted_trike(runs):
+    """Motor-assisted trike (thesis §4.4.2, Figs. 4.9 and 4.11): the plateaus of the power phase."""
+    d = runs.session("motor-assisted-trike", "examples/motor_assisted_trike.toml")
+    c = d["cadence"]
+    out = ["| from … to [s] | load | W_r [W] | rider, mean [W] | rider, rms error [W] | motor [W] | pulse width [µs] |",
+           "|---|---|---|---|---|---|---|"]
+    for p in d["rider_power"]["plateaus"]:
+        out.append(f"| {f(p['from_s'], 0)} … {f(p['to_s'], 0)} | × {f(p['resistance_factor'], 1)} | {f(p['reference_W'], 1)} | "
+                   f"{f(p['mean_W'], 2)} | {f(p['rms_error_W'], 2)} | {f(p['motor_power_W'], 2)} | {f(p['pulse_width_us'], 0)} |")
+    out.append("")
+    out.append(f"Cadence (power phase): mean {f(c['mean_rpm'], 2)} rpm against {f(c['reference_rpm'], 0)} rpm, "
+               f"rms error {f(c['rms_error_rpm'], 3)} rpm, worst {f(c['max_abs_error_rpm'], 2)} rpm. "
+               f"Rider power rms error over the settled revolutions {f(d['rider_power']['rms_error_W'], 2)} W; "
+               f"motor {f(d['motor_power_W'], 2)} W on average; final b̂ {f(d['power_loop']['final_gain_Nm_per_us'], 4)} N m/µs.")
+    if "throttle" in d:
+        out.append("")
+        out.append("| throttle [µs] | rider [W] | motor [W] | cadence [rpm] |")
+        out.append("|---|---|---|---|")
+        for s in d["throttle"]["settings"]:
+            out.append(f"| {f(s['pulse_width_us'], 0)} | {f(s['rider_power_W'], 2)} | {f(s['motor_power_W'], 2)} | "
+                       f"{f(s['cadence_mean_rpm'], 2)} |")
+    return out
+
+
 TABLES = {
     "work-rate": (["docs/work-rate.md"], table_work_rate),
+    "motor-assisted-trike": (["docs/motor-assisted-trike.md"], table_motor_assisted_trike),
     "isotonic-summary": (["README.md"], table_isotonic_summary),
     "reproduced": (["README.md"], table_reproduced),
     "isotonic-results": (["docs/sessions.md"], table_isotonic_results),

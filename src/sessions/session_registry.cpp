@@ -7,6 +7,7 @@
 #include "fesctl/sessions/isotonic/isotonic_registration.hpp"
 #include "fesctl/sessions/knee/knee_registration.hpp"
 #include "fesctl/sessions/latency_sweep/latency_sweep_session.hpp"
+#include "fesctl/sessions/motor_assisted_trike/motor_assisted_trike_session.hpp"
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 #include "fesctl/sessions/pattern_finding/pattern_finding_session.hpp"
 #include "fesctl/sessions/strength_training/strength_training_session.hpp"
@@ -30,6 +31,7 @@ const std::vector<SessionDefinition>& session_registry() {
       latency_sweep_session(),
       strength_training_session(),
       work_rate_session(),
+      motor_assisted_trike_session(),
   };
   // clang-format on
   return sessions;

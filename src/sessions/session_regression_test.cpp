@@ -30,6 +30,7 @@
 #include "fesctl/sessions/drop_foot/drop_foot_session.hpp"
 #include "fesctl/sessions/isotonic/isotonic_config.hpp"
 #include "fesctl/sessions/isotonic/isotonic_session.hpp"
+#include "fesctl/sessions/motor_assisted_trike/motor_assisted_trike_session.hpp"
 #include "test_output_dir.hpp"
 
 namespace fesctl::sessions {
@@ -160,6 +161,39 @@ TEST(SessionRegression, DropFootExampleGivesThePreRefactorNumbers) {
   expect_same(measured, {11.815734455248599, 4.814809497924613, 2.018893833748213, 1.552490080080776, 0.5415822122568893, 1.4552626436566074, 3.4651180994503523, 1.4662289631310053, 0.538800148894175, 1.4821138018605569, 0.7474665110231186, 0.8953270739935415}, "measured error 1-norms");
 }
 
+// The motor-assisted trike example (seed 1): the numbers recorded from this implementation
+// (`fesctl session motor-assisted-trike examples/motor_assisted_trike.toml --out DIR
+// --no-plots`, summary.json) when the session was added; they guard every later change of
+// the computation (the acceptance criteria are in motor_assisted_trike_session_test.cpp).
+TEST(SessionRegression, MotorAssistedTrikeExampleGivesTheRecordedNumbers) {
+  const MotorAssistedTrikeConfig config =
+      load_motor_assisted_trike_config("examples/motor_assisted_trike.toml");
+  const MotorAssistedTrikeResult r =
+      run_motor_assisted_trike(config, fesctl::test::fresh_output_dir("session_regression_trike").string());
+  ASSERT_TRUE(r.power_run.completed);
+  expect_same(r.cadence.mean_rpm, 39.999537368162926, "cadence mean");
+  expect_same(r.cadence.rms_error_rpm, 1.3579510537635975, "cadence rms error");
+  expect_same(r.motor_power_W, 4.306208771329215, "motor power");
+  expect_same(r.rider_power.rms_error_W, 0.30611059053040257, "rider power rms error");
+  expect_same(r.threshold_us, 133.42599317499065, "u_thr from the throttle");
+  expect_same(r.final_gain_Nm_per_us, 0.01797913795378291, "final b^");
+  EXPECT_EQ(r.redesigns, 171u);
+  EXPECT_EQ(r.off_revolutions, 32u);
+  std::vector<double> rider, motor, throttle;
+  for (const TrikePowerPlateau& p : r.rider_power.plateaus) {
+    rider.push_back(p.mean_W);
+    motor.push_back(p.motor_power_W);
+  }
+  for (const TrikeThrottleSetting& t : r.throttle) throttle.push_back(t.rider_power_W);
+  expect_same(rider, {7.765590104359343, 13.876891840874281, 4.426185143806004, 3.987404938174103, 0.0},
+              "plateau rider power");
+  expect_same(
+      motor,
+      {1.6717099126536268, -4.919452614447972, 4.9007015845761694, 8.819530230136904, 12.974828271750177},
+      "plateau motor power");
+  expect_same(throttle, {5.221767047493331, 13.034378521722275, 9.06627713032182}, "throttle rider power");
+}
+
 TEST(SessionRegistry, ListsEachSessionOnceWithADescription) {
   std::vector<std::string> names;
   for (const SessionDefinition& d : session_registry()) {
@@ -167,10 +201,11 @@ TEST(SessionRegistry, ListsEachSessionOnceWithADescription) {
     EXPECT_FALSE(d.description.empty()) << d.name;
     EXPECT_TRUE(static_cast<bool>(d.run)) << d.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc", "knee",
-                                             "ergometer-calibration", "crank-estimation", "motor-cadence",
-                                             "ergometer-isokinetic", "ergometer-isotonic", "pattern-finding",
-                                             "latency-sweep", "strength-training", "work-rate"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"isotonic-cadence", "drop-foot-ilc", "knee", "ergometer-calibration",
+                                      "crank-estimation", "motor-cadence", "ergometer-isokinetic",
+                                      "ergometer-isotonic", "pattern-finding", "latency-sweep",
+                                      "strength-training", "work-rate", "motor-assisted-trike"}));
 }
 
 }  // namespace
