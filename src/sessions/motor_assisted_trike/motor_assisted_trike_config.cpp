@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fesctl/config/check_options.hpp"
+#include "fesctl/config/docs_archive.hpp"
 #include "fesctl/config/json_write_archive.hpp"
 #include "fesctl/config/toml_read_archive.hpp"
 #include "fesctl/config/toml_reader.hpp"
@@ -96,6 +97,10 @@ MotorAssistedTrikeConfig parse_motor_assisted_trike_config(const std::string& to
 
 MotorAssistedTrikeConfig load_motor_assisted_trike_config(const std::string& path) {
   return parse_motor_assisted_trike_config(config::toml_file_text(path), path);
+}
+
+std::string motor_assisted_trike_config_keys_markdown() {
+  return config::markdown_table(config::option_rows<MotorAssistedTrikeConfig>());
 }
 
 nlohmann::json motor_assisted_trike_config_to_json(const MotorAssistedTrikeConfig& config) {

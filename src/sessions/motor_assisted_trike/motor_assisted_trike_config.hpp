@@ -143,5 +143,7 @@ MotorAssistedTrikeConfig parse_motor_assisted_trike_config(const std::string& to
                                                            const std::string& source_name);
 MotorAssistedTrikeConfig load_motor_assisted_trike_config(const std::string& path);
 nlohmann::json motor_assisted_trike_config_to_json(const MotorAssistedTrikeConfig& config);
+/// The key table of docs/motor-assisted-trike.md (its generated block).
+std::string motor_assisted_trike_config_keys_markdown();
 
 }  // namespace fesctl::sessions

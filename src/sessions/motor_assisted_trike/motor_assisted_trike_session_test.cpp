@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fesctl/config/docs_archive.hpp"
 #include "test_output_dir.hpp"
 
 namespace fesctl::sessions {
@@ -31,6 +32,12 @@ TEST(MotorAssistedTrikeConfig, ReadsTheExampleAndRejectsBadKeysNamingThem) {
       error_of("[throttle]\npulse_width_us = [100.0, 900.0]\n").find("throttle.pulse_width_us[1] = 900"),
       std::string::npos);
   EXPECT_NE(error_of("[motor]\nmax_torque_Nm = -1\n").find("motor.max_torque_Nm"), std::string::npos);
+}
+
+TEST(MotorAssistedTrikeConfig, TheKeyTableOfTheDocsIsGenerated) {
+  EXPECT_EQ(config::check_generated_docs("docs/motor-assisted-trike.md", "motor-assisted-trike-session-keys",
+                                         motor_assisted_trike_config_keys_markdown()),
+            "");
 }
 
 TEST(MotorAssistedTrikeConfig, Schedules) {
