@@ -288,10 +288,10 @@ def table_work_rate(runs):
     out.append("| final b̂ [N m/µs] | " + " | ".join(f(w["final_gain_Nm_per_us"], 4) for w in wrt) + " | |")
     out.append("| rms error against H_r r, after settling [W] | " +
                " | ".join(cell(w, "tracking_rms_error_W", 2) for w in wrt) + " | \"meets the specification closely\" |")
-    out.append("| pulse width min … max [µs] | " +
+    out.append("| pulse width min … max, stimulating [µs] | " +
                " | ".join(f"{f(w['pulse_width_us']['min'], 0)} … {f(w['pulse_width_us']['max'], 0)}" for w in wrt) +
                " | smooth |")
-    out.append("| largest change between revolutions [µs] | " +
+    out.append("| largest change between stimulated revolutions [µs] | " +
                " | ".join(f(w["max_pulse_width_change_us"], 1) for w in wrt) + " | |")
     out.append("| pulse width, first / last 10.2 W plateau [µs] | " +
                " | ".join(f"{f(w['fatigue']['pulse_width_first_plateau_us'], 0)} / "
@@ -301,6 +301,11 @@ def table_work_rate(runs):
                           f"{f(w['fatigue']['work_rate_last_plateau_W'], 2)}" for w in wrt) + " | 10.2 |")
     out.append("| smallest work rate, isokinetic (rider, true) [W] | " +
                " | ".join(cell(w, "min_work_rate_W", 2) for w in wrt) + " | 0 |")
+    out.append("| 0 W plateaus, mean rider power true / estimated (worst plateau) [W] | " +
+               " | ".join(f"{cell(w, 'zero_plateau_work_rate_W', 3)} / {cell(w, 'zero_plateau_work_rate_estimated_W', 2)}"
+                          for w in wrt) + " | 0 |")
+    out.append("| revolutions with the stimulation off (W_r = 0) | " +
+               " | ".join(str(w["off_revolutions"]) for w in wrt) + " | |")
     thr = "none" if t["threshold_us"] is None else f(t["threshold_us"], 0)
     out.append("")
     out.append(f"Test T: threshold {thr} µs, the rider's {f(t['threshold_us_true'], 1)} µs (thesis subject: 100 µs). "
@@ -327,8 +332,33 @@ def table_ilc_full_pass(runs):
     return out
 
 
+def table_motor_assisted_trike(runs):
+    """Motor-assisted trike (thesis §4.4.2, Figs. 4.9 and 4.11): the plateaus of the power phase."""
+    d = runs.session("motor-assisted-trike", "examples/motor_assisted_trike.toml")
+    c = d["cadence"]
+    out = ["| from … to [s] | load | W_r [W] | rider, mean [W] | rider, rms error [W] | motor [W] | pulse width [µs] |",
+           "|---|---|---|---|---|---|---|"]
+    for p in d["rider_power"]["plateaus"]:
+        out.append(f"| {f(p['from_s'], 0)} … {f(p['to_s'], 0)} | × {f(p['resistance_factor'], 1)} | {f(p['reference_W'], 1)} | "
+                   f"{f(p['mean_W'], 2)} | {f(p['rms_error_W'], 2)} | {f(p['motor_power_W'], 2)} | {f(p['pulse_width_us'], 0)} |")
+    out.append("")
+    out.append(f"Cadence (power phase): mean {f(c['mean_rpm'], 2)} rpm against {f(c['reference_rpm'], 0)} rpm, "
+               f"rms error {f(c['rms_error_rpm'], 3)} rpm, worst {f(c['max_abs_error_rpm'], 2)} rpm. "
+               f"Rider power rms error over the settled revolutions {f(d['rider_power']['rms_error_W'], 2)} W; "
+               f"motor {f(d['motor_power_W'], 2)} W on average; final b̂ {f(d['power_loop']['final_gain_Nm_per_us'], 4)} N m/µs.")
+    if "throttle" in d:
+        out.append("")
+        out.append("| throttle [µs] | rider [W] | motor [W] | cadence [rpm] |")
+        out.append("|---|---|---|---|")
+        for s in d["throttle"]["settings"]:
+            out.append(f"| {f(s['pulse_width_us'], 0)} | {f(s['rider_power_W'], 2)} | {f(s['motor_power_W'], 2)} | "
+                       f"{f(s['cadence_mean_rpm'], 2)} |")
+    return out
+
+
 TABLES = {
     "work-rate": (["docs/work-rate.md"], table_work_rate),
+    "motor-assisted-trike": (["docs/motor-assisted-trike.md"], table_motor_assisted_trike),
     "isotonic-summary": (["README.md"], table_isotonic_summary),
     "reproduced": (["README.md"], table_reproduced),
     "isotonic-results": (["docs/sessions.md"], table_isotonic_results),
