@@ -1,6 +1,8 @@
 // Rst::step and RepetitiveRst::step cost (one controller sample). Results: README (2-core x86_64 sandbox).
 #include <benchmark/benchmark.h>
 
+#include <optional>
+
 #include "fesctl/control/repetitive_rst.hpp"
 #include "fesctl/control/rst.hpp"
 #include "fesctl/control/self_tuning_torque.hpp"
@@ -64,6 +66,44 @@ void BM_RepetitiveRstStepMotor(benchmark::State& state) {  // structured: delay 
   }
 }
 BENCHMARK(BM_RepetitiveRstStepMotor);
+
+// Plug-in redesign for a new N (the reference cadence changed, (5.33)): the law of the same
+// loop with the delays of the new N, swapped into the running controller (set_law). Against it
+// the full design for that N (feedback, plug-in (2.66), combined RST and the law).
+void BM_RepetitiveRedesignForNewPeriod(benchmark::State& state) {
+  const design::Design d = motor_with_repetitive();
+  control::RepetitiveRst c(control::prepare_repetitive_rst_law(d.feedback_rst, *d.repetitive), 100);
+  const control::RepetitiveRstLaw base = c.law();
+  int N = 60;
+  for (auto _ : state) {
+    const std::optional<control::RepetitiveRstLaw> law = control::repetitive_rst_law_for_period(base, N);
+    benchmark::DoNotOptimize(c.set_law(*law));
+    N = N == 60 ? 75 : 60;  // 50 and 40 rpm
+  }
+}
+BENCHMARK(BM_RepetitiveRedesignForNewPeriod)->Unit(benchmark::kMicrosecond);
+
+void BM_RepetitiveFullDesignForNewPeriod(benchmark::State& state) {
+  const model::TransferFunction plant(poly::Polynomial{0.3217}, poly::Polynomial{1.0, -0.4576}, 3, 0.02);
+  design::DesignSpec s;
+  s.method = design::Method::pole_placement;
+  s.Sd = {design::WeightingFactor::nyquist()};
+  s.separation = design::Separation::incomplete;
+  s.reference_rise_time_s = 0.10;
+  s.observer_rise_time_s = 0.08;
+  s.repetitive = design::RepetitiveSpec{};
+  s.repetitive->q_filter = design::QFilter::fir3;
+  s.u_min = 0.0;
+  s.u_max = 100.0;
+  int N = 60;
+  for (auto _ : state) {
+    s.repetitive->period_samples = N;
+    const design::Design d = design::synthesize(plant, s);
+    benchmark::DoNotOptimize(control::prepare_repetitive_rst_law(d.feedback_rst, *d.repetitive));
+    N = N == 60 ? 75 : 60;
+  }
+}
+BENCHMARK(BM_RepetitiveFullDesignForNewPeriod)->Unit(benchmark::kMicrosecond);
 
 // The per-revolution redesign of the self-tuning torque controller (§6.4, target <= 5 us).
 void BM_SelfTuningTorqueRedesign(benchmark::State& state) {

@@ -77,4 +77,15 @@ RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& fb,
   return law;
 }
 
+std::optional<RepetitiveRstLaw> repetitive_rst_law_for_period(const RepetitiveRstLaw& law, int N) noexcept {
+  const int s_q = law.period_samples - law.delay_z1;         // the Q filter's forward shift
+  const int d_offset = law.period_samples - law.delay_z2;    // nk + deg B_p- + s_Q
+  if (N - s_q < 1 || N - d_offset < 0) return std::nullopt;  // (2.66) not causal
+  std::optional<RepetitiveRstLaw> r(law);
+  r->period_samples = N;
+  r->delay_z1 = N - s_q;
+  r->delay_z2 = N - d_offset;
+  return r;
+}
+
 }  // namespace fesctl::control

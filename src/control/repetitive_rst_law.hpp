@@ -15,6 +15,7 @@
 // for another N of the same loop differs only in the delays L and d.
 #include <array>
 #include <cstddef>
+#include <optional>
 
 #include "fesctl/design/repetitive.hpp"
 #include "fesctl/design/rst_polynomials.hpp"
@@ -55,5 +56,14 @@ struct RepetitiveRstLaw {
 /// than kMaxTaps, or the plug-in is inconsistent (A_rc[0] != b, B_rc not delayed by d).
 RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& feedback,
                                             const design::RepetitiveController& rc);
+
+/// The law of the same loop for another period N (the reference cadence sets N by (5.33)):
+/// the plug-in's filters G, B_p+, F and Q_c of (2.66), (2.73)-(2.75) depend on the feedback
+/// loop, not on N, so only the delays L = N - s_Q and d = N - nk - deg B_p- - s_Q change; both
+/// offsets are read from `law` (N - L and N - d). This is the redesign for a new N: no plug-in
+/// design, no polynomial, equal to prepare_repetitive_rst_law of the full design for N.
+/// nullopt when N is too short for causality (d < 0, L < 1). noexcept, allocation-free.
+std::optional<RepetitiveRstLaw> repetitive_rst_law_for_period(const RepetitiveRstLaw& law,
+                                                              int period_samples) noexcept;
 
 }  // namespace fesctl::control

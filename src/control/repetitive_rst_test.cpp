@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "allocation_counter.hpp"
@@ -140,6 +142,72 @@ TEST(RepetitiveRst, ChangeOfNIsTheNewLawOnTheSameHistory) {
   worst = std::max(worst, max_difference(motor(), dense, fast, rng, 700, 50.0));
   EXPECT_LE(worst, 1e-12);
   EXPECT_EQ(fast.period_samples(), 80);
+}
+
+// |a - b| <= tol (max |c|) for every coefficient, and the same lengths.
+bool same_filter(const RepetitiveRstLaw::Filter& a, const RepetitiveRstLaw::Filter& b, double tol) {
+  if (a.n != b.n) return false;
+  double scale = 0.0;
+  for (std::size_t i = 0; i < b.n; ++i) scale = std::max(scale, std::abs(b.c[i]));
+  for (std::size_t i = 0; i < b.n; ++i)
+    if (std::abs(a.c[i] - b.c[i]) > tol * std::max(scale, 1e-300)) return false;
+  return true;
+}
+
+TEST(RepetitiveRstLaw, RedesignForANewPeriodEqualsTheFullDesign) {
+  // Property: the law for N from the delays alone equals the law of the full design for N
+  // (design::synthesize: feedback, plug-in (2.66), combined RST), on the motor design and
+  // on random first-order plants, delays 1-3, both Q filters, random gains, for several N.
+  std::mt19937 rng(20261218);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    model::TransferFunction g = motor();
+    design::DesignSpec s = motor_spec(75);
+    if (trial > 0) {
+      const int nk = 1 + trial % 3;
+      g = model::TransferFunction(poly::Polynomial{0.05 + U(rng)},
+                                  poly::Polynomial{1.0, -(0.2 + 0.75 * U(rng))}, nk, 0.02);
+      s.repetitive->gain = 0.05 + 0.5 * U(rng);
+      s.repetitive->q_filter = trial % 2 == 0 ? design::QFilter::fir3 : design::QFilter::unity;
+      s.reference_rise_time_s = 0.06 + 0.2 * U(rng);
+    }
+    std::optional<RepetitiveRstLaw> designed;
+    try {
+      designed = law_of(design::synthesize(g, s));
+    } catch (const std::invalid_argument&) {
+      continue;  // e.g. rise-time polynomials too long for this plant: not a design
+    }
+    const RepetitiveRstLaw base = *designed;
+    for (const int N : {12, 33, 50, 60, 68, 80, 100, 150}) {
+      s.repetitive->period_samples = N;
+      const RepetitiveRstLaw full = law_of(design::synthesize(g, s));
+      const std::optional<RepetitiveRstLaw> fast = repetitive_rst_law_for_period(base, N);
+      ASSERT_TRUE(fast.has_value()) << "trial " << trial << ", N = " << N;
+      EXPECT_EQ(fast->period_samples, full.period_samples);
+      EXPECT_EQ(fast->delay_z1, full.delay_z1) << "trial " << trial << ", N = " << N;
+      EXPECT_EQ(fast->delay_z2, full.delay_z2) << "trial " << trial << ", N = " << N;
+      for (const auto& [a, b] : {std::pair{&fast->t1, &full.t1},
+                                 {&fast->s1, &full.s1},
+                                 {&fast->bp, &full.bp},
+                                 {&fast->g, &full.g},
+                                 {&fast->a, &full.a},
+                                 {&fast->qc, &full.qc},
+                                 {&fast->z2_e, &full.z2_e}})
+        EXPECT_TRUE(same_filter(*a, *b, 1e-12)) << "trial " << trial << ", N = " << N;
+      EXPECT_EQ(fast->u_min, full.u_min);
+      EXPECT_EQ(fast->u_max, full.u_max);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 6 * 8);
+  // Too short for causality: d = N - nk - deg B_p- - s_Q < 0, which the full design refuses too.
+  const RepetitiveRstLaw l75 = law_of(design::synthesize(motor(), motor_spec(75)));
+  const int shortest = l75.period_samples - l75.delay_z2;  // d = 0
+  EXPECT_TRUE(repetitive_rst_law_for_period(l75, shortest).has_value());
+  EXPECT_FALSE(repetitive_rst_law_for_period(l75, shortest - 1).has_value());
+  EXPECT_THROW(design::synthesize(motor(), motor_spec(shortest - 1)), std::invalid_argument);
+  static_assert(noexcept(repetitive_rst_law_for_period(l75, 60)));
 }
 
 TEST(RepetitiveRst, ChangeOfNAtSteadyStateKeepsTheOutput) {

@@ -19,9 +19,10 @@
 // duty_cycle_latency_s (the serial link's share of (5.34)'s three-sample delay). Around an
 // operating point the linear core is first order: static gain U / (100 k_v) rad/s per %
 // (defaults: 0.0621 rad/s = 0.593 rpm per %, (5.34)'s coefficients; the thesis prints 1.16)
-// and time constant J R / (k_m k_v) with J the crank's and the legs' inertia ((5.34):
-// 25.6 ms, J = 0.60 kg m^2 with the defaults); checked by the motor-cadence session's
-// identification from omega_T.
+// and time constant J R / (k_m k_v) with J the crank's and the legs' inertia (44.6 ms with
+// the defaults and S1: seen through omega_T, whose I R term passes part of the duty cycle at
+// once, the identification finds (5.34)'s 0.458 pole; crank_inertia_kgm2); checked by the
+// motor-cadence session's identification from omega_T.
 //
 // Crank: J dw/dt = m_M + m_L + M_s sign(w) + k_f w (+ the rider's leg dynamics and muscle
 // torques when a rider sits on it), (5.7); M_s < 0 and k_f <= 0 oppose motion, and m_L is
@@ -76,7 +77,15 @@ struct ErgometerParameters {
   double resistance_estimate_ohm = 0.10;      ///< R^ of (5.4)
   double velocity_constant_estimate_Vs = 2.1;  ///< k^_v of (5.4)
   double max_moment_Nm = 15.0;
-  double crank_inertia_kgm2 = 0.3;            ///< motor, gear and cranks without legs
+  /// Motor, gear and cranks without legs (no source gives it). Chosen so that Test PRBS of
+  /// the motor-cadence session identifies (5.34) with the S1 rider on the crank: crank 0.95 +
+  /// legs 0.10 (S1's mean over a turn, LegDynamicsTable) = 1.05 kg m^2 gives 0.317 q^-3 /
+  /// (1 - 0.452 q^-1). J R / (k_m k_v) = 25.6 ms alone would ask for 0.60 kg m^2 in all, but
+  /// the model is identified from omega_T (5.4), which passes 1 - R^/R = 41 % of the duty
+  /// cycle at once (the armature current's I R term), so a fit through omega_T has a faster
+  /// pole than the mechanics: 0.60 kg m^2 gave 0.374 (-18 %), 0.40 gave 0.372
+  /// (docs/ergometer-control.md lists the sweep).
+  double crank_inertia_kgm2 = 0.95;
   /// With a rider only: sign(w) of (5.7) is exact beyond this speed and linear inside it
   /// (the rider's explicit integrator; the bare crank has exact Karnopp stiction).
   double friction_band_rad_s = 0.01;

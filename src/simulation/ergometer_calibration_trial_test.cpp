@@ -28,14 +28,20 @@ TEST(ErgometerCalibrationTrial, MotorMomentFitUnderTheBuiltInControllerIsBiasedL
   // dropped J_c dw/dt is in phase with the weight's moment.
   const MotorMomentCalibration& c = result().motor_moment_constant_speed;
   const plants::ErgometerTruth& t = result().truth;
+  // The bias grows with the crank's inertia: -3.7 % with a 0.3 kg m^2 crank, -11.9 % with
+  // the 0.95 kg m^2 that makes Test PRBS identify (5.34) (docs/ergometer.md). The thesis
+  // does not give its crank's inertia; the sign and the order of magnitude are checked.
   const double k_ma_bias = c.k_ma / t.k_ma_Nm - 1.0;
   EXPECT_LT(k_ma_bias, -0.01);
-  EXPECT_GT(k_ma_bias, -0.07);
+  EXPECT_GT(k_ma_bias, -0.15);
   EXPECT_GT(std::abs(c.k_ma - t.k_ma_Nm), 3.0 * c.k_ma_std);  // a bias, not noise
   EXPECT_NEAR(c.k_mb, t.k_mb_Nm, 0.02);
-  EXPECT_NEAR(c.M_s, t.static_friction_Nm, 0.1 * std::abs(t.static_friction_Nm));
+  // M_s and the residual carry the same dropped J_c dw/dt: with the 0.95 kg m^2 crank M_s is
+  // 16 % low and the residual 0.78 N m (0.3 kg m^2: within 10 %, 0.27 N m; the thesis's fit
+  // 0.505 / 0.607 N m).
+  EXPECT_NEAR(c.M_s, t.static_friction_Nm, 0.2 * std::abs(t.static_friction_Nm));
   EXPECT_GT(c.samples, 3000);
-  EXPECT_LT(c.residual_std_Nm, 0.6);  // the thesis's fit: 0.505 / 0.607 N m
+  EXPECT_LT(c.residual_std_Nm, 0.9);
 }
 
 TEST(ErgometerCalibrationTrial, MotorMomentFitWithTheCrankAccelerationRecoversTheTrueConstants) {
@@ -54,8 +60,10 @@ TEST(ErgometerCalibrationTrial, MotorMomentFitWithTheCrankAccelerationRecoversTh
   EXPECT_LE(std::abs(m.k_mb - t.k_mb_Nm), 2.0 * m.k_mb_std);
   EXPECT_LE(std::abs(m.M_s - t.static_friction_Nm), 2.0 * m.M_s_std);
   EXPECT_LE(std::abs(m.k_f - t.damping_Nms), 2.0 * m.k_f_std);
-  // J_c: the bare crank's 0.3 kg m^2 (ErgometerParameters::crank_inertia_kgm2).
-  EXPECT_LE(std::abs(m.inertia_kgm2 - 0.3), 0.03);
+  // J_c: the bare crank's inertia (ErgometerParameters::crank_inertia_kgm2, 0.425 kg m^2),
+  // within 10 %.
+  const double J_c = plants::ErgometerParameters{}.crank_inertia_kgm2;
+  EXPECT_LE(std::abs(m.inertia_kgm2 - J_c), 0.1 * J_c);
   EXPECT_LT(m.residual_std_Nm, 0.5 * result().motor_moment_constant_speed.residual_std_Nm);
 }
 

@@ -50,6 +50,8 @@ struct TrainingLoopSettings {
   }
 };
 
+enum class TrainingPattern : std::uint8_t { subject, table_5_6 };
+
 struct IsokineticConfig {
   std::string subject = "S1";
   std::uint64_t seed = 1;
@@ -59,6 +61,9 @@ struct IsokineticConfig {
   double pulse_width_us = 300.0;  ///< the manual intensity (dial), constant
   double settle_s = 5.0;          ///< after the stimulation starts, before the evaluation
   int lut_bins = 36;              ///< passive-torque table (5.28)
+  /// "subject": the virtual subject's own intervals and currents; "table_5_6": the thesis'
+  /// Table 5.6 intervals (table_5_6_pattern), the subject's currents.
+  TrainingPattern pattern = TrainingPattern::subject;
   TrainingLoopSettings loop;
 
   void validate() const;
@@ -81,6 +86,10 @@ struct IsokineticConfig {
     a->Visit(FESCTL_NVP(settle_s).at_least(0).in_unit("s").doc(
         "after the stimulation starts, before the evaluation"));
     a->Visit(FESCTL_NVP(lut_bins).at_least(4).at_most(360).doc("bins of the passive-torque table"));
+    a->Visit(FESCTL_NVP(pattern)
+                 .one_of({{"subject", TrainingPattern::subject}, {"table_5_6", TrainingPattern::table_5_6}})
+                 .doc("stimulation intervals: the subject's own, or thesis Table 5.6 (offset 0 deg, the "
+                      "subject's currents)"));
     a->Visit(FESCTL_NVP(loop).doc("the 5 ms loop of §5.5.3"));
   }
 };

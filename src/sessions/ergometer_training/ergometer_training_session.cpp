@@ -1,5 +1,6 @@
 #include "fesctl/sessions/ergometer_training/ergometer_training_session.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "fesctl/report/plot.hpp"
 #include "fesctl/sessions/common/manual_intensity.hpp"
 #include "fesctl/sessions/common/session_log.hpp"
+#include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::sessions {
 
@@ -154,6 +156,32 @@ SessionOutcome run_isotonic_session(const SessionRequest& request) {
 
 }  // namespace
 
+stim::PatternSettings table_5_6_pattern(const std::string& subject, double offset_deg) {
+  struct Row {
+    const char* name;
+    double start_deg, stop_deg;
+  };
+  // Table 5.6, degrees in the thesis ergometer's crank angle; the stop is in the cycling
+  // direction (240-5 wraps through 360)
+  constexpr Row kTable56[] = {{"right_quadriceps", 60.0, 185.0},
+                              {"left_quadriceps", 240.0, 5.0},
+                              {"right_hamstrings", 210.0, 360.0},
+                              {"left_hamstrings", 30.0, 180.0}};
+  constexpr double kTable56Latency_s = 0.150;
+  stim::PatternSettings p = ergometer_pattern(subject, kTable56Muscles);
+  for (const Row& row : kTable56) {
+    const auto c = std::find_if(p.channels.begin(), p.channels.end(),
+                                [&](const stim::ChannelSettings& ch) { return ch.name == row.name; });
+    if (c == p.channels.end())
+      throw std::invalid_argument(
+          fmt::format("subject = '{}': its pattern has no channel '{}' (Table 5.6)", subject, row.name));
+    c->start_rad = stim::wrap_angle(stim::deg_to_rad(row.start_deg + offset_deg));
+    c->stop_rad = stim::wrap_angle(stim::deg_to_rad(row.stop_deg + offset_deg));
+    c->latency_s = kTable56Latency_s;
+  }
+  return p;
+}
+
 nlohmann::json IsokineticResult::to_json() const {
   nlohmann::json j;
   header.add_to(j);
@@ -191,7 +219,9 @@ nlohmann::json IsotonicErgometerResult::to_json() const {
 IsokineticResult run_isokinetic(const IsokineticConfig& c, const devices::IntensityDial* dial) {
   IsokineticResult r;
   r.config = isokinetic_config_to_json(c);
-  ErgometerRig rig(rig_settings(c.subject, c.seed, c.loop), ergometer_pattern(c.subject, kTable56Muscles));
+  ErgometerRig rig(rig_settings(c.subject, c.seed, c.loop),
+                   c.pattern == TrainingPattern::table_5_6 ? table_5_6_pattern(c.subject)
+                                                           : ergometer_pattern(c.subject, kTable56Muscles));
   rig.start(0.0, c.cadence_rpm);
   rig.isokinetic(c.cadence_rpm);
   const runtime::StepSchedule pw(0.0, {{c.passive_s, c.pulse_width_us}});

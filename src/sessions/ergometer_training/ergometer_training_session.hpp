@@ -18,6 +18,16 @@
 
 namespace fesctl::sessions {
 
+/// Thesis Table 5.6 (seed 002 §5.6.1: 20 Hz, 150 ms activation and relaxation delay):
+/// right quadriceps 60-185 deg, left quadriceps 240-5, right hamstrings 210-360, left
+/// hamstrings 30-180, mapped into the virtual rig's crank angle as angle + offset_deg. The
+/// offset is 0: Table 5.6 and the subject S1's Table 6.1 (the virtual S1's own pattern) are
+/// on the same ergometer, whose crank angle (5.9), Fig. 5.7, the virtual device uses. The
+/// currents stay the subject's (Table 5.6's 40/35 mA are the intact investigator's; the
+/// virtual paraplegic subject's recruitment is tuned for its own). Channels, sides and limits
+/// are those of the subject's pattern; throws std::invalid_argument when it lacks a muscle.
+stim::PatternSettings table_5_6_pattern(const std::string& subject, double offset_deg = 0.0);
+
 struct IsokineticResult {
   SessionHeader header{"ergometer-isokinetic", "session ergometer-isokinetic"};
   nlohmann::json config;

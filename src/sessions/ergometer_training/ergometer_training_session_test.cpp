@@ -1,6 +1,9 @@
 #include "fesctl/sessions/ergometer_training/ergometer_training_session.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +57,43 @@ TEST(ErgometerTrainingSession, IsokineticBuiltInControllerVariesSeveralRpmUnderF
   // the passive phase already varies (the legs' gravity against the built-in controller's
   // bandwidth), stimulation adds to it
   EXPECT_GT(r.passive_cadence_variation_rpm, 1.0);
+}
+
+TEST(ErgometerTrainingSession, Table56MapsIntoTheVirtualRigWithItsStatedOffset) {
+  // Table 5.6 by hand, in degrees (start, stop in the cycling direction), plus the offset;
+  // 360 is 0 and 240-5 wraps.
+  const auto deg = [](double rad) { return rad * 180.0 / std::numbers::pi; };
+  struct Expected {
+    const char* name;
+    double start_deg, stop_deg;
+  };
+  for (const double offset : {0.0, 30.0}) {
+    const stim::PatternSettings p = table_5_6_pattern("S1", offset);
+    ASSERT_EQ(p.channels.size(), 4u);
+    for (const Expected& e : {Expected{"right_quadriceps", 60, 185}, Expected{"left_quadriceps", 240, 5},
+                              Expected{"right_hamstrings", 210, 0}, Expected{"left_hamstrings", 30, 180}}) {
+      const auto c = std::find_if(p.channels.begin(), p.channels.end(),
+                                  [&](const stim::ChannelSettings& ch) { return ch.name == e.name; });
+      ASSERT_NE(c, p.channels.end()) << e.name;
+      EXPECT_NEAR(deg(c->start_rad), std::fmod(e.start_deg + offset, 360.0), 1e-9) << e.name;
+      EXPECT_NEAR(deg(c->stop_rad), std::fmod(e.stop_deg + offset, 360.0), 1e-9) << e.name;
+      EXPECT_DOUBLE_EQ(c->latency_s, 0.150);  // Table 5.6: 150 ms
+    }
+  }
+  // the same channels and currents as the subject's own pattern
+  const stim::PatternSettings own =
+      ergometer_pattern("S1", {stim::MuscleGroup::quadriceps, stim::MuscleGroup::hamstrings});
+  const stim::PatternSettings t56 = table_5_6_pattern("S1");
+  for (std::size_t i = 0; i < own.channels.size(); ++i) {
+    EXPECT_EQ(t56.channels[i].channel, own.channels[i].channel);
+    EXPECT_EQ(t56.channels[i].current_mA, own.channels[i].current_mA);
+  }
+  // the isokinetic session runs on it: the rider's muscles still drive the crank
+  IsokineticConfig c = parse_isokinetic_config(
+      "passive_s = 12\nduration_s = 25\nsettle_s = 3\npattern = \"table_5_6\"\n", "short.toml");
+  const IsokineticResult r = run_isokinetic(c);
+  ASSERT_TRUE(r.completed) << r.stop_reason;
+  EXPECT_GT(r.active_torque_true_Nm, 0.5);
 }
 
 TEST(ErgometerTrainingSession, IsotonicCadenceFallsWhenTheMotorSupportsLess) {

@@ -1,5 +1,6 @@
 #include "fesctl/sessions/motor_cadence/motor_cadence_config.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -53,6 +54,19 @@ void MotorCadenceConfig::validate() const {
   }
   if (c.reference_rpm >= loop.max_cadence_rpm)
     bad("test_c.reference_rpm", c.reference_rpm, "must be below loop.max_cadence_rpm");
+  const MotorTestD& d = test_d;
+  if (d.duration_s > 0.0) {
+    if (d.change_at_s < c.stimulation_start_s + c.window_s)
+      bad("test_d.change_at_s", d.change_at_s,
+          "must be at least test_c.stimulation_start_s + test_c.window_s");
+    if (d.change_at_s + c.window_s > d.duration_s)
+      bad("test_d.change_at_s", d.change_at_s, "must be at least test_c.window_s before test_d.duration_s");
+    if (d.changed_reference_rpm >= loop.max_cadence_rpm)
+      bad("test_d.changed_reference_rpm", d.changed_reference_rpm, "must be below loop.max_cadence_rpm");
+    if (d.lowest_reference_rpm > std::min(c.reference_rpm, d.changed_reference_rpm))
+      bad("test_d.lowest_reference_rpm", d.lowest_reference_rpm,
+          "must be at most test_c.reference_rpm and test_d.changed_reference_rpm");
+  }
 }
 
 std::string MotorCadenceConfig::design_path() const {

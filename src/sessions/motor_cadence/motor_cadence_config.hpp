@@ -105,6 +105,40 @@ struct MotorTestC {
   }
 };
 
+/// Test D: the plug-in on from the start at test_c.reference_rpm, the reference changed to
+/// changed_reference_rpm part-way; the plug-in is redesigned for the new N of (5.33) in the
+/// loop (the delays only, control::repetitive_rst_law_for_period) and swapped in bumplessly.
+struct MotorTestD {
+  double duration_s = 80.0;  ///< 0: no Test D
+  double change_at_s = 40.0;
+  double changed_reference_rpm = 50.0;
+  double lowest_reference_rpm = 20.0;  ///< sizes the delay line: N of (5.33) at this cadence
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(FESCTL_NVP(duration_s)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("length of Test D (0: none); test_c's stimulation, pulse width and window"));
+    a->Visit(FESCTL_NVP(change_at_s)
+                 .at_least(0)
+                 .in_unit("s")
+                 .doc("the reference changes here; at least test_c.window_s after test_c.stimulation_start_s "
+                      "and before duration_s"));
+    a->Visit(FESCTL_NVP(changed_reference_rpm)
+                 .above(5)
+                 .at_most(80)
+                 .in_unit("rpm")
+                 .doc("the reference from change_at_s; the plug-in is redesigned for its N (5.33)"));
+    a->Visit(FESCTL_NVP(lowest_reference_rpm)
+                 .above(5)
+                 .at_most(80)
+                 .in_unit("rpm")
+                 .doc("the controller's delay line is sized for N (5.33) at this cadence; at most both "
+                      "references"));
+  }
+};
+
 struct MotorLoopSettings {
   double tick_ms = 5.0;
   int controller_every_ticks = 4;
@@ -147,6 +181,7 @@ struct MotorCadenceConfig {
   MotorPrbsSettings prbs;
   MotorIdentificationSettings identification;
   MotorTestC test_c;
+  MotorTestD test_d;
   MotorLoopSettings loop;
   std::string source_dir = ".";  ///< not a key: the session file's folder
 
@@ -168,6 +203,8 @@ struct MotorCadenceConfig {
     a->Visit(FESCTL_NVP(identification).doc("ARMAX orders of the duty-cycle -> cadence model"));
     a->Visit(FESCTL_NVP(test_c).doc(
         "Test C: constant reference, quadriceps stimulation, plug-in switched on part-way"));
+    a->Visit(FESCTL_NVP(test_d).doc(
+        "Test D: plug-in on, the reference cadence changed part-way, the plug-in redesigned for the new N"));
     a->Visit(FESCTL_NVP(loop).doc("the 5 ms loop of §5.5.3"));
   }
 };

@@ -102,6 +102,25 @@ nlohmann::json MotorTestCResult::to_json() const {
           {"stop_reason", stop_reason}};
 }
 
+nlohmann::json MotorTestDResult::to_json() const {
+  return {{"reference_rpm", reference_rpm},
+          {"changed_reference_rpm", changed_reference_rpm},
+          {"period_samples_before", period_samples_before},
+          {"period_samples_after", period_samples_after},
+          {"max_period_samples", max_period_samples},
+          {"redesigns", redesigns},
+          {"redesign_time_s", redesign_time_s},
+          {"duty_step_at_change_percent", duty_step_at_change_percent},
+          {"largest_duty_step_before_percent", largest_duty_step_before_percent},
+          {"cadence_variation_before_rpm", cadence_variation_before_rpm},
+          {"cadence_variation_after_rpm", cadence_variation_after_rpm},
+          {"periodic_variation_before_rpm", periodic_variation_before_rpm},
+          {"periodic_variation_after_rpm", periodic_variation_after_rpm},
+          {"mean_cadence_after_rpm", mean_cadence_after_rpm},
+          {"completed", completed},
+          {"stop_reason", stop_reason}};
+}
+
 nlohmann::json MotorCadenceResult::to_json() const {
   nlohmann::json j;
   header.add_to(j);
@@ -109,6 +128,7 @@ nlohmann::json MotorCadenceResult::to_json() const {
   j["model"] = model.to_json();
   if (design) j["design"] = design->to_json();
   if (test_c) j["test_c"] = test_c->to_json();
+  if (test_d) j["test_d"] = test_d->to_json();
   j["loop_timing"] = loop_timing;
   return j;
 }
@@ -194,7 +214,7 @@ MotorDesignResult design_motor_controller(const MotorCadenceConfig& c, const Mot
   }
   const double Ts = c.controller_Ts_s();
   // (5.33): N = floor(1 / (omega_r t_s)), omega_r in revolutions per second
-  const int N = static_cast<int>(std::floor(1.0 / (c.test_c.reference_rpm / 60.0 * Ts) + 1e-9));
+  const int N = period_samples_5_33(c.test_c.reference_rpm, Ts);
   problem.spec.repetitive->period_samples = N;
   const model::TransferFunction plant(poly::Polynomial(m.B), poly::Polynomial(m.A), m.nk, Ts);
   MotorDesignResult r(design::design_controller(plant, problem.spec));
@@ -350,6 +370,61 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   return r;
 }
 
+MotorTestDResult run_test_d(const MotorCadenceConfig& c, const MotorDesignResult& d) {
+  const MotorTestC& tc = c.test_c;
+  const MotorTestD& td = c.test_d;
+  const double Ts = c.controller_Ts_s();
+  MotorTestDResult r;
+  r.reference_rpm = tc.reference_rpm;
+  r.changed_reference_rpm = td.changed_reference_rpm;
+  r.period_samples_before = d.period_samples;
+  r.period_samples_after = period_samples_5_33(td.changed_reference_rpm, Ts);
+  r.max_period_samples = period_samples_5_33(td.lowest_reference_rpm, Ts);
+  const runtime::StepSchedule pulse_widths(0.0, {{tc.stimulation_start_s, tc.pulse_width_us}});
+  ErgometerRig rig(rig_settings(c), ergometer_pattern(c.subject, {stim::MuscleGroup::quadriceps}));
+  rig.start(0.0, tc.reference_rpm);
+  rig.duty_cycle_mode();
+  PeriodTrackingRepetitive controller(
+      control::prepare_repetitive_rst_law(d.design.feedback_rst, *d.design.repetitive), r.max_period_samples,
+      Ts, tc.reference_rpm);
+  const double gain = d.design.plant.dc_gain();
+  controller.reset(gain > 0.0 ? tc.reference_rpm / gain : 0.0, tc.reference_rpm, tc.reference_rpm);
+  ErgometerPhase before;
+  before.duration_s = td.change_at_s;
+  before.motor = &controller;
+  before.pulse_width_us = &pulse_widths;
+  before.reference_rpm = tc.reference_rpm;
+  ErgometerPhaseResult run = rig.run(before, r.trace);
+  const std::size_t change_row = r.trace.size();
+  if (run.completed) {
+    ErgometerPhase after = before;
+    after.duration_s = td.duration_s - td.change_at_s;
+    after.reference_rpm = td.changed_reference_rpm;
+    run = rig.run(after, r.trace);
+  }
+  r.completed = run.completed;
+  r.stop_reason = run.stop_reason;
+  r.redesigns = controller.redesigns();
+  r.redesign_time_s = controller.last_redesign_s();
+  const ErgometerTrace& t = r.trace;
+  const double on = td.change_at_s, w = tc.window_s, end = td.duration_s;
+  if (change_row > 0 && change_row < t.size())
+    r.duty_step_at_change_percent = std::abs(t.duty_percent[change_row] - t.duty_percent[change_row - 1]);
+  for (std::size_t i = 1; i < change_row; ++i) {
+    if (t.t_s[i - 1] >= on - w)
+      r.largest_duty_step_before_percent =
+          std::max(r.largest_duty_step_before_percent, std::abs(t.duty_percent[i] - t.duty_percent[i - 1]));
+  }
+  r.cadence_variation_before_rpm = peak_to_peak(t.t_s, t.cadence_rpm, on - w, on);
+  r.cadence_variation_after_rpm = peak_to_peak(t.t_s, t.cadence_rpm, end - w, end + 1.0);
+  r.periodic_variation_before_rpm =
+      periodic_peak_to_peak(t.t_s, t.cadence_rpm, r.period_samples_before, on - w, on);
+  r.periodic_variation_after_rpm =
+      periodic_peak_to_peak(t.t_s, t.cadence_rpm, r.period_samples_after, end - w, end + 1.0);
+  r.mean_cadence_after_rpm = window_mean(t.t_s, t.cadence_rpm, end - w, end + 1.0);
+  return r;
+}
+
 namespace {
 
 SessionOutcome run_motor_cadence(const SessionRequest& request) {
@@ -398,6 +473,19 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
       out.exit = SessionExit::trial_stopped;
       out.message = "warning: Test C was stopped (" + c.stop_reason + ")";
     }
+    if (config.test_d.duration_s > 0.0 && (request.stop_flag == nullptr || !request.stop_flag->load())) {
+      result.test_d.emplace(run_test_d(config, d));
+      const MotorTestDResult& td = *result.test_d;
+      log.line(fmt::format(
+          "Test D: {} -> {} rpm, N {} -> {} (redesign {:.1f} us); variation before {:.2f}, "
+          "after {:.2f} rpm",
+          td.reference_rpm, td.changed_reference_rpm, td.period_samples_before, td.period_samples_after,
+          1e6 * td.redesign_time_s, td.cadence_variation_before_rpm, td.cadence_variation_after_rpm));
+      if (!td.completed && out.exit == SessionExit::ok) {
+        out.exit = SessionExit::trial_stopped;
+        out.message = "warning: Test D was stopped (" + td.stop_reason + ")";
+      }
+    }
   }
   if (request.stop_flag != nullptr && request.stop_flag->load()) {
     out.exit = SessionExit::operator_stop;
@@ -409,6 +497,7 @@ SessionOutcome run_motor_cadence(const SessionRequest& request) {
     if (config.compare_builtin)
       write_trace_csv(result.test_c->builtin, request.out_dir + "/logs/test_c_builtin.csv");
   }
+  if (result.test_d) write_trace_csv(result.test_d->trace, request.out_dir + "/logs/test_d.csv");
   out.document = result.to_json();
   write_summary(out.document, out.summary_path);
   out.report_path = write_motor_cadence_report(result, request.out_dir, request.plots);

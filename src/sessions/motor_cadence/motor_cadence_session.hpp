@@ -95,6 +95,26 @@ struct MotorTestCResult {
   nlohmann::json to_json() const;
 };
 
+/// Test D: the plug-in on from the start; the reference changed part-way and the plug-in
+/// redesigned in the loop for the new N (the delays only) and swapped in bumplessly.
+struct MotorTestDResult {
+  double reference_rpm = 0.0, changed_reference_rpm = 0.0;
+  int period_samples_before = 0, period_samples_after = 0;
+  int max_period_samples = 0;    ///< the delay line's size (test_d.lowest_reference_rpm)
+  int redesigns = 0;             ///< swaps done in the loop (one per reference change)
+  double redesign_time_s = 0.0;  ///< wall time of the last redesign and swap (steady_clock)
+  /// Duty cycle change over the controller sample of the change, and the largest change
+  /// between samples in the window before it (the same stimulation disturbance).
+  double duty_step_at_change_percent = 0.0, largest_duty_step_before_percent = 0.0;
+  double cadence_variation_before_rpm = 0.0, cadence_variation_after_rpm = 0.0;    ///< peak to peak
+  double periodic_variation_before_rpm = 0.0, periodic_variation_after_rpm = 0.0;  ///< period-averaged
+  double mean_cadence_after_rpm = 0.0;
+  bool completed = false;
+  std::string stop_reason;
+  ErgometerTrace trace;
+  nlohmann::json to_json() const;
+};
+
 /// The measured number of periods: per period of N samples from switch-on, the amplitude
 /// of the cadence error's first and second harmonics (what the design's disturbance
 /// sin(2 pi k/N) + 0.5 sin(4 pi k/N + 1) holds); the first p from which on every period up
@@ -119,6 +139,7 @@ struct MotorCadenceResult {
   MotorModel model;
   std::optional<MotorDesignResult> design;
   std::optional<MotorTestCResult> test_c;
+  std::optional<MotorTestDResult> test_d;
   nlohmann::json loop_timing;
   nlohmann::json to_json() const;
 };
@@ -127,6 +148,7 @@ MotorModel run_motor_identification(const MotorCadenceConfig& config);
 MotorDesignResult design_motor_controller(const MotorCadenceConfig& config, const MotorModel& model);
 MotorTestCResult run_test_c(const MotorCadenceConfig& config, const MotorDesignResult& design,
                             nlohmann::json* timing);
+MotorTestDResult run_test_d(const MotorCadenceConfig& config, const MotorDesignResult& design);
 
 /// Figs. 5.24-5.26 into out_dir (svg via gnuplot when installed) and report.html; returns
 /// the report's path.

@@ -140,6 +140,37 @@ TEST(ErgometerRig, PublishesEachRecordedRowToTheLiveViewAllocatingNothing) {
   check_ticks_allocate_nothing(&live);
 }
 
+TEST(PeriodTrackingRepetitive, ReferenceChangeRedesignsForTheNewNAllocatingNothing) {
+  // The plug-in of the thesis model (5.34) at 40 rpm, delay line sized for 20 rpm: by hand
+  // (5.33) N = floor(60 / (r 0.02)): 40 rpm 75, 50 rpm 60, 30 rpm 100, 20 rpm 150, 15 rpm 200.
+  const design::DesignProblem problem =
+      design::load_design_problem("examples/design/motor_cadence_repetitive.toml");
+  const design::Design d = design::design_controller(problem.plant, problem.spec);
+  ASSERT_EQ(d.repetitive->spec.period_samples, 75);
+  EXPECT_EQ(period_samples_5_33(20.0, 0.02), 150);
+  PeriodTrackingRepetitive c(control::prepare_repetitive_rst_law(d.feedback_rst, *d.repetitive),
+                             period_samples_5_33(20.0, 0.02), 0.02, 40.0);
+  c.reset(40.0 / problem.plant.dc_gain(), 40.0, 40.0);
+  static_assert(noexcept(c.duty_percent(0.0, 40.0, 40.0)));
+  std::vector<int> periods;
+  periods.reserve(8);
+  double acc = 0.0;
+  {
+    fesctl::testing::AllocationCounter counter;
+    int k = 0;
+    for (const double r : {40.0, 50.0, 30.0, 15.0, 20.0}) {
+      for (int i = 0; i < 400; ++i, ++k) acc += c.duty_percent(0.02 * k, r, r + std::sin(0.084 * k));
+      periods.push_back(c.period_samples());
+    }
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_TRUE(std::isfinite(acc));
+  // 15 rpm asks for N = 200, beyond the delay line: refused, N = 100 kept
+  EXPECT_EQ(periods, (std::vector<int>{75, 60, 100, 100, 150}));
+  EXPECT_EQ(c.redesigns(), 3);
+  EXPECT_EQ(c.refused(), 1);
+}
+
 /// A motor command that presses the operator stop at stop_at_s (as Ctrl-C or the live
 /// view's button would) and otherwise holds a constant duty cycle.
 class StopPressingCommand final : public MotorCommand {
@@ -194,10 +225,18 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   for (const char* key : {"A", "B", "C", "nk", "dc_gain"}) EXPECT_TRUE(j["model"].contains(key)) << key;
   // The virtual device's static gain, by hand from its defaults: U / (100 k_v) = 12.42 / 200
   // rad/s = 0.593 rpm per %, (5.34)'s own coefficients (the thesis prints 1.16). Identified
-  // from the device's cadence samples. (Its pole is 0.372 against (5.34)'s 0.458: the
-  // rider's legs add less inertia than the default crank assumes; docs/ergometer-control.md.)
+  // from the device's cadence samples.
   const double gain = j["model"]["dc_gain"].get<double>();
   EXPECT_NEAR(gain, ThesisMotorModel::dc_gain_rpm_per_percent(), 0.05 * 0.593);
+  // Coefficient by coefficient within 15 % of (5.34) (0.3217 q^-3 / (1 - 0.4576 q^-1)): the
+  // crank plus the S1 legs' inertia makes (5.34)'s time constant J R / (k_m k_v)
+  // (plants::ErgometerParameters::crank_inertia_kgm2).
+  ASSERT_EQ(j["model"]["A"].size(), 2u);
+  ASSERT_EQ(j["model"]["B"].size(), 1u);
+  EXPECT_NEAR(j["model"]["B"][0].get<double>(), ThesisMotorModel::b0, 0.15 * ThesisMotorModel::b0);
+  EXPECT_NEAR(j["model"]["A"][1].get<double>(), ThesisMotorModel::a1, 0.15 * -ThesisMotorModel::a1);
+  EXPECT_LE(std::abs(j["model"]["compared_with_5_34"]["b0_relative"].get<double>()), 0.15);
+  EXPECT_LE(std::abs(j["model"]["compared_with_5_34"]["a1_relative"].get<double>()), 0.15);
   EXPECT_EQ(j["model"]["cadence_signal"], "device");
   // The EKF's cadence lags (its random walk, R_w = 0.1 rpm^2 per tick): the same fit on it
   // has a slower pole (docs/ergometer-control.md).
@@ -221,6 +260,20 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   EXPECT_LE(std::abs(c["periods_to_10pct_measured"].get<int>() -
                      j["design"]["repetitive"]["periods_to_10pct"].get<int>()),
             2);
+  // Test D: 40 -> 50 rpm; N by hand from (5.33): floor(60 / (40 0.02)) = 75, floor(60 / (50
+  // 0.02)) = 60; the delay line for 20 rpm: 150. One redesign in the loop, the plug-in absorbs
+  // the disturbance at the new period again (the periodic part below 1 rpm, as before the
+  // change), the mean on the new reference.
+  const nlohmann::json& td = j["test_d"];
+  EXPECT_TRUE(td["completed"].get<bool>());
+  EXPECT_EQ(td["period_samples_before"].get<int>(), 75);
+  EXPECT_EQ(td["period_samples_after"].get<int>(), 60);
+  EXPECT_EQ(td["max_period_samples"].get<int>(), 150);
+  EXPECT_EQ(td["redesigns"].get<int>(), 1);
+  EXPECT_LT(td["periodic_variation_before_rpm"].get<double>(), 1.0);
+  EXPECT_LT(td["periodic_variation_after_rpm"].get<double>(), 1.0);
+  EXPECT_NEAR(td["mean_cadence_after_rpm"].get<double>(), 50.0, 0.5);
+  EXPECT_TRUE(std::filesystem::exists(out + "/logs/test_d.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/logs/test_c.csv"));
   std::ifstream summary(out + "/summary.json");
   EXPECT_EQ(nlohmann::json::parse(summary), j);

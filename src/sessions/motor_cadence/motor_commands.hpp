@@ -4,9 +4,13 @@
 // controller whose plug-in repetitive part is switched on at a given time (Test C).
 // duty_percent() allocates and throws nothing.
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
+#include "fesctl/control/repetitive_rst.hpp"
 #include "fesctl/control/rst.hpp"
 #include "fesctl/design/rst_polynomials.hpp"
 #include "fesctl/sessions/common/ergometer_rig.hpp"
@@ -54,6 +58,54 @@ class SwitchedRst final : public MotorCommand {
   design::RstPolynomials with_repetitive_;
   double switch_on_s_;
   bool switched_ = false;
+};
+
+/// N of (5.33): floor(1 / (omega_r t_s)), omega_r in revolutions per second.
+inline int period_samples_5_33(double reference_rpm, double Ts_s) noexcept {
+  return static_cast<int>(std::floor(1.0 / (reference_rpm / 60.0 * Ts_s) + 1e-9));
+}
+
+/// Feedback + plug-in, structured (control::RepetitiveRst), whose plug-in follows the
+/// reference cadence: when the reference changes, N of (5.33) changes and the law for the new
+/// N (the delays only: control::repetitive_rst_law_for_period) is swapped in before the step,
+/// keeping the histories (set_law, bumpless). The delay line is sized in the constructor for
+/// the largest N allowed, so the redesign allocates nothing; an N beyond it, or too short for
+/// causality, keeps the old law and is counted.
+class PeriodTrackingRepetitive final : public MotorCommand {
+ public:
+  PeriodTrackingRepetitive(const control::RepetitiveRstLaw& law, int max_period_samples, double Ts_s,
+                           double reference_rpm)
+      : base_(law), rst_(law, max_period_samples), Ts_s_(Ts_s), reference_rpm_(reference_rpm) {}
+  void reset(double u0, double r0, double y0) noexcept { rst_.reset(u0, r0, y0); }
+  double duty_percent(double, double reference_rpm, double cadence_rpm) noexcept override {
+    if (reference_rpm != reference_rpm_) {
+      reference_rpm_ = reference_rpm;
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::optional<control::RepetitiveRstLaw> law =
+          control::repetitive_rst_law_for_period(base_, period_samples_5_33(reference_rpm, Ts_s_));
+      const bool swapped = law && rst_.set_law(*law);
+      last_redesign_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (swapped) {
+        ++redesigns_;
+      } else {
+        ++refused_;
+      }
+    }
+    return rst_.step(reference_rpm, cadence_rpm);
+  }
+  int period_samples() const noexcept { return rst_.period_samples(); }
+  int redesigns() const noexcept { return redesigns_; }
+  int refused() const noexcept { return refused_; }
+  /// Wall time of the last redesign and swap (steady_clock), seconds.
+  double last_redesign_s() const noexcept { return last_redesign_s_; }
+
+ private:
+  control::RepetitiveRstLaw base_;
+  control::RepetitiveRst rst_;
+  double Ts_s_;
+  double reference_rpm_;
+  int redesigns_ = 0, refused_ = 0;
+  double last_redesign_s_ = 0.0;
 };
 
 }  // namespace fesctl::sessions
