@@ -107,6 +107,15 @@ void BM_Compare_FrequencyResponse1000(benchmark::State& state) {
 }
 BENCHMARK(BM_Compare_FrequencyResponse1000)->Unit(benchmark::kMicrosecond);
 
+// The complex response alone, what Octave's freqresp returns (the row above adds magnitude,
+// dB and the continuous phase).
+void BM_Compare_FrequencyResponse1000Values(benchmark::State& state) {
+  const auto plant = m1_plant();
+  const std::vector<double> w = model::log_frequency_grid(1e-2, std::numbers::pi / 0.05, 1000);
+  for (auto _ : state) benchmark::DoNotOptimize(model::frequency_response_values(plant, w));
+}
+BENCHMARK(BM_Compare_FrequencyResponse1000Values)->Unit(benchmark::kMicrosecond);
+
 // One hour at 20 Hz (72000 samples): the M1 RST controller on the M1 plant, reference steps
 // of 10 rpm every minute.
 void BM_Compare_ClosedLoopHour20Hz(benchmark::State& state) {

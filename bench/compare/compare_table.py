@@ -15,7 +15,8 @@ TASKS = [  # (benchmark suffix, what)
     ("PolePlacement", "pole placement, motor loop (§5.7)"),
     ("Margins", "margins of the M1 loop"),
     ("LqgDesignWithMargins", "M1 design + margins"),
-    ("FrequencyResponse1000", "frequency response, 1000 points"),
+    ("FrequencyResponse1000", "frequency response, 1000 points (with dB and continuous phase)"),
+    ("FrequencyResponse1000Values", "frequency response, 1000 points (complex values, as freqresp)"),
     ("ClosedLoopHour20Hz", "closed loop, one hour at 20 Hz"),
     ("Arx4000", "ARX (2,1), 4000 samples"),
 ]

@@ -54,7 +54,9 @@ report ("LqgDesignWithMargins", t_lq + t_margin, "dlqr+margin");
 % Frequency response of M1 at 1000 frequencies.
 G = filt (m1_Bd, m1_A, 0.05);
 w = logspace (-2, log10 (pi / 0.05), 1000);
-report ("FrequencyResponse1000", time_task (@() freqresp (G, w)), "freqresp");
+t_fr = time_task (@() freqresp (G, w));
+report ("FrequencyResponse1000", t_fr, "freqresp");
+report ("FrequencyResponse1000Values", t_fr, "freqresp");
 
 % One hour at 20 Hz of the closed M1 loop (72000 samples, steps of 10 rpm every minute).
 Tcl = filt (m1_closed_num, m1_closed_den, 0.05);

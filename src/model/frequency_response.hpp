@@ -21,6 +21,11 @@ struct FrequencyPoint {
 /// or not increasing.
 std::vector<FrequencyPoint> frequency_response(const TransferFunction& G, const std::vector<double>& omegas_rad_s);
 
+/// The complex response G(e^{j omega Ts}) alone (what Octave's freqresp returns), without
+/// magnitude, dB and phase; the same grid checks as frequency_response.
+std::vector<Complex> frequency_response_values(const TransferFunction& G,
+                                               const std::vector<double>& omegas_rad_s);
+
 /// n logarithmically spaced frequencies from omega_min to omega_max (both > 0, n >= 2).
 std::vector<double> log_frequency_grid(double omega_min_rad_s, double omega_max_rad_s, int n);
 

@@ -55,6 +55,41 @@ TEST(FrequencyResponse, NonMinimumPhaseConsistentWithResponse) {
   }
 }
 
+// Second method: TransferFunction::frequency_response evaluates each point on its own
+// (std::polar, Polynomial::evaluate, library complex division); the grid version turns the
+// phasor from point to point and must agree to 1e-12 relative on a 1000-point log grid (the
+// compare benchmark's), a coarse grid (every step direct), and a lightly damped degree-4
+// plant with a non-minimum-phase zero (response near the resonance amplifies rounding).
+TEST(FrequencyResponse, GridAgreesWithPointwiseEvaluation) {
+  const TransferFunction resonant(
+      Polynomial{0.2, -0.5, 0.1},
+      Polynomial::from_roots({{0.95, 0.25}, {0.95, -0.25}, {0.6, 0.0}, {-0.3, 0.0}}), 2, 0.01);
+  struct Case {
+    const TransferFunction* g;
+    std::vector<double> w;
+  };
+  const std::vector<Case> cases = {
+      {&kM1, log_frequency_grid(1e-2, std::numbers::pi / 0.05, 1000)},
+      {&kM1, log_frequency_grid(1e-2, std::numbers::pi / 0.05, 12)},
+      {&resonant, log_frequency_grid(1e-3, std::numbers::pi / 0.01, 1000)},
+  };
+  for (const Case& c : cases) {
+    const std::vector<FrequencyPoint> f = frequency_response(*c.g, c.w);
+    const std::vector<Complex> h = frequency_response_values(*c.g, c.w);
+    ASSERT_EQ(f.size(), c.w.size());
+    ASSERT_EQ(h.size(), c.w.size());
+    for (std::size_t i = 0; i < c.w.size(); ++i) {
+      const Complex direct = c.g->frequency_response(c.w[i]);
+      EXPECT_LE(std::abs(f[i].response - direct), 1e-12 * std::abs(direct)) << c.w[i];
+      EXPECT_LE(std::abs(h[i] - direct), 1e-12 * std::abs(direct)) << c.w[i];
+      EXPECT_NEAR(f[i].magnitude, std::abs(direct), 1e-12 * std::abs(direct));
+      const double principal = std::arg(direct) * 180.0 / std::numbers::pi;
+      EXPECT_NEAR(std::remainder(f[i].phase_deg - principal, 360.0), 0.0, 1e-9) << c.w[i];
+    }
+  }
+  EXPECT_THROW(frequency_response_values(kM1, {1.0, 0.5}), std::invalid_argument);
+}
+
 TEST(FrequencyResponse, RejectsBadGrid) {
   EXPECT_THROW(frequency_response(kM1, {1.0, 0.5}), std::invalid_argument);
   EXPECT_THROW(frequency_response(kM1, {-1.0}), std::invalid_argument);
