@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -67,11 +68,12 @@ Estimate make_estimate(const detail::Parameterization& par, const Dataset& data,
 
 }  // namespace
 
-Estimate arx(const Dataset& data, const ModelOrders& orders) {
-  orders.validate(ModelStructure::arx);
-  const detail::Parameterization par{ModelStructure::arx, orders, {}};
-  const std::size_t t0 = first_row(orders);
-  check_length("arx", data.size(), t0, par.size());
+namespace {
+
+// Column-pivoting QR on Phi itself: the reference solution, and the one used when the
+// normal equations are too poorly conditioned.
+Estimate arx_qr(const Dataset& data, const ModelOrders& orders, const detail::Parameterization& par,
+                std::size_t t0) {
   const Eigen::MatrixXd phi = regressors(data.y(), data.u(), orders, t0);
   const Eigen::VectorXd Y = tail(data.y(), t0);
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
@@ -87,6 +89,70 @@ Estimate arx(const Dataset& data, const ModelOrders& orders) {
   const Eigen::MatrixXd inv =
       gram.ldlt().solve(Eigen::MatrixXd::Identity(gram.rows(), gram.cols()));
   return make_estimate(par, data, theta, inv, rss, static_cast<std::size_t>(Y.size()), "arx");
+}
+
+// Column c of Phi (rows t0..N-1) is a slice of y or u: -y[t0-i ..] or u[t0-nk-i ..].
+struct RegressorColumn {
+  const double* start;
+  double sign;
+};
+std::vector<RegressorColumn> regressor_columns(const Dataset& data, const ModelOrders& o, std::size_t t0) {
+  std::vector<RegressorColumn> cols;
+  for (int i = 1; i <= o.na; ++i) cols.push_back({data.y().data() + t0 - static_cast<std::size_t>(i), -1.0});
+  for (int i = 0; i <= o.nb; ++i)
+    cols.push_back({data.u().data() + t0 - static_cast<std::size_t>(o.nk + i), 1.0});
+  return cols;
+}
+
+// Reciprocal condition (1-norm estimate) below which the normal equations are left to QR:
+// their solution loses about cond(D Phi^T Phi D) * eps relative, here at most ~1e-9.
+constexpr double kMinNormalRcond = 1e-7;
+
+}  // namespace
+
+Estimate arx(const Dataset& data, const ModelOrders& orders, ArxSolver solver) {
+  orders.validate(ModelStructure::arx);
+  const detail::Parameterization par{ModelStructure::arx, orders, {}};
+  const std::size_t t0 = first_row(orders);
+  check_length("arx", data.size(), t0, par.size());
+  if (solver == ArxSolver::qr) return arx_qr(data, orders, par, t0);
+  // Normal equations Phi^T Phi theta = Phi^T Y without building Phi: every column is a
+  // slice of y or u, so each entry is one (vectorised) dot product of two slices.
+  const auto p = static_cast<Eigen::Index>(par.size());
+  const auto rows = static_cast<Eigen::Index>(data.size() - t0);
+  const std::vector<RegressorColumn> cols = regressor_columns(data, orders, t0);
+  using Slice = Eigen::Map<const Eigen::VectorXd>;
+  const Slice Y(data.y().data() + t0, rows);
+  Eigen::MatrixXd gram(p, p);
+  Eigen::VectorXd rhs(p);
+  for (Eigen::Index j = 0; j < p; ++j) {
+    const RegressorColumn& cj = cols[static_cast<std::size_t>(j)];
+    const Slice sj(cj.start, rows);
+    for (Eigen::Index i = 0; i <= j; ++i) {
+      const RegressorColumn& ci = cols[static_cast<std::size_t>(i)];
+      gram(i, j) = gram(j, i) = ci.sign * cj.sign * Slice(ci.start, rows).dot(sj);
+    }
+    rhs[j] = cj.sign * sj.dot(Y);
+  }
+  // Solved by Cholesky after scaling to a unit diagonal.
+  const Eigen::ArrayXd diag = gram.diagonal().array();
+  if (!(diag > 0.0).all() || !diag.allFinite())
+    return arx_qr(data, orders, par, t0);  // a zero column: QR names it
+  const Eigen::VectorXd scale = diag.rsqrt().matrix();
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * gram * scale.asDiagonal();
+  const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+  if (llt.info() != Eigen::Success || !(llt.rcond() >= kMinNormalRcond)) return arx_qr(data, orders, par, t0);
+  const Eigen::VectorXd theta = scale.asDiagonal() * llt.solve(scale.asDiagonal() * rhs);
+  // The residuals directly (not Y'Y - theta' Phi' Y, which cancels).
+  Eigen::VectorXd r = Y;
+  for (Eigen::Index i = 0; i < p; ++i) {
+    const RegressorColumn& ci = cols[static_cast<std::size_t>(i)];
+    r -= (ci.sign * theta[i]) * Slice(ci.start, rows);
+  }
+  const double rss = r.squaredNorm();
+  const Eigen::MatrixXd inv =
+      scale.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(p, p)) * scale.asDiagonal();
+  return make_estimate(par, data, theta, inv, rss, static_cast<std::size_t>(rows), "arx");
 }
 
 Estimate iv(const Dataset& data, const ModelOrders& orders) {

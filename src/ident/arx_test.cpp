@@ -1,10 +1,14 @@
 #include "fesctl/ident/arx.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "fesctl/ident/dataset_csv.hpp"
 #include "fesctl/ident/prbs.hpp"
 #include "fesctl/ident/synthetic.hpp"
 
@@ -117,6 +121,73 @@ TEST(Arx, ErrorsForShortDataAndNoExcitation) {
   EXPECT_THAT([&] { arx(Dataset(u, y, 0.1, {"pw", "us"}), ModelOrders{2, 1, 0, 0, 0, 1}); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("'pw' is not persistently exciting")));
   EXPECT_THROW(arx(Dataset(u, y, 0.1), ModelOrders{1, 0, 1, 0, 0, 1}), std::invalid_argument);
+}
+
+// Second method: the one-pass normal equations (Cholesky) against column-pivoting QR of Phi.
+// Both solve the same least-squares problem; they differ by the rounding of the normal
+// equations, about cond(scaled Gram) * eps relative in norm (statistically nothing: the
+// standard deviations are ~1e-3 relative).
+void expect_same_estimate(const Estimate& fast, const Estimate& qr, double rel) {
+  ASSERT_EQ(fast.theta.size(), qr.theta.size());
+  EXPECT_LE((fast.theta - qr.theta).norm(), rel * qr.theta.norm())
+      << (fast.theta - qr.theta).norm() / qr.theta.norm();
+  EXPECT_LE((fast.covariance - qr.covariance).norm(), rel * qr.covariance.norm());
+  EXPECT_NEAR(fast.loss, qr.loss, rel * qr.loss);
+  EXPECT_NEAR(fast.fit_percent, qr.fit_percent, 1e-8);
+  EXPECT_EQ(fast.samples_used, qr.samples_used);
+}
+
+// The DaISy hair-dryer record (1000 samples, u and y with their offsets, so the Gram matrix
+// is far from diagonal); FESCTL_DRYER_CSV overrides the path.
+TEST(Arx, NormalEquationsEqualQrOnTheHairDryer) {
+  const char* env = std::getenv("FESCTL_DRYER_CSV");
+  const std::string path = env != nullptr ? env : "/work/shared/data/daisy-dryer/dryer.csv";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no hair-dryer record at " << path;
+  const Dataset d = read_csv(path, CsvColumns{});
+  ASSERT_EQ(d.size(), 1000u);
+  for (const ModelOrders& o :
+       {ModelOrders{2, 1, 0, 0, 0, 3}, ModelOrders{4, 3, 0, 0, 0, 2}, ModelOrders{1, 0, 0, 0, 0, 1}}) {
+    SCOPED_TRACE(o.na);
+    expect_same_estimate(arx(d, o), arx(d, o, ArxSolver::qr), 1e-10);
+  }
+}
+
+// Synthetic: the 4000-sample ARMAX record of the compare benchmark (coloured noise, PRBS).
+TEST(Arx, NormalEquationsEqualQrOnSyntheticArmaxData) {
+  PolynomialModel truth;
+  truth.structure = ModelStructure::armax;
+  truth.A = Polynomial{1.0, -1.5, 0.7};
+  truth.B = Polynomial{1.0, 0.5};
+  truth.C = Polynomial{1.0, -0.9, 0.14};
+  truth.nk = 2;
+  truth.Ts_s = 0.05;
+  PrbsOptions p;
+  p.samples = 4000;
+  p.hold_samples = 3;
+  p.seed = 11;
+  const Dataset d = simulate_model(truth, prbs(p), 0.5, 21);
+  expect_same_estimate(arx(d, ModelOrders{2, 1, 0, 0, 0, 2}),
+                       arx(d, ModelOrders{2, 1, 0, 0, 0, 2}, ArxSolver::qr), 1e-10);
+}
+
+// An input that barely moves (1 + 1e-6 PRBS): u(t-1) and u(t-2) are nearly collinear, the
+// scaled Gram matrix has reciprocal condition far below 1e-7, and arx falls back to QR,
+// giving QR's numbers exactly.
+TEST(Arx, IllConditionedRegressionFallsBackToQr) {
+  PrbsOptions p;
+  p.samples = 600;
+  p.seed = 5;
+  std::vector<double> u = prbs(p);
+  for (double& v : u) v = 1.0 + 1e-6 * v;
+  std::vector<double> y(u.size(), 0.0);
+  for (std::size_t t = 2; t < u.size(); ++t)
+    y[t] = 0.6 * y[t - 1] + u[t - 1] + 0.3 * u[t - 2] + 1e-9 * std::sin(1.7 * static_cast<double>(t));
+  const Dataset d(u, y, 0.1);
+  const ModelOrders o{1, 1, 0, 0, 0, 1};
+  const Estimate fast = arx(d, o);
+  const Estimate qr = arx(d, o, ArxSolver::qr);
+  for (Eigen::Index i = 0; i < qr.theta.size(); ++i) EXPECT_EQ(fast.theta[i], qr.theta[i]) << i;
+  EXPECT_EQ(fast.loss, qr.loss);
 }
 
 }  // namespace

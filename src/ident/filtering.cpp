@@ -17,7 +17,10 @@ std::vector<double> filter(const std::vector<double>& num, const std::vector<dou
   const double d0 = den[0];
   const std::size_t nb = num.size();
   const std::size_t na = den.size();
-  for (std::size_t t = 0; t < n; ++t) {
+  // The first samples see fewer past values; past them the sums have fixed length. A monic
+  // denominator skips the division (acc / 1 == acc, the same numbers).
+  const std::size_t head = std::min(n, std::max(nb, na));
+  for (std::size_t t = 0; t < head; ++t) {
     double acc = 0.0;
     const std::size_t jb = std::min(nb, t + 1);
     for (std::size_t j = 0; j < jb; ++j) acc += num[j] * x[t - j];
@@ -25,6 +28,20 @@ std::vector<double> filter(const std::vector<double>& num, const std::vector<dou
     for (std::size_t j = 1; j < ja; ++j) acc -= den[j] * y[t - j];
     y[t] = acc / d0;
   }
+  const double* b = num.data();
+  const double* a = den.data();
+  auto steady = [&](auto finish) {
+    for (std::size_t t = head; t < n; ++t) {
+      double acc = 0.0;
+      for (std::size_t j = 0; j < nb; ++j) acc += b[j] * x[t - j];
+      for (std::size_t j = 1; j < na; ++j) acc -= a[j] * y[t - j];
+      y[t] = finish(acc);
+    }
+  };
+  if (d0 == 1.0)
+    steady([](double acc) { return acc; });
+  else
+    steady([d0](double acc) { return acc / d0; });
   return y;
 }
 
