@@ -87,7 +87,7 @@ std::vector<std::complex<double>> roots_of_monic(const std::vector<double>& p) {
   for (std::size_t i = 1; i < deg; ++i)
     comp(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i - 1)) = 1.0;
   Eigen::EigenSolver<Eigen::MatrixXd> es(comp, false);
-  const Eigen::VectorXcd ev = es.eigenvalues();
+  const Eigen::VectorXcd& ev = es.eigenvalues();
   return std::vector<std::complex<double>>(ev.data(), ev.data() + ev.size());
 }
 }  // namespace
