@@ -18,33 +18,34 @@ class CheckArchive {
 
   template <typename T>
   void Visit(Option<T> o) {
-    const std::string key = prefix_ + o.name;
+    // The key only on failure or for nested prefixes: the checks pass far more often.
+    auto key = [&] { return prefix_ + o.name; };
     if constexpr (HasValueCodec<T>) {
       // custom shapes check themselves
     } else if constexpr (std::is_same_v<T, double>) {
       check_number(key, o, *o.value);
     } else if constexpr (is_integer_option<T>) {
       const std::string why = o.bounds.violation(static_cast<double>(*o.value));
-      if (!why.empty()) input_error(key, *o.value, why);
+      if (!why.empty()) input_error(key(), *o.value, why);
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
       if (o.value->size() > o.max_items) {
-        input_error(key, o.value->size(), "entries, at most " + std::to_string(o.max_items));
+        input_error(key(), o.value->size(), "entries, at most " + std::to_string(o.max_items));
       }
       for (std::size_t i = 0; i < o.value->size(); ++i) {
-        check_number(key + "[" + std::to_string(i) + "]", o, (*o.value)[i]);
+        check_number([&] { return key() + "[" + std::to_string(i) + "]"; }, o, (*o.value)[i]);
       }
     } else if constexpr (is_optional<T>::value) {
       if (o.value->has_value()) {
-        CheckArchive a(key + ".");
+        CheckArchive a(key() + ".");
         (**o.value).Serialize(&a);
       }
     } else if constexpr (is_vector<T>::value) {
       for (std::size_t i = 0; i < o.value->size(); ++i) {
-        CheckArchive a(key + "[" + std::to_string(i) + "].");
+        CheckArchive a(key() + "[" + std::to_string(i) + "].");
         (*o.value)[i].Serialize(&a);
       }
     } else if constexpr (SerializableWith<T, CheckArchive>) {
-      CheckArchive a(key + ".");
+      CheckArchive a(key() + ".");
       o.value->Serialize(&a);
     }
   }
@@ -56,13 +57,13 @@ class CheckArchive {
   }
 
  private:
-  template <typename T>
-  static void check_number(const std::string& key, const Option<T>& o, double value) {
+  template <typename Key, typename T>
+  static void check_number(const Key& key, const Option<T>& o, double value) {
     if (std::isinf(value) && o.infinite_means_absent) return;
     const double x = value * o.scale;
-    if (!std::isfinite(x)) input_error(key, x, "must be finite");
+    if (!std::isfinite(x)) input_error(key(), x, "must be finite");
     const std::string why = o.bounds.violation(x);
-    if (!why.empty()) input_error(key, x, why);
+    if (!why.empty()) input_error(key(), x, why);
   }
 
   std::string prefix_;

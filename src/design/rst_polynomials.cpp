@@ -9,12 +9,18 @@
 namespace fesctl::design {
 
 void RstPolynomials::validate() const {
+  // A_aw is monic of low degree: degree 1 needs no root finder.
+  const bool aw_stable = A_aw.degree() == 1 ? std::abs(A_aw[1]) < 1.0 : all_inside_unit_circle(A_aw.roots());
+  if (std::abs(R[0] - 1.0) <= 1e-12 && std::abs(A_aw[0] - 1.0) <= 1e-12 && aw_stable && !std::isnan(u_min) &&
+      !std::isnan(u_max) && u_min < u_max && Ts_s > 0.0 && std::isfinite(Ts_s)) {
+    return;  // the message stream only on failure
+  }
   std::ostringstream os;
   if (std::abs(R[0] - 1.0) > 1e-12) {
     os << "RST: R must be monic, r_0 = " << R[0];
   } else if (std::abs(A_aw[0] - 1.0) > 1e-12) {
     os << "RST: A_aw must be monic, a_aw0 = " << A_aw[0];
-  } else if (!all_inside_unit_circle(A_aw.roots())) {
+  } else if (!aw_stable) {
     os << "RST: the windup observer A_aw = " << A_aw.to_string() << " is not stable (max |z| = "
        << spectral_radius(A_aw.roots()) << ")";
   } else if (std::isnan(u_min) || std::isnan(u_max) || !(u_min < u_max)) {

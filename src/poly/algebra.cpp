@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -30,14 +31,18 @@ void require_nonzero(const Polynomial& p, const char* what, const char* name) {
 double diophantine_residual(const Polynomial& A, const Polynomial& B, const Polynomial& A_cl,
                             const Polynomial& R, const Polynomial& S) {
   const int n = std::max({A.size() + R.size() - 1, B.size() + S.size() - 1, A_cl.size()});
-  std::vector<long double> e(static_cast<std::size_t>(n), 0.0L);
+  // Low degrees (the usual case) sum on the stack.
+  std::array<long double, 64> small{};
+  std::vector<long double> large;
+  if (n > static_cast<int>(small.size())) large.assign(static_cast<std::size_t>(n), 0.0L);
+  long double* e = n > static_cast<int>(small.size()) ? large.data() : small.data();
   for (int i = 0; i < A.size(); ++i)
     for (int j = 0; j < R.size(); ++j) e[static_cast<std::size_t>(i + j)] += static_cast<long double>(A[i]) * R[j];
   for (int i = 0; i < B.size(); ++i)
     for (int j = 0; j < S.size(); ++j) e[static_cast<std::size_t>(i + j)] += static_cast<long double>(B[i]) * S[j];
   for (int i = 0; i < A_cl.size(); ++i) e[static_cast<std::size_t>(i)] -= A_cl[i];
   long double m = 0.0L;
-  for (long double v : e) m = std::max(m, std::fabs(v));
+  for (int i = 0; i < n; ++i) m = std::max(m, std::fabs(e[i]));
   return static_cast<double>(m);
 }
 
@@ -59,26 +64,28 @@ std::optional<std::pair<Complex, double>> closest_roots(const Polynomial& a, con
 }
 
 // Hager/Higham estimate of ||M^-1||_1 from a pivoted QR of M (M P = Q R): a few solves with
-// M and M^T, O(n^2) each.
-double inverse_norm1_estimate(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr) {
+// M and M^T, O(n^2) each. Vec is the vector type matching the QR's matrix (fixed capacity for
+// small systems, so that the estimate allocates nothing there).
+template <typename Vec, typename QR>
+double inverse_norm1_estimate(const QR& qr) {
   const Eigen::Index n = qr.matrixQR().rows();
-  const Eigen::MatrixXd R = qr.matrixQR().triangularView<Eigen::Upper>();
-  auto solve_transposed = [&](const Eigen::VectorXd& v) {
+  const auto R = qr.matrixQR().template triangularView<Eigen::Upper>();
+  auto solve_transposed = [&](const Vec& v) {
     // M^-T = Q R^-T P^T
-    Eigen::VectorXd w = qr.colsPermutation().transpose() * v;
-    R.triangularView<Eigen::Upper>().transpose().solveInPlace(w);
-    return Eigen::VectorXd(qr.householderQ() * w);
+    Vec w = qr.colsPermutation().transpose() * v;
+    R.transpose().solveInPlace(w);
+    return Vec(qr.householderQ() * w);
   };
-  Eigen::VectorXd x = Eigen::VectorXd::Constant(n, 1.0 / static_cast<double>(n));
+  Vec x = Vec::Constant(n, 1.0 / static_cast<double>(n));
   double estimate = 0.0;
   for (int iteration = 0; iteration < 5; ++iteration) {
-    const Eigen::VectorXd y = qr.solve(x);
-    const double norm_y = y.lpNorm<1>();
+    const Vec y = qr.solve(x);
+    const double norm_y = y.template lpNorm<1>();
     if (iteration > 0 && norm_y <= estimate) break;
     estimate = norm_y;
-    Eigen::VectorXd xi(n);
+    Vec xi(n);
     for (Eigen::Index i = 0; i < n; ++i) xi(i) = y(i) >= 0.0 ? 1.0 : -1.0;
-    const Eigen::VectorXd z = solve_transposed(xi);
+    const Vec z = solve_transposed(xi);
     Eigen::Index j = 0;
     const double zmax = z.cwiseAbs().maxCoeff(&j);
     if (zmax <= z.dot(x)) break;
@@ -153,6 +160,58 @@ UnitCircleRootError::UnitCircleRootError(Complex root, const std::string& messag
     : std::invalid_argument(message), root_(root) {}
 
 constexpr double kRootCheckCondition = 1e5;
+constexpr int kSmallSylvester = 16;  // systems up to this size live on the stack
+
+// The QR solve of the Sylvester system (2.32) into sol.R, sol.S and sol.condition_estimate.
+// Mat/Vec are dynamic Eigen types, with a fixed capacity for small systems (no allocation).
+template <typename Mat, typename Vec>
+void solve_sylvester(const Polynomial& A, const Polynomial& B, const Polynomial& C, int nr, int ns,
+                     double normA, double normB, DiophantineSolution& sol) {
+  const int na = A.degree(), nb = B.degree(), n = nr + ns;
+  Mat M = Mat::Zero(n, n);
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i <= na && i + j < n; ++i) M(i + j, j) = A[i] / normA;
+  for (int j = 0; j < ns; ++j)
+    for (int i = 0; i <= nb && i + j < n; ++i) M(i + j, nr + j) = B[i] / normB;
+  Vec rhs(n);
+  for (int i = 0; i < n; ++i) rhs(i) = C[i];
+
+  const Eigen::ColPivHouseholderQR<Mat> qr(M);
+  const bool singular = qr.rank() < n;
+  // 1-norm condition estimate of the column-scaled Sylvester matrix.
+  double norm1 = 0.0;
+  for (int j = 0; j < n; ++j) norm1 = std::max(norm1, M.col(j).template lpNorm<1>());
+  sol.condition_estimate =
+      singular ? std::numeric_limits<double>::infinity() : norm1 * inverse_norm1_estimate<Vec>(qr);
+  if (singular || !(sol.condition_estimate < 1e15)) {
+    const auto near = closest_roots(A, B);
+    const Complex z = near ? near->first : Complex(std::numeric_limits<double>::quiet_NaN(), 0.0);
+    throw NotCoprimeError(z, "solve_diophantine: the Sylvester matrix of A = " + A.to_string() +
+                                 " and B = " + B.to_string() + " is singular (condition estimate " +
+                                 std::to_string(sol.condition_estimate) + "); nearest shared root " +
+                                 format_complex(z) + "; A and B are not coprime (thesis Theorem 2.3.2 (C4))");
+  }
+  // Roots closer than 1e-6 make the Sylvester matrix nearly singular; only then is it worth
+  // computing the roots (the costly part at low degree) to apply the coprimeness tolerance.
+  if (sol.condition_estimate > kRootCheckCondition) {
+    if (auto shared = common_root(A, B, 1e-6)) {
+      throw NotCoprimeError(*shared, "solve_diophantine: A = " + A.to_string() + " and B = " + B.to_string() +
+                                         " share the root " + format_complex(*shared) +
+                                         "; they are not coprime (thesis Theorem 2.3.2 (C4))");
+    }
+  }
+  const Vec x = qr.solve(rhs);
+
+  auto unpack = [&](const Vec& v, Polynomial& R, Polynomial& S) {
+    std::vector<double> r(static_cast<std::size_t>(std::max(nr, 1)), 0.0),
+        s(static_cast<std::size_t>(std::max(ns, 1)), 0.0);
+    for (int j = 0; j < nr; ++j) r[static_cast<std::size_t>(j)] = v(j) / normA;
+    for (int j = 0; j < ns; ++j) s[static_cast<std::size_t>(j)] = v(nr + j) / normB;
+    R = Polynomial(std::move(r));
+    S = Polynomial(std::move(s));
+  };
+  unpack(x, sol.R, sol.S);
+}
 
 DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& B_in, const Polynomial& A_cl_in) {
   require_nonzero(A_in, "solve_diophantine", "A");
@@ -182,14 +241,6 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
   for (double v : B.coeffs()) normB += v * v;
   normA = std::sqrt(normA);
   normB = std::sqrt(normB);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
-  for (int j = 0; j < nr; ++j)
-    for (int i = 0; i <= na && i + j < n; ++i) M(i + j, j) = A[i] / normA;
-  for (int j = 0; j < ns; ++j)
-    for (int i = 0; i <= nb && i + j < n; ++i) M(i + j, nr + j) = B[i] / normB;
-  Eigen::VectorXd rhs(n);
-  for (int i = 0; i < n; ++i) rhs(i) = C[i];
-
   DiophantineSolution sol;
   if (n == 0) {
     sol.R = Polynomial();
@@ -197,39 +248,13 @@ DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& 
     sol.residual = diophantine_residual(A, B, C, sol.R, sol.S);
     return sol;
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
-  const bool singular = qr.rank() < n;
-  // 1-norm condition estimate of the column-scaled Sylvester matrix.
-  double norm1 = 0.0;
-  for (int j = 0; j < n; ++j) norm1 = std::max(norm1, M.col(j).lpNorm<1>());
-  sol.condition_estimate = singular ? std::numeric_limits<double>::infinity() : norm1 * inverse_norm1_estimate(qr);
-  if (singular || !(sol.condition_estimate < 1e15)) {
-    const auto near = closest_roots(A, B);
-    const Complex z = near ? near->first : Complex(std::numeric_limits<double>::quiet_NaN(), 0.0);
-    throw NotCoprimeError(z, "solve_diophantine: the Sylvester matrix of A = " + A.to_string() + " and B = " +
-                                 B.to_string() + " is singular (condition estimate " +
-                                 std::to_string(sol.condition_estimate) + "); nearest shared root " +
-                                 format_complex(z) + "; A and B are not coprime (thesis Theorem 2.3.2 (C4))");
+  if (n <= kSmallSylvester) {
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmallSylvester, kSmallSylvester>;
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmallSylvester, 1>;
+    solve_sylvester<Mat, Vec>(A, B, C, nr, ns, normA, normB, sol);
+  } else {
+    solve_sylvester<Eigen::MatrixXd, Eigen::VectorXd>(A, B, C, nr, ns, normA, normB, sol);
   }
-  // Roots closer than 1e-6 make the Sylvester matrix nearly singular; only then is it worth
-  // computing the roots (the costly part at low degree) to apply the coprimeness tolerance.
-  if (sol.condition_estimate > kRootCheckCondition) {
-    if (auto shared = common_root(A, B, 1e-6)) {
-      throw NotCoprimeError(*shared, "solve_diophantine: A = " + A.to_string() + " and B = " + B.to_string() +
-                                         " share the root " + format_complex(*shared) +
-                                         "; they are not coprime (thesis Theorem 2.3.2 (C4))");
-    }
-  }
-  const Eigen::VectorXd x = qr.solve(rhs);
-
-  auto unpack = [&](const Eigen::VectorXd& v, Polynomial& R, Polynomial& S) {
-    std::vector<double> r(static_cast<std::size_t>(std::max(nr, 1)), 0.0), s(static_cast<std::size_t>(std::max(ns, 1)), 0.0);
-    for (int j = 0; j < nr; ++j) r[static_cast<std::size_t>(j)] = v(j) / normA;
-    for (int j = 0; j < ns; ++j) s[static_cast<std::size_t>(j)] = v(nr + j) / normB;
-    R = Polynomial(std::move(r));
-    S = Polynomial(std::move(s));
-  };
-  unpack(x, sol.R, sol.S);
   sol.residual = diophantine_residual(A, B, C, sol.R, sol.S);
 
   // No iterative refinement: the column-pivoting QR is backward stable, so the residual is
