@@ -60,20 +60,53 @@ std::vector<double> ClosedLoop::output_response_to_disturbance(const std::vector
   return s.simulate(d);
 }
 
+namespace {
+
+// Step response of B / A (a_0 = 1, no delay) over n samples in the summation order of
+// model::TransferFunction::simulate (2.1), so bit-identical to tr.step_response(n): with u = 1
+// the input sum is the running sum b_0 + b_1 + ... (b_i * 1.0 is exact), formed once. (Adding
+// y(k-1) last would shorten the dependency chain, but the slow M1 loop then moves its settling
+// time by 4e-9 relative: rounding the recursion amplifies.)
+std::vector<double> step_samples(const poly::Polynomial& B, const poly::Polynomial& A, int n) {
+  std::vector<double> y(static_cast<std::size_t>(n), 0.0);
+  const int nb = B.size(), na = A.size();
+  const double* b = B.coeffs().data();
+  const double* a = A.coeffs().data();
+  double* out = y.data();
+  double input_sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    if (k < nb) input_sum += b[k];
+    double acc = input_sum;
+    const int m = std::min(k, na - 1);
+    for (int i = 1; i <= m; ++i) acc -= a[i] * out[k - i];
+    out[k] = acc;
+  }
+  return y;
+}
+
+}  // namespace
+
 StepMetrics ClosedLoop::reference_step(int max_samples) const {
+  const model::TransferFunction tr(Bd_ * T_, P_, 0, Ts_s_);
+  return reference_step(tr.poles(), max_samples);
+}
+
+StepMetrics ClosedLoop::reference_step(const std::vector<poly::Complex>& closed_loop_poles,
+                                       int max_samples) const {
   StepMetrics m;
   m.final_value = m.rise_time_s = m.overshoot_pct = m.settling_time_s = std::numeric_limits<double>::quiet_NaN();
   const model::TransferFunction tr(Bd_ * T_, P_, 0, Ts_s_);
-  // The poles once: model::step_info(tr) would find them three times (stable(), its own
+  // The poles once (model::step_info(tr) would find them three times: stable(), its own
   // stability check, the horizon of model::step_horizon, whose formula this repeats).
   double radius = 0.0;
-  for (const poly::Complex& p : tr.poles()) radius = std::max(radius, std::abs(p));
+  for (const poly::Complex& p : closed_loop_poles) radius = std::max(radius, std::abs(p));
   if (!(radius < 1.0)) return m;
   try {
     const double tau_s = radius == 0.0 ? 0.0 : -Ts_s_ / std::log(radius);
     const double n = 12.0 * tau_s / Ts_s_ + tr.nk() + tr.B().size() + tr.A().size() + 20.0;
     const int samples = static_cast<int>(std::min<double>(std::ceil(n), max_samples));
-    const model::StepInfo info = model::step_info(tr.step_response(samples), Ts_s_, tr.dc_gain(), {});
+    const model::StepInfo info =
+        model::step_info(step_samples(tr.B(), tr.A(), samples), Ts_s_, tr.dc_gain(), {});
     m.final_value = info.y_final;
     m.rise_time_s = info.rise_time_s;
     m.overshoot_pct = info.overshoot_pct;

@@ -100,6 +100,9 @@ class ClosedLoop {
   /// at most max_samples).
   std::vector<double> reference_step_response(int n) const;
   StepMetrics reference_step(int max_samples = 200000) const;
+  /// The same metrics from closed-loop poles already computed (poles(), as analyze() has them).
+  StepMetrics reference_step(const std::vector<poly::Complex>& closed_loop_poles,
+                             int max_samples = 200000) const;
   /// y for an output disturbance sequence d (S filter).
   std::vector<double> output_response_to_disturbance(const std::vector<double>& d) const;
 

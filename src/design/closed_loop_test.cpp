@@ -135,7 +135,8 @@ TEST(ClosedLoop, ReferenceStepOfAFirstOrderLoopByHand) {
 
 TEST(ClosedLoop, ReferenceStepEqualsStepInfoOfTheReferenceLoop) {
   // reference_step finds the poles once and repeats model::step_horizon's formula: the same
-  // metrics as model::step_info on T_r = q^-nk B T / P (second method), exactly.
+  // metrics as model::step_info on T_r = q^-nk B T / P (second method), exactly: its own step
+  // recursion sums in the same order.
   const std::vector<std::pair<model::TransferFunction, RstPolynomials>> loops = [] {
     std::vector<std::pair<model::TransferFunction, RstPolynomials>> v;
     const model::TransferFunction p1(poly::Polynomial{0.1}, poly::Polynomial{1.0}, 1, 0.1);
@@ -163,6 +164,13 @@ TEST(ClosedLoop, ReferenceStepEqualsStepInfoOfTheReferenceLoop) {
     EXPECT_EQ(m.rise_time_s, info.rise_time_s);
     EXPECT_EQ(m.overshoot_pct, info.overshoot_pct);
     EXPECT_EQ(m.settling_time_s, info.settling_time_s);
+    // With the poles passed in (as analyze() does): the same numbers as reference_step().
+    const ClosedLoop loop(plant, rst);
+    const StepMetrics mp = loop.reference_step(loop.poles());
+    EXPECT_EQ(mp.final_value, m.final_value);
+    EXPECT_EQ(mp.rise_time_s, m.rise_time_s);
+    EXPECT_EQ(mp.overshoot_pct, m.overshoot_pct);
+    EXPECT_EQ(mp.settling_time_s, m.settling_time_s);
   }
 }
 

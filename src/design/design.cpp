@@ -155,7 +155,8 @@ Analysis analyze(const Design& d) {
   a.margins = ClosedLoop(d.plant, d.feedback_rst).margins();
   if (d.repetitive) a.max_sensitivity_with_repetitive = loop.margins(4000).max_sensitivity;
   a.reference_gain = loop.at(0.0).Tr.real();
-  if (a.stable) a.reference_step = loop.reference_step();
+  if (a.stable)
+    a.reference_step = loop.reference_step(a.closed_loop_poles);
   else {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     a.reference_step = StepMetrics{nan, nan, nan, nan};
