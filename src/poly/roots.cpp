@@ -66,7 +66,8 @@ T newton_polish(const std::vector<double>& c, T z, double separation) {
 // Parlett-Reinsch balancing (powers of 2, exact): D^-1 M D with comparable row and column
 // norms, which makes the eigenvalues of companion matrices of badly scaled polynomials
 // much more accurate.
-void balance(Eigen::MatrixXd& m) {
+template <typename Mat>
+void balance(Mat& m) {
   const Eigen::Index n = m.rows();
   const double radix = 2.0;
   bool converged = false;
@@ -120,6 +121,41 @@ void quadratic_roots(double b, double c, std::vector<Complex>& out) {
   }
 }
 
+// The companion eigenvalues of the monic cr (degree mm > 2), Newton-polished, into out. Mat is
+// a dynamic Eigen matrix, with a fixed capacity for low degrees (no heap allocation there).
+template <typename Mat>
+void companion_roots(const std::vector<double>& cr, std::size_t mm, std::vector<Complex>& out) {
+  // Companion matrix in upper Hessenberg form: first row -c_1..-c_m, ones below.
+  Mat comp = Mat::Zero(static_cast<Eigen::Index>(mm), static_cast<Eigen::Index>(mm));
+  for (std::size_t j = 0; j < mm; ++j) comp(0, static_cast<Eigen::Index>(j)) = -cr[j + 1];
+  for (std::size_t i = 1; i < mm; ++i)
+    comp(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i - 1)) = 1.0;
+  balance(comp);
+  const Eigen::EigenSolver<Mat> es(comp, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) {
+    throw std::runtime_error("polynomial roots: companion eigenvalue iteration did not converge");
+  }
+  const auto& ev = es.eigenvalues();
+  auto separation = [&](Eigen::Index i) {
+    double d = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < ev.size(); ++j) {
+      if (j != i) d = std::min(d, std::abs(ev(j) - ev(i)));
+    }
+    return d;
+  };
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const Complex z = ev(i);
+    if (z.imag() == 0.0) {
+      out.emplace_back(newton_polish<double>(cr, z.real(), separation(i)), 0.0);
+    } else if (z.imag() > 0.0) {
+      Complex p = newton_polish<Complex>(cr, z, separation(i));
+      if (p.imag() <= 0.0) p = z;  // keep the pair structure
+      out.push_back(p);
+      out.push_back(std::conj(p));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in) {
@@ -162,33 +198,10 @@ std::vector<Complex> polynomial_roots_descending(const std::vector<double>& c_in
   } else if (mm == 2) {
     quadratic_roots(cr[1], cr[2], out);
   } else if (mm > 2) {
-    // Companion matrix in upper Hessenberg form: first row -c_1..-c_m, ones below.
-    Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(mm), static_cast<Eigen::Index>(mm));
-    for (std::size_t j = 0; j < mm; ++j) comp(0, static_cast<Eigen::Index>(j)) = -cr[j + 1];
-    for (std::size_t i = 1; i < mm; ++i) comp(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i - 1)) = 1.0;
-    balance(comp);
-    Eigen::EigenSolver<Eigen::MatrixXd> es(comp, /*computeEigenvectors=*/false);
-    if (es.info() != Eigen::Success) {
-      throw std::runtime_error("polynomial roots: companion eigenvalue iteration did not converge");
-    }
-    const Eigen::VectorXcd ev = es.eigenvalues();
-    auto separation = [&](Eigen::Index i) {
-      double d = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < ev.size(); ++j) {
-        if (j != i) d = std::min(d, std::abs(ev(j) - ev(i)));
-      }
-      return d;
-    };
-    for (Eigen::Index i = 0; i < ev.size(); ++i) {
-      const Complex z = ev(i);
-      if (z.imag() == 0.0) {
-        out.emplace_back(newton_polish<double>(cr, z.real(), separation(i)), 0.0);
-      } else if (z.imag() > 0.0) {
-        Complex p = newton_polish<Complex>(cr, z, separation(i));
-        if (p.imag() <= 0.0) p = z;  // keep the pair structure
-        out.push_back(p);
-        out.push_back(std::conj(p));
-      }
+    if (mm <= 16) {
+      companion_roots<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>>(cr, mm, out);
+    } else {
+      companion_roots<Eigen::MatrixXd>(cr, mm, out);
     }
   }
   // Undo the scaling z = 2^k w; a root beyond the double range is reported, not returned.
