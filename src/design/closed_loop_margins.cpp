@@ -39,13 +39,20 @@ struct ValueAndSlope {
 };
 
 ValueAndSlope on_circle(const poly::Polynomial& p, poly::Complex z) {
+  // Horner for p and p' in real arithmetic: the products of std::complex carry a NaN check
+  // (Annex G) per multiply on the critical path; the formulas are the same.
   const std::vector<double>& c = p.coeffs();
-  poly::Complex v(0.0, 0.0), d(0.0, 0.0);
+  const double zr = z.real(), zi = z.imag();
+  double vr = 0.0, vi = 0.0, dr = 0.0, di = 0.0;
   for (std::size_t i = c.size(); i-- > 0;) {
-    d = d * z + v;
-    v = v * z + c[i];
+    const double nr = dr * zr - di * zi + vr, ni = dr * zi + di * zr + vi;
+    dr = nr;
+    di = ni;
+    const double wr = vr * zr - vi * zi + c[i], wi = vr * zi + vi * zr;
+    vr = wr;
+    vi = wi;
   }
-  return {v, d * poly::Complex(0.0, -1.0) * z};  // dz/dtheta = -j z
+  return {poly::Complex(vr, vi), poly::Complex(di, -dr) * z};  // dz/dtheta = -j z
 }
 
 struct LoopPoint {
