@@ -152,7 +152,10 @@ Analysis analyze(const Design& d) {
   const ClosedLoop loop(d.plant, d.rst);
   a.closed_loop_poles = loop.poles();
   a.stable = all_inside_unit_circle(a.closed_loop_poles);
-  a.margins = ClosedLoop(d.plant, d.feedback_rst).margins();
+  // Without a repetitive controller rst has feedback_rst's R and S: one loop serves both.
+  const bool same_feedback =
+      d.rst.R.coeffs() == d.feedback_rst.R.coeffs() && d.rst.S.coeffs() == d.feedback_rst.S.coeffs();
+  a.margins = same_feedback ? loop.margins() : ClosedLoop(d.plant, d.feedback_rst).margins();
   if (d.repetitive) a.max_sensitivity_with_repetitive = loop.margins(4000).max_sensitivity;
   a.reference_gain = loop.at(0.0).Tr.real();
   if (a.stable)
