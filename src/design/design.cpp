@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "fesctl/design/lqg.hpp"
 #include "fesctl/design/pole_placement.hpp"
@@ -77,9 +78,9 @@ Design synthesize(const model::TransferFunction& plant, const DesignSpec& spec) 
       d.A_cl_bar = d.A_r * d.A_o;
       A_r_is_factor = true;
     }
-    const PolePlacementSolution pp = place_poles(A_bar, B_bar, d.A_cl_bar);
-    d.R_bar = pp.R_bar;
-    d.S_bar = pp.S_bar;
+    PolePlacementSolution pp = place_poles(A_bar, B_bar, d.A_cl_bar);
+    d.R_bar = std::move(pp.R_bar);
+    d.S_bar = std::move(pp.S_bar);
     d.max_degree = pp.max_degree_A_cl_bar;
     d.diophantine_residual = pp.residual;
   } else {
@@ -92,12 +93,12 @@ Design synthesize(const model::TransferFunction& plant, const DesignSpec& spec) 
     p.rho = spec.rho;
     p.C = rise_time_polynomial(spec.observer_rise_time_s, Ts, spec.observer_order);
     if (spec.disturbance) p.disturbance = product(*spec.disturbance, Ts);
-    const LqgSolution s = solve_lqg(p);
-    d.Dc = s.Dc;
+    LqgSolution s = solve_lqg(p);
+    d.Dc = std::move(s.Dc);
     d.C = p.C;
     d.A_o = p.C;
-    d.R_bar = s.R_bar;
-    d.S_bar = s.S_bar;
+    d.R_bar = std::move(s.R_bar);
+    d.S_bar = std::move(s.S_bar);
     d.coupled_equations = s.coupled;
     d.max_degree = s.max_degree_C;
     d.diophantine_residual = s.residual;
@@ -121,11 +122,11 @@ Design synthesize(const model::TransferFunction& plant, const DesignSpec& spec) 
   fb.R = cleaned(d.R_bar * d.Rd * d.A_t * (1.0 / n0));
   fb.S = cleaned(d.S_bar * d.Sd * d.A_t * (spec.gain_scale / n0));
   fb.T = cleaned(d.B_t * (spec.gain_scale / n0));
-  fb.R = poly::Polynomial([&] {
+  if (fb.R[0] != 1.0) {
     std::vector<double> c = fb.R.coeffs();
     c[0] = 1.0;  // exact monic
-    return c;
-  }());
+    fb.R = poly::Polynomial(std::move(c));
+  }
   if (spec.anti_windup == AntiWindup::deadbeat) {
     fb.A_aw = poly::Polynomial{1.0};
   } else if (spec.method == Method::lqg) {

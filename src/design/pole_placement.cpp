@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "fesctl/poly/algebra.hpp"
 
@@ -22,9 +23,9 @@ PolePlacementSolution place_poles(const poly::Polynomial& A_bar, const poly::Pol
                                 " - 1 = " + std::to_string(out.max_degree_A_cl_bar) +
                                 "; use lower-order rise-time polynomials");
   }
-  const poly::DiophantineSolution d = poly::solve_diophantine(A_bar, B_bar, A_cl_bar);  // (2.30)-(2.32)
-  out.R_bar = d.R;
-  out.S_bar = d.S;
+  poly::DiophantineSolution d = poly::solve_diophantine(A_bar, B_bar, A_cl_bar);  // (2.30)-(2.32)
+  out.R_bar = std::move(d.R);
+  out.S_bar = std::move(d.S);
   out.residual = d.residual;
   return out;
 }

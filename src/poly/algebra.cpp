@@ -160,6 +160,15 @@ UnitCircleRootError::UnitCircleRootError(Complex root, const std::string& messag
     : std::invalid_argument(message), root_(root) {}
 
 constexpr double kRootCheckCondition = 1e5;
+
+namespace {
+// p when its last coefficient is non-zero (p.trimmed() would equal p), else p.trimmed() in storage.
+const Polynomial& without_trailing_zeros(const Polynomial& p, Polynomial& storage) {
+  if (p.size() == 1 || p[p.size() - 1] != 0.0) return p;
+  storage = p.trimmed();
+  return storage;
+}
+}  // namespace
 constexpr int kSmallSylvester = 16;  // systems up to this size live on the stack
 
 // The QR solve of the Sylvester system (2.32) into sol.R, sol.S and sol.condition_estimate.
@@ -216,9 +225,11 @@ void solve_sylvester(const Polynomial& A, const Polynomial& B, const Polynomial&
 DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& B_in, const Polynomial& A_cl_in) {
   require_nonzero(A_in, "solve_diophantine", "A");
   require_nonzero(B_in, "solve_diophantine", "B");
-  const Polynomial A = A_in.trimmed();
-  const Polynomial B = B_in.trimmed();
-  const Polynomial C = A_cl_in.trimmed();
+  // Trailing zeros trimmed; the inputs themselves when they have none (no copies).
+  Polynomial A_trimmed, B_trimmed, C_trimmed;
+  const Polynomial& A = without_trailing_zeros(A_in, A_trimmed);
+  const Polynomial& B = without_trailing_zeros(B_in, B_trimmed);
+  const Polynomial& C = without_trailing_zeros(A_cl_in, C_trimmed);
   const int na = A.degree();
   const int nb = B.degree();
   const int nc = std::max(C.degree(), 0);
