@@ -77,8 +77,10 @@ std::vector<double> step_samples(const poly::Polynomial& B, const poly::Polynomi
   for (int k = 0; k < n; ++k) {
     if (k < nb) input_sum += b[k];
     double acc = input_sum;
-    const int m = std::min(k, na - 1);
-    for (int i = 1; i <= m; ++i) acc -= a[i] * out[k - i];
+    for (int i = 1; i < na; ++i) {
+      if (k - i < 0) break;
+      acc -= a[i] * out[k - i];
+    }
     out[k] = acc;
   }
   return y;
