@@ -75,7 +75,11 @@ struct MuscleParameters {
     a->Visit(FESCTL_NVP(activation_time_constant_s).at_most(3600).above(0).in_unit("s").doc("t2, Fig. 4.14"));
     a->Visit(FESCTL_NVP(relaxation_delay_s).at_least(0).at_most(1).in_unit("s").doc("t3, Fig. 4.14"));
     a->Visit(FESCTL_NVP(relaxation_time_constant_s).at_most(3600).above(0).in_unit("s").doc("t4, Fig. 4.14"));
-    a->Visit(FESCTL_NVP(fatigue_time_constant_s).at_most(1e9).above(0).in_unit("s").doc("1e9: practically no fatigue"));
+    a->Visit(FESCTL_NVP(fatigue_time_constant_s)
+                 .at_most(1e9)
+                 .above(0)
+                 .in_unit("s")
+                 .doc("1e9: practically no fatigue"));
     a->Visit(FESCTL_NVP(recovery_time_constant_s).at_most(3600).above(0).in_unit("s"));
     a->Visit(FESCTL_NVP(min_fitness).at_least(0).at_most(1).doc("fitness never falls below this"));
     a->Visit(

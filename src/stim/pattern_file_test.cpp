@@ -77,7 +77,8 @@ TEST(PatternFile, ErrorsNameTheKey) {
   EXPECT_NE(message("[[channel]]\nname='right_quadriceps'\nstart_deg=1\nstop_deg=2\ncurrent_mA=3\nside='up'\n")
                 .find("t.toml:6: channel[0].side = 'up': must be one of \"right\", \"left\""),
             std::string::npos);
-  EXPECT_NE(message("[[channel]]\nname='right_quadriceps'\nstart_deg=1\nstop_deg=2\ncurrent_mA=300\n").find("channel[0].current_mA = 300"),
+  EXPECT_NE(message("[[channel]]\nname='right_quadriceps'\nstart_deg=1\nstop_deg=2\ncurrent_mA=300\n")
+                .find("channel[0].current_mA = 300"),
             std::string::npos);
   EXPECT_NE(message("x = [").find("t.toml:1"), std::string::npos);
   EXPECT_THROW(load_pattern_file("no/such/file.toml"), std::invalid_argument);

@@ -50,7 +50,12 @@ struct TrikeThrottlePhase {
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(run).doc("run the throttle phase (Fig. 4.9: the pulse width set by hand)"));
     a->Visit(FESCTL_NVP(duration_s).at_least(10).at_most(3600).in_unit("s").doc("length of the phase"));
-    a->Visit(FESCTL_NVP(pulse_width_us).at_least(0).at_most(1000).at_most_items(100).in_unit("us").doc("throttle settings, each held for an equal part of the phase"));
+    a->Visit(FESCTL_NVP(pulse_width_us)
+                 .at_least(0)
+                 .at_most(1000)
+                 .at_most_items(100)
+                 .in_unit("us")
+                 .doc("throttle settings, each held for an equal part of the phase"));
   }
 };
 
@@ -78,8 +83,14 @@ struct TrikePowerPhase {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(duration_s).at_least(30).at_most(3600).in_unit("s").doc("length of the power phase"));
-    a->Visit(FESCTL_NVP(step_times_s).at_least(0).at_most(3600).at_most_items(100).in_unit("s").doc("times of the rider power reference's steps"));
-    a->Visit(FESCTL_NVP(levels_W).at_least(0).at_most(200).at_most_items(100).in_unit("W").doc("W_r from each step time on (as many as step_times_s), 0 W before"));
+    a->Visit(FESCTL_NVP(step_times_s)
+                 .at_least(0)
+                 .at_most(3600)
+                 .at_most_items(100)
+                 .in_unit("s")
+                 .doc("times of the rider power reference's steps"));
+    a->Visit(FESCTL_NVP(levels_W).at_least(0).at_most(200).at_most_items(100).in_unit("W").doc(
+        "W_r from each step time on (as many as step_times_s), 0 W before"));
     a->Visit(FESCTL_NVP(load_step_s)
                  .at_least(0)
                  .at_most(3600)
@@ -129,7 +140,8 @@ struct MotorAssistedTrikeConfig {
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit(FESCTL_NVP(subject).doc("virtual rider on the virtual trike (S1, S2)"));
-    a->Visit(FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the rider's noise; same seed, same numbers"));
+    a->Visit(
+        FESCTL_NVP(seed).at_least(0).at_most(1.8e19).doc("seeds the rider's noise; same seed, same numbers"));
     a->Visit(FESCTL_NVP(cadence_rpm).at_least(10).at_most(80).in_unit("rpm").doc("ω_r, held by the motor"));
     a->Visit(FESCTL_NVP(max_pulse_width_us).above(0).at_most(1000).in_unit("us").doc("u_max (safety limit)"));
     a->Visit(
