@@ -8,6 +8,7 @@
 #include "fesctl/base/checks.hpp"
 #include "fesctl/stim/crank_angle.hpp"
 #include "fesctl/stim/pulse.hpp"
+#include "fesctl/stim/stimulation_pattern.hpp"
 
 namespace fesctl::plants {
 namespace {
@@ -50,6 +51,23 @@ void CyclistParameters::validate() const {
     fail(where, "muscles (count)", static_cast<double>(muscles.size()), "at most 8");
   }
   for (const MuscleParameters& m : muscles) m.validate();
+  // One muscle modelled twice (a name or a side and group repeated) would receive the pulses
+  // of two channels as one leg's two muscles; a subject file lists each muscle once.
+  for (std::size_t j = 0; j < muscles.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const MuscleParameters& a = muscles[i];
+      const MuscleParameters& b = muscles[j];
+      if (b.name == a.name) {
+        throw std::invalid_argument(where + ": muscle[" + std::to_string(j) + "].name = \"" + b.name +
+                                    "\": muscle[" + std::to_string(i) + "] has that name already");
+      }
+      if (b.group != MuscleGroup::other && b.group == a.group && b.side == a.side) {
+        throw std::invalid_argument(where + ": muscle[" + std::to_string(j) + "] '" + b.name + "' is the " +
+                                    stim::to_string(b.side) + " " + stim::to_string(b.group) +
+                                    " of muscle[" + std::to_string(i) + "] '" + a.name + "' again");
+      }
+    }
+  }
 }
 
 namespace {

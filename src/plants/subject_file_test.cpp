@@ -115,6 +115,18 @@ TEST(SubjectFile, PatternAnglesAreCheckedAsInSessionFiles) {
   EXPECT_EQ(error_of("[legs]\nthigh_mass_kg = nan\n"), "x.toml:2: legs.thigh_mass_kg = nan: must be finite");
 }
 
+TEST(SubjectFile, EachMuscleIsListedOnce) {
+  // Expected messages written by hand from the rule: a name, or a side and group, twice.
+  const std::string base = "name = 'x'\n";
+  const std::string quad = "[[muscle]]\nname = 'right_quadriceps'\nchannel = 0\n";
+  EXPECT_EQ(error_of(base + quad + quad),
+            "x.toml: cyclist 'x': muscle[1].name = \"right_quadriceps\": muscle[0] has that name already");
+  EXPECT_EQ(error_of(base + quad + "[[muscle]]\nname = 'right_vasti'\ngroup = 'quadriceps'\nside = 'right'\nchannel = 1\n"),
+            "x.toml: cyclist 'x': muscle[1] 'right_vasti' is the right quadriceps of muscle[0] 'right_quadriceps' "
+            "again");
+  EXPECT_EQ(error_of(base + quad + "[[muscle]]\nname = 'left_quadriceps'\nchannel = 1\n"), "no error");
+}
+
 TEST(SubjectFile, DirectoriesAndDevicesAreNoSubjects) {
   for (const std::string& path : {std::string("examples"), std::string("/dev/null")}) {
     try {
