@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "fesctl/config/check_options.hpp"
 #include "fesctl/base/checks.hpp"
+#include "fesctl/config/check_options.hpp"
 #include "fesctl/stim/crank_angle.hpp"
 #include "fesctl/stim/pulse.hpp"
 #include "fesctl/stim/stimulation_pattern.hpp"
@@ -63,8 +63,8 @@ void CyclistParameters::validate() const {
       }
       if (b.group != MuscleGroup::other && b.group == a.group && b.side == a.side) {
         throw std::invalid_argument(where + ": muscle[" + std::to_string(j) + "] '" + b.name + "' is the " +
-                                    stim::to_string(b.side) + " " + stim::to_string(b.group) +
-                                    " of muscle[" + std::to_string(i) + "] '" + a.name + "' again");
+                                    stim::to_string(b.side) + " " + stim::to_string(b.group) + " of muscle[" +
+                                    std::to_string(i) + "] '" + a.name + "' again");
       }
     }
   }

@@ -121,9 +121,11 @@ TEST(SubjectFile, EachMuscleIsListedOnce) {
   const std::string quad = "[[muscle]]\nname = 'right_quadriceps'\nchannel = 0\n";
   EXPECT_EQ(error_of(base + quad + quad),
             "x.toml: cyclist 'x': muscle[1].name = \"right_quadriceps\": muscle[0] has that name already");
-  EXPECT_EQ(error_of(base + quad + "[[muscle]]\nname = 'right_vasti'\ngroup = 'quadriceps'\nside = 'right'\nchannel = 1\n"),
-            "x.toml: cyclist 'x': muscle[1] 'right_vasti' is the right quadriceps of muscle[0] 'right_quadriceps' "
-            "again");
+  EXPECT_EQ(
+      error_of(base + quad +
+               "[[muscle]]\nname = 'right_vasti'\ngroup = 'quadriceps'\nside = 'right'\nchannel = 1\n"),
+      "x.toml: cyclist 'x': muscle[1] 'right_vasti' is the right quadriceps of muscle[0] 'right_quadriceps' "
+      "again");
   EXPECT_EQ(error_of(base + quad + "[[muscle]]\nname = 'left_quadriceps'\nchannel = 1\n"), "no error");
 }
 
