@@ -356,7 +356,28 @@ def table_motor_assisted_trike(runs):
     return out
 
 
+def table_motor_cadence_test_c(runs):
+    """Motor cadence Test C (thesis §5.7, Fig. 5.26): the built-in controller, the customised
+    one without and with the plug-in, on the same quadriceps stimulation."""
+    d = runs.session("motor-cadence", "examples/motor_cadence.toml")
+    c = d["test_c"]
+    rows = [("`cadence_variation_rpm` (peak to peak)", "cadence_variation_rpm"),
+            ("`cadence_amplitude_rpm` (half the peak to peak)", "cadence_amplitude_rpm"),
+            ("`periodic_variation_rpm` (period-averaged)", "periodic_variation_rpm")]
+    out = ["| | built-in | customised, feedback only | with the plug-in |", "|---|---|---|---|"]
+    for label, key in rows:
+        v = c[key]
+        out.append(f"| {label} | {f(v['builtin'], 2)} | {f(v['feedback_only'], 2)} | **{f(v['with_repetitive'], 2)}** |")
+    out.append("")
+    out.append(f"Disturbance {f(c['disturbance_torque_Nm'], 2)} N m peak to peak; non-periodic part "
+               f"{f(c['nonperiodic_std_rpm'], 2)} rpm (standard deviation about the period mean); after the raise "
+               f"{f(c['with_repetitive_after_raise_rpm'], 2)} rpm peak to peak; periods to 10 %: measured "
+               f"{c['periods_to_10pct_measured']}, designed {d['design']['repetitive']['periods_to_10pct']}.")
+    return out
+
+
 TABLES = {
+    "motor-cadence-test-c": (["docs/ergometer-control.md"], table_motor_cadence_test_c),
     "work-rate": (["docs/work-rate.md"], table_work_rate),
     "motor-assisted-trike": (["docs/motor-assisted-trike.md"], table_motor_assisted_trike),
     "isotonic-summary": (["README.md"], table_isotonic_summary),

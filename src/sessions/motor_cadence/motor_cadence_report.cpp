@@ -114,7 +114,10 @@ std::string write_motor_cadence_report(const MotorCadenceResult& r, const std::s
          {"cadence variation, feedback only [rpm]",
           fmt::format("{:.2f}", c.cadence_variation_rpm.feedback_only)},
          {"cadence variation, with plug-in [rpm]",
-          fmt::format("{:.2f}", c.cadence_variation_rpm.with_repetitive)}});
+          fmt::format("{:.2f}", c.cadence_variation_rpm.with_repetitive)},
+         {"amplitude of the variation (half peak to peak), built-in / feedback only / with plug-in [rpm]",
+          fmt::format("{:.2f} / {:.2f} / {:.2f}", c.cadence_amplitude_rpm.builtin,
+                      c.cadence_amplitude_rpm.feedback_only, c.cadence_amplitude_rpm.with_repetitive)}});
     figures.push_back(test_c_figure(c, c.switch_on_s));
   }
   const bool draw = plots && report::gnuplot_available();

@@ -88,6 +88,10 @@ nlohmann::json MotorTestCResult::to_json() const {
            {{"builtin", cadence_variation_rpm.builtin},
             {"feedback_only", cadence_variation_rpm.feedback_only},
             {"with_repetitive", cadence_variation_rpm.with_repetitive}}},
+          {"cadence_amplitude_rpm",
+           {{"builtin", cadence_amplitude_rpm.builtin},
+            {"feedback_only", cadence_amplitude_rpm.feedback_only},
+            {"with_repetitive", cadence_amplitude_rpm.with_repetitive}}},
           {"periodic_variation_rpm",
            {{"builtin", periodic_variation_rpm.builtin},
             {"feedback_only", periodic_variation_rpm.feedback_only},
@@ -355,6 +359,8 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   r.cadence_variation_rpm.feedback_only = peak_to_peak(t.t_s, t.cadence_rpm, on - w, on);
   r.cadence_variation_rpm.with_repetitive = peak_to_peak(t.t_s, t.cadence_rpm, raise - w, raise);
   r.cadence_variation_rpm.builtin = peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, on - w, on);
+  r.cadence_amplitude_rpm = {0.5 * r.cadence_variation_rpm.builtin, 0.5 * r.cadence_variation_rpm.feedback_only,
+                             0.5 * r.cadence_variation_rpm.with_repetitive};
   r.with_repetitive_after_raise_rpm =
       peak_to_peak(t.t_s, t.cadence_rpm, tc.duration_s - w, tc.duration_s + 1.0);
   r.disturbance_torque_Nm = peak_to_peak(t.t_s, t.active_torque_Nm, on - w, on);

@@ -73,7 +73,11 @@ struct CadenceVariation {
 };
 
 struct MotorTestCResult {
-  CadenceVariation cadence_variation_rpm;
+  CadenceVariation cadence_variation_rpm;  ///< peak to peak of the EKF cadence in each window
+  /// Half of cadence_variation_rpm: the amplitude of the variation, the measure the thesis
+  /// states (§5.8: the customised controller reduces "the amplitude of the cadence variation
+  /// ... to below 1 rpm"; §5.7: the built-in's variations "with an amplitude of 8 rpm").
+  CadenceVariation cadence_amplitude_rpm;
   /// The same windows, peak to peak of the period-averaged cadence (N samples per period):
   /// the periodic part the plug-in acts on, without the non-periodic noise (the 1 % duty
   /// resolution, the EKF's cadence noise).

@@ -255,6 +255,12 @@ TEST(MotorCadenceSession, ExampleSessionMeetsTheThesisClaims) {
   EXPECT_LT(v["with_repetitive"].get<double>(), v["feedback_only"].get<double>());
   EXPECT_LT(v["feedback_only"].get<double>(), v["builtin"].get<double>());
   EXPECT_LT(c["periodic_variation_rpm"]["with_repetitive"].get<double>(), 1.0);
+  // The thesis' claim (§5.8): the amplitude of the cadence variation below 1 rpm with the
+  // plug-in; the amplitude is half the peak to peak (checked against it here).
+  const nlohmann::json& amp = c["cadence_amplitude_rpm"];
+  EXPECT_LT(amp["with_repetitive"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(amp["builtin"].get<double>(), 0.5 * v["builtin"].get<double>());
+  EXPECT_DOUBLE_EQ(amp["with_repetitive"].get<double>(), 0.5 * v["with_repetitive"].get<double>());
   ASSERT_TRUE(c["periods_to_10pct_measured"].is_number());
   // Accepted when the measured periods to absorb the disturbance within two of the design's.
   EXPECT_LE(std::abs(c["periods_to_10pct_measured"].get<int>() -
