@@ -359,7 +359,8 @@ MotorTestCResult run_test_c(const MotorCadenceConfig& c, const MotorDesignResult
   r.cadence_variation_rpm.feedback_only = peak_to_peak(t.t_s, t.cadence_rpm, on - w, on);
   r.cadence_variation_rpm.with_repetitive = peak_to_peak(t.t_s, t.cadence_rpm, raise - w, raise);
   r.cadence_variation_rpm.builtin = peak_to_peak(r.builtin.t_s, r.builtin.cadence_rpm, on - w, on);
-  r.cadence_amplitude_rpm = {0.5 * r.cadence_variation_rpm.builtin, 0.5 * r.cadence_variation_rpm.feedback_only,
+  r.cadence_amplitude_rpm = {0.5 * r.cadence_variation_rpm.builtin,
+                             0.5 * r.cadence_variation_rpm.feedback_only,
                              0.5 * r.cadence_variation_rpm.with_repetitive};
   r.with_repetitive_after_raise_rpm =
       peak_to_peak(t.t_s, t.cadence_rpm, tc.duration_s - w, tc.duration_s + 1.0);
