@@ -363,7 +363,8 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
   while (n > 0 && l[static_cast<std::size_t>(n)] == 0.0) --n;
   l.resize(static_cast<std::size_t>(n) + 1);
   std::vector<double> full(static_cast<std::size_t>(2 * n + 1));
-  for (int i = 0; i <= 2 * n; ++i) full[static_cast<std::size_t>(i)] = l[static_cast<std::size_t>(std::abs(i - n))];
+  for (int i = 0; i <= 2 * n; ++i)
+    full[static_cast<std::size_t>(i)] = l[static_cast<std::size_t>(std::abs(i - n))];
   const LaurentPolynomial phi(-n, full);
 
   SpectralFactor out;
