@@ -65,7 +65,9 @@ fesctl::app::CommandRegistrar reg{
       cmd->group("");  // not listed in --help
       auto json = std::make_shared<bool>(false);
       cmd->add_flag("--json", *json, "print JSON (the only form)");
-      cmd->callback([&root] {
+      // the callback owns the flag's storage: the flag writes *json while parsing, after this returns
+      cmd->callback([&root, json] {
+        (void)json;
         nlohmann::json commands = nlohmann::json::array();
         collect(root, "", commands);
         std::cout << nlohmann::json{{"commands", commands}}.dump(2) << '\n';
