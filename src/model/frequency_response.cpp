@@ -97,9 +97,11 @@ inline void horner_block(const std::vector<double>& p, const double* qr, const d
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 // An AVX2/FMA build of the loop beside the baseline one, chosen at load time by the CPU
-// (four points per instruction instead of two; products fused with the sums).
+// (four points per instruction instead of two; products fused with the sums). Not under
+// ThreadSanitizer: the loader runs the clone's resolver before the TSan runtime is set up,
+// and the instrumented resolver then crashes every program at start.
 #define FESCTL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define FESCTL_VECTOR_CLONES
