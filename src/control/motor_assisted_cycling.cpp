@@ -6,17 +6,13 @@
 #include <stdexcept>
 #include <string>
 
-#include <fmt/format.h>
+#include "fesctl/base/checks.hpp"
 
 namespace fesctl::control {
 
 namespace {
 
 constexpr double kRpmPerRadS = 60.0 / (2.0 * std::numbers::pi);
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
 
 const MotorAssistSettings& validated(const MotorAssistSettings& s) {
   s.validate();
@@ -38,7 +34,7 @@ design::RstPolynomials motor_rst(const MotorAssistSettings& s, const MotorCadenc
 MotorCadencePi designed(const MotorAssistSettings& s, double p) {
   MotorCadencePi pi;
   if (!design_motor_cadence_pi(s.model.pole(), s.model.gain_rpm_per_Nm(), p, pi))
-    bad("cadence_rise_time_s", s.cadence_rise_time_s, "gives no motor cadence controller");
+    input_error("cadence_rise_time_s", s.cadence_rise_time_s, "gives no motor cadence controller");
   return pi;
 }
 
@@ -51,9 +47,11 @@ double MotorCadenceModel::gain_rpm_per_Nm() const noexcept {
 }
 
 void MotorCadenceModel::validate() const {
-  if (!(inertia_kgm2 > 0.0) || !std::isfinite(inertia_kgm2)) bad("inertia_kgm2", inertia_kgm2, "must be > 0");
-  if (!(damping_Nms > 0.0) || !std::isfinite(damping_Nms)) bad("damping_Nms", damping_Nms, "must be > 0");
-  if (!(Ts_s > 0.0) || !std::isfinite(Ts_s)) bad("Ts_s", Ts_s, "must be > 0");
+  if (!(inertia_kgm2 > 0.0) || !std::isfinite(inertia_kgm2))
+    input_error("inertia_kgm2", inertia_kgm2, "must be > 0");
+  if (!(damping_Nms > 0.0) || !std::isfinite(damping_Nms))
+    input_error("damping_Nms", damping_Nms, "must be > 0");
+  if (!(Ts_s > 0.0) || !std::isfinite(Ts_s)) input_error("Ts_s", Ts_s, "must be > 0");
 }
 
 double double_pole_for_rise_time(double rise_time_s, double Ts_s) noexcept {
@@ -95,12 +93,12 @@ void RevolutionMean::reset() noexcept { *this = RevolutionMean{}; }
 void MotorAssistSettings::validate() const {
   model.validate();
   if (!(cadence_rise_time_s >= 0.0) || !std::isfinite(cadence_rise_time_s))
-    bad("cadence_rise_time_s", cadence_rise_time_s, "must be >= 0");
+    input_error("cadence_rise_time_s", cadence_rise_time_s, "must be >= 0");
   if (!(max_motor_torque_Nm > min_motor_torque_Nm) || !std::isfinite(max_motor_torque_Nm) ||
       !std::isfinite(min_motor_torque_Nm))
-    bad("max_motor_torque_Nm", max_motor_torque_Nm, "must be above min_motor_torque_Nm");
+    input_error("max_motor_torque_Nm", max_motor_torque_Nm, "must be above min_motor_torque_Nm");
   if (!(reference_cadence_rpm > 0.0) || !std::isfinite(reference_cadence_rpm))
-    bad("reference_cadence_rpm", reference_cadence_rpm, "must be > 0");
+    input_error("reference_cadence_rpm", reference_cadence_rpm, "must be > 0");
   power.validate();
 }
 

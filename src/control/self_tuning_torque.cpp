@@ -5,15 +5,11 @@
 #include <stdexcept>
 #include <string>
 
-#include <fmt/format.h>
+#include "fesctl/base/checks.hpp"
 
 namespace fesctl::control {
 
 namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
 
 ident::RlsOptions rls_options(const SelfTuningTorqueSettings& s) {
   ident::RlsOptions o;
@@ -63,28 +59,28 @@ bool design_torque_rst(double b, double a_r, double a_o, TorqueRst& out) noexcep
 
 void SelfTuningTorqueSettings::validate() const {
   if (!(threshold_us >= 0.0) || !std::isfinite(threshold_us))
-    bad("threshold_us", threshold_us, "must be >= 0");
+    input_error("threshold_us", threshold_us, "must be >= 0");
   if (!(max_pulse_width_us > threshold_us) || !std::isfinite(max_pulse_width_us))
-    bad("max_pulse_width_us", max_pulse_width_us, "must be above threshold_us");
+    input_error("max_pulse_width_us", max_pulse_width_us, "must be above threshold_us");
   if (!(reference_rise_revolutions >= 0.0) || !std::isfinite(reference_rise_revolutions))
-    bad("reference_rise_revolutions", reference_rise_revolutions, "must be >= 0");
+    input_error("reference_rise_revolutions", reference_rise_revolutions, "must be >= 0");
   if (!(observer_rise_revolutions >= 0.0) || !std::isfinite(observer_rise_revolutions))
-    bad("observer_rise_revolutions", observer_rise_revolutions, "must be >= 0");
+    input_error("observer_rise_revolutions", observer_rise_revolutions, "must be >= 0");
   if (!(forgetting_factor > 0.0 && forgetting_factor <= 1.0))
-    bad("forgetting_factor", forgetting_factor, "must be in (0, 1]");
+    input_error("forgetting_factor", forgetting_factor, "must be in (0, 1]");
   if (!(min_gain_Nm_per_us > 0.0) || !std::isfinite(min_gain_Nm_per_us))
-    bad("min_gain_Nm_per_us", min_gain_Nm_per_us, "must be > 0");
+    input_error("min_gain_Nm_per_us", min_gain_Nm_per_us, "must be > 0");
   if (!(initial_gain_Nm_per_us > min_gain_Nm_per_us) || !std::isfinite(initial_gain_Nm_per_us))
-    bad("initial_gain_Nm_per_us", initial_gain_Nm_per_us, "must be above min_gain_Nm_per_us");
+    input_error("initial_gain_Nm_per_us", initial_gain_Nm_per_us, "must be above min_gain_Nm_per_us");
   if (!(initial_covariance > 0.0) || !std::isfinite(initial_covariance))
-    bad("initial_covariance", initial_covariance, "must be > 0");
+    input_error("initial_covariance", initial_covariance, "must be > 0");
   if (!(max_covariance >= initial_covariance) || !std::isfinite(max_covariance))
-    bad("max_covariance", max_covariance, "must be at least initial_covariance");
-  if (min_updates < 0) bad("min_updates", min_updates, "must be >= 0");
+    input_error("max_covariance", max_covariance, "must be at least initial_covariance");
+  if (min_updates < 0) input_error("min_updates", min_updates, "must be >= 0");
   if (!(off_torque_Nm >= 0.0) || !std::isfinite(off_torque_Nm))
-    bad("off_torque_Nm", off_torque_Nm, "must be >= 0");
+    input_error("off_torque_Nm", off_torque_Nm, "must be >= 0");
   if (!(min_excitation_us >= 0.0) || !std::isfinite(min_excitation_us))
-    bad("min_excitation_us", min_excitation_us, "must be >= 0");
+    input_error("min_excitation_us", min_excitation_us, "must be >= 0");
 }
 
 SelfTuningTorqueController::SelfTuningTorqueController(const SelfTuningTorqueSettings& settings)
@@ -94,7 +90,7 @@ SelfTuningTorqueController::SelfTuningTorqueController(const SelfTuningTorqueSet
       rls_(rls_options(s_)),
       rst_(initial_rst(s_), 3) {
   if (!apply(s_.initial_gain_Nm_per_us))
-    bad("initial_gain_Nm_per_us", s_.initial_gain_Nm_per_us, "gives no controller");
+    input_error("initial_gain_Nm_per_us", s_.initial_gain_Nm_per_us, "gives no controller");
   reset(s_.threshold_us);
 }
 

@@ -1,4 +1,5 @@
 #include "fesctl/sessions/common/ergometer_rig.hpp"
+#include "fesctl/base/checks.hpp"
 #include "fesctl/sessions/common/manual_intensity.hpp"
 
 #include <algorithm>
@@ -27,10 +28,6 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr double kAngleCount_deg = 360.0 / 256.0;  // the 8-bit absolute sensor (§5.4.2)
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
 
 /// The stimulator of the virtual rider in one-shot channel-list mode (§5.5.3): each
 /// update() is one pass of the list, delivered with the next tick of the device; the PC
@@ -92,15 +89,17 @@ estimation::CrankEkfParameters ekf_parameters(const ErgometerRigSettings& s) {
 }  // namespace
 
 void ErgometerRigSettings::validate() const {
-  if (!(tick_s > 0.0 && tick_s <= 0.05)) bad("tick_s", tick_s, "must be in (0, 0.05] s");
-  if (controller_every_ticks < 1) bad("controller_every_ticks", controller_every_ticks, "must be at least 1");
+  if (!(tick_s > 0.0 && tick_s <= 0.05)) input_error("tick_s", tick_s, "must be in (0, 0.05] s");
+  if (controller_every_ticks < 1)
+    input_error("controller_every_ticks", controller_every_ticks, "must be at least 1");
   if (stimulation_every_ticks < 1)
-    bad("stimulation_every_ticks", stimulation_every_ticks, "must be at least 1");
-  if (onset_ramp_pulses < 0) bad("onset_ramp_pulses", onset_ramp_pulses, "must be at least 0");
-  if (!(max_pulse_width_us > 0.0)) bad("max_pulse_width_us", max_pulse_width_us, "must be greater than 0");
-  if (!(max_cadence_rpm > 0.0)) bad("max_cadence_rpm", max_cadence_rpm, "must be greater than 0");
+    input_error("stimulation_every_ticks", stimulation_every_ticks, "must be at least 1");
+  if (onset_ramp_pulses < 0) input_error("onset_ramp_pulses", onset_ramp_pulses, "must be at least 0");
+  if (!(max_pulse_width_us > 0.0))
+    input_error("max_pulse_width_us", max_pulse_width_us, "must be greater than 0");
+  if (!(max_cadence_rpm > 0.0)) input_error("max_cadence_rpm", max_cadence_rpm, "must be greater than 0");
   if (!(k_omega_random_walk_variance >= 0.0)) {
-    bad("k_omega_random_walk_variance", k_omega_random_walk_variance, "must be at least 0");
+    input_error("k_omega_random_walk_variance", k_omega_random_walk_variance, "must be at least 0");
   }
 }
 
@@ -223,7 +222,7 @@ void ErgometerRig::duty_cycle_mode() { impl_->ergometer.set_mode(devices::Ergome
 
 void ErgometerRig::begin(const ErgometerPhase& phase, ErgometerTrace& trace) {
   if (!(phase.duration_s > 0.0) || !std::isfinite(phase.duration_s))
-    bad("phase.duration_s", phase.duration_s, "must be > 0");
+    input_error("phase.duration_s", phase.duration_s, "must be > 0");
   Impl& m = *impl_;
   m.phase = phase;
   m.phase_end_s = m.device.time_s() + phase.duration_s;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/base/checks.hpp"
 #include "fesctl/config/check_options.hpp"
 #include "fesctl/config/docs_archive.hpp"
 #include "fesctl/config/json_write_archive.hpp"
@@ -15,10 +16,6 @@
 namespace fesctl::sessions {
 
 namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
 
 template <class Config>
 Config parse(const std::string& text, const std::string& source) {
@@ -44,25 +41,25 @@ void IsokineticConfig::validate() const {
   if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
   config::check_options(*this);
   if (duration_s < passive_s + settle_s + 1.0)
-    bad("duration_s", duration_s, "must exceed passive_s + settle_s by at least 1 s");
+    input_error("duration_s", duration_s, "must exceed passive_s + settle_s by at least 1 s");
   if (pulse_width_us > loop.max_pulse_width_us)
-    bad("pulse_width_us", pulse_width_us, "must be at most loop.max_pulse_width_us");
+    input_error("pulse_width_us", pulse_width_us, "must be at most loop.max_pulse_width_us");
   if (cadence_rpm >= loop.max_cadence_rpm)
-    bad("cadence_rpm", cadence_rpm, "must be below loop.max_cadence_rpm");
+    input_error("cadence_rpm", cadence_rpm, "must be below loop.max_cadence_rpm");
 }
 
 void IsotonicErgometerConfig::validate() const {
   if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
   config::check_options(*this);
   if (pulse_width_us > loop.max_pulse_width_us)
-    bad("pulse_width_us", pulse_width_us, "must be at most loop.max_pulse_width_us");
+    input_error("pulse_width_us", pulse_width_us, "must be at most loop.max_pulse_width_us");
   double last = 0.0;
   for (std::size_t i = 0; i < resisting_moment_Nm.steps().size(); ++i) {
     const runtime::Step& s = resisting_moment_Nm.steps()[i];
     const std::string key = fmt::format("resisting_moment_steps[{}]", i);
     if (s.t_s <= last || s.t_s >= duration_s)
-      bad(key + " time", s.t_s, "must increase and lie in (0, duration_s)");
-    if (s.value < -20.0 || s.value > 20.0) bad(key + " moment", s.value, "must be in [-20, 20] N m");
+      input_error(key + " time", s.t_s, "must increase and lie in (0, duration_s)");
+    if (s.value < -20.0 || s.value > 20.0) input_error(key + " moment", s.value, "must be in [-20, 20] N m");
     last = s.t_s;
   }
 }

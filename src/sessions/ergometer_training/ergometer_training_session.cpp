@@ -14,6 +14,7 @@
 #include "fesctl/report/plot.hpp"
 #include "fesctl/sessions/common/manual_intensity.hpp"
 #include "fesctl/sessions/common/session_log.hpp"
+#include "fesctl/sessions/common/session_report.hpp"
 #include "fesctl/stim/crank_angle.hpp"
 
 namespace fesctl::sessions {
@@ -67,16 +68,7 @@ std::string write_report(const std::string& title, const report::Figure& figure,
                          bool plots, const std::vector<std::pair<std::string, std::string>>& rows) {
   report::HtmlReport html(title);
   html.key_values(rows);
-  if (plots && report::gnuplot_available()) {
-    const std::string path = out_dir + "/" + figure.name + ".svg";
-    report::render_figure(figure, path, "svg");
-    html.figure(path, figure.name);
-  } else {
-    html.warning("no figures (gnuplot not installed or --no-plots)");
-  }
-  std::string path = out_dir + "/report.html";
-  html.write(path);
-  return path;
+  return finish_report(html, {figure}, out_dir, plots);
 }
 
 SessionOutcome finish(const nlohmann::json& document, const SessionRequest& request, bool completed,

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/base/checks.hpp"
 #include "fesctl/config/check_options.hpp"
 #include "fesctl/config/docs_archive.hpp"
 #include "fesctl/config/json_write_archive.hpp"
@@ -21,20 +22,19 @@ using config::TomlReader;
 
 namespace {
 
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
-
 void check_schedule(const runtime::StepSchedule& s, const std::string& field, double lo, double hi,
                     double duration_s) {
-  if (s.initial() < lo || s.initial() > hi) bad(field + ".initial", s.initial(), fmt::format("must be in [{}, {}]", lo, hi));
+  if (s.initial() < lo || s.initial() > hi)
+    input_error(field + ".initial", s.initial(), fmt::format("must be in [{}, {}]", lo, hi));
   for (std::size_t i = 0; i < s.steps().size(); ++i) {
     const runtime::Step& st = s.steps()[i];
     if (st.value < lo || st.value > hi) {
-      bad(fmt::format("{}.steps[{}] value", field, i), st.value, fmt::format("must be in [{}, {}]", lo, hi));
+      input_error(fmt::format("{}.steps[{}] value", field, i), st.value,
+                  fmt::format("must be in [{}, {}]", lo, hi));
     }
     if (st.t_s >= duration_s) {
-      bad(fmt::format("{}.steps[{}] time", field, i), st.t_s, fmt::format("must be before the end of the test ({} s)", duration_s));
+      input_error(fmt::format("{}.steps[{}] time", field, i), st.t_s,
+                  fmt::format("must be before the end of the test ({} s)", duration_s));
     }
   }
 }
@@ -55,17 +55,19 @@ void IsotonicConfig::validate() const {
   config::check_options(*this);
   const double f = stimulation.frequency_Hz;
   if (f < safety.min_frequency_Hz || f > safety.max_frequency_Hz) {
-    bad("stimulation.frequency_Hz", f,
-        fmt::format("must be within the safety limits [{}, {}] Hz", safety.min_frequency_Hz, safety.max_frequency_Hz));
+    input_error("stimulation.frequency_Hz", f,
+                fmt::format("must be within the safety limits [{}, {}] Hz", safety.min_frequency_Hz,
+                            safety.max_frequency_Hz));
   }
   if (stimulation.channels.size() > devices::kMaxStimChannels) {
-    bad("stimulation.channel (count)", static_cast<double>(stimulation.channels.size()),
-        fmt::format("must be 1..{}", devices::kMaxStimChannels));
+    input_error("stimulation.channel (count)", static_cast<double>(stimulation.channels.size()),
+                fmt::format("must be 1..{}", devices::kMaxStimChannels));
   }
   for (std::size_t i = 0; i < stimulation.channels.size(); ++i) {
     const ChannelSetting& c = stimulation.channels[i];
     const std::string key = fmt::format("stimulation.channel[{}]", i);
-    if (c.start_deg == c.stop_deg) bad(key + ".stop_deg", c.stop_deg, "equals start_deg (empty interval)");
+    if (c.start_deg == c.stop_deg)
+      input_error(key + ".stop_deg", c.stop_deg, "equals start_deg (empty interval)");
     stim::MuscleGroup group{};
     stim::Side side{};
     if (!stim::muscle_from_name(c.muscle, group, side)) {
@@ -80,28 +82,33 @@ void IsotonicConfig::validate() const {
       }
     }
     if (c.current_mA > safety.max_current_mA) {
-      bad(key + ".current_mA", c.current_mA, fmt::format("must be in (0, {}] mA (safety.max_current_mA)", safety.max_current_mA));
+      input_error(key + ".current_mA", c.current_mA,
+                  fmt::format("must be in (0, {}] mA (safety.max_current_mA)", safety.max_current_mA));
     }
   }
   safety.validate();
   const double wmax = safety.max_pulse_width_us;
   if (prbs.mean_us - prbs.amplitude_us < 0.0 || prbs.mean_us + prbs.amplitude_us > wmax) {
-    bad("prbs.mean_us", prbs.mean_us,
-        fmt::format("mean +- amplitude ({}) must stay within [0, {}] us (safety.max_pulse_width_us)", prbs.amplitude_us, wmax));
+    input_error("prbs.mean_us", prbs.mean_us,
+                fmt::format("mean +- amplitude ({}) must stay within [0, {}] us (safety.max_pulse_width_us)",
+                            prbs.amplitude_us, wmax));
   }
   if (prbs.trim_start_s >= 0.5 * prbs.duration_s) {
-    bad("prbs.trim_start_s", prbs.trim_start_s, "must be in [0, duration_s / 2)");
+    input_error("prbs.trim_start_s", prbs.trim_start_s, "must be in [0, duration_s / 2)");
   }
   const double v_lo = safety.min_cadence_rpm, v_hi = safety.max_cadence_rpm;
   if (design.sd_cadence_rpm * 2.0 * M_PI / 60.0 >= M_PI * f) {
-    bad("design.sd_cadence_rpm", design.sd_cadence_rpm, "must be > 0 and below the Nyquist frequency");
+    input_error("design.sd_cadence_rpm", design.sd_cadence_rpm,
+                "must be > 0 and below the Nyquist frequency");
   }
   if (!(initial_cadence_rpm >= v_lo && initial_cadence_rpm <= v_hi)) {
-    bad("initial_cadence_rpm", initial_cadence_rpm, fmt::format("must be in [{}, {}] (safety cadence range)", v_lo, v_hi));
+    input_error("initial_cadence_rpm", initial_cadence_rpm,
+                fmt::format("must be in [{}, {}] (safety cadence range)", v_lo, v_hi));
   }
   check_schedule(ct.reference_rpm, "ct.reference", v_lo, v_hi, ct.duration_s);
   if (dr.reference_rpm < v_lo || dr.reference_rpm > v_hi) {
-    bad("dr.reference_rpm", dr.reference_rpm, fmt::format("must be in [{}, {}] (safety cadence range)", v_lo, v_hi));
+    input_error("dr.reference_rpm", dr.reference_rpm,
+                fmt::format("must be in [{}, {}] (safety cadence range)", v_lo, v_hi));
   }
   check_schedule(dr.resistance, "dr.resistance", 0.0, 1e6, dr.duration_s);
 }

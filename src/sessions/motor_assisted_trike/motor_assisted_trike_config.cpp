@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/base/checks.hpp"
 #include "fesctl/config/check_options.hpp"
 #include "fesctl/config/docs_archive.hpp"
 #include "fesctl/config/json_write_archive.hpp"
@@ -15,20 +16,13 @@
 
 namespace fesctl::sessions {
 
-namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
-
-}  // namespace
-
 void MotorAssistedTrikeConfig::validate() const {
   if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
   config::check_options(*this);
-  if (cadence_rpm >= max_cadence_rpm) bad("cadence_rpm", cadence_rpm, "must be below max_cadence_rpm");
+  if (cadence_rpm >= max_cadence_rpm)
+    input_error("cadence_rpm", cadence_rpm, "must be below max_cadence_rpm");
   if (power.threshold_us >= max_pulse_width_us)
-    bad("power.threshold_us", power.threshold_us, "must be below max_pulse_width_us");
+    input_error("power.threshold_us", power.threshold_us, "must be below max_pulse_width_us");
   if (power.levels_W.size() != power.step_times_s.size())
     throw std::invalid_argument(
         fmt::format("power.levels_W has {} entries, power.step_times_s {}: one level per step",
@@ -37,25 +31,25 @@ void MotorAssistedTrikeConfig::validate() const {
   for (std::size_t i = 0; i < power.step_times_s.size(); ++i) {
     const double t = power.step_times_s[i];
     if (!std::isfinite(t) || t <= last || t >= power.duration_s)
-      bad(fmt::format("power.step_times_s[{}]", i), t,
-          "must increase strictly, above 0 and below power.duration_s");
+      input_error(fmt::format("power.step_times_s[{}]", i), t,
+                  "must increase strictly, above 0 and below power.duration_s");
     last = t;
     if (!(power.levels_W[i] >= 0.0 && power.levels_W[i] <= 100.0))
-      bad(fmt::format("power.levels_W[{}]", i), power.levels_W[i], "must be in [0, 100] W");
+      input_error(fmt::format("power.levels_W[{}]", i), power.levels_W[i], "must be in [0, 100] W");
   }
   if (power.load_step_s >= power.duration_s)
-    bad("power.load_step_s", power.load_step_s, "must be below power.duration_s");
+    input_error("power.load_step_s", power.load_step_s, "must be below power.duration_s");
   if (power.initial_gain_Nm_per_us <= power.min_gain_Nm_per_us)
-    bad("power.initial_gain_Nm_per_us", power.initial_gain_Nm_per_us,
-        "must be above power.min_gain_Nm_per_us");
+    input_error("power.initial_gain_Nm_per_us", power.initial_gain_Nm_per_us,
+                "must be above power.min_gain_Nm_per_us");
   if (power.max_covariance < power.initial_covariance)
-    bad("power.max_covariance", power.max_covariance, "must be at least power.initial_covariance");
+    input_error("power.max_covariance", power.max_covariance, "must be at least power.initial_covariance");
   if (throttle.run && throttle.pulse_width_us.empty())
     throw std::invalid_argument("throttle.pulse_width_us is empty (e.g. [200, 300, 250])");
   for (std::size_t i = 0; i < throttle.pulse_width_us.size(); ++i) {
     const double u = throttle.pulse_width_us[i];
     if (!(u >= 0.0 && u <= max_pulse_width_us))
-      bad(fmt::format("throttle.pulse_width_us[{}]", i), u, "must be in [0, max_pulse_width_us]");
+      input_error(fmt::format("throttle.pulse_width_us[{}]", i), u, "must be in [0, max_pulse_width_us]");
   }
 }
 

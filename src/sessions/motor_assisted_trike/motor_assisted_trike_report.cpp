@@ -5,6 +5,7 @@
 #include "fesctl/report/gnuplot_renderer.hpp"
 #include "fesctl/report/html_report.hpp"
 #include "fesctl/report/plot.hpp"
+#include "fesctl/sessions/common/session_report.hpp"
 #include "fesctl/sessions/motor_assisted_trike/motor_assisted_trike_session.hpp"
 
 namespace fesctl::sessions {
@@ -75,18 +76,7 @@ std::string write_motor_assisted_trike_report(const MotorAssistedTrikeResult& r,
                                 p.pulse_width_us));
   html.key_values(kv);
   figures.push_back(phase_figure("fig_4_11_power", "power phase", r.power_run.trace, true));
-  const bool draw = plots && report::gnuplot_available();
-  for (const report::Figure& f : figures) {
-    const std::string path = out_dir + "/" + f.name + ".svg";
-    if (draw) {
-      report::render_figure(f, path, "svg");
-      html.figure(path, f.name);
-    }
-  }
-  if (!draw) html.warning("no figures (gnuplot not installed or --no-plots)");
-  std::string path = out_dir + "/report.html";
-  html.write(path);
-  return path;
+  return finish_report(html, figures, out_dir, plots);
 }
 
 }  // namespace fesctl::sessions

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/base/checks.hpp"
 #include "fesctl/config/check_options.hpp"
 #include "fesctl/config/docs_archive.hpp"
 #include "fesctl/config/json_write_archive.hpp"
@@ -16,56 +17,53 @@
 
 namespace fesctl::sessions {
 
-namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
-
-}  // namespace
-
 void MotorCadenceConfig::validate() const {
   if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
   config::check_options(*this);
   if (prbs.mean_percent - prbs.amplitude_percent < -100.0 ||
       prbs.mean_percent + prbs.amplitude_percent > 100.0) {
-    bad("prbs.mean_percent", prbs.mean_percent, "mean +- amplitude must stay within [-100, 100] %");
+    input_error("prbs.mean_percent", prbs.mean_percent, "mean +- amplitude must stay within [-100, 100] %");
   }
   if (prbs.hold_samples * 4 > prbs.samples)
-    bad("prbs.hold_samples", prbs.hold_samples, "must be at most samples / 4");
+    input_error("prbs.hold_samples", prbs.hold_samples, "must be at most samples / 4");
   if (prbs.trim_start_s >= 0.5 * prbs.samples * controller_Ts_s()) {
-    bad("prbs.trim_start_s", prbs.trim_start_s, "must be below half of Test PRBS");
+    input_error("prbs.trim_start_s", prbs.trim_start_s, "must be below half of Test PRBS");
   }
   const MotorTestC& c = test_c;
   if (c.repetitive_on_s < c.stimulation_start_s + c.window_s) {
-    bad("test_c.repetitive_on_s", c.repetitive_on_s,
-        "must be at least test_c.stimulation_start_s + test_c.window_s");
+    input_error("test_c.repetitive_on_s", c.repetitive_on_s,
+                "must be at least test_c.stimulation_start_s + test_c.window_s");
   }
   if (c.raise_at_s < c.repetitive_on_s + c.window_s) {
-    bad("test_c.raise_at_s", c.raise_at_s, "must be at least test_c.repetitive_on_s + test_c.window_s");
+    input_error("test_c.raise_at_s", c.raise_at_s,
+                "must be at least test_c.repetitive_on_s + test_c.window_s");
   }
   if (c.raise_at_s + c.window_s > c.duration_s) {
-    bad("test_c.raise_at_s", c.raise_at_s, "must be at least test_c.window_s before test_c.duration_s");
+    input_error("test_c.raise_at_s", c.raise_at_s,
+                "must be at least test_c.window_s before test_c.duration_s");
   }
   for (const auto& [key, pw] : {std::pair{"test_c.pulse_width_us", c.pulse_width_us},
                                 std::pair{"test_c.raised_pulse_width_us", c.raised_pulse_width_us}}) {
     if (pw > loop.max_pulse_width_us)
-      bad(key, pw, fmt::format("must be at most loop.max_pulse_width_us = {}", loop.max_pulse_width_us));
+      input_error(key, pw,
+                  fmt::format("must be at most loop.max_pulse_width_us = {}", loop.max_pulse_width_us));
   }
   if (c.reference_rpm >= loop.max_cadence_rpm)
-    bad("test_c.reference_rpm", c.reference_rpm, "must be below loop.max_cadence_rpm");
+    input_error("test_c.reference_rpm", c.reference_rpm, "must be below loop.max_cadence_rpm");
   const MotorTestD& d = test_d;
   if (d.duration_s > 0.0) {
     if (d.change_at_s < c.stimulation_start_s + c.window_s)
-      bad("test_d.change_at_s", d.change_at_s,
-          "must be at least test_c.stimulation_start_s + test_c.window_s");
+      input_error("test_d.change_at_s", d.change_at_s,
+                  "must be at least test_c.stimulation_start_s + test_c.window_s");
     if (d.change_at_s + c.window_s > d.duration_s)
-      bad("test_d.change_at_s", d.change_at_s, "must be at least test_c.window_s before test_d.duration_s");
+      input_error("test_d.change_at_s", d.change_at_s,
+                  "must be at least test_c.window_s before test_d.duration_s");
     if (d.changed_reference_rpm >= loop.max_cadence_rpm)
-      bad("test_d.changed_reference_rpm", d.changed_reference_rpm, "must be below loop.max_cadence_rpm");
+      input_error("test_d.changed_reference_rpm", d.changed_reference_rpm,
+                  "must be below loop.max_cadence_rpm");
     if (d.lowest_reference_rpm > std::min(c.reference_rpm, d.changed_reference_rpm))
-      bad("test_d.lowest_reference_rpm", d.lowest_reference_rpm,
-          "must be at most test_c.reference_rpm and test_d.changed_reference_rpm");
+      input_error("test_d.lowest_reference_rpm", d.lowest_reference_rpm,
+                  "must be at most test_c.reference_rpm and test_d.changed_reference_rpm");
   }
 }
 

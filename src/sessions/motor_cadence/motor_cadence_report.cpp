@@ -8,6 +8,7 @@
 #include "fesctl/report/gnuplot_renderer.hpp"
 #include "fesctl/report/html_report.hpp"
 #include "fesctl/report/plot.hpp"
+#include "fesctl/sessions/common/session_report.hpp"
 #include "fesctl/sessions/motor_cadence/motor_cadence_session.hpp"
 
 namespace fesctl::sessions {
@@ -120,18 +121,7 @@ std::string write_motor_cadence_report(const MotorCadenceResult& r, const std::s
                       c.cadence_amplitude_rpm.feedback_only, c.cadence_amplitude_rpm.with_repetitive)}});
     figures.push_back(test_c_figure(c, c.switch_on_s));
   }
-  const bool draw = plots && report::gnuplot_available();
-  for (const report::Figure& f : figures) {
-    const std::string path = out_dir + "/" + f.name + ".svg";
-    if (draw) {
-      report::render_figure(f, path, "svg");
-      html.figure(path, f.name);
-    }
-  }
-  if (!draw) html.warning("no figures (gnuplot not installed or --no-plots)");
-  std::string path = out_dir + "/report.html";
-  html.write(path);
-  return path;
+  return finish_report(html, figures, out_dir, plots);
 }
 
 }  // namespace fesctl::sessions

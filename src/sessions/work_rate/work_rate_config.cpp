@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fesctl/base/checks.hpp"
 #include "fesctl/config/check_options.hpp"
 #include "fesctl/config/json_write_archive.hpp"
 #include "fesctl/config/toml_read_archive.hpp"
@@ -15,29 +16,21 @@
 
 namespace fesctl::sessions {
 
-namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& why) {
-  throw std::invalid_argument(fmt::format("{} = {}: {}", field, value, why));
-}
-
-}  // namespace
-
 void WorkRateConfig::validate() const {
   if (subject.empty()) throw std::invalid_argument("subject is missing (e.g. subject = \"S1\")");
   config::check_options(*this);
   if (test_p.settle_s >= 0.5 * test_p.duration_s)
-    bad("test_p.settle_s", test_p.settle_s, "must be below half of test_p.duration_s");
+    input_error("test_p.settle_s", test_p.settle_s, "must be below half of test_p.duration_s");
   if (test_t.max_us < test_t.start_us + 2.0 * test_t.step_us)
-    bad("test_t.max_us", test_t.max_us, "must leave at least three steps above test_t.start_us");
+    input_error("test_t.max_us", test_t.max_us, "must leave at least three steps above test_t.start_us");
   if (test_t.max_us > loop.max_pulse_width_us)
-    bad("test_t.max_us", test_t.max_us, "must be at most loop.max_pulse_width_us");
+    input_error("test_t.max_us", test_t.max_us, "must be at most loop.max_pulse_width_us");
   double last = 0.0;
   for (std::size_t i = 0; i < test_wrt.step_times_s.size(); ++i) {
     const double t = test_wrt.step_times_s[i];
     if (!std::isfinite(t) || t <= last || t >= test_wrt.duration_s)
-      bad(fmt::format("test_wrt.step_times_s[{}]", i), t,
-          "must increase strictly, above 0 and below test_wrt.duration_s");
+      input_error(fmt::format("test_wrt.step_times_s[{}]", i), t,
+                  "must increase strictly, above 0 and below test_wrt.duration_s");
     last = t;
   }
   if (test_wrt.forgetting_factors.empty())
@@ -45,20 +38,21 @@ void WorkRateConfig::validate() const {
   for (std::size_t i = 0; i < test_wrt.forgetting_factors.size(); ++i) {
     const double l = test_wrt.forgetting_factors[i];
     if (!(l > 0.5 && l <= 1.0))
-      bad(fmt::format("test_wrt.forgetting_factors[{}]", i), l, "must be in (0.5, 1]");
+      input_error(fmt::format("test_wrt.forgetting_factors[{}]", i), l, "must be in (0.5, 1]");
   }
   if (test_wrt.initial_gain_Nm_per_us <= test_wrt.min_gain_Nm_per_us)
-    bad("test_wrt.initial_gain_Nm_per_us", test_wrt.initial_gain_Nm_per_us,
-        "must be above test_wrt.min_gain_Nm_per_us");
+    input_error("test_wrt.initial_gain_Nm_per_us", test_wrt.initial_gain_Nm_per_us,
+                "must be above test_wrt.min_gain_Nm_per_us");
   if (test_wrt.max_covariance < test_wrt.initial_covariance)
-    bad("test_wrt.max_covariance", test_wrt.max_covariance, "must be at least test_wrt.initial_covariance");
+    input_error("test_wrt.max_covariance", test_wrt.max_covariance,
+                "must be at least test_wrt.initial_covariance");
   if (isotonic.base_cadence_rpm >= cadence_rpm)
-    bad("isotonic.base_cadence_rpm", isotonic.base_cadence_rpm, "must be below cadence_rpm");
+    input_error("isotonic.base_cadence_rpm", isotonic.base_cadence_rpm, "must be below cadence_rpm");
   if (isotonic.initial_pulse_width_us > loop.max_pulse_width_us)
-    bad("isotonic.initial_pulse_width_us", isotonic.initial_pulse_width_us,
-        "must be at most loop.max_pulse_width_us");
+    input_error("isotonic.initial_pulse_width_us", isotonic.initial_pulse_width_us,
+                "must be at most loop.max_pulse_width_us");
   if (cadence_rpm >= loop.max_cadence_rpm)
-    bad("cadence_rpm", cadence_rpm, "must be below loop.max_cadence_rpm");
+    input_error("cadence_rpm", cadence_rpm, "must be below loop.max_cadence_rpm");
 }
 
 std::string WorkRateConfig::motor_design_path() const {

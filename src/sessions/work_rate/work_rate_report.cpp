@@ -7,6 +7,7 @@
 #include "fesctl/report/gnuplot_renderer.hpp"
 #include "fesctl/report/html_report.hpp"
 #include "fesctl/report/plot.hpp"
+#include "fesctl/sessions/common/session_report.hpp"
 #include "fesctl/sessions/work_rate/work_rate_session.hpp"
 
 namespace fesctl::sessions {
@@ -95,18 +96,7 @@ std::string write_work_rate_report(const WorkRateResult& r, const std::string& o
     html.heading("Isotonic work rate (§6.2)");
     html.key_values({{"smallest work rate [W]", fmt::format("{:.2f}", r.isotonic->min_work_rate_W)}});
   }
-  const bool draw = plots && report::gnuplot_available();
-  for (const report::Figure& f : figures) {
-    const std::string path = out_dir + "/" + f.name + ".svg";
-    if (draw) {
-      report::render_figure(f, path, "svg");
-      html.figure(path, f.name);
-    }
-  }
-  if (!draw) html.warning("no figures (gnuplot not installed or --no-plots)");
-  std::string path = out_dir + "/report.html";
-  html.write(path);
-  return path;
+  return finish_report(html, figures, out_dir, plots);
 }
 
 }  // namespace fesctl::sessions
