@@ -19,6 +19,12 @@ include(GNUInstallDirs)
 function(fesctl_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                          -Wno-sign-conversion)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 cannot bound the element count when a boost::container::small_vector (polynomial
+    # coefficients) is moved out of its inline buffer and warns of a read past it in Boost's
+    # memmove; the count is the vector's size, at most the buffer's capacity.
+    target_compile_options(${target} PRIVATE -Wno-stringop-overread)
+  endif()
   if(FESCTL_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -9,6 +9,7 @@ packages=(
   clang libclang-rt-14-dev                            # libFuzzer harnesses (CI fuzz step)
   clang-format clang-tidy                             # style and static checks in CI (.clang-format, .clang-tidy)
   libeigen3-dev                                       # linear algebra
+  libboost-dev                                        # boost::container::small_vector: polynomial coefficients kept off the heap
   libgtest-dev libgmock-dev                           # unit tests
   libbenchmark-dev                                    # bench/
   libcli11-dev                                        # command line

@@ -335,10 +335,12 @@ void run_identify(const IdentifyArgs& a) {
                            data.output().name, nk, data.input().name, m.Ts_s, orders.to_string());
   if (delay) std::cout << fmt::format("nk = {} from correlation analysis (bound {:.3g})\n", nk, delay->bound);
   std::cout << "coefficients, lowest power of q^-1 first (+- one standard deviation):\n";
-  std::cout << poly_text("A", m.A.coeffs(), e.std_dev.A) << poly_text("B", m.B.coeffs(), e.std_dev.B);
-  if (orders.nc > 0) std::cout << poly_text("C", m.C.coeffs(), e.std_dev.C);
-  if (orders.nd > 0) std::cout << poly_text(pem.fixed_D ? "D (fixed)" : "D", m.D.coeffs(), e.std_dev.D);
-  if (orders.nf > 0) std::cout << poly_text("F", m.F.coeffs(), e.std_dev.F);
+  std::cout << poly_text("A", m.A.coefficient_vector(), e.std_dev.A)
+            << poly_text("B", m.B.coefficient_vector(), e.std_dev.B);
+  if (orders.nc > 0) std::cout << poly_text("C", m.C.coefficient_vector(), e.std_dev.C);
+  if (orders.nd > 0)
+    std::cout << poly_text(pem.fixed_D ? "D (fixed)" : "D", m.D.coefficient_vector(), e.std_dev.D);
+  if (orders.nf > 0) std::cout << poly_text("F", m.F.coefficient_vector(), e.std_dev.F);
   std::cout << fmt::format("noise variance {:.4g}; {} iterations from the {} start\n", m.noise_variance, e.iterations,
                            e.start);
   if (!e.converged) {

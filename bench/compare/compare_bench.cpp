@@ -14,6 +14,8 @@
 
 #include "fesctl/control/rst.hpp"
 #include "fesctl/design/design.hpp"
+#include "fesctl/design/lqg.hpp"
+#include "fesctl/design/pole_placement.hpp"
 #include "fesctl/ident/arx.hpp"
 #include "fesctl/ident/prbs.hpp"
 #include "fesctl/ident/synthetic.hpp"
@@ -80,6 +82,33 @@ void BM_Compare_PolePlacement(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(design::synthesize(plant, spec));
 }
 BENCHMARK(BM_Compare_PolePlacement)->Unit(benchmark::kMicrosecond);
+
+// The task of Octave's dlqr alone, on the polynomials the spec gives (the row above also turns
+// the spec into them and adds the pre-filter and the RST assembly): the LQ-optimal closed-loop
+// polynomial by spectral factorisation (2.46) and the controller from (2.47), with the checks
+// (C1)-(C4) and (2.48).
+void BM_Compare_LqgDesignFromPolynomials(benchmark::State& state) {
+  const design::Design d = design::synthesize(m1_plant(), m1_spec());
+  design::LqgProblem p;
+  p.A = d.plant.A();
+  p.B_delayed = d.plant.delayed_numerator();
+  p.Rd = d.Rd;
+  p.Sd = d.Sd;
+  p.rho = d.spec.rho;
+  p.C = *d.C;
+  for (auto _ : state) benchmark::DoNotOptimize(design::solve_lqg(p));
+}
+BENCHMARK(BM_Compare_LqgDesignFromPolynomials)->Unit(benchmark::kMicrosecond);
+
+// The task of Octave's place alone: R̄, S̄ from Ā, B̄ and Ā_cl ((2.30), the same augmented
+// plant and poles octave_tasks.m gives place).
+void BM_Compare_PolePlacementFromPolynomials(benchmark::State& state) {
+  const design::Design d = design::synthesize(motor_plant(), motor_spec());
+  const poly::Polynomial A_bar = d.Rd_bar * d.A_minus;
+  const poly::Polynomial B_bar = d.Sd_bar * d.B_minus.shifted(d.plant.nk());
+  for (auto _ : state) benchmark::DoNotOptimize(design::place_poles(A_bar, B_bar, d.A_cl_bar));
+}
+BENCHMARK(BM_Compare_PolePlacementFromPolynomials)->Unit(benchmark::kMicrosecond);
 
 void BM_Compare_Margins(benchmark::State& state) {
   const design::Design d = design::synthesize(m1_plant(), m1_spec());

@@ -11,8 +11,10 @@ import subprocess
 import sys
 
 TASKS = [  # (benchmark suffix, what)
-    ("LqgDesign", "LQ/LQG design, M1 cadence loop"),
-    ("PolePlacement", "pole placement, motor loop (§5.7)"),
+    ("LqgDesignFromPolynomials", "LQ design, M1 cadence loop: (2.46)-(2.47) from the plant and weight polynomials"),
+    ("LqgDesign", "LQG synthesis, M1 cadence loop, from the spec (rise times, weights; + observer, pre-filter, RST)"),
+    ("PolePlacementFromPolynomials", "pole placement, motor loop (§5.7): (2.30) from Ā, B̄, Ā_cl"),
+    ("PolePlacement", "pole-placement synthesis, motor loop, from the spec (+ rise-time poles, pre-filter, RST)"),
     ("Margins", "margins of the M1 loop"),
     ("LqgDesignWithMargins", "M1 design + margins"),
     ("FrequencyResponse1000", "frequency response, 1000 points (with dB and continuous phase)"),
@@ -20,6 +22,9 @@ TASKS = [  # (benchmark suffix, what)
     ("ClosedLoopHour20Hz", "closed loop, one hour at 20 Hz"),
     ("Arx4000", "ARX (2,1), 4000 samples"),
 ]
+
+# fesctl rows timed against the same Octave task as another row
+OCTAVE_TASK = {"LqgDesignFromPolynomials": "LqgDesign", "PolePlacementFromPolynomials": "PolePlacement"}
 
 
 def machine():
@@ -69,9 +74,10 @@ def main():
     for key, what in TASKS:
         if key not in fes:
             continue
-        if key in oct_us:
-            ratio = oct_us[key] / fes[key]
-            print(f"| {what} | {fmt(fes[key])} | {fmt(oct_us[key])} ({notes[key]}) | {ratio:.0f}× |")
+        okey = OCTAVE_TASK.get(key, key)
+        if okey in oct_us:
+            ratio = oct_us[okey] / fes[key]
+            print(f"| {what} | {fmt(fes[key])} | {fmt(oct_us[okey])} ({notes[okey]}) | {ratio:.0f}× |")
         else:
             print(f"| {what} | {fmt(fes[key])} | — | — |")
 

@@ -21,6 +21,13 @@ function t_us = time_task (f)
   t_us = median (samples) * 1e6;
 end
 
+% Magnitude in dB and the continuous phase, what fesctl's frequency_response returns beside the
+% complex values: bode's unwrapped phase and its magnitude in dB.
+function x = bode_db (G, w)
+  [mag, pha] = bode (G, w);
+  x = {20 * log10 (mag), pha};
+end
+
 function report (name, t_us, note)
   printf ("octave %s %.6g %s\n", name, t_us, note);
 end
@@ -55,7 +62,7 @@ report ("LqgDesignWithMargins", t_lq + t_margin, "dlqr+margin");
 G = filt (m1_Bd, m1_A, 0.05);
 w = logspace (-2, log10 (pi / 0.05), 1000);
 t_fr = time_task (@() freqresp (G, w));
-report ("FrequencyResponse1000", t_fr, "freqresp");
+report ("FrequencyResponse1000", time_task (@() bode_db (G, w)), "bode+dB");
 report ("FrequencyResponse1000Values", t_fr, "freqresp");
 
 % One hour at 20 Hz of the closed M1 loop (72000 samples, steps of 10 rpm every minute).

@@ -23,7 +23,9 @@ DesignResult design_problem(design::DesignProblem problem) {
   return DesignResult{std::move(problem), std::move(d)};
 }
 
-py::array_t<double> coeffs(const poly::Polynomial& p) { return to_array(std::vector<double>(p.coeffs())); }
+py::array_t<double> coeffs(const poly::Polynomial& p) {
+  return to_array(std::vector<double>(p.coefficient_vector()));
+}
 
 void check_frequency(const DesignResult& r, double w) {
   const double nyquist = std::numbers::pi / r.design.plant.Ts_s();

@@ -90,7 +90,9 @@ ident::Identification run_identify(const DoubleArray& u, const DoubleArray& y, d
   return ident::identify(data, opt);
 }
 
-py::array_t<double> coeffs(const poly::Polynomial& p) { return to_array(std::vector<double>(p.coeffs())); }
+py::array_t<double> coeffs(const poly::Polynomial& p) {
+  return to_array(std::vector<double>(p.coefficient_vector()));
+}
 
 }  // namespace
 

@@ -36,10 +36,12 @@ void bind_model(py::module_& m) {
            "Model(num, den, nk, Ts): B = num, A = den (lowest power of q^-1 first), delay nk samples, sample "
            "time Ts in s. Raises ValueError naming the value for Ts <= 0, nk < 0, den[0] == 0 or NaN.")
       .def_property_readonly(
-          "num", [](const TransferFunction& G) { return to_array(std::vector<double>(G.B().coeffs())); },
+          "num",
+          [](const TransferFunction& G) { return to_array(std::vector<double>(G.B().coefficient_vector())); },
           "B(q^-1), lowest power first (thesis (2.2)).")
       .def_property_readonly(
-          "den", [](const TransferFunction& G) { return to_array(std::vector<double>(G.A().coeffs())); },
+          "den",
+          [](const TransferFunction& G) { return to_array(std::vector<double>(G.A().coefficient_vector())); },
           "A(q^-1), monic, lowest power first (thesis (2.3)).")
       .def_property_readonly("nk", &TransferFunction::nk, "Input delay in samples (q^-nk).")
       .def_property_readonly("Ts", &TransferFunction::Ts_s, "Sample time in s.")

@@ -34,7 +34,10 @@ inline design::DesignSpec motor_cadence_spec(int N) {
 class Plant {
  public:
   explicit Plant(const model::TransferFunction& g)
-      : a_(g.A().coeffs()), b_(g.delayed_numerator().coeffs()), y_(a_.size(), 0.0), u_(b_.size(), 0.0) {}
+      : a_(g.A().coefficient_vector()),
+        b_(g.delayed_numerator().coefficient_vector()),
+        y_(a_.size(), 0.0),
+        u_(b_.size(), 0.0) {}
   /// Output at k from outputs up to k-1 and inputs up to k-1 (nk >= 1).
   double output() const {
     double y = 0.0;

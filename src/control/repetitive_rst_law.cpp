@@ -16,7 +16,7 @@ poly::Polynomial causal_q(design::QFilter q) {
 }
 int q_shift(design::QFilter q) { return q == design::QFilter::fir3 ? 1 : 0; }
 
-RepetitiveRstLaw::Filter filter(const std::vector<double>& c, const char* name) {
+RepetitiveRstLaw::Filter filter(std::span<const double> c, const char* name) {
   if (c.size() > RepetitiveRstLaw::kMaxTaps) {
     throw std::invalid_argument(std::string("repetitive RST: filter ") + name + " has " +
                                 std::to_string(c.size()) + " coefficients, more than the run-time limit " +
@@ -58,16 +58,16 @@ RepetitiveRstLaw prepare_repetitive_rst_law(const design::RstPolynomials& fb,
   std::vector<double> f(rc.B_rc.coeffs().begin() + d, rc.B_rc.coeffs().end());  // B_rc/a0 = q^-d F
   for (double& v : f) v /= a0;
 
-  std::vector<double> a = fb.A_aw.coeffs();  // A_aw - 1
+  std::vector<double> a = fb.A_aw.coefficient_vector();  // A_aw - 1
   a[0] = 0.0;
 
   RepetitiveRstLaw law;
-  law.t1 = filter(fb.T.coeffs(), "T1");
-  law.s1 = filter(fb.S.coeffs(), "S1");
-  law.bp = filter(rc.B_p_plus.coeffs(), "B_p+");
-  law.g = filter(R1_Bp.coeffs(), "G = R1 B_p+");
+  law.t1 = filter(fb.T.coefficient_span(), "T1");
+  law.s1 = filter(fb.S.coefficient_span(), "S1");
+  law.bp = filter(rc.B_p_plus.coefficient_span(), "B_p+");
+  law.g = filter(R1_Bp.coefficient_span(), "G = R1 B_p+");
   law.a = filter(a, "A_aw - 1");
-  law.qc = filter(Qc.coeffs(), "Q_c");
+  law.qc = filter(Qc.coefficient_span(), "Q_c");
   law.z2_e = filter(f, "F = B_rc q^d / a0");
   law.period_samples = N;
   law.delay_z1 = N - s_q;

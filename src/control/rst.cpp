@@ -40,7 +40,8 @@ Rst::Rst(const design::RstPolynomials& p, std::size_t max_coefficients)
 }
 
 bool Rst::load(const design::RstPolynomials& p) noexcept {
-  return load(p.R.coeffs(), p.S.coeffs(), p.T.coeffs(), p.A_aw.coeffs(), p.u_min, p.u_max);
+  return load(p.R.coefficient_span(), p.S.coefficient_span(), p.T.coefficient_span(),
+              p.A_aw.coefficient_span(), p.u_min, p.u_max);
 }
 
 bool Rst::load(std::span<const double> R, std::span<const double> S, std::span<const double> T,

@@ -41,7 +41,7 @@ struct ValueAndSlope {
 ValueAndSlope on_circle(const poly::Polynomial& p, poly::Complex z) {
   // Horner for p and p' in real arithmetic: the products of std::complex carry a NaN check
   // (Annex G) per multiply on the critical path; the formulas are the same.
-  const std::vector<double>& c = p.coeffs();
+  const poly::Coefficients& c = p.coeffs();
   const double zr = z.real(), zi = z.imag();
   double vr = 0.0, vi = 0.0, dr = 0.0, di = 0.0;
   for (std::size_t i = c.size(); i-- > 0;) {
@@ -270,7 +270,7 @@ GainInterval ClosedLoop::gain_interval() const {
 }
 
 GainInterval ClosedLoop::gain_interval_from_crossings(std::span<const double> theta) const {
-  const std::span<const double> a = AR_.coeffs(), b = BS_.coeffs();
+  const std::span<const double> a = AR_.coefficient_span(), b = BS_.coefficient_span();
   GainInterval out;
   const int outside = roots_outside(a, kRho);
   if (outside >= 0) {

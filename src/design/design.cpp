@@ -123,7 +123,7 @@ Design synthesize(const model::TransferFunction& plant, const DesignSpec& spec) 
   fb.S = cleaned(d.S_bar * d.Sd * d.A_t * (spec.gain_scale / n0));
   fb.T = cleaned(d.B_t * (spec.gain_scale / n0));
   if (fb.R[0] != 1.0) {
-    std::vector<double> c = fb.R.coeffs();
+    poly::Coefficients c = fb.R.coeffs();
     c[0] = 1.0;  // exact monic
     fb.R = poly::Polynomial(std::move(c));
   }

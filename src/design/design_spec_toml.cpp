@@ -59,8 +59,8 @@ struct DesignFile {
 DesignFile to_file(const DesignProblem& p) {
   DesignFile f;
   f.description = p.description;
-  f.num = p.plant.B().coeffs();
-  f.den = p.plant.A().coeffs();
+  f.num = p.plant.B().coefficient_vector();
+  f.den = p.plant.A().coefficient_vector();
   f.nk = p.plant.nk();
   f.Ts_s = p.plant.Ts_s();
   f.disturbance = p.spec.disturbance.value_or(std::vector<WeightingFactor>{});

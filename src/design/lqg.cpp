@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "fesctl/design/polynomial_tools.hpp"
 #include "fesctl/poly/algebra.hpp"
@@ -26,9 +27,10 @@ double relative_residual(const poly::Polynomial& lhs, const poly::Polynomial& rh
   return max_abs_coeff(d) / std::max(max_abs_coeff(rhs), 1e-300);
 }
 
-// (C1): A R_d and B S_d must not share an unstable factor.
-void check_c1(const poly::Polynomial& ARd, const poly::Polynomial& BSd) {
-  for (const poly::Complex& z : shared_roots(ARd, BSd, 1e-6)) {
+// (C1): A R_d and B S_d must not share an unstable factor (`shared`: their common roots).
+void check_c1(const poly::Polynomial& ARd, const poly::Polynomial& BSd,
+              const std::vector<poly::Complex>& shared) {
+  for (const poly::Complex& z : shared) {
     if (std::abs(z) >= 1.0 - 1e-9) {
       throw LqgConditionError("C1", "LQG condition (C1) fails: A R_d = " + ARd.to_string() + " and B S_d = " +
                                         BSd.to_string() + " share the unstable root z = " + format(z) +
@@ -101,7 +103,9 @@ LqgSolution solve_lqg(const LqgProblem& p, bool force_coupled) {
   const int nk = Bbar.delay_order();
   const poly::Polynomial BSd = Bbar.shifted(-nk);
 
-  check_c1(ARd, BSd);
+  // The common roots serve both (C1) and (C4): the root finding is most of an LQG design's cost.
+  const std::vector<poly::Complex> shared = shared_roots(ARd, BSd, 1e-6);
+  check_c1(ARd, BSd, shared);
   if (p.disturbance) check_c2(*p.disturbance, p.Rd, BSd);
 
   LqgSolution sol;
@@ -119,7 +123,7 @@ LqgSolution solve_lqg(const LqgProblem& p, bool force_coupled) {
   sol.A_cl = sol.Dc * C;  // (2.47)
 
   // (C4): coprime A R_d and B S_d -> the implied equation alone (Theorem 2.3.2).
-  const bool c4 = shared_roots(ARd, BSd, 1e-6).empty();
+  const bool c4 = shared.empty();
   if (c4 && !force_coupled) {
     const poly::DiophantineSolution d = poly::solve_diophantine(ARd, Bbar, sol.A_cl);
     sol.R_bar = d.R;

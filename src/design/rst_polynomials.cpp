@@ -5,12 +5,13 @@
 #include <stdexcept>
 
 #include "fesctl/design/polynomial_tools.hpp"
+#include "fesctl/poly/algebra.hpp"
 
 namespace fesctl::design {
 
 void RstPolynomials::validate() const {
-  // A_aw is monic of low degree: degree 1 needs no root finder.
-  const bool aw_stable = A_aw.degree() == 1 ? std::abs(A_aw[1]) < 1.0 : all_inside_unit_circle(A_aw.roots());
+  // Schur-Cohn instead of roots: validate() runs on every redesign in the loop.
+  const bool aw_stable = A_aw[0] != 0.0 && poly::strictly_stable(A_aw);
   if (std::abs(R[0] - 1.0) <= 1e-12 && std::abs(A_aw[0] - 1.0) <= 1e-12 && aw_stable && !std::isnan(u_min) &&
       !std::isnan(u_max) && u_min < u_max && Ts_s > 0.0 && std::isfinite(Ts_s)) {
     return;  // the message stream only on failure

@@ -159,9 +159,9 @@ Estimate iv(const Dataset& data, const ModelOrders& orders) {
   const Estimate first = arx(data, orders);
   const detail::Parameterization par{ModelStructure::arx, orders, {}};
   // Instruments: the noise-free output of the (stabilised) ARX model.
-  const std::vector<double> a = detail::reflect_into_disc(first.model.A.coeffs(), 0.99);
+  const std::vector<double> a = detail::reflect_into_disc(first.model.A.coefficient_vector(), 0.99);
   const std::vector<double> x =
-      detail::filter(first.model.B.coeffs(), a, detail::delayed(data.u(), orders.nk));
+      detail::filter(first.model.B.coefficient_vector(), a, detail::delayed(data.u(), orders.nk));
   const std::size_t t0 = first_row(orders);
   const Eigen::MatrixXd phi = regressors(data.y(), data.u(), orders, t0);
   const Eigen::MatrixXd zeta = regressors(x, data.u(), orders, t0);

@@ -56,10 +56,10 @@ struct Evaluation {
 
 Evaluation evaluate(const Problem& pr, const PolynomialModel& m) {
   Evaluation ev;
-  ev.w = filter(m.B.coeffs(), m.F.coeffs(), pr.ud);
-  ev.v = filter(m.A.coeffs(), {1.0}, pr.data->y());
+  ev.w = filter(m.B.coefficient_vector(), m.F.coefficient_vector(), pr.ud);
+  ev.v = filter(m.A.coefficient_vector(), {1.0}, pr.data->y());
   for (std::size_t t = 0; t < ev.v.size(); ++t) ev.v[t] -= ev.w[t];
-  ev.eps = detail::filter_valid(m.D.coeffs(), m.C.coeffs(), ev.v, pr.valid_from);
+  ev.eps = detail::filter_valid(m.D.coefficient_vector(), m.C.coefficient_vector(), ev.v, pr.valid_from);
   double s = 0.0;
   for (std::size_t t = pr.n0; t < ev.eps.size(); ++t) s += ev.eps[t] * ev.eps[t];
   ev.V = s / static_cast<double>(ev.eps.size() - pr.n0);
@@ -83,24 +83,24 @@ Eigen::MatrixXd jacobian(const Problem& pr, const PolynomialModel& m, const Eval
       for (std::size_t t = 0; t < N; ++t) {
         shifted[t] = (t >= lag && (!windowed || t >= pr.valid_from)) ? sign * base[t - lag] : 0.0;
       }
-      const std::vector<double> column = filter({1.0}, m.C.coeffs(), shifted);
+      const std::vector<double> column = filter({1.0}, m.C.coefficient_vector(), shifted);
       for (std::size_t t = pr.n0; t < N; ++t) J(static_cast<Eigen::Index>(t - pr.n0), col) = column[t];
     }
   };
-  if (o.na > 0) fill(filter(m.D.coeffs(), {1.0}, pr.data->y()), 1, o.na, 1.0, true);
-  fill(filter(m.D.coeffs(), m.F.coeffs(), pr.ud), 0, o.nb + 1, -1.0, true);
+  if (o.na > 0) fill(filter(m.D.coefficient_vector(), {1.0}, pr.data->y()), 1, o.na, 1.0, true);
+  fill(filter(m.D.coefficient_vector(), m.F.coefficient_vector(), pr.ud), 0, o.nb + 1, -1.0, true);
   if (o.nc > 0) fill(ev.eps, 1, o.nc, -1.0, false);
   if (pr.par.nd_free() > 0) fill(ev.v, 1, pr.par.nd_free(), 1.0, true);
-  if (o.nf > 0) fill(filter(m.D.coeffs(), m.F.coeffs(), ev.w), 1, o.nf, 1.0, true);
+  if (o.nf > 0) fill(filter(m.D.coefficient_vector(), m.F.coefficient_vector(), ev.w), 1, o.nf, 1.0, true);
   return J;
 }
 
 // Stability projection: reflect C and an estimated D into the disc; false when F is
 // unstable (the step is then rejected).
 bool project(const Problem& pr, PolynomialModel& m) {
-  m.C = Polynomial(detail::reflect_into_disc(m.C.coeffs(), pr.radius));
-  if (pr.par.nd_free() > 0) m.D = Polynomial(detail::reflect_into_disc(m.D.coeffs(), pr.radius));
-  return detail::max_root_radius(m.F.coeffs()) <= pr.radius;
+  m.C = Polynomial(detail::reflect_into_disc(m.C.coefficient_vector(), pr.radius));
+  if (pr.par.nd_free() > 0) m.D = Polynomial(detail::reflect_into_disc(m.D.coefficient_vector(), pr.radius));
+  return detail::max_root_radius(m.F.coefficient_vector()) <= pr.radius;
 }
 
 struct Stop {
@@ -115,7 +115,7 @@ std::optional<std::string> root_at_bound(const Problem& pr, const PolynomialMode
   const double near = pr.radius - 0.01 * (1.0 - pr.radius);
   auto check = [&](const Polynomial& p, const char* name) -> std::optional<std::string> {
     if (p.size() < 2) return std::nullopt;
-    const double r = detail::max_root_radius(p.coeffs());
+    const double r = detail::max_root_radius(p.coefficient_vector());
     if (r >= near) {
       return fmt::format("a root of {} has |z| = {:.6f}, at the stability bound {} (the data ask for a "
                          "root on or outside the unit circle, e.g. an integrating plant)",
@@ -179,7 +179,7 @@ Estimate finish(const Problem& pr, const PolynomialModel& m, const Evaluation& e
 Estimate levenberg_marquardt(const Problem& pr, PolynomialModel m, const std::string& start,
                              const PemOptions& opt) {
   // A starting point may be unstable: reflect F as well, then project as usual.
-  m.F = Polynomial(detail::reflect_into_disc(m.F.coeffs(), pr.radius * pr.radius));
+  m.F = Polynomial(detail::reflect_into_disc(m.F.coefficient_vector(), pr.radius * pr.radius));
   project(pr, m);
   Eigen::VectorXd theta = pr.par.from_model(m);
   Evaluation ev = evaluate(pr, m);
@@ -398,7 +398,7 @@ Problem make_problem(const Dataset& data, ModelStructure s, const ModelOrders& o
       throw std::invalid_argument(fmt::format("{}: a fixed D needs structure armax or bj, not {}", who,
                                               ident::to_string(s)));
     }
-    fixed = opt.fixed_D->trimmed().coeffs();
+    fixed = opt.fixed_D->trimmed().coefficient_vector();
     const int deg = static_cast<int>(fixed.size()) - 1;
     if (o.nd != 0 && o.nd != deg) {
       throw std::invalid_argument(fmt::format("{}: nd = {} but the fixed D has degree {}", who, o.nd, deg));
@@ -480,7 +480,7 @@ PolynomialModel plant_start(const Dataset& work, const ModelOrders& o, bool use_
   const Estimate e = use_iv ? iv(work, eq) : arx(work, eq);
   PolynomialModel m;
   m.B = e.model.B;
-  m.F = Polynomial(detail::reflect_into_disc(e.model.A.coeffs(), 0.99));
+  m.F = Polynomial(detail::reflect_into_disc(e.model.A.coefficient_vector(), 0.99));
   m.A = Polynomial{1.0};
   m.C = Polynomial(monic_one(o.nc));
   m.D = Polynomial(monic_one(pr.par.nd_free()));

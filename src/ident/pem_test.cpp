@@ -65,7 +65,7 @@ TEST(Armax, RecoversPolynomialsWithinThreeSigma) {
   for (Eigen::Index i = 0; i < z.size(); ++i) EXPECT_LT(std::abs(z(i)), 3.0) << est.parameter_names[static_cast<std::size_t>(i)];
   EXPECT_TRUE(est.converged);
   EXPECT_NEAR(est.model.noise_variance, 0.25, 0.25 * 0.1);
-  EXPECT_LT(detail::max_root_radius(est.model.C.coeffs()), 1.0);
+  EXPECT_LT(detail::max_root_radius(est.model.C.coefficient_vector()), 1.0);
   EXPECT_EQ(est.std_dev.C.size(), 3u);
   EXPECT_GT(est.std_dev.C[1], 0.0);
 }
@@ -210,7 +210,7 @@ TEST(Pem, RefineProjectsAnUnstableStartIntoTheDisc) {
   PolynomialModel start = truth;
   start.C = Polynomial{1.0, -2.5, 1.5};  // roots 1.5 and 1: outside / on the circle
   const Estimate est = refine(d, start);
-  EXPECT_LT(detail::max_root_radius(est.model.C.coeffs()), 1.0);
+  EXPECT_LT(detail::max_root_radius(est.model.C.coefficient_vector()), 1.0);
   EXPECT_NEAR(est.model.C[1], -0.9, 0.15);
 }
 

@@ -64,21 +64,26 @@ model::TransferFunction PolynomialModel::plant() const {
 }
 
 std::vector<double> PolynomialModel::simulate(const std::vector<double>& u) const {
-  return detail::filter(B.coeffs(), detail::multiply(A.coeffs(), F.coeffs()), detail::delayed(u, nk));
+  return detail::filter(B.coefficient_vector(),
+                        detail::multiply(A.coefficient_vector(), F.coefficient_vector()),
+                        detail::delayed(u, nk));
 }
 
 std::vector<double> PolynomialModel::residuals(const Dataset& data) const {
-  const std::vector<double> w = detail::filter(B.coeffs(), F.coeffs(), detail::delayed(data.u(), nk));
-  std::vector<double> v = detail::filter(A.coeffs(), {1.0}, data.y());
+  const std::vector<double> w =
+      detail::filter(B.coefficient_vector(), F.coefficient_vector(), detail::delayed(data.u(), nk));
+  std::vector<double> v = detail::filter(A.coefficient_vector(), {1.0}, data.y());
   for (std::size_t t = 0; t < v.size(); ++t) v[t] -= w[t];
-  return detail::filter_valid(D.coeffs(), C.coeffs(), v, static_cast<std::size_t>(A.size() + D.size() - 2));
+  return detail::filter_valid(D.coefficient_vector(), C.coefficient_vector(), v,
+                              static_cast<std::size_t>(A.size() + D.size() - 2));
 }
 
 std::vector<double> PolynomialModel::predict(const Dataset& data, int horizon) const {
   if (horizon <= 0) return simulate(data.u());
   const std::vector<double> eps = residuals(data);
   const std::vector<double> h = detail::impulse_response(
-      C.coeffs(), detail::multiply(A.coeffs(), D.coeffs()), static_cast<std::size_t>(horizon));
+      C.coefficient_vector(), detail::multiply(A.coefficient_vector(), D.coefficient_vector()),
+      static_cast<std::size_t>(horizon));
   const std::vector<double> correction = detail::filter(h, {1.0}, eps);
   std::vector<double> yhat = data.y();
   for (std::size_t t = 0; t < yhat.size(); ++t) yhat[t] -= correction[t];

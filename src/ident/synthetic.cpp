@@ -22,8 +22,9 @@ Dataset simulate_model(const PolynomialModel& truth, const std::vector<double>& 
                        std::uint32_t seed) {
   const std::vector<double> e = white_noise(u.size(), noise_std, seed);
   std::vector<double> y = truth.simulate(u);
-  const std::vector<double> v = detail::filter(
-      truth.C.coeffs(), detail::multiply(truth.A.coeffs(), truth.D.coeffs()), e);
+  const std::vector<double> v =
+      detail::filter(truth.C.coefficient_vector(),
+                     detail::multiply(truth.A.coefficient_vector(), truth.D.coefficient_vector()), e);
   for (std::size_t t = 0; t < y.size(); ++t) y[t] += v[t];
   return Dataset(u, std::move(y), truth.Ts_s);
 }

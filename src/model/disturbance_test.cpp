@@ -23,9 +23,9 @@ double annihilation_error(const Polynomial& D, const std::function<double(int)>&
 }
 
 TEST(Disturbance, CoefficientsOfTable22) {
-  EXPECT_EQ(constant_disturbance().coeffs(), (std::vector<double>{1, -1}));
-  EXPECT_EQ(ramp_disturbance().coeffs(), (std::vector<double>{1, -2, 1}));
-  EXPECT_EQ(parabola_disturbance().coeffs(), (std::vector<double>{1, -3, 3, -1}));
+  EXPECT_EQ(constant_disturbance().coefficient_vector(), (std::vector<double>{1, -1}));
+  EXPECT_EQ(ramp_disturbance().coefficient_vector(), (std::vector<double>{1, -2, 1}));
+  EXPECT_EQ(parabola_disturbance().coefficient_vector(), (std::vector<double>{1, -3, 3, -1}));
   // Hand: ripple at omega = 2 pi rad/s, Ts = 0.05 s: 2 cos(0.1 pi) = 1.9021130325903071.
   const Polynomial s = sinusoid_disturbance(2.0 * std::numbers::pi, 0.05);
   EXPECT_NEAR(s[1], -1.9021130325903071, 1e-15);

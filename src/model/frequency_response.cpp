@@ -14,9 +14,28 @@ namespace {
 // |r| < 1 (the factor stays in Re > 0); for |r| > 1, 1 - r e^{-jx} = e^{-jx} (-r)(1 - e^{jx}/r)
 // with 1 - e^{jx}/r in Re > 0. Roots on the circle keep the principal value (a true jump).
 // e = e^{jx}, passed in so that the grid's phasors are computed once.
-double factor_phase(Complex r, double x, Complex e) {
-  if (std::abs(r) <= 1.0) return std::arg(1.0 - r * std::conj(e));  // r / e, |e| = 1
-  return -x + std::arg(-r) + std::arg(1.0 - e / r);
+// One root factor (1 - r q^-1) of G, with what does not depend on the frequency computed once.
+struct RootFactor {
+  explicit RootFactor(Complex root)
+      : r(root), inside(std::abs(root) <= 1.0), arg_minus_r(std::arg(-root)), inv_r(1.0 / root) {}
+  Complex r;
+  bool inside;         ///< |r| <= 1
+  double arg_minus_r;  ///< arg(-r)
+  Complex inv_r;
+};
+
+// Continuous phase of 1 - r e^{-jx} with e = e^{jx}: for |r| <= 1 the argument itself (it
+// never winds); outside, -x + arg(-r) + arg(1 - e / r), whose argument does not wind either.
+// Products in real arithmetic: std::complex's carry an Annex G NaN check per multiply.
+double factor_phase(const RootFactor& f, double x, Complex e) {
+  if (f.inside) {  // 1 - r conj(e)
+    return std::atan2(-(f.r.imag() * e.real() - f.r.real() * e.imag()),
+                      1.0 - (f.r.real() * e.real() + f.r.imag() * e.imag()));
+  }
+  // 1 - e inv_r
+  const double re = 1.0 - (e.real() * f.inv_r.real() - e.imag() * f.inv_r.imag());
+  const double im = -(e.real() * f.inv_r.imag() + e.imag() * f.inv_r.real());
+  return -x + f.arg_minus_r + std::atan2(im, re);
 }
 
 // Throws naming the first frequency that is negative, above pi/Ts or not increasing.
@@ -73,7 +92,7 @@ inline void small_rotation(double d, double& c, double& s) {
 
 // acc = P(q^-1) at the m points q^-1 = qr + j qi by Horner (as Polynomial::evaluate),
 // coefficient by coefficient over the points so that the inner loops vectorise.
-inline void horner_block(const std::vector<double>& p, const double* qr, const double* qi, std::size_t m,
+inline void horner_block(std::span<const double> p, const double* qr, const double* qi, std::size_t m,
                          double* acc_re, double* acc_im) {
   const std::size_t n = p.size();
   const double top = p[n - 1];
@@ -113,9 +132,8 @@ inline void horner_block(const std::vector<double>& p, const double* qr, const d
 // than kMaxStep. Every point of a run is its anchor turned by x - x_a (one Taylor rotation,
 // no chain of products, so each point carries only a few ulps of rounding). Writes q^-1 to
 // q_out when given (the phase needs it).
-FESCTL_VECTOR_CLONES void response_at(const std::vector<double>& omegas, double Ts,
-                                      const std::vector<double>& b, const std::vector<double>& a, Complex* h,
-                                      Complex* q_out) {
+FESCTL_VECTOR_CLONES void response_at(const std::vector<double>& omegas, double Ts, std::span<const double> b,
+                                      std::span<const double> a, Complex* h, Complex* q_out) {
   constexpr std::size_t kBlock = 64;
   const std::size_t n = omegas.size();
   double qr[kBlock], qi[kBlock], br[kBlock], bi[kBlock], ar[kBlock], ai[kBlock];
@@ -158,20 +176,21 @@ std::vector<FrequencyPoint> frequency_response(const TransferFunction& G, const 
   check_grid(omegas, nyquist);
   // G = q^-(nk+kb) b_kb prod(1 - z_i q^-1) / prod(1 - p_i q^-1): the phase is the sum of
   // continuous factor phases, so it does not depend on how dense the grid is.
-  const std::vector<Complex> zeros = G.zeros();
-  const std::vector<Complex> poles = G.poles();
+  std::vector<RootFactor> zeros, poles;
+  for (const Complex& z : G.zeros()) zeros.emplace_back(z);
+  for (const Complex& q : G.poles()) poles.emplace_back(q);
   const int kb = G.B().delay_order();
   const double lead = G.B()[kb];
   auto phase_rad = [&](double x, Complex e) {
     double phase = (lead < 0.0 ? std::numbers::pi : 0.0) - (G.nk() + kb) * x;
-    for (const Complex& z : zeros) phase += factor_phase(z, x, e);
-    for (const Complex& q : poles) phase -= factor_phase(q, x, e);
+    for (const RootFactor& z : zeros) phase += factor_phase(z, x, e);
+    for (const RootFactor& q : poles) phase -= factor_phase(q, x, e);
     return phase;
   };
   // Whole turns chosen so that the phase at omega = 0 lies in (-180, 180] deg.
   const double turns = std::round(phase_rad(0.0, Complex(1.0, 0.0)) / (2.0 * std::numbers::pi));
-  const std::vector<double> b = G.delayed_numerator().coeffs();
-  const std::vector<double>& a = G.A().coeffs();
+  const poly::Polynomial b_delayed = G.delayed_numerator();
+  const std::span<const double> b = b_delayed.coefficient_span(), a = G.A().coefficient_span();
   std::vector<Complex> h(omegas.size()), q_inv(omegas.size());
   response_at(omegas, G.Ts_s(), b, a, h.data(), q_inv.data());
   std::vector<FrequencyPoint> out(omegas.size());
@@ -179,8 +198,11 @@ std::vector<FrequencyPoint> frequency_response(const TransferFunction& G, const 
     FrequencyPoint& p = out[i];
     p.omega_rad_s = omegas[i];
     p.response = h[i];
-    p.magnitude = std::abs(p.response);
-    p.magnitude_db = 20.0 * std::log10(p.magnitude);
+    // |H| from |H|^2 (hypot's overflow guard is not needed: H is finite on the circle) and the
+    // dB from |H|^2 directly: one square root and one logarithm per point.
+    const double norm = std::norm(p.response);
+    p.magnitude = std::sqrt(norm);
+    p.magnitude_db = 10.0 * std::log10(norm);
     p.phase_deg = (phase_rad(omegas[i] * G.Ts_s(), std::conj(q_inv[i])) - 2.0 * std::numbers::pi * turns) *
                   180.0 / std::numbers::pi;
   }
@@ -189,8 +211,8 @@ std::vector<FrequencyPoint> frequency_response(const TransferFunction& G, const 
 
 std::vector<Complex> frequency_response_values(const TransferFunction& G, const std::vector<double>& omegas) {
   check_grid(omegas, std::numbers::pi / G.Ts_s());
-  const std::vector<double> b = G.delayed_numerator().coeffs();
-  const std::vector<double>& a = G.A().coeffs();
+  const poly::Polynomial b_delayed = G.delayed_numerator();
+  const std::span<const double> b = b_delayed.coefficient_span(), a = G.A().coefficient_span();
   std::vector<Complex> h(omegas.size());
   response_at(omegas, G.Ts_s(), b, a, h.data(), nullptr);
   return h;

@@ -30,7 +30,7 @@ TEST(TransferFunction, DcGainAndPolesOfSeedModels) {
   EXPECT_NEAR(m1().poles()[0].real(), 0.985, 1e-15);
   EXPECT_TRUE(m1().zeros().empty());
   EXPECT_TRUE(m1().is_stable());
-  EXPECT_EQ(m1().delayed_numerator().coeffs(), (std::vector<double>{0, 0, 0, 0.0035}));
+  EXPECT_EQ(m1().delayed_numerator().coefficient_vector(), (std::vector<double>{0, 0, 0, 0.0035}));
 }
 
 TEST(TransferFunction, FrequencyResponse) {

@@ -1,1 +1,1 @@
-fesctl_module(NAME poly DEPS Eigen3::Eigen)
+fesctl_module(NAME poly DEPS Eigen3::Eigen Boost::headers)

@@ -97,6 +97,28 @@ double inverse_norm1_estimate(const QR& qr) {
 
 }  // namespace
 
+bool strictly_stable(const Polynomial& p) {
+  const int n = p.degree();
+  if (n < 0) throw std::invalid_argument("strictly_stable: p is the zero polynomial");
+  if (p[0] == 0.0) {
+    throw std::invalid_argument("strictly_stable: p_0 = 0 in " + p.to_string() +
+                                " (a delay factor; its roots are not in the z-plane)");
+  }
+  Coefficients a(p.coeffs().begin(), p.coeffs().begin() + n + 1), next(a.size(), 0.0);
+  for (double& v : a) v /= p[0];
+  for (int m = n; m >= 1; --m) {
+    const double k = a[static_cast<std::size_t>(m)];  // reflection coefficient
+    if (!(std::abs(k) < 1.0)) return false;
+    const double scale = 1.0 / (1.0 - k * k);
+    for (int i = 0; i < m; ++i) {
+      next[static_cast<std::size_t>(i)] =
+          (a[static_cast<std::size_t>(i)] - k * a[static_cast<std::size_t>(m - i)]) * scale;
+    }
+    std::swap(a, next);
+  }
+  return true;
+}
+
 double damping_ratio(Complex z) {
   const double r = std::abs(z);
   if (r == 0.0) return 1.0;
@@ -173,6 +195,9 @@ constexpr int kSmallSylvester = 16;  // systems up to this size live on the stac
 
 // The QR solve of the Sylvester system (2.32) into sol.R, sol.S and sol.condition_estimate.
 // Mat/Vec are dynamic Eigen types, with a fixed capacity for small systems (no allocation).
+// (An LU with partial pivoting was tried: 0.6-1.8 µs faster per design, but its answers differ
+// from the QR's at the rounding level, and the sessions' closed loops carry such differences
+// into their summaries; the rank-revealing QR also decides coprimeness.)
 template <typename Mat, typename Vec>
 void solve_sylvester(const Polynomial& A, const Polynomial& B, const Polynomial& C, int nr, int ns,
                      double normA, double normB, DiophantineSolution& sol) {
@@ -185,6 +210,14 @@ void solve_sylvester(const Polynomial& A, const Polynomial& B, const Polynomial&
   Vec rhs(n);
   for (int i = 0; i < n; ++i) rhs(i) = C[i];
 
+  auto unpack = [&](const Vec& v) {
+    Coefficients r(static_cast<std::size_t>(std::max(nr, 1)), 0.0),
+        s(static_cast<std::size_t>(std::max(ns, 1)), 0.0);
+    for (int j = 0; j < nr; ++j) r[static_cast<std::size_t>(j)] = v(j) / normA;
+    for (int j = 0; j < ns; ++j) s[static_cast<std::size_t>(j)] = v(nr + j) / normB;
+    sol.R = Polynomial(std::move(r));
+    sol.S = Polynomial(std::move(s));
+  };
   const Eigen::ColPivHouseholderQR<Mat> qr(M);
   const bool singular = qr.rank() < n;
   // 1-norm condition estimate of the column-scaled Sylvester matrix.
@@ -209,17 +242,7 @@ void solve_sylvester(const Polynomial& A, const Polynomial& B, const Polynomial&
                                          "; they are not coprime (thesis Theorem 2.3.2 (C4))");
     }
   }
-  const Vec x = qr.solve(rhs);
-
-  auto unpack = [&](const Vec& v, Polynomial& R, Polynomial& S) {
-    std::vector<double> r(static_cast<std::size_t>(std::max(nr, 1)), 0.0),
-        s(static_cast<std::size_t>(std::max(ns, 1)), 0.0);
-    for (int j = 0; j < nr; ++j) r[static_cast<std::size_t>(j)] = v(j) / normA;
-    for (int j = 0; j < ns; ++j) s[static_cast<std::size_t>(j)] = v(nr + j) / normB;
-    R = Polynomial(std::move(r));
-    S = Polynomial(std::move(s));
-  };
-  unpack(x, sol.R, sol.S);
+  unpack(Vec(qr.solve(rhs)));
 }
 
 DiophantineSolution solve_diophantine(const Polynomial& A_in, const Polynomial& B_in, const Polynomial& A_cl_in) {
@@ -462,7 +485,7 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
     bool improved = false;
     std::optional<Polynomial> full_step;
     for (double t = 1.0; t >= 0.125 && !improved; t *= 0.5) {
-      std::vector<double> c(current.coeffs());
+      std::vector<double> c = current.coefficient_vector();
       c.resize(static_cast<std::size_t>(n) + 1, 0.0);
       bool finite = true;
       for (int j = 0; j <= n; ++j) {

@@ -25,6 +25,13 @@ Factorization factor_stable(const Polynomial& p, double margin = 0.0);
 /// Damping ratio of a discrete root z = exp(s Ts): zeta = -Re(s)/|s|; 1 for z in (0, 1).
 double damping_ratio(Complex z);
 
+/// True when every root of p (z-plane: of p_0 z^n + p_1 z^(n-1) + ... + p_n) lies strictly
+/// inside |z| < 1. Decided without roots by the Schur-Cohn step-down recursion (the
+/// reflection coefficients k_m = a_m of the monic step-down polynomials must all satisfy
+/// |k_m| < 1): O(n^2), no allocation up to degree 15. Throws std::invalid_argument when p_0 = 0
+/// (a delay factor: roots at infinity in these terms).
+bool strictly_stable(const Polynomial& p);
+
 /// A root (z-plane) that a and b share within tol, if any (Theorem 2.3.2 (C4)).
 std::optional<Complex> common_root(const Polynomial& a, const Polynomial& b, double tol = 1e-6);
 bool coprime(const Polynomial& a, const Polynomial& b, double tol = 1e-6);

@@ -40,6 +40,56 @@ double max_abs(const Polynomial& p) {
   return m;
 }
 
+// Hand values: 1 - 1.5 q^-1 + 0.7 q^-2 has |z|^2 = 0.7 (stable); 1 - 2.5 q^-1 + q^-2 has the
+// roots 2 and 0.5; 1 + q^-1 has its root on the circle (not strictly inside).
+TEST(StrictlyStable, HandValues) {
+  EXPECT_TRUE(strictly_stable(Polynomial{1.0, -1.5, 0.7}));
+  EXPECT_FALSE(strictly_stable(Polynomial{1.0, -2.5, 1.0}));
+  EXPECT_FALSE(strictly_stable(Polynomial{1.0, 1.0}));
+  EXPECT_TRUE(strictly_stable(Polynomial{2.0}));             // no roots
+  EXPECT_TRUE(strictly_stable(Polynomial{2.0, -1.0, 0.0}));  // root 0.5, trailing zero
+  EXPECT_FALSE(strictly_stable(Polynomial{0.5, -1.0}));      // root 2 (not monic)
+  EXPECT_THROW(strictly_stable(Polynomial{0.0, 1.0}), std::invalid_argument);
+}
+
+// Property: the Schur-Cohn verdict equals the roots' (companion eigenvalues) for random
+// polynomials of degree 1-20 whose largest root is not within 1e-6 of the circle, with
+// coefficients both from random roots (either side of the circle) and drawn directly.
+TEST(StrictlyStable, AgreesWithTheRootsProperty) {
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> rad(0.05, 1.3), ang(0.0, std::numbers::pi), u(-2.0, 2.0);
+  std::uniform_int_distribution<int> deg(1, 20);
+  int stable = 0, unstable = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = deg(gen);
+    Polynomial p;
+    if (trial % 2 == 0) {
+      std::vector<Complex> r;
+      while (static_cast<int>(r.size()) + 2 <= n) {
+        const Complex z = std::polar(rad(gen), ang(gen));
+        r.push_back(z);
+        r.push_back(std::conj(z));
+      }
+      if (static_cast<int>(r.size()) < n) r.emplace_back(rad(gen), 0.0);
+      p = Polynomial::from_roots(r, 1.0 + trial % 3);
+    } else {
+      std::vector<double> c(static_cast<std::size_t>(n) + 1);
+      for (double& v : c) v = u(gen) / static_cast<double>(n);
+      c[0] = 1.0;
+      p = Polynomial(c);
+    }
+    double radius = 0.0;
+    for (const Complex& z : p.roots()) radius = std::max(radius, std::abs(z));
+    if (std::abs(radius - 1.0) < 1e-6) continue;
+    const bool by_roots = radius < 1.0;
+    EXPECT_EQ(strictly_stable(p), by_roots)
+        << "trial " << trial << " p = " << p.to_string() << " radius " << radius;
+    (by_roots ? stable : unstable) += 1;
+  }
+  EXPECT_GT(stable, 300);  // both verdicts were exercised
+  EXPECT_GT(unstable, 300);
+}
+
 TEST(DampingRatio, HandValues) {
   EXPECT_DOUBLE_EQ(damping_ratio({0.5, 0.0}), 1.0);
   EXPECT_DOUBLE_EQ(damping_ratio({0.0, 0.0}), 1.0);

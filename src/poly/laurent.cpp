@@ -21,7 +21,7 @@ LaurentPolynomial::LaurentPolynomial(int lowest_power, std::vector<double> coeff
 }
 
 LaurentPolynomial LaurentPolynomial::from_causal(const Polynomial& p) {
-  return LaurentPolynomial(0, p.coeffs());
+  return LaurentPolynomial(0, p.coefficient_vector());
 }
 
 LaurentPolynomial LaurentPolynomial::para_product(const Polynomial& p) {

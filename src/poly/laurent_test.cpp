@@ -51,7 +51,7 @@ TEST(Laurent, FromCausalAndShift) {
   EXPECT_EQ(l.lowest_power(), 0);
   EXPECT_EQ(l[1], 2.0);
   const LaurentPolynomial m(-2, {1.0, 2.0, 3.0});
-  EXPECT_EQ(m.shifted_to_causal().coeffs(), (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(m.shifted_to_causal().coefficient_vector(), (std::vector<double>{1.0, 2.0, 3.0}));
 }
 
 TEST(Laurent, RejectsBadInput) {

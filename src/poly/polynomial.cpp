@@ -15,7 +15,7 @@ namespace fesctl::poly {
 
 namespace {
 
-void check_finite(const std::vector<double>& c) {
+void check_finite(const Coefficients& c) {
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (!std::isfinite(c[i])) {
       std::ostringstream os;
@@ -25,7 +25,7 @@ void check_finite(const std::vector<double>& c) {
   }
 }
 
-double max_abs(const std::vector<double>& c) {
+double max_abs(const Coefficients& c) {
   double m = 0.0;
   for (double v : c) m = std::max(m, std::abs(v));
   return m;
@@ -35,19 +35,22 @@ double max_abs(const std::vector<double>& c) {
 
 Polynomial::Polynomial() : c_{0.0} {}
 
-Polynomial::Polynomial(std::vector<double> coeffs_lowest_first) : c_(std::move(coeffs_lowest_first)) {
+Polynomial::Polynomial(Coefficients coeffs_lowest_first) : c_(std::move(coeffs_lowest_first)) {
   if (c_.empty()) throw std::invalid_argument("polynomial: empty coefficient list");
   check_finite(c_);
 }
 
-Polynomial::Polynomial(std::initializer_list<double> coeffs_lowest_first)
-    : Polynomial(std::vector<double>(coeffs_lowest_first)) {}
+Polynomial::Polynomial(std::span<const double> coeffs_lowest_first)
+    : Polynomial(Coefficients(coeffs_lowest_first.begin(), coeffs_lowest_first.end())) {}
 
-Polynomial Polynomial::constant(double c) { return Polynomial(std::vector<double>{c}); }
+Polynomial::Polynomial(std::initializer_list<double> coeffs_lowest_first)
+    : Polynomial(Coefficients(coeffs_lowest_first)) {}
+
+Polynomial Polynomial::constant(double c) { return Polynomial(Coefficients{c}); }
 
 Polynomial Polynomial::delay(int k) {
   if (k < 0) throw std::invalid_argument("Polynomial::delay: k = " + std::to_string(k) + " < 0");
-  std::vector<double> c(static_cast<std::size_t>(k) + 1, 0.0);
+  Coefficients c(static_cast<std::size_t>(k) + 1, 0.0);
   c.back() = 1.0;
   return Polynomial(std::move(c));
 }
@@ -122,7 +125,7 @@ Polynomial Polynomial::from_roots(const std::vector<Complex>& roots_z, double ga
     }
     std::swap(factors[k], factors[pick]);
   }
-  std::vector<double> c{1.0};
+  Coefficients c{1.0};
   c.reserve(roots_z.size() + 1);
   for (const Factor& f : factors) {
     c.resize(c.size() + static_cast<std::size_t>(f.order), 0.0);
@@ -214,12 +217,12 @@ Polynomial Polynomial::trimmed(double relative_tol) const {
   const double limit = relative_tol * max_abs(c_);
   std::size_t n = c_.size();
   while (n > 1 && std::abs(c_[n - 1]) <= limit) --n;
-  return Polynomial(std::vector<double>(c_.begin(), c_.begin() + static_cast<std::ptrdiff_t>(n)));
+  return Polynomial(Coefficients(c_.begin(), c_.begin() + static_cast<std::ptrdiff_t>(n)));
 }
 
 Polynomial Polynomial::shifted(int k) const {
   if (k >= 0) {
-    std::vector<double> c(static_cast<std::size_t>(k), 0.0);
+    Coefficients c(static_cast<std::size_t>(k), 0.0);
     c.insert(c.end(), c_.begin(), c_.end());
     return Polynomial(std::move(c));
   }
@@ -233,7 +236,7 @@ Polynomial Polynomial::shifted(int k) const {
     }
   }
   if (drop >= size()) return Polynomial();
-  return Polynomial(std::vector<double>(c_.begin() + drop, c_.end()));
+  return Polynomial(Coefficients(c_.begin() + drop, c_.end()));
 }
 
 Polynomial Polynomial::monic() const {
@@ -248,7 +251,7 @@ Polynomial Polynomial::monic() const {
 Polynomial Polynomial::reciprocal() const {
   const int n = degree();
   if (n < 0) return Polynomial();
-  std::vector<double> c(c_.begin(), c_.begin() + n + 1);
+  Coefficients c(c_.begin(), c_.begin() + n + 1);
   std::reverse(c.begin(), c.end());
   return Polynomial(std::move(c));
 }
@@ -297,7 +300,7 @@ Polynomial& Polynomial::operator-=(const Polynomial& o) {
 }
 
 Polynomial& Polynomial::operator*=(const Polynomial& o) {
-  std::vector<double> r(c_.size() + o.c_.size() - 1, 0.0);
+  Coefficients r(c_.size() + o.c_.size() - 1, 0.0);
   for (std::size_t i = 0; i < c_.size(); ++i) {
     const double a = c_[i];
     if (a == 0.0) continue;
@@ -358,8 +361,8 @@ DivisionResult divide(const Polynomial& a, const Polynomial& b) {
   if (nb < 0) throw std::invalid_argument("divide: division by the zero polynomial");
   const int na = a.degree();
   if (na < nb) return {Polynomial(), a.trimmed()};
-  std::vector<double> r(a.coeffs().begin(), a.coeffs().begin() + na + 1);
-  std::vector<double> q(static_cast<std::size_t>(na - nb) + 1, 0.0);
+  Coefficients r(a.coeffs().begin(), a.coeffs().begin() + na + 1);
+  Coefficients q(static_cast<std::size_t>(na - nb) + 1, 0.0);
   const double lead = b[nb];
   for (int i = na - nb; i >= 0; --i) {
     const auto top = static_cast<std::size_t>(i) + static_cast<std::size_t>(nb);

@@ -10,9 +10,11 @@
 //
 // Design and identification code may allocate and throw; bad input (empty coefficient
 // list, NaN/Inf) throws std::invalid_argument naming the value.
+#include <boost/container/small_vector.hpp>
 #include <complex>
 #include <cstddef>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,12 +22,21 @@ namespace fesctl::poly {
 
 using Complex = std::complex<double>;
 
+/// Coefficients stored in place up to this many (degree 15), on the heap beyond: the
+/// polynomials of a design are short, and a design builds dozens of them, so keeping them off
+/// the heap is most of what makes a redesign in the loop cheap.
+inline constexpr std::size_t kInlineCoefficients = 16;
+using Coefficients = boost::container::small_vector<double, kInlineCoefficients>;
+
 class Polynomial {
  public:
   /// The zero polynomial (degree -1, one zero coefficient stored).
   Polynomial();
   /// From coefficients, lowest power of q^-1 first. Throws on an empty list or NaN/Inf.
-  explicit Polynomial(std::vector<double> coeffs_lowest_first);
+  explicit Polynomial(std::span<const double> coeffs_lowest_first);
+  explicit Polynomial(const std::vector<double>& coeffs_lowest_first)
+      : Polynomial(std::span<const double>(coeffs_lowest_first)) {}
+  explicit Polynomial(Coefficients coeffs_lowest_first);
   Polynomial(std::initializer_list<double> coeffs_lowest_first);
 
   /// The constant polynomial c.
@@ -48,7 +59,11 @@ class Polynomial {
   int size() const { return static_cast<int>(c_.size()); }
   /// p_i, or 0 beyond the stored coefficients (i >= 0).
   double operator[](int i) const;
-  const std::vector<double>& coeffs() const { return c_; }
+  const Coefficients& coeffs() const { return c_; }
+  /// The coefficients as a std::vector (a copy), for code that keeps or serialises them.
+  std::vector<double> coefficient_vector() const { return {c_.begin(), c_.end()}; }
+  /// A view of the coefficients (no copy).
+  std::span<const double> coefficient_span() const { return {c_.data(), c_.size()}; }
   bool is_zero() const;
   /// Number of leading zero coefficients (the delay q^-k factor); 0 for the zero poly.
   int delay_order() const;
@@ -83,7 +98,7 @@ class Polynomial {
   std::string to_string() const;
 
  private:
-  std::vector<double> c_;
+  Coefficients c_;
 };
 
 Polynomial operator+(Polynomial a, const Polynomial& b);

@@ -42,11 +42,11 @@ TEST(Polynomial, RejectsEmptyAndNonFinite) {
 }
 
 TEST(Polynomial, ParseAcceptsSeedNotations) {
-  EXPECT_EQ(Polynomial::parse("1 -0.985").coeffs(), (std::vector<double>{1.0, -0.985}));
-  EXPECT_EQ(Polynomial::parse("1, -0.985").coeffs(), (std::vector<double>{1.0, -0.985}));
-  EXPECT_EQ(Polynomial::parse("[1 -0.985]").coeffs(), (std::vector<double>{1.0, -0.985}));
-  EXPECT_EQ(Polynomial::parse(" 0.0035 ").coeffs(), (std::vector<double>{0.0035}));
-  EXPECT_EQ(Polynomial::parse("1e-3 2E2").coeffs(), (std::vector<double>{1e-3, 200.0}));
+  EXPECT_EQ(Polynomial::parse("1 -0.985").coefficient_vector(), (std::vector<double>{1.0, -0.985}));
+  EXPECT_EQ(Polynomial::parse("1, -0.985").coefficient_vector(), (std::vector<double>{1.0, -0.985}));
+  EXPECT_EQ(Polynomial::parse("[1 -0.985]").coefficient_vector(), (std::vector<double>{1.0, -0.985}));
+  EXPECT_EQ(Polynomial::parse(" 0.0035 ").coefficient_vector(), (std::vector<double>{0.0035}));
+  EXPECT_EQ(Polynomial::parse("1e-3 2E2").coefficient_vector(), (std::vector<double>{1e-3, 200.0}));
 }
 
 TEST(Polynomial, ParseNamesBadToken) {
@@ -65,7 +65,7 @@ TEST(Polynomial, ParseRefusesWhatItWouldOtherwiseReinterpret) {
   std::string many;
   for (std::size_t i = 0; i <= Polynomial::kMaxParsedCoefficients; ++i) many += "1 ";
   EXPECT_THAT(message_of([&many] { Polynomial::parse(many); }), HasSubstr("at most 200"));
-  EXPECT_EQ(Polynomial::parse("[1; -0.5]").coeffs(), (std::vector<double>{1.0, -0.5}));
+  EXPECT_EQ(Polynomial::parse("[1; -0.5]").coefficient_vector(), (std::vector<double>{1.0, -0.5}));
 }
 
 TEST(Polynomial, DegreeTrimsExactTrailingZeros) {
@@ -87,21 +87,22 @@ TEST(Polynomial, IndexBeyondStoredIsZero) {
 }
 
 TEST(Polynomial, DelayAndShift) {
-  EXPECT_EQ(Polynomial::delay(3).coeffs(), (std::vector<double>{0, 0, 0, 1}));
+  EXPECT_EQ(Polynomial::delay(3).coefficient_vector(), (std::vector<double>{0, 0, 0, 1}));
   EXPECT_THROW(Polynomial::delay(-1), std::invalid_argument);
   const Polynomial b{0.0, 0.0, 0.0, 0.0035};
   EXPECT_EQ(b.delay_order(), 3);
   EXPECT_EQ(b.degree(), 3);
-  EXPECT_EQ(b.shifted(-3).coeffs(), (std::vector<double>{0.0035}));
-  EXPECT_EQ(Polynomial({1.0, 2.0}).shifted(2).coeffs(), (std::vector<double>{0, 0, 1, 2}));
+  EXPECT_EQ(b.shifted(-3).coefficient_vector(), (std::vector<double>{0.0035}));
+  EXPECT_EQ(Polynomial({1.0, 2.0}).shifted(2).coefficient_vector(), (std::vector<double>{0, 0, 1, 2}));
   EXPECT_THAT(message_of([] { Polynomial({0.0, 1.0}).shifted(-2); }), HasSubstr("p_1"));
 }
 
 TEST(Polynomial, MonicAndReciprocal) {
-  EXPECT_EQ(Polynomial({2.0, -1.0}).monic().coeffs(), (std::vector<double>{1.0, -0.5}));
+  EXPECT_EQ(Polynomial({2.0, -1.0}).monic().coefficient_vector(), (std::vector<double>{1.0, -0.5}));
   EXPECT_THROW(Polynomial({0.0, 1.0}).monic(), std::invalid_argument);
   // q^-n P(q) for P = 1 + 2 q^-1 + 3 q^-2 is 3 + 2 q^-1 + q^-2 (hand).
-  EXPECT_EQ(Polynomial({1.0, 2.0, 3.0, 0.0}).reciprocal().coeffs(), (std::vector<double>{3.0, 2.0, 1.0}));
+  EXPECT_EQ(Polynomial({1.0, 2.0, 3.0, 0.0}).reciprocal().coefficient_vector(),
+            (std::vector<double>{3.0, 2.0, 1.0}));
 }
 
 TEST(Polynomial, EvaluateAndFrequency) {
@@ -224,7 +225,7 @@ TEST(Polynomial, RootsDegreeEighty) {
   const std::vector<Complex> r = p.roots();
   ASSERT_EQ(r.size(), 80u);
   // z^80 P(z^-1) has the coefficients of P in descending powers of z.
-  const std::vector<double>& desc = p.coeffs();
+  const std::vector<double> desc = p.coefficient_vector();
   EXPECT_LT(roots_backward_error(desc, r), 1e-14);
   EXPECT_TRUE(approx_equal(Polynomial::from_roots(r), p, 1e-11));
   // The well separated inner roots are accurate: 0.5 and -0.3 (hand).
@@ -254,7 +255,7 @@ TEST(Polynomial, ClusteredRoots) {
   ASSERT_EQ(r.size(), 4u);
   for (const Complex& z : r) EXPECT_NEAR(std::abs(z - 0.5), 0.0, 1e-3);
   EXPECT_TRUE(approx_equal(Polynomial::from_roots(r), p, 1e-13));
-  EXPECT_LT(roots_backward_error(p.coeffs(), r), 1e-15);
+  EXPECT_LT(roots_backward_error(p.coefficient_vector(), r), 1e-15);
 }
 
 TEST(Polynomial, ToString) {

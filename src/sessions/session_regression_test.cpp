@@ -67,8 +67,8 @@ TEST(SessionRegression, IsotonicS1ExampleGivesThePreRefactorNumbers) {
   expect_same(s.model->dc_gain_rpm_per_us, 0.2530202508080509, "dc_gain");
   expect_same(s.model->time_constant_s, 3.3916003857508197, "time_constant_s");
   expect_same(s.model->rise_time_s, 7.452118049709254, "model rise_time_s");
-  expect_same(s.model->plant.B().coeffs(), {0.0037027406390491057}, "B");
-  expect_same(s.model->plant.A().coeffs(), {1.0, -0.9853658328642709}, "F");
+  expect_same(s.model->plant.B().coefficient_vector(), {0.0037027406390491057}, "B");
+  expect_same(s.model->plant.A().coefficient_vector(), {1.0, -0.9853658328642709}, "F");
   std::vector<double> fits;
   for (const CandidateModel& cand : s.model->candidates) fits.push_back(cand.fit_validation_percent);
   expect_same(fits, {68.94873682256079, 69.09502358284205, 69.28232809437318}, "candidate fits");
@@ -111,8 +111,8 @@ TEST(SessionRegression, IsotonicS2ExampleGivesThePreRefactorNumbers) {
   expect_same(s.model->dc_gain_rpm_per_us, 0.21322221844868014, "dc_gain");
   expect_same(s.model->time_constant_s, 2.129809528013699, "time_constant_s");
   expect_same(s.model->rise_time_s, 4.679567192301564, "model rise_time_s");
-  expect_same(s.model->plant.B().coeffs(), {0.004947363953940844}, "B");
-  expect_same(s.model->plant.A().coeffs(), {1.0, -0.9767971462358103}, "F");
+  expect_same(s.model->plant.B().coefficient_vector(), {0.004947363953940844}, "B");
+  expect_same(s.model->plant.A().coefficient_vector(), {1.0, -0.9767971462358103}, "F");
   std::vector<double> fits;
   for (const CandidateModel& cand : s.model->candidates) fits.push_back(cand.fit_validation_percent);
   expect_same(fits, {69.40743604010888, 69.71007551649619, 69.89952869919043}, "candidate fits");

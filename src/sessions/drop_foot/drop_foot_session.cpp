@@ -125,8 +125,8 @@ DropFootIdentified identify(SimulatedFootWorld* world, FootRig& rig, const DropF
     }
     if (e.loss < best_loss) {
       best_loss = e.loss;
-      best.num = e.model.B.coeffs();
-      best.den = id.method == "arx" ? e.model.A.coeffs() : e.model.F.coeffs();
+      best.num = e.model.B.coefficient_vector();
+      best.den = id.method == "arx" ? e.model.A.coefficient_vector() : e.model.F.coefficient_vector();
       best.nk = nk;
       best.fit_percent = e.fit_percent;
       best.converged = e.converged;

@@ -135,8 +135,8 @@ IdentificationResult identify_cadence_model(const TrialRecord& prbs, const Isoto
     c.den_degree = na;
     c.nb = it->orders.nb;
     c.nk = it->orders.nk;
-    c.B = it->estimate.model.B.coeffs();
-    c.F = it->estimate.model.F.coeffs();
+    c.B = it->estimate.model.B.coefficient_vector();
+    c.F = it->estimate.model.F.coefficient_vector();
     c.fit_validation_percent = it->validation.fit_percent;
     c.fit_estimation_percent = it->estimate.fit_percent;
     c.converged = it->estimate.converged;

@@ -175,13 +175,15 @@ std::string write_isotonic_report(const IsotonicSummary& sum, const IsotonicTria
     p.series.push_back(series("", lags, nbound, kRed, "lines", true));
     d.panels.push_back(p);
     figure(d, fmt::format("Correlation analysis for the delay: nk = {}.", id.nk));
-    html.key_values({{"model", fmt::format("q^-{} ({}) / ({})", id.nk, poly_text(id.plant.B().coeffs()),
-                                           poly_text(id.plant.A().coeffs()))},
-                     {"DC gain", num(id.dc_gain_rpm_per_us) + " rpm/us"},
-                     {"time constant", num(id.time_constant_s) + " s"},
-                     {"rise time (10-90 %)", num(id.rise_time_s) + " s"},
-                     {"seed 000 Table 2 for comparison", "M1: 0.0035 q^-3/(1 - 0.985 q^-1), 0.23 rpm/us, 7.29 s; "
-                                                         "M2: 0.0039 q^-3/(1 - 0.968 q^-1), 0.12 rpm/us"}});
+    html.key_values(
+        {{"model", fmt::format("q^-{} ({}) / ({})", id.nk, poly_text(id.plant.B().coefficient_vector()),
+                               poly_text(id.plant.A().coefficient_vector()))},
+         {"DC gain", num(id.dc_gain_rpm_per_us) + " rpm/us"},
+         {"time constant", num(id.time_constant_s) + " s"},
+         {"rise time (10-90 %)", num(id.rise_time_s) + " s"},
+         {"seed 000 Table 2 for comparison",
+          "M1: 0.0035 q^-3/(1 - 0.985 q^-1), 0.23 rpm/us, 7.29 s; "
+          "M2: 0.0039 q^-3/(1 - 0.968 q^-1), 0.12 rpm/us"}});
     std::vector<std::vector<std::string>> rows;
     for (const CandidateModel& c : id.candidates) {
       rows.push_back({std::to_string(c.den_degree), fmt::format("{:.2f}", c.fit_validation_percent),
@@ -229,9 +231,11 @@ std::string write_isotonic_report(const IsotonicSummary& sum, const IsotonicTria
                 "designed rise time [s]", ""},
                rows);
     const design::Design& c = sum.with_sd->design;
-    html.preformatted(fmt::format("R   = {}\nS   = {}\nT   = {}\nA_aw = {}\nS_d = {}\nR_d = {}", poly_text(c.rst.R.coeffs()),
-                                  poly_text(c.rst.S.coeffs()), poly_text(c.rst.T.coeffs()), poly_text(c.rst.A_aw.coeffs()),
-                                  poly_text(c.Sd.coeffs()), poly_text(c.Rd.coeffs())));
+    html.preformatted(
+        fmt::format("R   = {}\nS   = {}\nT   = {}\nA_aw = {}\nS_d = {}\nR_d = {}",
+                    poly_text(c.rst.R.coefficient_vector()), poly_text(c.rst.S.coefficient_vector()),
+                    poly_text(c.rst.T.coefficient_vector()), poly_text(c.rst.A_aw.coefficient_vector()),
+                    poly_text(c.Sd.coefficient_vector()), poly_text(c.Rd.coefficient_vector())));
   }
 
   // --- trials

@@ -127,8 +127,8 @@ KneeIdentifiedModel identify(const KneeSessionConfig& c, const plants::KneeParam
   KneeIdentifiedModel m;
   const ArxFit chosen = fit_arx(u, y, n_est, p.Ts_s, 2, 0, 2);  // §4: na = 2, nb = 0, nk = 2
   const ident::PolynomialModel& pm = chosen.estimate.model;
-  m.A = pm.A.coeffs();
-  m.B = pm.B.coeffs();
+  m.A = pm.A.coefficient_vector();
+  m.B = pm.B.coefficient_vector();
   m.nk = pm.nk;
   const model::TransferFunction G = pm.plant();
   m.poles = G.poles();

@@ -179,12 +179,12 @@ MotorModel run_motor_identification(const MotorCadenceConfig& c) {
 
   MotorModel m;
   m.cadence_signal = "device";
-  m.ekf_cadence_A = id_ekf.estimate.model.A.coeffs();
-  m.ekf_cadence_B = id_ekf.estimate.model.B.coeffs();
+  m.ekf_cadence_A = id_ekf.estimate.model.A.coefficient_vector();
+  m.ekf_cadence_B = id_ekf.estimate.model.B.coefficient_vector();
   m.ekf_cadence_dc_gain = id_ekf.estimate.model.plant().dc_gain();
-  m.A = pm.A.coeffs();
-  m.B = pm.B.coeffs();
-  m.C = pm.C.coeffs();
+  m.A = pm.A.coefficient_vector();
+  m.B = pm.B.coefficient_vector();
+  m.C = pm.C.coefficient_vector();
   m.nk = pm.nk;
   m.Ts_s = Ts;
   m.dc_gain = pm.plant().dc_gain();
