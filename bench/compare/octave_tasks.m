@@ -25,7 +25,8 @@ end
 % complex values: bode's unwrapped phase and its magnitude in dB.
 function x = bode_db (G, w)
   [mag, pha] = bode (G, w);
-  x = {20 * log10 (mag), pha};
+  db = 20 * log10 (mag);  % (not inside the braces: there a space separates elements)
+  x = {db, pha};
 end
 
 function report (name, t_us, note)

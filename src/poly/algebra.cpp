@@ -64,22 +64,52 @@ std::optional<std::pair<Complex, double>> closest_roots(const Polynomial& a, con
 }
 
 // Hager/Higham estimate of ||M^-1||_1 from a pivoted QR of M (M P = Q R): a few solves with
-// M and M^T, O(n^2) each. Vec is the vector type matching the QR's matrix (fixed capacity for
-// small systems, so that the estimate allocates nothing there).
+// M and M^T, O(n^2) each, written as plain loops over the QR's factors: at the sizes of a
+// design (n <= 16) Eigen's general solve and Householder-sequence products cost several times
+// the arithmetic. Q = H_0 H_1 ... H_(n-1), H_k = I - tau_k v_k v_k^T with v_k(k) = 1 and v_k(i)
+// = matrixQR()(i, k) below the diagonal. Vec: the vector type matching the QR's matrix (fixed
+// capacity for small systems, so that the estimate allocates nothing there). Only the estimate
+// takes these loops; the solution itself is Eigen's qr.solve().
 template <typename Vec, typename QR>
 double inverse_norm1_estimate(const QR& qr) {
-  const Eigen::Index n = qr.matrixQR().rows();
-  const auto R = qr.matrixQR().template triangularView<Eigen::Upper>();
-  auto solve_transposed = [&](const Vec& v) {
-    // M^-T = Q R^-T P^T
-    Vec w = qr.colsPermutation().transpose() * v;
-    R.transpose().solveInPlace(w);
-    return Vec(qr.householderQ() * w);
+  const auto& m = qr.matrixQR();
+  const auto& tau = qr.hCoeffs();
+  const auto& perm = qr.colsPermutation().indices();
+  const Eigen::Index n = m.rows();
+  auto reflect = [&](Vec& x, Eigen::Index k) {  // x <- H_k x
+    double s = x(k);
+    for (Eigen::Index i = k + 1; i < n; ++i) s += m(i, k) * x(i);
+    s *= tau(k);
+    x(k) -= s;
+    for (Eigen::Index i = k + 1; i < n; ++i) x(i) -= s * m(i, k);
+  };
+  auto solve = [&](const Vec& b) {  // M^-1 b = P R^-1 Q^T b
+    Vec w = b;
+    for (Eigen::Index k = 0; k < n; ++k) reflect(w, k);  // Q^T = H_(n-1) ... H_0
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      double v = w(i);
+      for (Eigen::Index j = i + 1; j < n; ++j) v -= m(i, j) * w(j);
+      w(i) = v / m(i, i);
+    }
+    Vec y(n);
+    for (Eigen::Index j = 0; j < n; ++j) y(perm(j)) = w(j);
+    return y;
+  };
+  auto solve_transposed = [&](const Vec& b) {  // M^-T b = Q R^-T P^T b
+    Vec w(n);
+    for (Eigen::Index j = 0; j < n; ++j) w(j) = b(perm(j));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double v = w(i);
+      for (Eigen::Index j = 0; j < i; ++j) v -= m(j, i) * w(j);
+      w(i) = v / m(i, i);
+    }
+    for (Eigen::Index k = n - 1; k >= 0; --k) reflect(w, k);
+    return w;
   };
   Vec x = Vec::Constant(n, 1.0 / static_cast<double>(n));
   double estimate = 0.0;
   for (int iteration = 0; iteration < 5; ++iteration) {
-    const Vec y = qr.solve(x);
+    const Vec y = solve(x);
     const double norm_y = y.template lpNorm<1>();
     if (iteration > 0 && norm_y <= estimate) break;
     estimate = norm_y;
