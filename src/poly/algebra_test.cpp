@@ -57,21 +57,14 @@ TEST(StrictlyStable, HandValues) {
 // coefficients both from random roots (either side of the circle) and drawn directly.
 TEST(StrictlyStable, AgreesWithTheRootsProperty) {
   std::mt19937 gen(5);
-  std::uniform_real_distribution<double> rad(0.05, 1.3), ang(0.0, std::numbers::pi), u(-2.0, 2.0);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::uniform_int_distribution<int> deg(1, 20);
   int stable = 0, unstable = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     const int n = deg(gen);
     Polynomial p;
     if (trial % 2 == 0) {
-      std::vector<Complex> r;
-      while (static_cast<int>(r.size()) + 2 <= n) {
-        const Complex z = std::polar(rad(gen), ang(gen));
-        r.push_back(z);
-        r.push_back(std::conj(z));
-      }
-      if (static_cast<int>(r.size()) < n) r.emplace_back(rad(gen), 0.0);
-      p = Polynomial::from_roots(r, 1.0 + trial % 3);
+      p = random_stable(gen, n, 1.3) * (1.0 + trial % 3);  // roots up to |z| = 1.3
     } else {
       std::vector<double> c(static_cast<std::size_t>(n) + 1);
       for (double& v : c) v = u(gen) / static_cast<double>(n);
