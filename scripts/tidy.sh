@@ -23,7 +23,9 @@ echo "clang-tidy: ${#files[@]} files"
 # run-clang-tidy takes regular expressions: anchor each path.
 patterns=()
 for f in "${files[@]}"; do patterns+=("$PWD/$f\$"); done
-if ! run-clang-tidy -quiet -p "$build_dir" -j "$(nproc)" "${patterns[@]}" > "$build_dir/clang-tidy.log" 2>&1 ||
+# -Wno-unknown-warning-option: the compile commands are GCC's (-Wno-stringop-overread).
+if ! run-clang-tidy -quiet -p "$build_dir" -j "$(nproc)" -extra-arg=-Wno-unknown-warning-option "${patterns[@]}" \
+       > "$build_dir/clang-tidy.log" 2>&1 ||
    grep -qE "(warning|error): " "$build_dir/clang-tidy.log"; then
   grep -E "(warning|error): " "$build_dir/clang-tidy.log" | sort -u | head -50
   echo "clang-tidy: findings above (full log: $build_dir/clang-tidy.log)" >&2

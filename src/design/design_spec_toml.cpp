@@ -76,8 +76,7 @@ DesignProblem parse_design_problem(const std::string& text, const std::string& s
   config::TomlReader r(root, "", source);
   DesignFile f;
   config::read_options(r, f);
-  DesignProblem prob{model::TransferFunction(poly::Polynomial(std::move(f.num)), poly::Polynomial(std::move(f.den)),
-                                             f.nk, f.Ts_s),
+  DesignProblem prob{model::TransferFunction(poly::Polynomial(f.num), poly::Polynomial(f.den), f.nk, f.Ts_s),
                      std::move(f.controller), std::move(f.description)};
   if (!f.disturbance.empty()) prob.spec.disturbance = std::move(f.disturbance);
   prob.spec.repetitive = f.repetitive;

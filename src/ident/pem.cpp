@@ -32,13 +32,13 @@ void PemOptions::validate() const {
 }
 
 std::size_t startup_samples(const ModelOrders& o) {
-  return static_cast<std::size_t>(o.na + o.nb + o.nc + o.nd + o.nf + o.nk);
+  const int n = o.na + o.nb + o.nc + o.nd + o.nf + o.nk;
+  return static_cast<std::size_t>(n);
 }
 
 namespace {
 
 using detail::filter;
-using detail::multiply;
 
 struct Problem {
   const Dataset* data = nullptr;
@@ -79,7 +79,8 @@ Eigen::MatrixXd jacobian(const Problem& pr, const PolynomialModel& m, const Eval
   auto fill = [&](const std::vector<double>& base, int first_lag, int count, double sign,
                   bool windowed) {
     for (int i = 0; i < count; ++i, ++col) {
-      const auto lag = static_cast<std::size_t>(first_lag + i);
+      const int lag_samples = first_lag + i;
+      const auto lag = static_cast<std::size_t>(lag_samples);
       for (std::size_t t = 0; t < N; ++t) {
         shifted[t] = (t >= lag && (!windowed || t >= pr.valid_from)) ? sign * base[t - lag] : 0.0;
       }
@@ -256,7 +257,7 @@ Eigen::VectorXd least_squares(const Eigen::MatrixXd& phi, const Eigen::VectorXd&
   G.selfadjointView<Eigen::Lower>().rankUpdate(phi.transpose());
   Eigen::LLT<Eigen::MatrixXd> llt(G);
   if (llt.info() == Eigen::Success) {
-    const Eigen::VectorXd th = llt.solve(phi.transpose() * Y);
+    Eigen::VectorXd th = llt.solve(phi.transpose() * Y);
     if (th.allFinite()) return th;
   }
   return phi.colPivHouseholderQr().solve(Y);
@@ -266,7 +267,8 @@ Eigen::VectorXd least_squares(const Eigen::MatrixXd& phi, const Eigen::VectorXd&
 // e = 0 before the first full regressor row: the innovations estimate.
 std::vector<double> long_arx_innovations(const Dataset& d, int nh, int nk) {
   const std::size_t n = d.size();
-  const auto t0 = static_cast<std::size_t>(nh + nk);
+  const int first_full_row = nh + nk;
+  const auto t0 = static_cast<std::size_t>(first_full_row);
   Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), 2 * nh + 1);
   Eigen::VectorXd Y(static_cast<Eigen::Index>(n - t0));
   for (std::size_t t = t0; t < n; ++t) {
@@ -355,7 +357,8 @@ void noise_start(const std::vector<double>& r, int nc, int nd, const std::vector
   if (nc == 0 && nd_free == 0) return;
   const int nh = long_order(s.size(), nc + nd_free);
   const std::vector<double> e = long_ar_innovations(s, nh);
-  const auto t0 = static_cast<std::size_t>(nh + std::max(nc, nd_free) + (fixed ? static_cast<int>(fixed_D.size()) : 0));
+  const int first_full_row = nh + std::max(nc, nd_free) + (fixed ? static_cast<int>(fixed_D.size()) : 0);
+  const auto t0 = static_cast<std::size_t>(first_full_row);
   const std::size_t n = s.size();
   Eigen::MatrixXd phi(static_cast<Eigen::Index>(n - t0), nc + nd_free);
   Eigen::VectorXd Y(static_cast<Eigen::Index>(n - t0));
@@ -420,7 +423,8 @@ Problem make_problem(const Dataset& data, ModelStructure s, const ModelOrders& o
   pr.par = detail::Parameterization{s, o, fixed};
   pr.ud = detail::delayed(data.u(), o.nk);
   pr.n0 = startup_samples(o);
-  pr.valid_from = static_cast<std::size_t>(o.na + o.nd);
+  const int first_trusted = o.na + o.nd;
+  pr.valid_from = static_cast<std::size_t>(first_trusted);
   pr.radius = opt.stability_radius;
   check_length(who, data.size(), pr.n0, pr.par.size());
   return pr;

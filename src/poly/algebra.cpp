@@ -515,7 +515,7 @@ SpectralFactor spectral_factorize(const LaurentPolynomial& phi_in) {
     bool improved = false;
     std::optional<Polynomial> full_step;
     for (double t = 1.0; t >= 0.125 && !improved; t *= 0.5) {
-      std::vector<double> c = current.coefficient_vector();
+      Coefficients c = current.coeffs();
       c.resize(static_cast<std::size_t>(n) + 1, 0.0);
       bool finite = true;
       for (int j = 0; j <= n; ++j) {

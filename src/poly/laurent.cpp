@@ -28,11 +28,13 @@ LaurentPolynomial LaurentPolynomial::para_product(const Polynomial& p) {
   const int n = std::max(p.degree(), 0);
   // r_k = sum_i p_i p_{i+k}: coefficient of q^-k in P(q^-1) P(q), symmetric in k.
   std::vector<double> c(static_cast<std::size_t>(2 * n + 1), 0.0);
+  const auto center = static_cast<std::size_t>(n);
   for (int k = 0; k <= n; ++k) {
     double s = 0.0;
     for (int i = 0; i + k <= n; ++i) s += p[i] * p[i + k];
-    c[static_cast<std::size_t>(n + k)] = s;
-    c[static_cast<std::size_t>(n - k)] = s;
+    const auto lag = static_cast<std::size_t>(k);
+    c[center + lag] = s;
+    c[center - lag] = s;
   }
   return LaurentPolynomial(-n, std::move(c));
 }

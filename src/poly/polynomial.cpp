@@ -172,7 +172,7 @@ Polynomial Polynomial::parse(const std::string& text) {
                                 "...\": " + std::to_string(tokens.size()) + " coefficients, at most " +
                                 std::to_string(kMaxParsedCoefficients));
   }
-  std::vector<double> c;
+  Coefficients c;
   for (const std::string& t : tokens) {
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
