@@ -19,6 +19,7 @@
 #include <span>
 
 #include "fesctl/design/closed_loop.hpp"
+#include "fesctl/poly/schur_cohn.hpp"
 
 namespace fesctl::design {
 
@@ -32,7 +33,7 @@ constexpr double kThetaLow = kPi * 1e-5;  // the grid method's lowest frequency,
 constexpr int kCellsPerDecade = 16;
 constexpr int kDecades = 5;
 constexpr int kMaxSplits = 10;
-constexpr int kMaxDegree = 64;  // Schur-Cohn workspace
+constexpr int kMaxDegree = poly::kSchurCohnMaxDegree;  // the loop polynomials must fit its workspace
 
 struct ValueAndSlope {
   poly::Complex v, dv;  ///< p(e^{-j theta}) and its derivative by theta
@@ -131,41 +132,6 @@ double solve_illinois(double lo, double hi, double f_lo, double f_hi, F&& f) {
     }
   }
   return 0.5 * (lo + hi);
-}
-
-// Roots z of z^n p(1/z) (p = sum p_i q^-i, leading zeros dropped as Polynomial::roots does)
-// with |z| >= radius, by the Schur-Cohn recursion on p(radius q^-1): stepping down with the
-// reflection coefficient k_m, the degree-m polynomial has as many roots inside as z times the
-// degree-(m-1) one when |k_m| < 1, and as many as the latter's reciprocal otherwise (Rouche).
-// -1 when a root lies on the circle (|k_m| = 1 numerically) or the degree does not fit.
-int roots_outside(std::span<const double> p, double radius) {
-  std::size_t first = 0, last = p.size();
-  while (first < last && p[first] == 0.0) ++first;
-  while (last > first && p[last - 1] == 0.0) --last;
-  if (last <= first) return -1;
-  const int n = static_cast<int>(last - first) - 1;
-  if (n > kMaxDegree) return -1;
-  std::array<double, kMaxDegree + 1> alpha{};
-  std::array<double, kMaxDegree + 1> k{};
-  double scale = 1.0 / p[first];
-  for (int i = 0; i <= n; ++i) {
-    alpha[i] = p[first + i] * scale;
-    scale /= radius;
-  }
-  for (int m = n; m >= 1; --m) {
-    const double km = alpha[m];
-    k[m] = km;
-    const double den = 1.0 - km * km;
-    if (!(std::abs(den) > 1e-13)) return -1;
-    for (int j = 0, l = m; j <= l; ++j, --l) {
-      const double aj = alpha[j], al = alpha[l];
-      alpha[j] = (aj - km * al) / den;
-      alpha[l] = (al - km * aj) / den;
-    }
-  }
-  int inside = 0;
-  for (int m = 1; m <= n; ++m) inside = std::abs(k[m]) < 1.0 ? inside + 1 : (m - 1) - inside;
-  return n - inside;
 }
 
 }  // namespace
@@ -272,7 +238,7 @@ GainInterval ClosedLoop::gain_interval() const {
 GainInterval ClosedLoop::gain_interval_from_crossings(std::span<const double> theta) const {
   const std::span<const double> a = AR_.coefficient_span(), b = BS_.coefficient_span();
   GainInterval out;
-  const int outside = roots_outside(a, kRho);
+  const int outside = poly::roots_outside(a, kRho);
   if (outside >= 0) {
     out.open_loop_unstable_poles = outside;
   } else {  // a root on the contour: count as the grid method does
@@ -301,7 +267,7 @@ GainInterval ClosedLoop::gain_interval_from_crossings(std::span<const double> th
     std::array<double, kMaxDegree + 1> p{};
     const std::size_t n = std::max(a.size(), b.size());
     for (std::size_t i = 0; i < n; ++i) p[i] = (i < a.size() ? a[i] : 0.0) + k * (i < b.size() ? b[i] : 0.0);
-    const int u = roots_outside(std::span<const double>(p.data(), n), kRho);
+    const int u = poly::roots_outside(std::span<const double>(p.data(), n), kRho);
     if (u >= 0) return u == 0;
     const poly::Polynomial P(std::vector<double>(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(n)));
     for (const poly::Complex& r : P.trimmed(1e-14).roots())

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fesctl/poly/roots.hpp"
+#include "fesctl/poly/schur_cohn.hpp"
 
 namespace fesctl::poly {
 
@@ -134,19 +135,11 @@ bool strictly_stable(const Polynomial& p) {
     throw std::invalid_argument("strictly_stable: p_0 = 0 in " + p.to_string() +
                                 " (a delay factor; its roots are not in the z-plane)");
   }
-  Coefficients a(p.coeffs().begin(), p.coeffs().begin() + n + 1), next(a.size(), 0.0);
-  for (double& v : a) v /= p[0];
-  for (int m = n; m >= 1; --m) {
-    const double k = a[static_cast<std::size_t>(m)];  // reflection coefficient
-    if (!(std::abs(k) < 1.0)) return false;
-    const double scale = 1.0 / (1.0 - k * k);
-    for (int i = 0; i < m; ++i) {
-      next[static_cast<std::size_t>(i)] =
-          (a[static_cast<std::size_t>(i)] - k * a[static_cast<std::size_t>(m - i)]) * scale;
-    }
-    std::swap(a, next);
+  if (n > kSchurCohnMaxDegree) {  // beyond the recursion's stack workspace: the roots
+    const std::vector<Complex> r = p.roots();
+    return std::all_of(r.begin(), r.end(), [](Complex z) { return std::abs(z) < 1.0; });
   }
-  return true;
+  return roots_outside(p.coefficient_span(), 1.0) == 0;  // -1 (a root on the circle) is not stable
 }
 
 double damping_ratio(Complex z) {
