@@ -26,6 +26,7 @@ packages=(
   python3-matplotlib                                  # examples/python/m1_lqg.py plots S, T, W (run headless in CI)
   libcpp-httplib-dev                                  # the live view's web server (fesctl session ... --live)
   chromium nodejs                                     # the live view's headless browser test (puppeteer-core from npm)
+  valgrind                                            # cli.serialised_threads: a simulated session with its threads run one at a time
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(octave octave-control)  # scripts/bench-compare.sh: the same tasks in GNU Octave (optional)

@@ -94,6 +94,18 @@ if(FESCTL_BUILD_TESTS)
   set_tests_properties(cli.crash_safe_logs PROPERTIES LABELS realtime TIMEOUT 120)
 endif()
 
+# A simulated session gives the same summary when its threads run one at a time
+# (valgrind --tool=none: the recorder's writer thread starved, as on a loaded machine). Not
+# in the sanitizer builds: valgrind cannot run their programs.
+find_program(FESCTL_VALGRIND valgrind)
+if(FESCTL_BUILD_TESTS AND FESCTL_VALGRIND AND NOT FESCTL_SANITIZE AND NOT FESCTL_TSAN)
+  add_test(NAME cli.serialised_threads
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/serialised_threads_test.py $<TARGET_FILE:fesctl>
+                   ${FESCTL_VALGRIND}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.serialised_threads PROPERTIES LABELS "integration:sessions" TIMEOUT 300)
+endif()
+
 # The live view (--live): its HTTP endpoints and the stop path (tests/live_http_test.py), and
 # the page in headless Chromium (tests/browser/, puppeteer-core from npm; label
 # integration:browser). Both run a --realtime session for a few seconds of wall time.

@@ -49,6 +49,11 @@ class SpscRing {
     return true;
   }
 
+  /// Producer: true when a push would fail now (the consumer may free a slot at any time).
+  bool full() const noexcept {
+    return tail_.load(std::memory_order_relaxed) - head_.load(std::memory_order_acquire) >= slots_.size();
+  }
+
   /// Consumer: false when the ring is empty.
   bool try_pop(T& out) noexcept {
     const std::uint64_t head = head_.load(std::memory_order_relaxed);

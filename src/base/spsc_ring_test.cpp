@@ -21,13 +21,19 @@ TEST(SpscRing, CapacityIsRoundedUpToAPowerOfTwo) {
 // items come out in the order they went in; after two pops two more fit.
 TEST(SpscRing, FullRingRefusesAndCountsFifoOrderIsKept) {
   SpscRing<int> ring(4);
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.try_push(i));
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_FALSE(ring.full());
+    EXPECT_TRUE(ring.try_push(i));
+  }
+  EXPECT_TRUE(ring.full());
+  EXPECT_EQ(ring.dropped(), 0u);  // asking is not a refusal
   EXPECT_FALSE(ring.try_push(4));
   EXPECT_FALSE(ring.try_push(5));
   EXPECT_EQ(ring.dropped(), 2u);
   int x = -1;
   EXPECT_TRUE(ring.try_pop(x));
   EXPECT_EQ(x, 0);
+  EXPECT_FALSE(ring.full());
   EXPECT_TRUE(ring.try_pop(x));
   EXPECT_EQ(x, 1);
   EXPECT_TRUE(ring.try_push(6));

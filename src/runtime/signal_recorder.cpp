@@ -103,7 +103,18 @@ void SignalRecorder::append(std::span<const double> row) noexcept {
     size_error_.store(true, std::memory_order_relaxed);
     return;
   }
+  // The in-memory columns first, here on the loop thread: they are complete whatever the
+  // ring does (push_back within the capacity reserved at construction allocates nothing).
+  const std::size_t n = memory_rows_.load(std::memory_order_relaxed);
+  if (n < options_.capacity_rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) columns_[i].push_back(row[i]);
+    memory_rows_.store(n + 1, std::memory_order_release);
+  } else {
+    dropped_rows_.fetch_add(1, std::memory_order_relaxed);
+  }
   std::copy(row.begin(), row.end(), pending_.values.begin());
+  // Simulated time: wait for the writer to free a slot (it polls every 2 ms when idle).
+  while (options_.wait_when_full && ring_.full()) std::this_thread::sleep_for(std::chrono::microseconds(100));
   ring_.try_push(pending_);  // full: counted by the ring (ring_dropped_rows())
   if (live_ != nullptr) live_->publish(live_map_.sample(row, live_trial_));
 }
@@ -152,13 +163,7 @@ void SignalRecorder::write_row(const Row& r) noexcept {
     io_error_.store(true, std::memory_order_relaxed);
   }
   unflushed_ = true;
-  const std::size_t n = rows_.load(std::memory_order_relaxed);
-  if (n < options_.capacity_rows) {
-    for (std::size_t i = 0; i < row.size(); ++i) columns_[i].push_back(row[i]);
-  } else {
-    dropped_rows_.fetch_add(1, std::memory_order_relaxed);
-  }
-  rows_.store(n + 1, std::memory_order_release);
+  rows_.fetch_add(1, std::memory_order_release);
   const double t = row[0];
   if (std::isfinite(t) && t - last_flush_t_ >= options_.flush_interval_s) {
     flush_file();
@@ -198,8 +203,7 @@ std::size_t SignalRecorder::rows() const noexcept {
 }
 
 std::size_t SignalRecorder::dropped_rows() const noexcept {
-  wait_written();
-  return dropped_rows_.load(std::memory_order_acquire);
+  return dropped_rows_.load(std::memory_order_relaxed);
 }
 
 std::size_t SignalRecorder::flush_count() const noexcept {
@@ -237,10 +241,9 @@ std::size_t SignalRecorder::index_of(std::string_view name) const {
 
 std::span<const double> SignalRecorder::column(std::string_view name) const {
   const std::vector<double>& c = columns_[index_of(name)];
-  // The writer appends within the reserved capacity (data() never moves); read only the
-  // rows it has published.
-  const std::size_t n = std::min(rows(), options_.capacity_rows);
-  return {c.data(), n};
+  // append() fills the columns within the reserved capacity (data() never moves); read only
+  // the rows it has published.
+  return {c.data(), memory_rows_.load(std::memory_order_acquire)};
 }
 
 void write_mat_file(const std::string& path, const std::vector<std::string>& names,

@@ -3,10 +3,12 @@
 //
 //  * Two threads: append() (the loop thread) copies the row into a preallocated lock-free
 //    ring (base/spsc_ring.hpp) and returns; the recorder's own writer thread takes rows out,
-//    formats and writes them and does every fflush, so the loop never waits for a file. A
-//    row that finds the ring full (the writer was held up for ring_rows rows) is dropped
-//    from the journal and counted (ring_dropped_rows(); the sessions report it in their
-//    summary and log). A dropped row never blocks the loop.
+//    formats and writes them and does every fflush, so the loop never waits for a file. On
+//    hardware a row that finds the ring full (the writer was held up for ring_rows rows) is
+//    dropped from the journal and counted (ring_dropped_rows(); the sessions report it in
+//    their summary and log): a dropped row never blocks the loop. A simulated run has no
+//    deadline, so there append() waits for a free slot instead (wait_when_full) and the
+//    journal is complete however busy the machine is.
 //  * CSV journal (crash-safe): the header is written and flushed at construction; rows are
 //    appended to a stdio buffer allocated at construction and fflush()ed whenever the row
 //    time (column 0, seconds) has advanced by flush_interval_s (default 1 s) since the last
@@ -14,9 +16,11 @@
 //    the process loses at most the last second (plus the rows still in the ring: the
 //    writer takes them within a few ms). (fflush hands the data to the kernel; it survives
 //    a process crash, not a power cut.)
-//  * In memory: columns with a capacity reserved at construction, for the analysis that
-//    follows a test and for the MAT file. Rows beyond the capacity still go to the CSV and
-//    are counted in dropped_rows().
+//  * In memory: columns with a capacity reserved at construction, filled by append() itself
+//    (not by the writer), for the analysis that follows a test and for the MAT file. They
+//    hold every row up to the capacity whatever the ring did, so a session's analysis never
+//    depends on how the writer thread was scheduled. Rows beyond the capacity still go to
+//    the CSV and are counted in dropped_rows().
 //  * MAT (MATLAB level 5, via matio): written by close(), one n x 1 double variable per
 //    channel. After a crash, recover_mat_from_csv() turns the journal into a MAT file.
 //  * Live view: when a LiveFeed is installed (live_feed.hpp, `--live`), append() also
@@ -27,7 +31,8 @@
 // (numbers are formatted with std::to_chars into a preallocated line buffer). I/O errors
 // are latched in io_error(). The accessors below that report rows (rows(), column(),
 // dropped_rows(), flush_count(), io_error()) first wait until the writer has taken every
-// row appended so far; call them after the loop, not from it.
+// row appended so far; call them after the loop, not from it. (With wait_when_full,
+// append() may wait for the writer: that is for simulated time only.)
 #include <array>
 #include <atomic>
 #include <cstdio>
@@ -50,6 +55,9 @@ struct RecorderOptions {
   std::size_t capacity_rows = 0;  ///< rows kept in memory (and in the MAT file)
   /// Rows the loop -> writer ring holds (4096: 3.4 min at 20 Hz of a stalled disk).
   std::size_t ring_rows = 4096;
+  /// Simulated time (no deadline): append() waits for the writer instead of dropping a row,
+  /// so the journal is complete on a loaded machine. Hardware runs keep false.
+  bool wait_when_full = false;
   void validate() const;          ///< throws std::invalid_argument naming the field
 };
 
@@ -82,11 +90,13 @@ class SignalRecorder {
   const std::vector<std::string>& channels() const noexcept { return channels_; }
   /// Index of a channel; throws std::out_of_range naming it when absent.
   std::size_t index_of(std::string_view name) const;
-  /// The in-memory column (first rows(), up to the capacity).
+  /// The in-memory column: every row appended so far, up to the capacity (also the rows the
+  /// ring dropped from the journal).
   std::span<const double> column(std::string_view name) const;
   /// Rows written (journal), after wait_written().
   std::size_t rows() const noexcept;
-  /// Rows written to the journal but beyond capacity_rows (not in memory or the MAT file).
+  /// Rows appended beyond capacity_rows (not in memory or the MAT file; in the journal
+  /// unless the ring dropped them too).
   std::size_t dropped_rows() const noexcept;
   /// Rows append() could not hand over because the ring was full (in no file at all).
   std::size_t ring_dropped_rows() const noexcept { return static_cast<std::size_t>(ring_.dropped()); }
@@ -110,9 +120,11 @@ class SignalRecorder {
   std::vector<std::vector<double>> columns_;
   base::SpscRing<Row> ring_;
   Row pending_{};  ///< append()'s staging row (loop thread)
+  /// Rows in columns_ (written by append(), read by column() after the loop).
+  std::atomic<std::size_t> memory_rows_{0};
+  std::atomic<std::size_t> dropped_rows_{0};
   // --- the writer thread's, published through atomics ---
   std::atomic<std::size_t> rows_{0};
-  std::atomic<std::size_t> dropped_rows_{0};
   std::atomic<std::size_t> flush_count_{0};
   std::atomic<bool> io_error_{false};
   std::atomic<bool> size_error_{false};  ///< append() got a row of the wrong size

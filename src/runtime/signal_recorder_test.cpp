@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -206,7 +207,8 @@ TEST(SignalRecorder, AppendAllocatesNothing) {
 
 // The loop never waits for the writer: 20000 rows appended at once into a ring of 4 rows
 // (the writer polls every 2 ms, so most find the ring full). Every row is either in the
-// journal or counted as dropped, and the journal's rows are in order.
+// journal or counted as dropped, and the journal's rows are in order. The in-memory columns
+// (the analysis's data) still hold every row: they do not go through the ring.
 TEST(SignalRecorder, AFullRingDropsAndCountsRowsInsteadOfWaiting) {
   RecorderOptions opt;
   opt.csv_path = temp_path("ring_full.csv");
@@ -220,12 +222,41 @@ TEST(SignalRecorder, AFullRingDropsAndCountsRowsInsteadOfWaiting) {
   }
   EXPECT_GT(rec.ring_dropped_rows(), 0u);
   EXPECT_EQ(rec.rows() + rec.ring_dropped_rows(), kRows);
+  const std::span<const double> k_column = rec.column("k");
+  ASSERT_EQ(k_column.size(), kRows);
+  for (std::size_t i = 0; i < kRows; ++i) ASSERT_EQ(k_column[i], static_cast<double>(i)) << i;
+  EXPECT_EQ(rec.dropped_rows(), 0u);
   rec.close();
   std::vector<std::string> names;
   std::vector<std::vector<double>> cols;
   read_csv_journal(opt.csv_path, names, cols);
   ASSERT_EQ(cols[1].size(), kRows - rec.ring_dropped_rows());
   for (std::size_t i = 1; i < cols[1].size(); ++i) ASSERT_LT(cols[1][i - 1], cols[1][i]) << i;
+}
+
+// Simulated time (wait_when_full): 20000 rows appended at once into a ring of 64 rows lose
+// nothing; append() waits for the writer, and the journal holds every row in order. (64,
+// not 4: the idle writer sleeps 2 ms between batches, so a ring of 4 would take 10 s.)
+TEST(SignalRecorder, WaitWhenFullKeepsEveryRowInTheJournal) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("ring_wait.csv");
+  opt.capacity_rows = 20000;
+  opt.ring_rows = 64;
+  opt.wait_when_full = true;
+  constexpr std::size_t kRows = 20000;
+  SignalRecorder rec({"t_s", "k"}, opt);
+  for (std::size_t k = 0; k < kRows; ++k) {
+    const double row[2] = {0.05 * static_cast<double>(k), static_cast<double>(k)};
+    rec.append(row);
+  }
+  EXPECT_EQ(rec.ring_dropped_rows(), 0u);
+  EXPECT_EQ(rec.rows(), kRows);
+  rec.close();
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  read_csv_journal(opt.csv_path, names, cols);
+  ASSERT_EQ(cols[1].size(), kRows);
+  for (std::size_t i = 0; i < kRows; ++i) ASSERT_EQ(cols[1][i], static_cast<double>(i)) << i;
 }
 
 TEST(SignalRecorder, RejectsAZeroRingAndTooManyChannels) {

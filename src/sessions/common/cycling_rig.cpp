@@ -92,6 +92,7 @@ TrialRecord CyclingRig::run_trial(const std::string& name, runtime::IntensityCom
   ro.csv_path = rec.csv_path;
   ro.mat_path = rec.mat_path;
   ro.capacity_rows = static_cast<std::size_t>(std::ceil(duration_s / settings_.Ts_s)) + 2;
+  ro.wait_when_full = devices_.clock->simulated();  // no deadline: a complete journal instead
   runtime::SignalRecorder recorder(runtime::CadenceLoop::channel_names(channel_count_), ro);
   runtime::SafetySupervisor supervisor(settings_.safety);
   runtime::TrialProgram program{command, reference_rpm, resistance, duration_s};

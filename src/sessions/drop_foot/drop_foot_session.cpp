@@ -263,6 +263,7 @@ DropFootResult run_drop_foot_session(const DropFootConfig& config, FootDevices& 
       runtime::RecorderOptions ro;
       ro.csv_path = fmt::format("{}/stride_{:02d}.csv", loop_log_dir, j);
       ro.capacity_rows = static_cast<std::size_t>(command.periods()) + 1;
+      ro.wait_when_full = world != nullptr;  // simulated time: a complete journal instead
       recorder = std::make_unique<runtime::SignalRecorder>(runtime::CadenceLoop::channel_names(1), ro);
     }
     rig.run_stride(command, command.periods(), recorder.get());

@@ -40,6 +40,7 @@ class KneeJournal {
     runtime::RecorderOptions o;
     o.csv_path = dir + "/" + name + ".csv";
     o.capacity_rows = rows;
+    o.wait_when_full = true;  // the knee runs in simulated time only: no deadline to keep
     recorder_ = std::make_unique<runtime::SignalRecorder>(
         std::vector<std::string>{"t_s", "reference", "angle", "pulse_width_us", "external_moment_Nm"}, o);
     paths.push_back(o.csv_path);
