@@ -1,6 +1,7 @@
 // Margins and gain interval of ClosedLoop from the crossings themselves (see closed_loop.hpp).
-// With theta = w Ts, the evaluator gives L(e^{j theta}) and its logarithmic slope
-// L'/L = B'/B + S'/S - A'/A - R'/R (each factor by Horner with its derivative), hence
+// With theta = w Ts and L = q^-d B S / (A R), the evaluator gives L(e^{j theta}) and its
+// logarithmic slope L'/L = B'/B - j d + S'/S - A'/A - R'/R (each factor by Horner with its
+// derivative; B without the delay's leading zeros), hence
 //   log|L|           slope Re(L'/L)                 zero at a gain crossover (2.17)
 //   sin(arg L)       slope cos(arg L) Im(L'/L)      zero at a phase crossover (2.16)
 //   d log|S|/dtheta  = -Re(L L'/L / (1 + L))        + to - at a peak of |S| (2.20)
@@ -36,24 +37,52 @@ constexpr int kMaxSplits = 10;
 constexpr int kMaxDegree = poly::kSchurCohnMaxDegree;  // the loop polynomials must fit its workspace
 
 struct ValueAndSlope {
-  poly::Complex v, dv;  ///< p(e^{-j theta}) and its derivative by theta
+  double vr = 0.0, vi = 0.0;  ///< p(z)
+  double dr = 0.0, di = 0.0;  ///< p'(z) (by z, not yet by theta)
 };
 
-ValueAndSlope on_circle(const poly::Polynomial& p, poly::Complex z) {
-  // Horner for p and p' in real arithmetic: the products of std::complex carry a NaN check
-  // (Annex G) per multiply on the critical path; the formulas are the same.
-  const poly::Coefficients& c = p.coeffs();
-  const double zr = z.real(), zi = z.imag();
-  double vr = 0.0, vi = 0.0, dr = 0.0, di = 0.0;
+// Horner for p and p' in real arithmetic: the products of std::complex carry a NaN check
+// (Annex G) per multiply on the critical path; the formulas are the same.
+ValueAndSlope horner(std::span<const double> c, double zr, double zi) {
+  ValueAndSlope o;
   for (std::size_t i = c.size(); i-- > 0;) {
-    const double nr = dr * zr - di * zi + vr, ni = dr * zi + di * zr + vi;
-    dr = nr;
-    di = ni;
-    const double wr = vr * zr - vi * zi + c[i], wi = vr * zi + vi * zr;
-    vr = wr;
-    vi = wi;
+    const double nr = o.dr * zr - o.di * zi + o.vr, ni = o.dr * zi + o.di * zr + o.vi;
+    o.dr = nr;
+    o.di = ni;
+    const double wr = o.vr * zr - o.vi * zi + c[i], wi = o.vr * zi + o.vi * zr;
+    o.vr = wr;
+    o.vi = wi;
   }
-  return {poly::Complex(vr, vi), poly::Complex(di, -dr) * z};  // dz/dtheta = -j z
+  return o;
+}
+
+// p'/p by theta at z = e^{-j theta}: (dp/dz)(-j z) / p.
+poly::Complex log_slope(const ValueAndSlope& p, double zr, double zi) {
+  // (-j z) p' = (zi - j zr) (dr + j di)
+  const double sr = zi * p.dr + zr * p.di, si = zi * p.di - zr * p.dr;
+  const double n = p.vr * p.vr + p.vi * p.vi;
+  return {(sr * p.vr + si * p.vi) / n, (si * p.vr - sr * p.vi) / n};
+}
+
+// The grid's points and e^{-j theta} at them: the same for every loop, so computed once.
+struct Grid {
+  static constexpr int kCells = kCellsPerDecade * kDecades;
+  std::array<double, kCells + 1> theta{}, cos_theta{}, sin_theta{};
+  Grid() {
+    const double ratio = std::pow(kPi / kThetaLow, 1.0 / kCells);
+    double t = kThetaLow;
+    for (int i = 0; i <= kCells; ++i) {
+      if (i > 0) t = i == kCells ? kPi : t * ratio;
+      theta[static_cast<std::size_t>(i)] = t;
+      cos_theta[static_cast<std::size_t>(i)] = std::cos(t);
+      sin_theta[static_cast<std::size_t>(i)] = std::sin(t);
+    }
+  }
+};
+
+const Grid& grid() {
+  static const Grid g;
+  return g;
 }
 
 struct LoopPoint {
@@ -62,8 +91,9 @@ struct LoopPoint {
   double gain = 0.0, gain_slope = 0.0;    ///< log|L|
   double phase = 0.0, phase_slope = 0.0;  ///< sin(arg L)
   double peak = 0.0;                      ///< d log|S| / dtheta
-  /// min over A, R, B, S of |P / P'|: about the distance to the nearest root of a factor (a
-  /// pole or zero of L), the scale on which L may turn.
+  /// min over A, R, q^-d B, S of |P / P'|: about the distance to the nearest root of a factor
+  /// (a pole or zero of L; the delay counts as turning L at the rate d), the scale on which L
+  /// may turn.
   double root_distance = 0.0;
 };
 
@@ -88,25 +118,41 @@ bool may_hide_pair(double f0, double d0, double f1, double d1, double h) {
   return crosses_at((-qb + sq) / (2.0 * qa)) || crosses_at((-qb - sq) / (2.0 * qa));
 }
 
-// Newton's method inside [lo, hi] where f changes sign; f(theta) -> {value, slope}.
+// Newton's method inside [lo, hi] where f changes sign; f(theta) -> {value, slope}. It stops
+// when the step is below an ulp of theta, or when a Newton step no longer halves |f|: f is then
+// at the rounding floor of its evaluation (about 1e-10 of log|L| near the clustered roots at
+// q = 1 for M1), where further steps only wander inside the floor's band; the point with the
+// smallest |f| is returned.
 template <class F>
 double solve_bracketed(double lo, double hi, double f_lo, double f_hi, F&& f) {
   const bool lo_negative = f_lo < 0.0;
   double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);  // start from the chord
   if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+  double best_x = x, best_v = kInf;
+  bool newton_step = false;
   for (int it = 0; it < 100; ++it) {
     const auto [v, d] = f(x);
     if (v == 0.0) return x;
+    const double abs_v = std::abs(v);
+    if (newton_step && abs_v > 0.5 * best_v && std::abs(x - best_x) <= 1e-8 * x)
+      return abs_v < best_v ? x : best_x;
+    if (abs_v < best_v) {
+      best_v = abs_v;
+      best_x = x;
+    }
     if ((v < 0.0) == lo_negative)
       lo = x;
     else
       hi = x;
-    double next = x - v / d;
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - x) <= 2.0 * kEps * x || hi - lo <= 2.0 * kEps * hi) return next;
+    const double step = v / d;
+    if (std::abs(step) <= 2.0 * kEps * x) return x;
+    double next = x - step;
+    newton_step = next > lo && next < hi;
+    if (!newton_step) next = 0.5 * (lo + hi);
+    if (hi - lo <= 2.0 * kEps * hi) return next;
     x = next;
   }
-  return x;
+  return best_x;
 }
 
 // The Illinois variant of regula falsi for a function without a slope, to 1e-10 relative: |S|
@@ -153,42 +199,75 @@ struct ClosedLoop::Crossings {
 
 bool ClosedLoop::find_crossings(Crossings& out) const {
   if (AR_.size() > kMaxDegree + 1 || BS_.size() > kMaxDegree + 1) return false;
+  // Each factor on its own: the products A R and B S lose accuracy near their clustered roots
+  // at q = 1 (the integrator and the plant pole; 4e-5 relative at theta = 1e-3 for M1). The
+  // delay's leading zeros of q^-d B are not evaluated: q^-d turns L by -d theta.
+  const std::span<const double> a_c = A_.coefficient_span(), r_c = R_.coefficient_span(),
+                                s_c = S_.coefficient_span(), bd = Bd_.coefficient_span();
+  std::size_t delay = 0;
+  while (delay + 1 < bd.size() && bd[delay] == 0.0) ++delay;
+  const std::span<const double> b_c = bd.subspan(delay);
+  const double d = static_cast<double>(delay);
   // Real arithmetic throughout: std::complex division and abs (Annex G, hypot) would cost more
   // than the polynomials.
-  auto divide = [](poly::Complex num, poly::Complex den) {  // num / den
-    const double d = std::norm(den);
-    return poly::Complex((num.real() * den.real() + num.imag() * den.imag()) / d,
-                         (num.imag() * den.real() - num.real() * den.imag()) / d);
+  struct Core {
+    poly::Complex L, dlog;  ///< L and d log L / d theta
+    double norm_L = 0.0;
+    double slope2 = 0.0;  ///< max over the factors of |P'/P|^2
   };
-  auto point = [&](double theta) {
-    const poly::Complex z(std::cos(theta), -std::sin(theta));
-    const ValueAndSlope a = on_circle(A_, z), r = on_circle(R_, z), b = on_circle(Bd_, z),
-                        s = on_circle(S_, z);
-    const poly::Complex L = divide(b.v * s.v, a.v * r.v);
-    const poly::Complex dlog = divide(b.dv, b.v) + divide(s.dv, s.v) - divide(a.dv, a.v) - divide(r.dv, r.v);
+  auto core = [&](double zr, double zi) {
+    const ValueAndSlope a = horner(a_c, zr, zi), r = horner(r_c, zr, zi), b = horner(b_c, zr, zi),
+                        s = horner(s_c, zr, zi);
+    poly::Complex sb = log_slope(b, zr, zi);
+    sb = poly::Complex(sb.real(), sb.imag() - d);  // (q^-d B)'/(q^-d B)
+    const poly::Complex ss = log_slope(s, zr, zi), sa = log_slope(a, zr, zi), sr = log_slope(r, zr, zi);
+    Core c;
+    c.dlog = sb + ss - sa - sr;
+    // L = z^d b s / (a r)
+    double nr = b.vr * s.vr - b.vi * s.vi, ni = b.vr * s.vi + b.vi * s.vr;
+    for (std::size_t k = 0; k < delay; ++k) {
+      const double t = nr * zr - ni * zi;
+      ni = nr * zi + ni * zr;
+      nr = t;
+    }
+    const double dr = a.vr * r.vr - a.vi * r.vi, di = a.vr * r.vi + a.vi * r.vr;
+    const double nd = dr * dr + di * di;
+    c.L = poly::Complex((nr * dr + ni * di) / nd, (ni * dr - nr * di) / nd);
+    c.norm_L = std::norm(c.L);
+    c.slope2 = std::max(std::max(std::norm(sa), std::norm(sr)), std::max(std::norm(sb), std::norm(ss)));
+    return c;
+  };
+  auto peak_of = [](const Core& c) {  // d log|S| / dtheta = -Re(L dlog / (1 + L))
+    const double ur = c.L.real() * c.dlog.real() - c.L.imag() * c.dlog.imag(),
+                 ui = c.L.real() * c.dlog.imag() + c.L.imag() * c.dlog.real();
+    const double wr = 1.0 + c.L.real(), wi = c.L.imag();
+    return -(ur * wr + ui * wi) / (wr * wr + wi * wi);
+  };
+  auto point_at = [&](double theta, double zr, double zi) {
+    const Core c = core(zr, zi);
     LoopPoint p;
     p.theta = theta;
-    const double norm_L = std::norm(L);
-    p.abs_L = std::sqrt(norm_L);
-    p.gain = 0.5 * std::log(norm_L);
-    p.gain_slope = dlog.real();
-    p.phase = L.imag() / p.abs_L;
-    p.phase_slope = L.real() / p.abs_L * dlog.imag();
-    p.peak = -divide(L * dlog, 1.0 + L).real();
-    const double q = std::min(std::min(std::norm(a.v) / std::norm(a.dv), std::norm(r.v) / std::norm(r.dv)),
-                              std::min(std::norm(b.v) / std::norm(b.dv), std::norm(s.v) / std::norm(s.dv)));
-    p.root_distance = std::sqrt(q);
+    p.abs_L = std::sqrt(c.norm_L);
+    p.gain = 0.5 * std::log(c.norm_L);
+    p.gain_slope = c.dlog.real();
+    p.phase = c.L.imag() / p.abs_L;
+    p.phase_slope = c.L.real() / p.abs_L * c.dlog.imag();
+    p.peak = peak_of(c);
+    p.root_distance = 1.0 / std::sqrt(c.slope2);
     return p;
   };
+  auto point = [&](double theta) { return point_at(theta, std::cos(theta), -std::sin(theta)); };
   auto gain_fn = [&](double t) {
-    const LoopPoint p = point(t);
-    return std::pair{p.gain, p.gain_slope};
+    const Core c = core(std::cos(t), -std::sin(t));
+    return std::pair{0.5 * std::log(c.norm_L), c.dlog.real()};
   };
   auto phase_fn = [&](double t) {
-    const LoopPoint p = point(t);
-    return std::pair{p.phase, p.phase_slope};
+    const Core c = core(std::cos(t), -std::sin(t));
+    const double abs_L = std::sqrt(c.norm_L);
+    return std::pair{c.L.imag() / abs_L, c.L.real() / abs_L * c.dlog.imag()};
   };
-  auto peak_fn = [&](double t) { return point(t).peak; };
+  auto peak_fn = [&](double t) { return peak_of(core(std::cos(t), -std::sin(t))); };
+  auto abs_L_at = [&](double t) { return std::sqrt(core(std::cos(t), -std::sin(t)).norm_L); };
 
   auto cell = [&](auto&& self, const LoopPoint& p0, const LoopPoint& p1, int depth) -> void {
     const double h = p1.theta - p0.theta;
@@ -210,18 +289,15 @@ bool ClosedLoop::find_crossings(Crossings& out) const {
     if ((p0.phase < 0.0) != (p1.phase < 0.0) && !singular) {
       const double t = solve_bracketed(p0.theta, p1.theta, p0.phase, p1.phase, phase_fn);
       // a sign change through a pole of L is no crossing (as in the grid method)
-      if (point(t).abs_L <= 10.0 * std::max(p0.abs_L, p1.abs_L)) out.add(out.phase, out.n_phase, t);
+      if (abs_L_at(t) <= 10.0 * std::max(p0.abs_L, p1.abs_L)) out.add(out.phase, out.n_phase, t);
     }
     if (p0.peak > 0.0 && p1.peak <= 0.0)
       out.add(out.peak, out.n_peak, solve_illinois(p0.theta, p1.theta, p0.peak, p1.peak, peak_fn));
   };
-  constexpr int kCells = kCellsPerDecade * kDecades;
-  const double ratio = std::pow(kPi / kThetaLow, 1.0 / kCells);
-  LoopPoint prev = point(kThetaLow);
-  double theta = kThetaLow;
-  for (int i = 1; i <= kCells; ++i) {
-    theta = i == kCells ? kPi : theta * ratio;
-    const LoopPoint next = point(theta);
+  const Grid& g = grid();
+  LoopPoint prev = point_at(g.theta[0], g.cos_theta[0], -g.sin_theta[0]);
+  for (std::size_t i = 1; i < g.theta.size(); ++i) {
+    const LoopPoint next = point_at(g.theta[i], g.cos_theta[i], -g.sin_theta[i]);
     cell(cell, prev, next, 0);
     prev = next;
   }
