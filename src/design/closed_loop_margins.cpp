@@ -36,46 +36,99 @@ constexpr int kDecades = 5;
 constexpr int kMaxSplits = 10;
 constexpr int kMaxDegree = poly::kSchurCohnMaxDegree;  // the loop polynomials must fit its workspace
 
-struct ValueAndSlope {
-  double vr = 0.0, vi = 0.0;  ///< p(z)
-  double dr = 0.0, di = 0.0;  ///< p'(z) (by z, not yet by theta)
+// The factors of L = q^-d B S / (A R), each evaluated on its own: the products A R and B S
+// lose accuracy near their clustered roots at q = 1 (the integrator and the plant pole; 4e-5
+// relative at theta = 1e-3 for M1). B without the delay's leading zeros: q^-d turns L by
+// -d theta.
+struct LoopFactors {
+  std::span<const double> a, r, b, s;
+  std::size_t delay = 0;
 };
 
-// Horner for p and p' in real arithmetic: the products of std::complex carry a NaN check
-// (Annex G) per multiply on the critical path; the formulas are the same.
-ValueAndSlope horner(std::span<const double> c, double zr, double zi) {
-  ValueAndSlope o;
+// L, d log L / d theta and the factors' largest |P'/P|^2 at M points z_k = e^{-j theta_k}.
+// Every step is a loop over the points, so the compiler evaluates two points per SSE2
+// instruction for the grid; each point gets the same operations in the same order as alone
+// (M = 1), so the grid's values do not depend on how many points are evaluated together.
+// Real arithmetic throughout: std::complex division and products (Annex G NaN checks) would
+// cost more than the polynomials.
+template <std::size_t M>
+struct LoopValues {
+  std::array<double, M> Lr{}, Li{}, dlog_r{}, dlog_i{}, norm_L{}, slope2{};
+};
+
+template <std::size_t M>
+struct FactorSlope {
+  std::array<double, M> vr{}, vi{};  ///< p(z)
+  std::array<double, M> sr{}, si{};  ///< p'/p by theta
+};
+
+// Horner for p and p' (by z) at every point, then p'/p by theta: (dp/dz)(-j z) / p.
+template <std::size_t M>
+void factor_slope(std::span<const double> c, const double* zr, const double* zi, FactorSlope<M>& o) {
+  std::array<double, M> dr{}, di{};
   for (std::size_t i = c.size(); i-- > 0;) {
-    const double nr = o.dr * zr - o.di * zi + o.vr, ni = o.dr * zi + o.di * zr + o.vi;
-    o.dr = nr;
-    o.di = ni;
-    const double wr = o.vr * zr - o.vi * zi + c[i], wi = o.vr * zi + o.vi * zr;
-    o.vr = wr;
-    o.vi = wi;
+    const double ci = c[i];
+    for (std::size_t k = 0; k < M; ++k) {
+      const double nr = dr[k] * zr[k] - di[k] * zi[k] + o.vr[k], ni = dr[k] * zi[k] + di[k] * zr[k] + o.vi[k];
+      dr[k] = nr;
+      di[k] = ni;
+      const double wr = o.vr[k] * zr[k] - o.vi[k] * zi[k] + ci, wi = o.vr[k] * zi[k] + o.vi[k] * zr[k];
+      o.vr[k] = wr;
+      o.vi[k] = wi;
+    }
   }
-  return o;
+  for (std::size_t k = 0; k < M; ++k) {
+    // (-j z) p' = (zi - j zr) (dr + j di)
+    const double tr = zi[k] * dr[k] + zr[k] * di[k], ti = zi[k] * di[k] - zr[k] * dr[k];
+    const double n = o.vr[k] * o.vr[k] + o.vi[k] * o.vi[k];
+    o.sr[k] = (tr * o.vr[k] + ti * o.vi[k]) / n;
+    o.si[k] = (ti * o.vr[k] - tr * o.vi[k]) / n;
+  }
 }
 
-// p'/p by theta at z = e^{-j theta}: (dp/dz)(-j z) / p.
-poly::Complex log_slope(const ValueAndSlope& p, double zr, double zi) {
-  // (-j z) p' = (zi - j zr) (dr + j di)
-  const double sr = zi * p.dr + zr * p.di, si = zi * p.di - zr * p.dr;
-  const double n = p.vr * p.vr + p.vi * p.vi;
-  return {(sr * p.vr + si * p.vi) / n, (si * p.vr - sr * p.vi) / n};
+template <std::size_t M>
+void loop_values(const LoopFactors& f, const double* zr, const double* zi, LoopValues<M>& out) {
+  FactorSlope<M> a, r, b, s;
+  factor_slope(f.a, zr, zi, a);
+  factor_slope(f.r, zr, zi, r);
+  factor_slope(f.b, zr, zi, b);
+  factor_slope(f.s, zr, zi, s);
+  const double d = static_cast<double>(f.delay);
+  for (std::size_t k = 0; k < M; ++k) {
+    const double sbi = b.si[k] - d;  // (q^-d B)'/(q^-d B) = B'/B - j d
+    out.dlog_r[k] = b.sr[k] + s.sr[k] - a.sr[k] - r.sr[k];
+    out.dlog_i[k] = sbi + s.si[k] - a.si[k] - r.si[k];
+    // L = z^d b s / (a r)
+    double nr = b.vr[k] * s.vr[k] - b.vi[k] * s.vi[k], ni = b.vr[k] * s.vi[k] + b.vi[k] * s.vr[k];
+    for (std::size_t j = 0; j < f.delay; ++j) {
+      const double t = nr * zr[k] - ni * zi[k];
+      ni = nr * zi[k] + ni * zr[k];
+      nr = t;
+    }
+    const double dr = a.vr[k] * r.vr[k] - a.vi[k] * r.vi[k], di = a.vr[k] * r.vi[k] + a.vi[k] * r.vr[k];
+    const double nd = dr * dr + di * di;
+    out.Lr[k] = (nr * dr + ni * di) / nd;
+    out.Li[k] = (ni * dr - nr * di) / nd;
+    out.norm_L[k] = out.Lr[k] * out.Lr[k] + out.Li[k] * out.Li[k];
+    const double na = a.sr[k] * a.sr[k] + a.si[k] * a.si[k], nr2 = r.sr[k] * r.sr[k] + r.si[k] * r.si[k],
+                 nb = b.sr[k] * b.sr[k] + sbi * sbi, ns = s.sr[k] * s.sr[k] + s.si[k] * s.si[k];
+    out.slope2[k] = std::max(std::max(na, nr2), std::max(nb, ns));
+  }
 }
 
 // The grid's points and e^{-j theta} at them: the same for every loop, so computed once.
 struct Grid {
   static constexpr int kCells = kCellsPerDecade * kDecades;
-  std::array<double, kCells + 1> theta{}, cos_theta{}, sin_theta{};
+  static constexpr std::size_t kPoints = kCells + 1;
+  std::array<double, kPoints> theta{}, zr{}, zi{};  ///< z = e^{-j theta} = zr + j zi
   Grid() {
     const double ratio = std::pow(kPi / kThetaLow, 1.0 / kCells);
     double t = kThetaLow;
     for (int i = 0; i <= kCells; ++i) {
       if (i > 0) t = i == kCells ? kPi : t * ratio;
       theta[static_cast<std::size_t>(i)] = t;
-      cos_theta[static_cast<std::size_t>(i)] = std::cos(t);
-      sin_theta[static_cast<std::size_t>(i)] = std::sin(t);
+      zr[static_cast<std::size_t>(i)] = std::cos(t);
+      zi[static_cast<std::size_t>(i)] = -std::sin(t);
     }
   }
 };
@@ -199,43 +252,30 @@ struct ClosedLoop::Crossings {
 
 bool ClosedLoop::find_crossings(Crossings& out) const {
   if (AR_.size() > kMaxDegree + 1 || BS_.size() > kMaxDegree + 1) return false;
-  // Each factor on its own: the products A R and B S lose accuracy near their clustered roots
-  // at q = 1 (the integrator and the plant pole; 4e-5 relative at theta = 1e-3 for M1). The
-  // delay's leading zeros of q^-d B are not evaluated: q^-d turns L by -d theta.
-  const std::span<const double> a_c = A_.coefficient_span(), r_c = R_.coefficient_span(),
-                                s_c = S_.coefficient_span(), bd = Bd_.coefficient_span();
-  std::size_t delay = 0;
-  while (delay + 1 < bd.size() && bd[delay] == 0.0) ++delay;
-  const std::span<const double> b_c = bd.subspan(delay);
-  const double d = static_cast<double>(delay);
-  // Real arithmetic throughout: std::complex division and abs (Annex G, hypot) would cost more
-  // than the polynomials.
+  LoopFactors f;
+  f.a = A_.coefficient_span();
+  f.r = R_.coefficient_span();
+  f.s = S_.coefficient_span();
+  const std::span<const double> bd = Bd_.coefficient_span();
+  while (f.delay + 1 < bd.size() && bd[f.delay] == 0.0) ++f.delay;
+  f.b = bd.subspan(f.delay);
   struct Core {
     poly::Complex L, dlog;  ///< L and d log L / d theta
     double norm_L = 0.0;
     double slope2 = 0.0;  ///< max over the factors of |P'/P|^2
   };
-  auto core = [&](double zr, double zi) {
-    const ValueAndSlope a = horner(a_c, zr, zi), r = horner(r_c, zr, zi), b = horner(b_c, zr, zi),
-                        s = horner(s_c, zr, zi);
-    poly::Complex sb = log_slope(b, zr, zi);
-    sb = poly::Complex(sb.real(), sb.imag() - d);  // (q^-d B)'/(q^-d B)
-    const poly::Complex ss = log_slope(s, zr, zi), sa = log_slope(a, zr, zi), sr = log_slope(r, zr, zi);
+  auto core_of = [](const auto& v, std::size_t k) {
     Core c;
-    c.dlog = sb + ss - sa - sr;
-    // L = z^d b s / (a r)
-    double nr = b.vr * s.vr - b.vi * s.vi, ni = b.vr * s.vi + b.vi * s.vr;
-    for (std::size_t k = 0; k < delay; ++k) {
-      const double t = nr * zr - ni * zi;
-      ni = nr * zi + ni * zr;
-      nr = t;
-    }
-    const double dr = a.vr * r.vr - a.vi * r.vi, di = a.vr * r.vi + a.vi * r.vr;
-    const double nd = dr * dr + di * di;
-    c.L = poly::Complex((nr * dr + ni * di) / nd, (ni * dr - nr * di) / nd);
-    c.norm_L = std::norm(c.L);
-    c.slope2 = std::max(std::max(std::norm(sa), std::norm(sr)), std::max(std::norm(sb), std::norm(ss)));
+    c.L = poly::Complex(v.Lr[k], v.Li[k]);
+    c.dlog = poly::Complex(v.dlog_r[k], v.dlog_i[k]);
+    c.norm_L = v.norm_L[k];
+    c.slope2 = v.slope2[k];
     return c;
+  };
+  auto core = [&](double zr, double zi) {
+    LoopValues<1> v;
+    loop_values(f, &zr, &zi, v);
+    return core_of(v, 0);
   };
   auto peak_of = [](const Core& c) {  // d log|S| / dtheta = -Re(L dlog / (1 + L))
     const double ur = c.L.real() * c.dlog.real() - c.L.imag() * c.dlog.imag(),
@@ -243,8 +283,7 @@ bool ClosedLoop::find_crossings(Crossings& out) const {
     const double wr = 1.0 + c.L.real(), wi = c.L.imag();
     return -(ur * wr + ui * wi) / (wr * wr + wi * wi);
   };
-  auto point_at = [&](double theta, double zr, double zi) {
-    const Core c = core(zr, zi);
+  auto point_of = [&](double theta, const Core& c) {
     LoopPoint p;
     p.theta = theta;
     p.abs_L = std::sqrt(c.norm_L);
@@ -256,7 +295,7 @@ bool ClosedLoop::find_crossings(Crossings& out) const {
     p.root_distance = 1.0 / std::sqrt(c.slope2);
     return p;
   };
-  auto point = [&](double theta) { return point_at(theta, std::cos(theta), -std::sin(theta)); };
+  auto point = [&](double theta) { return point_of(theta, core(std::cos(theta), -std::sin(theta))); };
   auto gain_fn = [&](double t) {
     const Core c = core(std::cos(t), -std::sin(t));
     return std::pair{0.5 * std::log(c.norm_L), c.dlog.real()};
@@ -294,10 +333,13 @@ bool ClosedLoop::find_crossings(Crossings& out) const {
     if (p0.peak > 0.0 && p1.peak <= 0.0)
       out.add(out.peak, out.n_peak, solve_illinois(p0.theta, p1.theta, p0.peak, p1.peak, peak_fn));
   };
+  // The grid's points in one pass (two per SIMD instruction), then its cells one by one.
   const Grid& g = grid();
-  LoopPoint prev = point_at(g.theta[0], g.cos_theta[0], -g.sin_theta[0]);
-  for (std::size_t i = 1; i < g.theta.size(); ++i) {
-    const LoopPoint next = point_at(g.theta[i], g.cos_theta[i], -g.sin_theta[i]);
+  LoopValues<Grid::kPoints> grid_values;
+  loop_values(f, g.zr.data(), g.zi.data(), grid_values);
+  LoopPoint prev = point_of(g.theta[0], core_of(grid_values, 0));
+  for (std::size_t i = 1; i < Grid::kPoints; ++i) {
+    const LoopPoint next = point_of(g.theta[i], core_of(grid_values, i));
     cell(cell, prev, next, 0);
     prev = next;
   }
