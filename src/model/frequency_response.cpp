@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
+
+#include "fesctl/model/vector_math.hpp"
 
 namespace fesctl::model {
 
@@ -26,16 +30,20 @@ struct RootFactor {
 
 // Continuous phase of 1 - r e^{-jx} with e = e^{jx}: for |r| <= 1 the argument itself (it
 // never winds); outside, -x + arg(-r) + arg(1 - e / r), whose argument does not wind either.
+// Returned as offset + atan2(y, x), so that the arctangents of a grid go to atan2_each.
 // Products in real arithmetic: std::complex's carry an Annex G NaN check per multiply.
-double factor_phase(const RootFactor& f, double x, Complex e) {
+struct PhaseParts {
+  double offset, y, x;
+};
+PhaseParts factor_phase_parts(const RootFactor& f, double x, Complex e) {
   if (f.inside) {  // 1 - r conj(e)
-    return std::atan2(-(f.r.imag() * e.real() - f.r.real() * e.imag()),
-                      1.0 - (f.r.real() * e.real() + f.r.imag() * e.imag()));
+    return {0.0, -(f.r.imag() * e.real() - f.r.real() * e.imag()),
+            1.0 - (f.r.real() * e.real() + f.r.imag() * e.imag())};
   }
   // 1 - e inv_r
   const double re = 1.0 - (e.real() * f.inv_r.real() - e.imag() * f.inv_r.imag());
   const double im = -(e.real() * f.inv_r.imag() + e.imag() * f.inv_r.real());
-  return -x + f.arg_minus_r + std::atan2(im, re);
+  return {-x + f.arg_minus_r, im, re};
 }
 
 // Throws naming the first frequency that is negative, above pi/Ts or not increasing.
@@ -181,30 +189,58 @@ std::vector<FrequencyPoint> frequency_response(const TransferFunction& G, const 
   for (const Complex& q : G.poles()) poles.emplace_back(q);
   const int kb = G.B().delay_order();
   const double lead = G.B()[kb];
-  auto phase_rad = [&](double x, Complex e) {
-    double phase = (lead < 0.0 ? std::numbers::pi : 0.0) - (G.nk() + kb) * x;
-    for (const RootFactor& z : zeros) phase += factor_phase(z, x, e);
-    for (const RootFactor& q : poles) phase -= factor_phase(q, x, e);
-    return phase;
-  };
+  const double phase_base = lead < 0.0 ? std::numbers::pi : 0.0;
+  const double delay = static_cast<double>(G.nk() + kb);
   // Whole turns chosen so that the phase at omega = 0 lies in (-180, 180] deg.
-  const double turns = std::round(phase_rad(0.0, Complex(1.0, 0.0)) / (2.0 * std::numbers::pi));
+  double phase_at_0 = phase_base;
+  for (const RootFactor& z : zeros) {
+    const PhaseParts f = factor_phase_parts(z, 0.0, Complex(1.0, 0.0));
+    phase_at_0 += f.offset + std::atan2(f.y, f.x);
+  }
+  for (const RootFactor& q : poles) {
+    const PhaseParts f = factor_phase_parts(q, 0.0, Complex(1.0, 0.0));
+    phase_at_0 -= f.offset + std::atan2(f.y, f.x);
+  }
+  const double turns = std::round(phase_at_0 / (2.0 * std::numbers::pi));
   const poly::Polynomial b_delayed = G.delayed_numerator();
   const std::span<const double> b = b_delayed.coefficient_span(), a = G.A().coefficient_span();
-  std::vector<Complex> h(omegas.size()), q_inv(omegas.size());
+  const std::size_t n = omegas.size();
+  std::vector<Complex> h(n), q_inv(n);
   response_at(omegas, G.Ts_s(), b, a, h.data(), q_inv.data());
-  std::vector<FrequencyPoint> out(omegas.size());
-  for (std::size_t i = 0; i < omegas.size(); ++i) {
-    FrequencyPoint& p = out[i];
+  // The phase: the sum of the factors' phases, each factor's arctangents for the whole grid at
+  // once (atan2_each). dB: from |H|^2 directly, one logarithm per point (log10_each).
+  // Scratch left uninitialised (every element is written before it is read): zeroing it
+  // would cost as much as the logarithms.
+  const std::unique_ptr<double[]> scratch = std::make_unique_for_overwrite<double[]>(4 * n);
+  const std::span<double> phase(scratch.get(), n), ys(scratch.get() + n, n), xs(scratch.get() + 2 * n, n),
+      angles(scratch.get() + 3 * n, n);
+  for (std::size_t i = 0; i < n; ++i) phase[i] = phase_base - delay * (omegas[i] * G.Ts_s());
+  auto add_factor = [&](const RootFactor& f, double sign) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const PhaseParts p = factor_phase_parts(f, omegas[i] * G.Ts_s(), std::conj(q_inv[i]));
+      phase[i] += sign * p.offset;
+      ys[i] = p.y;
+      xs[i] = p.x;
+    }
+    atan2_each(ys, xs, angles);
+    for (std::size_t i = 0; i < n; ++i) phase[i] += sign * angles[i];
+  };
+  for (const RootFactor& z : zeros) add_factor(z, 1.0);
+  for (const RootFactor& q : poles) add_factor(q, -1.0);
+  const std::span<double> norms = ys, logs = xs;
+  for (std::size_t i = 0; i < n; ++i) norms[i] = std::norm(h[i]);
+  log10_each(norms, logs);
+  std::vector<FrequencyPoint> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    FrequencyPoint p;
     p.omega_rad_s = omegas[i];
     p.response = h[i];
-    // |H| from |H|^2 (hypot's overflow guard is not needed: H is finite on the circle) and the
-    // dB from |H|^2 directly: one square root and one logarithm per point.
-    const double norm = std::norm(p.response);
-    p.magnitude = std::sqrt(norm);
-    p.magnitude_db = 10.0 * std::log10(norm);
-    p.phase_deg = (phase_rad(omegas[i] * G.Ts_s(), std::conj(q_inv[i])) - 2.0 * std::numbers::pi * turns) *
-                  180.0 / std::numbers::pi;
+    // |H| from |H|^2 (hypot's overflow guard is not needed: H is finite on the circle).
+    p.magnitude = std::sqrt(norms[i]);
+    p.magnitude_db = 10.0 * logs[i];
+    p.phase_deg = (phase[i] - 2.0 * std::numbers::pi * turns) * 180.0 / std::numbers::pi;
+    out.push_back(p);
   }
   return out;
 }
