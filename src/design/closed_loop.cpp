@@ -62,26 +62,31 @@ std::vector<double> ClosedLoop::output_response_to_disturbance(const std::vector
 
 namespace {
 
-// Step response of B / A (a_0 = 1, no delay) over n samples in the summation order of
-// model::TransferFunction::simulate (2.1), so bit-identical to tr.step_response(n): with u = 1
-// the input sum is the running sum b_0 + b_1 + ... (b_i * 1.0 is exact), formed once. (Adding
-// y(k-1) last would shorten the dependency chain, but the slow M1 loop then moves its settling
-// time by 4e-9 relative: rounding the recursion amplifies.)
+// Step response of B / A (a_0 = 1, no delay) over n samples by (2.1): with u = 1 the input
+// sum is the running sum b_0 + b_1 + ... (b_i * 1.0 is exact), formed once. a_1 y(k-1) is
+// subtracted last, so each sample waits for the previous one through one product and one
+// difference instead of through all na of them (model::TransferFunction::simulate sums in
+// index order): about 3x faster for the degree-8 M1 loop. The samples differ from
+// tr.step_response(n) in the last bits; the M1 settling time, where the response crosses its
+// band slowly, by 4e-9 relative.
 std::vector<double> step_samples(const poly::Polynomial& B, const poly::Polynomial& A, int n) {
-  std::vector<double> y(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> y;
+  y.reserve(static_cast<std::size_t>(std::max(n, 0)));  // filled in order, not zeroed first
   const int nb = B.size(), na = A.size();
   const double* b = B.coeffs().data();
   const double* a = A.coeffs().data();
-  double* out = y.data();
+  const double* out = y.data();
   double input_sum = 0.0;
   for (int k = 0; k < n; ++k) {
     if (k < nb) input_sum += b[k];
     double acc = input_sum;
-    for (int i = 1; i < na; ++i) {
-      if (k - i < 0) break;
-      acc -= a[i] * out[k - i];
+    if (k >= na - 1) {  // all of y(k - na + 1) .. y(k - 2) exist (nearly every sample)
+      for (int i = na - 1; i >= 2; --i) acc -= a[i] * out[k - i];
+    } else {
+      for (int i = k; i >= 2; --i) acc -= a[i] * out[k - i];
     }
-    out[k] = acc;
+    if (na > 1 && k >= 1) acc -= a[1] * out[k - 1];
+    y.push_back(acc);
   }
   return y;
 }

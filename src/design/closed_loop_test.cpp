@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -135,8 +136,11 @@ TEST(ClosedLoop, ReferenceStepOfAFirstOrderLoopByHand) {
 
 TEST(ClosedLoop, ReferenceStepEqualsStepInfoOfTheReferenceLoop) {
   // reference_step finds the poles once and repeats model::step_horizon's formula: the same
-  // metrics as model::step_info on T_r = q^-nk B T / P (second method), exactly: its own step
-  // recursion sums in the same order.
+  // metrics as model::step_info on T_r = q^-nk B T / P (second method: the recursion of
+  // TransferFunction::simulate), to rounding. Its own recursion subtracts a_1 y(k-1) last (a
+  // short dependency chain), so the samples differ in the last bits: here the metrics agree
+  // to about 1e-14 relative (tested to 1e-12). A settling instant where the response crosses
+  // its band slowly amplifies that: 4e-9 relative on the slow M1 loop.
   const std::vector<std::pair<model::TransferFunction, RstPolynomials>> loops = [] {
     std::vector<std::pair<model::TransferFunction, RstPolynomials>> v;
     const model::TransferFunction p1(poly::Polynomial{0.1}, poly::Polynomial{1.0}, 1, 0.1);
@@ -160,10 +164,10 @@ TEST(ClosedLoop, ReferenceStepEqualsStepInfoOfTheReferenceLoop) {
     const model::TransferFunction tr(plant.delayed_numerator() * rst.T,
                                      plant.A() * rst.R + plant.delayed_numerator() * rst.S, 0, plant.Ts_s());
     const model::StepInfo info = model::step_info(tr, {}, 200000);
-    EXPECT_EQ(m.final_value, info.y_final);
-    EXPECT_EQ(m.rise_time_s, info.rise_time_s);
-    EXPECT_EQ(m.overshoot_pct, info.overshoot_pct);
-    EXPECT_EQ(m.settling_time_s, info.settling_time_s);
+    EXPECT_EQ(m.final_value, info.y_final);  // the dc gain, no recursion
+    EXPECT_NEAR(m.rise_time_s, info.rise_time_s, 1e-12 * info.rise_time_s);
+    EXPECT_NEAR(m.overshoot_pct, info.overshoot_pct, 1e-12 * std::max(info.overshoot_pct, 1.0));
+    EXPECT_NEAR(m.settling_time_s, info.settling_time_s, 1e-12 * info.settling_time_s);
     // With the poles passed in (as analyze() does): the same numbers as reference_step().
     const ClosedLoop loop(plant, rst);
     const StepMetrics mp = loop.reference_step(loop.poles());
