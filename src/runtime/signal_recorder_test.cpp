@@ -209,17 +209,24 @@ TEST(SignalRecorder, AppendAllocatesNothing) {
 // (the writer polls every 2 ms, so most find the ring full). Every row is either in the
 // journal or counted as dropped, and the journal's rows are in order. The in-memory columns
 // (the analysis's data) still hold every row: they do not go through the ring.
-TEST(SignalRecorder, AFullRingDropsAndCountsRowsInsteadOfWaiting) {
-  RecorderOptions opt;
-  opt.csv_path = temp_path("ring_full.csv");
-  opt.capacity_rows = 20000;
-  opt.ring_rows = 4;
-  constexpr std::size_t kRows = 20000;
-  SignalRecorder rec({"t_s", "k"}, opt);
-  for (std::size_t k = 0; k < kRows; ++k) {
+constexpr std::size_t kBurstRows = 20000;
+
+// kBurstRows rows (t_s, k = 0, 1, ...) appended at once, as fast as the loop can.
+void append_burst(SignalRecorder& rec) {
+  for (std::size_t k = 0; k < kBurstRows; ++k) {
     const double row[2] = {0.05 * static_cast<double>(k), static_cast<double>(k)};
     rec.append(row);
   }
+}
+
+TEST(SignalRecorder, AFullRingDropsAndCountsRowsInsteadOfWaiting) {
+  RecorderOptions opt;
+  opt.csv_path = temp_path("ring_full.csv");
+  opt.capacity_rows = kBurstRows;
+  opt.ring_rows = 4;
+  constexpr std::size_t kRows = kBurstRows;
+  SignalRecorder rec({"t_s", "k"}, opt);
+  append_burst(rec);
   EXPECT_GT(rec.ring_dropped_rows(), 0u);
   EXPECT_EQ(rec.rows() + rec.ring_dropped_rows(), kRows);
   const std::span<const double> k_column = rec.column("k");
@@ -240,15 +247,12 @@ TEST(SignalRecorder, AFullRingDropsAndCountsRowsInsteadOfWaiting) {
 TEST(SignalRecorder, WaitWhenFullKeepsEveryRowInTheJournal) {
   RecorderOptions opt;
   opt.csv_path = temp_path("ring_wait.csv");
-  opt.capacity_rows = 20000;
+  opt.capacity_rows = kBurstRows;
   opt.ring_rows = 64;
   opt.wait_when_full = true;
-  constexpr std::size_t kRows = 20000;
+  constexpr std::size_t kRows = kBurstRows;
   SignalRecorder rec({"t_s", "k"}, opt);
-  for (std::size_t k = 0; k < kRows; ++k) {
-    const double row[2] = {0.05 * static_cast<double>(k), static_cast<double>(k)};
-    rec.append(row);
-  }
+  append_burst(rec);
   EXPECT_EQ(rec.ring_dropped_rows(), 0u);
   EXPECT_EQ(rec.rows(), kRows);
   rec.close();
