@@ -47,8 +47,7 @@ struct LoopFactors {
 
 // L, d log L / d theta and the factors' largest |P'/P|^2 at M points z_k = e^{-j theta_k}.
 // Every step is a loop over the points, so the compiler evaluates two points per SSE2
-// instruction for the grid; each point gets the same operations in the same order as alone
-// (M = 1), so the grid's values do not depend on how many points are evaluated together.
+// instruction for the grid; each point goes through the same formulas as alone (M = 1).
 // Real arithmetic throughout: std::complex division and products (Annex G NaN checks) would
 // cost more than the polynomials.
 template <std::size_t M>
