@@ -225,22 +225,15 @@ template <typename Mat, typename Vec>
 void solve_sylvester(const Polynomial& A, const Polynomial& B, const Polynomial& C, int nr, int ns,
                      double normA, double normB, DiophantineSolution& sol) {
   const int na = A.degree(), nb = B.degree(), n = nr + ns;
-  // The scaled columns once (the same quotients as per entry), read by index below.
-  std::array<double, kSmallSylvester + 1> a_scaled{}, b_scaled{};
-  const bool small = na < static_cast<int>(a_scaled.size()) && nb < static_cast<int>(b_scaled.size());
-  if (small) {
-    for (int i = 0; i <= na; ++i)
-      a_scaled[static_cast<std::size_t>(i)] = A.coeffs()[static_cast<std::size_t>(i)] / normA;
-    for (int i = 0; i <= nb; ++i)
-      b_scaled[static_cast<std::size_t>(i)] = B.coeffs()[static_cast<std::size_t>(i)] / normB;
-  }
-  auto a_at = [&](int i) { return small ? a_scaled[static_cast<std::size_t>(i)] : A[i] / normA; };
-  auto b_at = [&](int i) { return small ? b_scaled[static_cast<std::size_t>(i)] : B[i] / normB; };
+  // The scaled columns once (the same quotients as per entry).
+  Coefficients a_scaled(A.coeffs()), b_scaled(B.coeffs());
+  for (double& v : a_scaled) v /= normA;
+  for (double& v : b_scaled) v /= normB;
   Mat M = Mat::Zero(n, n);
   for (int j = 0; j < nr; ++j)
-    for (int i = 0; i <= na && i + j < n; ++i) M(i + j, j) = a_at(i);
+    for (int i = 0; i <= na && i + j < n; ++i) M(i + j, j) = a_scaled[static_cast<std::size_t>(i)];
   for (int j = 0; j < ns; ++j)
-    for (int i = 0; i <= nb && i + j < n; ++i) M(i + j, nr + j) = b_at(i);
+    for (int i = 0; i <= nb && i + j < n; ++i) M(i + j, nr + j) = b_scaled[static_cast<std::size_t>(i)];
   Vec rhs(n);
   const std::span<const double> c = C.coefficient_span();
   for (int i = 0; i < n; ++i) rhs(i) = i < static_cast<int>(c.size()) ? c[static_cast<std::size_t>(i)] : 0.0;

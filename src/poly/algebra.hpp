@@ -28,8 +28,9 @@ double damping_ratio(Complex z);
 /// True when every root of p (z-plane: of p_0 z^n + p_1 z^(n-1) + ... + p_n) lies strictly
 /// inside |z| < 1. Decided without roots by the Schur-Cohn step-down recursion (the
 /// reflection coefficients k_m = a_m of the monic step-down polynomials must all satisfy
-/// |k_m| < 1): O(n^2), no allocation up to degree 15. Throws std::invalid_argument when p_0 = 0
-/// (a delay factor: roots at infinity in these terms).
+/// |k_m| < 1; poly::roots_outside): O(n^2), no allocation up to degree kSchurCohnMaxDegree,
+/// the roots beyond. Throws std::invalid_argument when p_0 = 0 (a delay factor: roots at
+/// infinity in these terms).
 bool strictly_stable(const Polynomial& p);
 
 /// A root (z-plane) that a and b share within tol, if any (Theorem 2.3.2 (C4)).
